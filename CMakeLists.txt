@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.16)
+
+# C is enabled because VTK/ITK configuration try-compiles C code.
+project(TubularShape VERSION 0.1.0 LANGUAGES C CXX)
+
+set(EXTENSION_HOMEPAGE "https://github.com/tubularshape/TubularShape")
+set(EXTENSION_CATEGORY "Shape Analysis")
+set(EXTENSION_CONTRIBUTORS "The TubularShape developers")
+set(EXTENSION_DESCRIPTION "Cylindrical parameterization of tubular anatomy, virtual colon dissection, statistical shape models and fixation-plate design.")
+set(EXTENSION_DEPENDS "NA")
+
+option(TUBULAR_BUILD_TESTING "Build the unit and pipeline tests" ON)
+option(TUBULAR_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(TUBULAR_CCACHE ccache)
+if(TUBULAR_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${TUBULAR_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${TUBULAR_CCACHE})
+endif()
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/CMake)
+
+# Where the build puts what a Slicer installation would load.
+set(TUBULAR_CLI_MODULES_DIR ${CMAKE_BINARY_DIR}/lib/TubularShape/cli-modules)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SuiteSparse REQUIRED)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel CommonMisc
+  FiltersCore FiltersGeneral FiltersSources FiltersModeling
+  IOLegacy IOXML IOXMLParser IOPLY IOImage IOCore
+  ImagingCore
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle)
+
+include(TubularTesting)
+
+add_subdirectory(Libs/TubularCore)
+add_subdirectory(Modules/CylParam)
+add_subdirectory(Applications/tubular)
+
+if(TUBULAR_BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(Testing)
+endif()

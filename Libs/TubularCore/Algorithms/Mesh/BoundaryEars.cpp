@@ -1,0 +1,213 @@
+#include "Mesh/BoundaryEars.h"
+
+#include "Mesh/MeshConnectivity.h"
+#include "Mesh/MeshTopology.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace tubular
+{
+
+namespace
+{
+
+std::vector<int> boundaryLoopIds(const TriangleMesh& mesh, const MeshConnectivity& c)
+{
+  std::vector<int> loopId(mesh.vertexCount(), -1);
+  const auto loops = boundaryLoops(mesh, c);
+  for (size_t l = 0; l < loops.size(); ++l)
+  {
+    for (int v : loops[l])
+    {
+      loopId[v] = static_cast<int>(l);
+    }
+  }
+  return loopId;
+}
+
+bool isEar(const std::vector<int>& loopId, int a, int b, int c)
+{
+  return loopId[a] >= 0 && loopId[a] == loopId[b] && loopId[b] == loopId[c];
+}
+
+Eigen::Vector3d faceNormal(const TriangleMesh& mesh, int a, int b, int c)
+{
+  const Eigen::Vector3d p = mesh.V.row(a), q = mesh.V.row(b), r = mesh.V.row(c);
+  return (q - p).cross(r - p);
+}
+
+// Faces around boundary vertices, kept up to date while flipping.
+class BoundaryFaceIndex
+{
+public:
+  BoundaryFaceIndex(const TriangleMesh& mesh, const std::vector<int>& loopId) : mesh_(mesh)
+  {
+    for (int f = 0; f < mesh.faceCount(); ++f)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        if (loopId[mesh.F(f, k)] >= 0)
+        {
+          faces_[mesh.F(f, k)].push_back(f);
+        }
+      }
+    }
+  }
+
+  // Face listing a -> b, where a is a boundary vertex; -1 if none.
+  int faceWithDirectedEdge(int a, int b) const
+  {
+    const auto it = faces_.find(a);
+    if (it == faces_.end())
+    {
+      return -1;
+    }
+    for (int f : it->second)
+    {
+      const int k = cornerOf(mesh_.F, f, a);
+      if (mesh_.F(f, (k + 1) % 3) == b)
+      {
+        return f;
+      }
+    }
+    return -1;
+  }
+
+  // Whether a boundary vertex a shares an edge with b.
+  bool hasEdge(int a, int b) const
+  {
+    const auto it = faces_.find(a);
+    if (it == faces_.end())
+    {
+      return false;
+    }
+    return std::any_of(it->second.begin(), it->second.end(),
+                       [&](int f) { return cornerOf(mesh_.F, f, b) >= 0; });
+  }
+
+  void replace(int v, int oldFace, int newFace)
+  {
+    auto it = faces_.find(v);
+    if (it != faces_.end())
+    {
+      std::replace(it->second.begin(), it->second.end(), oldFace, newFace);
+    }
+  }
+  void add(int v, int f)
+  {
+    auto it = faces_.find(v);
+    if (it != faces_.end() && std::find(it->second.begin(), it->second.end(), f) == it->second.end())
+    {
+      it->second.push_back(f);
+    }
+  }
+  void remove(int v, int f)
+  {
+    auto it = faces_.find(v);
+    if (it != faces_.end())
+    {
+      it->second.erase(std::remove(it->second.begin(), it->second.end(), f), it->second.end());
+    }
+  }
+
+private:
+  const TriangleMesh& mesh_;
+  std::unordered_map<int, std::vector<int>> faces_;
+};
+
+} // namespace
+
+std::vector<int> findBoundaryEars(const TriangleMesh& mesh)
+{
+  const MeshConnectivity c = buildConnectivity(mesh);
+  const std::vector<int> loopId = boundaryLoopIds(mesh, c);
+  std::vector<int> ears;
+  for (int f = 0; f < mesh.faceCount(); ++f)
+  {
+    if (isEar(loopId, mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)))
+    {
+      ears.push_back(f);
+    }
+  }
+  return ears;
+}
+
+EarFlipResult flipBoundaryEars(TriangleMesh& mesh)
+{
+  EarFlipResult result;
+  std::vector<int> ears = findBoundaryEars(mesh);
+  if (ears.empty())
+  {
+    return result;
+  }
+  const MeshConnectivity c = buildConnectivity(mesh);
+  const std::vector<int> loopId = boundaryLoopIds(mesh, c);
+  BoundaryFaceIndex index(mesh, loopId);
+
+  const auto tryFlip = [&](int f) {
+    for (int k = 0; k < 3; ++k)
+    {
+      // Name the corners so that the edge to flip runs c -> a in f = (a, b, c).
+      const int cc = mesh.F(f, k), a = mesh.F(f, (k + 1) % 3), b = mesh.F(f, (k + 2) % 3);
+      const int g = index.faceWithDirectedEdge(a, cc);
+      if (g < 0)
+      {
+        continue; // boundary edge
+      }
+      const int d = mesh.F(g, (cornerOf(mesh.F, g, cc) + 1) % 3);
+      if (d == b || index.hasEdge(b, d) || isEar(loopId, a, b, d) ||
+          isEar(loopId, b, cc, d))
+      {
+        continue;
+      }
+      const Eigen::Vector3d before = faceNormal(mesh, a, b, cc) + faceNormal(mesh, a, cc, d);
+      const Eigen::Vector3d n1 = faceNormal(mesh, a, b, d);
+      const Eigen::Vector3d n2 = faceNormal(mesh, b, cc, d);
+      const double scale = before.squaredNorm();
+      if (n1.dot(before) <= 1e-9 * scale || n2.dot(before) <= 1e-9 * scale)
+      {
+        continue; // the flip would fold the quad or create a sliver
+      }
+      mesh.F.row(f) << a, b, d;
+      mesh.F.row(g) << b, cc, d;
+      // a leaves g, cc leaves f, b joins g, d joins f.
+      index.remove(a, g);
+      index.remove(cc, f);
+      index.add(b, g);
+      index.add(d, f);
+      return true;
+    }
+    return false;
+  };
+
+  bool progress = true;
+  while (!ears.empty() && progress)
+  {
+    progress = false;
+    std::vector<int> remaining;
+    for (int f : ears)
+    {
+      if (!isEar(loopId, mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)))
+      {
+        continue;
+      }
+      if (tryFlip(f))
+      {
+        ++result.flippedEdgeCount;
+        progress = true;
+      }
+      else
+      {
+        remaining.push_back(f);
+      }
+    }
+    ears = std::move(remaining);
+  }
+  result.remainingEars = ears;
+  return result;
+}
+
+} // namespace tubular

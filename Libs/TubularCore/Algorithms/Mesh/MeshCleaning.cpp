@@ -1,0 +1,121 @@
+#include "Mesh/MeshCleaning.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace tubular
+{
+
+DerivedMesh mergeDuplicateVertices(const TriangleMesh& mesh)
+{
+  const int n = mesh.vertexCount();
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  const auto less = [&](int a, int b) {
+    for (int k = 0; k < 3; ++k)
+    {
+      if (mesh.V(a, k) != mesh.V(b, k))
+      {
+        return mesh.V(a, k) < mesh.V(b, k);
+      }
+    }
+    return a < b;
+  };
+  std::sort(order.begin(), order.end(), less);
+  std::vector<int> representative(n);
+  for (int i = 0; i < n; ++i)
+  {
+    const int v = order[i];
+    const bool sameAsPrevious = i > 0 && (mesh.V.row(v) == mesh.V.row(order[i - 1]));
+    representative[v] = sameAsPrevious ? representative[order[i - 1]] : v;
+  }
+  TriangleMesh merged;
+  merged.V = mesh.V;
+  std::vector<int> rows;
+  rows.reserve(mesh.faceCount());
+  for (int f = 0; f < mesh.faceCount(); ++f)
+  {
+    const int a = representative[mesh.F(f, 0)];
+    const int b = representative[mesh.F(f, 1)];
+    const int c = representative[mesh.F(f, 2)];
+    if (a != b && b != c && c != a)
+    {
+      rows.push_back(f);
+    }
+  }
+  merged.F.resize(static_cast<Eigen::Index>(rows.size()), 3);
+  for (size_t i = 0; i < rows.size(); ++i)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      merged.F(static_cast<Eigen::Index>(i), k) = representative[mesh.F(rows[i], k)];
+    }
+  }
+  return removeUnusedVertices(merged);
+}
+
+DerivedMesh removeUnusedVertices(const TriangleMesh& mesh)
+{
+  std::vector<int> newIndex(mesh.vertexCount(), -1);
+  DerivedMesh result;
+  for (int f = 0; f < mesh.faceCount(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      int& slot = newIndex[mesh.F(f, k)];
+      if (slot < 0)
+      {
+        slot = 0; // mark; numbered below in vertex order to keep the input's order
+      }
+    }
+  }
+  for (int v = 0; v < mesh.vertexCount(); ++v)
+  {
+    if (newIndex[v] >= 0)
+    {
+      newIndex[v] = static_cast<int>(result.sourceVertex.size());
+      result.sourceVertex.push_back(v);
+    }
+  }
+  result.mesh.V.resize(static_cast<Eigen::Index>(result.sourceVertex.size()), 3);
+  for (size_t i = 0; i < result.sourceVertex.size(); ++i)
+  {
+    result.mesh.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(result.sourceVertex[i]);
+  }
+  result.mesh.F.resize(mesh.faceCount(), 3);
+  for (int f = 0; f < mesh.faceCount(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      result.mesh.F(f, k) = newIndex[mesh.F(f, k)];
+    }
+  }
+  return result;
+}
+
+DerivedMesh extractFaces(const TriangleMesh& mesh, const std::vector<char>& keep)
+{
+  TriangleMesh subset;
+  subset.V = mesh.V;
+  const auto kept = static_cast<Eigen::Index>(
+      std::count_if(keep.begin(), keep.end(), [](char k) { return k != 0; }));
+  subset.F.resize(kept, 3);
+  Eigen::Index row = 0;
+  for (int f = 0; f < mesh.faceCount(); ++f)
+  {
+    if (keep[f])
+    {
+      subset.F.row(row++) = mesh.F.row(f);
+    }
+  }
+  return removeUnusedVertices(subset);
+}
+
+TriangleMesh reversedWinding(const TriangleMesh& mesh)
+{
+  TriangleMesh reversed = mesh;
+  reversed.F.col(1).swap(reversed.F.col(2));
+  return reversed;
+}
+
+} // namespace tubular

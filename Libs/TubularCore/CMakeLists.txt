@@ -1,0 +1,44 @@
+# TubularCore: the shared library of the suite.
+#
+# Two zones with one border, enforced here: the algorithms (TubularAlgorithms) see only Eigen
+# and SuiteSparse; the boundary zone (IO, Scene, Rendering, CLI) adds VTK. Everything is linked
+# into one shared library, TubularCore.
+
+set(TUBULAR_ALGORITHM_SOURCES
+  Algorithms/Mesh/BoundaryEars.cpp
+  Algorithms/Mesh/DescentLine.cpp
+  Algorithms/Mesh/MeshCleaning.cpp
+  Algorithms/Mesh/MeshConnectivity.cpp
+  Algorithms/Mesh/MeshGeometry.cpp
+  Algorithms/Mesh/MeshTopology.cpp
+  Algorithms/Mesh/PathInsertion.cpp
+  Algorithms/Mesh/ShortestPath.cpp
+  Algorithms/Mesh/SurfaceOpening.cpp
+  Algorithms/Mesh/TubeOrientation.cpp
+  Algorithms/Mesh/TubePreparation.cpp
+  Algorithms/Parameterization/ConformalCylindrical.cpp
+  Algorithms/Parameterization/ConstrainedLaplacianSolver.cpp
+  Algorithms/Parameterization/CotangentLaplacian.cpp
+  Algorithms/Parameterization/CylindricalMap.cpp
+  Algorithms/Parameterization/Distortion.cpp
+  Algorithms/Parameterization/HakerCylindrical.cpp
+  Algorithms/Parameterization/SeamPath.cpp
+  Algorithms/Parameterization/TubeParameterization.cpp
+  Algorithms/Phantoms/ColonPhantom.cpp
+  Algorithms/Phantoms/DefectPhantoms.cpp
+  Algorithms/Phantoms/SweptTube.cpp
+  Algorithms/Phantoms/TubePhantoms.cpp
+)
+
+add_library(TubularAlgorithms OBJECT ${TUBULAR_ALGORITHM_SOURCES})
+target_include_directories(TubularAlgorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms)
+target_link_libraries(TubularAlgorithms PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD)
+target_compile_options(TubularAlgorithms PRIVATE -Wall -Wextra)
+
+add_library(TubularCore SHARED $<TARGET_OBJECTS:TubularAlgorithms>)
+target_include_directories(TubularCore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms)
+target_link_libraries(TubularCore PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD)
+
+if(TUBULAR_BUILD_TESTING)
+  add_subdirectory(Testing)
+endif()

@@ -1,0 +1,10 @@
+tubular_add_gtest(NAME TubularAlgorithmsTests
+  SOURCES
+    MeshTopologyTest.cpp
+    TubePreparationTest.cpp
+    ConformalCylindricalTest.cpp
+    HakerCylindricalTest.cpp
+    DistortionTest.cpp
+    PathInsertionTest.cpp
+    PhantomsTest.cpp
+  LIBRARIES TubularCore)

@@ -1,0 +1,140 @@
+#include "Core/Errors.h"
+#include "Mesh/BoundaryEars.h"
+#include "Mesh/MeshGeometry.h"
+#include "Mesh/MeshTopology.h"
+#include "Mesh/SurfaceOpening.h"
+#include "Mesh/TubePreparation.h"
+#include "Phantoms/DefectPhantoms.h"
+#include "Phantoms/TubePhantoms.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+using namespace tubular;
+
+namespace
+{
+
+std::string refusal(const TriangleMesh& mesh, const TubePreparationOptions& options = {})
+{
+  try
+  {
+    prepareTube(mesh, options);
+  }
+  catch (const Error& error)
+  {
+    return error.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST(TubePreparation, OrientsFacesOutward)
+{
+  const TriangleMesh inward = reversedWinding(phantoms::openCylinder(1.0, 3.0, 24, 12));
+  const PreparedTube tube = prepareTube(inward);
+  EXPECT_EQ(tube.reorientedFaceCount, inward.faceCount());
+  const MeshConnectivity c = buildConnectivity(tube.mesh);
+  EXPECT_GT(cappedSignedVolume(tube.mesh, boundaryLoops(tube.mesh, c)), 0.0);
+}
+
+TEST(TubePreparation, MakesMixedOrientationConsistent)
+{
+  TriangleMesh mesh = phantoms::openCylinder(1.0, 3.0, 24, 12);
+  for (int f = 0; f < mesh.faceCount(); f += 3)
+  {
+    std::swap(mesh.F(f, 1), mesh.F(f, 2));
+  }
+  const PreparedTube tube = prepareTube(mesh);
+  EXPECT_EQ(tube.topology.inconsistentlyOrientedEdgeCount, 0);
+  const MeshConnectivity c = buildConnectivity(tube.mesh);
+  EXPECT_GT(cappedSignedVolume(tube.mesh, boundaryLoops(tube.mesh, c)), 0.0);
+}
+
+TEST(TubePreparation, RefusesClosedSurfaceUnlessAskedToOpenIt)
+{
+  const TriangleMesh bone = phantoms::boneLikeSurface(120.0, 4000);
+  EXPECT_NE(refusal(bone).find("closed surface"), std::string::npos);
+  TubePreparationOptions options;
+  options.openClosedSurface = true;
+  const PreparedTube tube = prepareTube(bone, options);
+  EXPECT_TRUE(tube.opened);
+  EXPECT_EQ(tube.topology.boundaryLoopSizes.size(), 2u);
+  EXPECT_EQ(tube.topology.genus, 0);
+  EXPECT_EQ(tube.topology.componentCount, 1);
+}
+
+TEST(TubePreparation, RefusesEveryKindOfNonTube)
+{
+  EXPECT_EQ(refusal(phantoms::cylinderWithSideHole()),
+            "3 boundary loops (16, 16, 6 edges); a tube has exactly 2");
+  EXPECT_EQ(refusal(phantoms::torusWithTwoHoles()), "genus 1 (1 handle); a tube has genus 0");
+  EXPECT_NE(refusal(phantoms::cylinderWithFin()).find("non-manifold edge"), std::string::npos);
+  EXPECT_NE(refusal(phantoms::twoCylinders()).find("2 separate components"), std::string::npos);
+  EXPECT_EQ(refusal(TriangleMesh{}), "the surface has no triangles");
+  TriangleMesh nan = phantoms::openCylinder(1.0, 3.0, 12, 6);
+  nan.V(7, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(refusal(nan), "vertex 7 has a NaN or infinite coordinate");
+  TriangleMesh badIndex = phantoms::openCylinder(1.0, 3.0, 12, 6);
+  badIndex.F(2, 0) = 1000;
+  EXPECT_NE(refusal(badIndex).find("refers to vertex 1000"), std::string::npos);
+  // A closed torus cannot be opened into a tube.
+  TubePreparationOptions open;
+  open.openClosedSurface = true;
+  EXPECT_NE(refusal(phantoms::torus(), open).find("genus 1"), std::string::npos);
+}
+
+TEST(TubePreparation, FlipsEarsAndReportsThem)
+{
+  // Make an ear: on the first ring of a cylinder, replace two faces so that one face has all
+  // three corners on the boundary.
+  TriangleMesh mesh = phantoms::openCylinder(1.0, 2.0, 12, 4);
+  // Staggered grid: faces (a, b, d) and (b, c, d) with a, b on ring 0. Flip the edge b-d of
+  // the quad formed by faces 0 = (0, 1, 12) and 1 = (1, 13, 12) and its neighbour 2 = (1, 2,
+  // 13) so that (0, 1, 2)-style ears appear: take faces 1 and 2 and flip their edge 1-13.
+  ASSERT_EQ(mesh.F(1, 0), 1);
+  ASSERT_EQ(mesh.F(2, 0), 1);
+  mesh.F.row(1) << 12, 1, 2;  // was (1, 13, 12)
+  mesh.F.row(2) << 12, 2, 13; // was (1, 2, 13)
+  // Now face 0 = (0, 1, 12) and face 1 = (12, 1, 2): replace them by an ear (0, 1, 2) and
+  // (0, 2, 12).
+  mesh.F.row(0) << 0, 1, 2;
+  mesh.F.row(1) << 0, 2, 12;
+  ASSERT_EQ(findBoundaryEars(mesh).size(), 1u);
+  const PreparedTube tube = prepareTube(mesh);
+  EXPECT_EQ(tube.flippedEarCount, 1);
+  EXPECT_TRUE(tube.remainingEars.empty());
+  EXPECT_TRUE(findBoundaryEars(tube.mesh).empty());
+  EXPECT_TRUE(tubeProblems(analyzeTopology(tube.mesh)).empty());
+}
+
+TEST(SurfaceOpening, OpensAtGivenPointsWithGivenRadius)
+{
+  const TriangleMesh bone = phantoms::boneLikeSurface(120.0, 6000);
+  OpeningOptions options;
+  options.centres = {{bone.V.row(bone.vertexCount() - 2).transpose(),
+                      bone.V.row(bone.vertexCount() - 1).transpose()}};
+  options.radius = 6.0;
+  const OpenedSurface opened = openClosedSurface(bone, options);
+  const TopologyReport report = analyzeTopology(opened.surface.mesh);
+  EXPECT_EQ(report.boundaryLoopSizes.size(), 2u);
+  EXPECT_EQ(report.genus, 0);
+  // Every removed vertex was within the radius (along edges, so at least Euclidean).
+  std::vector<char> kept(bone.vertexCount(), 0);
+  for (int v : opened.surface.sourceVertex)
+  {
+    kept[v] = 1;
+  }
+  for (int v = 0; v < bone.vertexCount(); ++v)
+  {
+    if (!kept[v])
+    {
+      const double d = std::min((bone.V.row(v) - options.centres->at(0).transpose()).norm(),
+                                (bone.V.row(v) - options.centres->at(1).transpose()).norm());
+      EXPECT_LT(d, options.radius * 1.5);
+    }
+  }
+  EXPECT_THROW(openClosedSurface(bone, OpeningOptions{options.centres, 200.0}), TopologyError);
+}
