@@ -46,6 +46,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle)
 
 include(TubularTesting)
+include(TubularCLI)
 
 add_subdirectory(Libs/TubularCore)
 add_subdirectory(Modules/CylParam)

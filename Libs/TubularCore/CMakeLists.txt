@@ -35,9 +35,32 @@ target_include_directories(TubularAlgorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(TubularAlgorithms PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD)
 target_compile_options(TubularAlgorithms PRIVATE -Wall -Wextra)
 
-add_library(TubularCore SHARED $<TARGET_OBJECTS:TubularAlgorithms>)
-target_include_directories(TubularCore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms)
-target_link_libraries(TubularCore PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD)
+set(TUBULAR_BOUNDARY_SOURCES
+  CLI/CliModule.cxx
+  IO/AtomicFile.cxx
+  IO/MeshConversion.cxx
+  IO/MeshIO.cxx
+  IO/SimpleSurfaceFormats.cxx
+  Rendering/ParameterizationDisplay.cxx
+  Rendering/SurfaceRenderer.cxx
+  Scene/vtkTubularModelNode.cxx
+  Scene/vtkTubularNode.cxx
+  Scene/vtkTubularParameterNode.cxx
+  Scene/vtkTubularScene.cxx
+)
+
+add_library(TubularCore SHARED $<TARGET_OBJECTS:TubularAlgorithms> ${TUBULAR_BOUNDARY_SOURCES})
+target_include_directories(TubularCore PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms
+  ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(TubularCore PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
+  VTK::IOLegacy VTK::IOXML VTK::IOXMLParser VTK::IOPLY VTK::IOImage
+  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::RenderingAnnotation
+  VTK::InteractionStyle)
+target_compile_options(TubularCore PRIVATE -Wall)
+vtk_module_autoinit(TARGETS TubularCore MODULES
+  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
 
 if(TUBULAR_BUILD_TESTING)
   add_subdirectory(Testing)

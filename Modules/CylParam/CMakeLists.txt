@@ -1,1 +1,19 @@
+# CylParam: parameterize a tube onto a cylinder of optimal length.
 
+add_library(CylParamLogic SHARED Logic/vtkCylParamLogic.cxx)
+target_include_directories(CylParamLogic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Logic)
+target_link_libraries(CylParamLogic PUBLIC TubularCore)
+
+tubular_embed_cli_xml(${CMAKE_CURRENT_BINARY_DIR}/CylParamXml.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/CLI/CylParam.xml kCylParamXml)
+add_library(CylParamCommand STATIC CLI/CylParamCommand.cxx)
+target_include_directories(CylParamCommand PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/CLI
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(CylParamCommand PUBLIC CylParamLogic)
+
+tubular_add_cli_module(NAME CylParam XML CLI/CylParam.xml
+  SOURCES CLI/CylParam.cxx LIBRARIES CylParamCommand)
+
+if(TUBULAR_BUILD_TESTING)
+  add_subdirectory(Testing)
+endif()

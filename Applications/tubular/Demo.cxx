@@ -1,0 +1,208 @@
+#include "Demo.h"
+
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
+#include "Phantoms/TubePhantoms.h"
+#include "Rendering/SurfaceRenderer.h"
+#include "Scene/ArrayNames.h"
+#include "Scene/vtkTubularModelNode.h"
+#include "Scene/vtkTubularParameterNode.h"
+#include "Scene/vtkTubularScene.h"
+#include "vtkCylParamLogic.h"
+
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+#include <sys/stat.h>
+#include <vector>
+
+namespace
+{
+
+struct DemoRow
+{
+  std::string shape;
+  std::string method;
+  int vertices = 0;
+  double length = 0.0;
+  double dirichlet = 0.0, stretch = 0.0, area = 0.0, angle = 0.0;
+  int flipped = 0;
+  double seconds = 0.0;
+};
+
+struct DemoCase
+{
+  std::string name;        // file stem
+  std::string description; // for people
+  vtkSmartPointer<vtkPolyData> surface;
+};
+
+std::string fixed(double value, int digits)
+{
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << value;
+  return out.str();
+}
+
+bool makeFolder(const std::string& folder)
+{
+  struct stat info;
+  if (::stat(folder.c_str(), &info) == 0)
+  {
+    return S_ISDIR(info.st_mode);
+  }
+  return ::mkdir(folder.c_str(), 0755) == 0;
+}
+
+// Parameterizes one case with one method, writes its models and figure, returns its row.
+DemoRow runCase(vtkTubularScene* scene, const DemoCase& demo, const std::string& method,
+                const std::string& folder, std::ostream& out, std::vector<std::string>& figures)
+{
+  vtkNew<vtkTubularModelNode> input;
+  input->SetName(demo.name.c_str());
+  input->SetAndObservePolyData(demo.surface);
+  scene->AddNode(input);
+  vtkNew<vtkTubularParameterNode> parameters;
+  vtkNew<vtkCylParamLogic> logic;
+  logic->SetDefaultParameters(parameters);
+  parameters->SetParameter(vtkCylParamLogic::MethodParameter, method.c_str());
+  scene->AddNode(parameters);
+  vtkNew<vtkTubularModelNode> output, display;
+  scene->AddNode(output);
+  scene->AddNode(display);
+
+  const auto start = std::chrono::steady_clock::now();
+  if (!logic->Parameterize(input, parameters, output, display))
+  {
+    throw std::runtime_error(logic->GetErrorMessage());
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string stem = folder + "/" + demo.name + "-" + method;
+  tubular::writeSurface(output->GetPolyData(), stem + ".vtp");
+  tubular::writeSurface(display->GetPolyData(), stem + "-display.vtp");
+
+  tubular::SurfacePanel lines;
+  lines.surface = display->GetPolyData();
+  lines.isoLines = true;
+  lines.title = demo.description + ", " + method + " map: iso-parametric lines";
+  tubular::SurfacePanel area;
+  area.surface = output->GetPolyData();
+  area.cellArray = tubular::arrays::DistortionArea;
+  area.colorBarTitle = "area distortion";
+  area.logScale = true;
+  area.range = {1.0, 10.0};
+  area.title = "area distortion (1 = none)";
+  tubular::SurfacePanel angle;
+  angle.surface = output->GetPolyData();
+  angle.cellArray = tubular::arrays::DistortionAngle;
+  angle.colorBarTitle = "angle distortion";
+  angle.range = {1.0, 1.1};
+  angle.title = "angle distortion (1 = conformal)";
+  tubular::renderSurfacePanels({lines, area, angle}, 2400, 900, stem + ".png");
+  figures.push_back(demo.name + "-" + method + ".png");
+
+  DemoRow row;
+  row.shape = demo.name;
+  row.method = method;
+  row.vertices = static_cast<int>(output->GetPolyData()->GetNumberOfPoints());
+  row.length = logic->GetCylinderLength();
+  row.dirichlet = logic->GetDistortionDirichlet();
+  row.stretch = logic->GetDistortionStretch();
+  row.area = logic->GetDistortionArea();
+  row.angle = logic->GetDistortionAngle();
+  row.flipped = logic->GetNumberOfFlippedTriangles();
+  row.seconds = seconds;
+  out << "  " << std::left << std::setw(8) << demo.name << std::setw(10) << method << std::right
+      << std::setw(8) << row.vertices << std::setw(10) << fixed(row.length, 3) << std::setw(10)
+      << fixed(row.dirichlet, 4) << std::setw(10) << fixed(row.stretch, 4) << std::setw(10)
+      << fixed(row.area, 4) << std::setw(10) << fixed(row.angle, 4) << std::setw(8) << row.flipped
+      << std::setw(9) << fixed(row.seconds, 2) << std::endl;
+  return row;
+}
+
+void writeSummary(const std::vector<DemoRow>& rows, const std::vector<std::string>& figures,
+                  const std::string& folder)
+{
+  std::ofstream text(folder + "/summary.txt");
+  text << "shape,method,vertices,h,dirichlet,stretch,area,angle,flipped,seconds\n";
+  for (const DemoRow& r : rows)
+  {
+    text << r.shape << "," << r.method << "," << r.vertices << "," << r.length << ","
+         << r.dirichlet << "," << r.stretch << "," << r.area << "," << r.angle << "," << r.flipped
+         << "," << r.seconds << "\n";
+  }
+  std::ofstream html(folder + "/index.html");
+  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>TubularShape demo</title>"
+       << "<style>body{font-family:sans-serif;margin:2em}td,th{padding:4px 10px;text-align:right}"
+       << "th{background:#eee}img{max-width:100%;border:1px solid #ccc;margin:1em 0}</style>"
+       << "</head><body>\n<h1>TubularShape demo: cylindrical parameterization</h1>\n"
+       << "<p>Each tube is mapped onto a cylinder of radius 1 and optimal length h. Distortion "
+       << "measures are area-weighted means; 1 means no distortion. A valid map has no flipped "
+       << "triangles.</p>\n<table><tr><th>shape</th><th>method</th><th>vertices</th><th>h</th>"
+       << "<th>Dirichlet</th><th>stretch</th><th>area</th><th>angle</th><th>flipped</th>"
+       << "<th>seconds</th></tr>\n";
+  for (const DemoRow& r : rows)
+  {
+    html << "<tr><td>" << r.shape << "</td><td>" << r.method << "</td><td>" << r.vertices
+         << "</td><td>" << fixed(r.length, 3) << "</td><td>" << fixed(r.dirichlet, 4) << "</td><td>"
+         << fixed(r.stretch, 4) << "</td><td>" << fixed(r.area, 4) << "</td><td>"
+         << fixed(r.angle, 4) << "</td><td>" << r.flipped << "</td><td>" << fixed(r.seconds, 2)
+         << "</td></tr>\n";
+  }
+  html << "</table>\n";
+  for (const std::string& figure : figures)
+  {
+    html << "<h2>" << figure << "</h2>\n<img src=\"" << figure << "\" alt=\"" << figure << "\">\n";
+  }
+  html << "</body></html>\n";
+}
+
+} // namespace
+
+int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
+{
+  if (!makeFolder(folder))
+  {
+    err << "tubular demo: cannot create the folder '" << folder << "'" << std::endl;
+    return 1;
+  }
+  try
+  {
+    out << "TubularShape demo: writing to " << folder << "/" << std::endl;
+    std::vector<DemoCase> cases;
+    cases.push_back({"vessel", "curved vessel",
+                     tubular::toPolyData(tubular::phantoms::curvedVessel(4.0, 80.0, 64, 240))});
+    tubular::phantoms::ColonSpec colonSpec;
+    colonSpec.vertexCount = 60000;
+    cases.push_back({"colon", "colon phantom",
+                     tubular::toPolyData(tubular::phantoms::colonPhantom(colonSpec).mesh)});
+    for (const DemoCase& demo : cases)
+    {
+      tubular::writeSurface(demo.surface, folder + "/" + demo.name + "-input.vtp");
+    }
+
+    vtkNew<vtkTubularScene> scene;
+    std::vector<DemoRow> rows;
+    std::vector<std::string> figures;
+    out << "\n  shape   method    vertices         h Dirichlet   stretch      area     angle flipped  seconds\n";
+    rows.push_back(runCase(scene, cases[0], "conformal", folder, out, figures));
+    rows.push_back(runCase(scene, cases[1], "conformal", folder, out, figures));
+    rows.push_back(runCase(scene, cases[1], "haker", folder, out, figures));
+    writeSummary(rows, figures, folder);
+    out << "\nModels (.vtp, LPS), figures (.png), summary.txt and index.html are in " << folder
+        << "/" << std::endl;
+    return 0;
+  }
+  catch (const std::exception& error)
+  {
+    err << "tubular demo: " << error.what() << std::endl;
+    return 1;
+  }
+}

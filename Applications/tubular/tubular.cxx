@@ -1,0 +1,167 @@
+// tubular: the suite's command for people at a shell. Each subcommand calls the same code as
+// the corresponding Slicer CLI module.
+#include "CylParamCommand.h"
+#include "Demo.h"
+
+#include "Core/Errors.h"
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
+#include "Mesh/MeshTopology.h"
+#include "Phantoms/TubePhantoms.h"
+
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#ifndef TUBULAR_VERSION
+#define TUBULAR_VERSION "unknown"
+#endif
+
+namespace
+{
+
+const char* kUsage = R"(tubular - cylindrical parameterization of tubular anatomy
+
+Usage:
+  tubular param <input> <output> [options]   map a tube onto a cylinder of optimal length
+                                             (the options of the CylParam module; see
+                                             'tubular param --help')
+  tubular topology <surface>                 print the topology of a surface and whether it
+                                             is a valid tube
+  tubular phantom <name> <output> [vertices] write a built-in phantom: cylinder, annulus,
+                                             cone, vessel, colon, bone
+  tubular demo [folder]                      run the demo on built-in data (default:
+                                             demo-output)
+  tubular --help | --version
+
+Surfaces: .vtk .vtp .stl .ply .obj, read as LPS unless the file says SPACE=RAS; written in
+LPS with the SPACE tag, as 3D Slicer does. Points on the command line are LPS millimetres.
+)";
+
+int topology(const std::vector<std::string>& args)
+{
+  if (args.size() != 1)
+  {
+    std::cerr << "tubular topology: expects one surface file\n";
+    return 2;
+  }
+  try
+  {
+    const tubular::TriangleMesh mesh = tubular::toTriangleMesh(tubular::readSurface(args[0]));
+    const tubular::TopologyReport report = tubular::analyzeTopology(mesh);
+    std::cout << args[0] << "\n" << report.toString();
+    const auto problems = tubular::tubeProblems(report);
+    if (problems.empty())
+    {
+      std::cout << "a valid tube\n";
+    }
+    for (const auto& problem : problems)
+    {
+      std::cout << "not a tube: " << problem << "\n";
+    }
+    return 0;
+  }
+  catch (const tubular::Error& error)
+  {
+    std::cerr << "tubular topology: " << error.what() << "\n";
+    return 1;
+  }
+}
+
+int phantom(const std::vector<std::string>& args)
+{
+  if (args.size() < 2 || args.size() > 3)
+  {
+    std::cerr << "tubular phantom: expects <name> <output> [vertices]\n";
+    return 2;
+  }
+  const int vertices = args.size() == 3 ? std::atoi(args[2].c_str()) : 20000;
+  if (vertices < 100)
+  {
+    std::cerr << "tubular phantom: the vertex count must be at least 100\n";
+    return 2;
+  }
+  const int around = std::max(12, static_cast<int>(std::sqrt(vertices / 4.0)));
+  const int along = std::max(4, vertices / around);
+  namespace ph = tubular::phantoms;
+  const std::map<std::string, std::function<tubular::TriangleMesh()>> makers = {
+      {"cylinder", [&] { return ph::openCylinder(10.0, 60.0, around, along); }},
+      {"annulus", [&] { return ph::planarAnnulus(10.0, 30.0, around, std::max(4, along / 4)); }},
+      {"cone", [&] { return ph::coneFrustum(15.0, 7.0, 60.0, around, along); }},
+      {"vessel", [&] { return ph::curvedVessel(4.0, 80.0, around, along); }},
+      {"colon", [&] {
+         ph::ColonSpec spec;
+         spec.vertexCount = vertices;
+         return ph::colonPhantom(spec).mesh;
+       }},
+      {"bone", [&] { return ph::boneLikeSurface(150.0, vertices); }},
+  };
+  const auto found = makers.find(args[0]);
+  if (found == makers.end())
+  {
+    std::cerr << "tubular phantom: unknown phantom '" << args[0]
+              << "' (cylinder, annulus, cone, vessel, colon, bone)\n";
+    return 2;
+  }
+  try
+  {
+    tubular::writeSurface(tubular::toPolyData(found->second()), args[1]);
+    return 0;
+  }
+  catch (const tubular::Error& error)
+  {
+    std::cerr << "tubular phantom: " << error.what() << "\n";
+    return 1;
+  }
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+      !std::strcmp(argv[1], "help"))
+  {
+    std::cout << kUsage;
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  if (command == "--version")
+  {
+    std::cout << "tubular " << TUBULAR_VERSION << "\n";
+    return 0;
+  }
+  std::vector<std::string> rest(argv + 2, argv + argc);
+  if (command == "param")
+  {
+    std::vector<const char*> forwarded = {"tubular param"};
+    for (int i = 2; i < argc; ++i)
+    {
+      forwarded.push_back(argv[i]);
+    }
+    return runCylParamCommand(static_cast<int>(forwarded.size()), forwarded.data(),
+                              CylParamOutputStyle::Shell, std::cout, std::cerr);
+  }
+  if (command == "topology")
+  {
+    return topology(rest);
+  }
+  if (command == "phantom")
+  {
+    return phantom(rest);
+  }
+  if (command == "demo")
+  {
+    return runDemo(rest.empty() ? "demo-output" : rest[0], std::cout, std::cerr);
+  }
+  std::cerr << "tubular: unknown command '" << command << "'\n\n" << kUsage;
+  return 2;
+}

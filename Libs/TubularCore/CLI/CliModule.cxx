@@ -1,0 +1,531 @@
+#include "CLI/CliModule.h"
+
+#include "Core/Errors.h"
+#include "IO/AtomicFile.h"
+
+#include <vtkSmartPointer.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLUtilities.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace tubular::cli
+{
+
+namespace
+{
+
+const std::vector<std::string> kValueTags = {
+    "integer", "float", "double", "boolean", "string", "integer-vector", "float-vector",
+    "double-vector", "string-vector", "integer-enumeration", "float-enumeration",
+    "double-enumeration", "string-enumeration", "point", "point-vector", "pointfile", "region",
+    "file", "directory", "image", "geometry", "transform", "table", "measurement"};
+
+std::string childText(vtkXMLDataElement* element, const char* name)
+{
+  vtkXMLDataElement* child = element->FindNestedElementWithName(name);
+  if (!child || !child->GetCharacterData())
+  {
+    return "";
+  }
+  std::string text = child->GetCharacterData();
+  const auto first = text.find_first_not_of(" \t\r\n");
+  const auto last = text.find_last_not_of(" \t\r\n");
+  return first == std::string::npos ? "" : text.substr(first, last - first + 1);
+}
+
+std::vector<std::string> split(const std::string& text, char separator)
+{
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, separator))
+  {
+    parts.push_back(part);
+  }
+  return parts;
+}
+
+bool parseNumber(const std::string& text, double& value)
+{
+  if (text.empty())
+  {
+    return false;
+  }
+  char* end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return end && *end == '\0' && std::isfinite(value);
+}
+
+bool parseInteger(const std::string& text, long& value)
+{
+  if (text.empty())
+  {
+    return false;
+  }
+  char* end = nullptr;
+  value = std::strtol(text.c_str(), &end, 10);
+  return end && *end == '\0';
+}
+
+// Checks a value against its parameter's tag; returns an error phrase or "".
+std::string checkValue(const CliParameter& p, const std::string& value)
+{
+  const auto numbersOk = [&](size_t count, bool integers) {
+    const auto parts = split(value, ',');
+    if (count && parts.size() != count)
+    {
+      return false;
+    }
+    for (const auto& part : parts)
+    {
+      double d;
+      long l;
+      if (integers ? !parseInteger(part, l) : !parseNumber(part, d))
+      {
+        return false;
+      }
+    }
+    return !parts.empty();
+  };
+  if (p.tag == "integer" && !numbersOk(1, true))
+  {
+    return "expects an integer";
+  }
+  if ((p.tag == "double" || p.tag == "float") && !numbersOk(1, false))
+  {
+    return "expects a number";
+  }
+  if (p.tag == "integer-vector" && !numbersOk(0, true))
+  {
+    return "expects comma-separated integers";
+  }
+  if ((p.tag == "double-vector" || p.tag == "float-vector") && !numbersOk(0, false))
+  {
+    return "expects comma-separated numbers";
+  }
+  if (p.tag == "point" && !numbersOk(3, false))
+  {
+    return "expects a point x,y,z";
+  }
+  if (p.tag.find("-enumeration") != std::string::npos &&
+      std::find(p.elements.begin(), p.elements.end(), value) == p.elements.end())
+  {
+    std::string choices;
+    for (const auto& e : p.elements)
+    {
+      choices += (choices.empty() ? "" : ", ") + e;
+    }
+    return "expects one of " + choices;
+  }
+  return "";
+}
+
+double secondsNow()
+{
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+} // namespace
+
+CliModule::CliModule(std::string xml) : xml_(std::move(xml))
+{
+  vtkSmartPointer<vtkXMLDataElement> root;
+  root.TakeReference(vtkXMLUtilities::ReadElementFromString(xml_.c_str()));
+  if (!root || std::string(root->GetName()) != "executable")
+  {
+    throw std::logic_error("the CLI description is not an <executable> XML document");
+  }
+  title_ = childText(root, "title");
+  version_ = childText(root, "version");
+  description_ = childText(root, "description");
+  for (int g = 0; g < root->GetNumberOfNestedElements(); ++g)
+  {
+    vtkXMLDataElement* group = root->GetNestedElement(g);
+    if (std::string(group->GetName()) != "parameters")
+    {
+      continue;
+    }
+    for (int i = 0; i < group->GetNumberOfNestedElements(); ++i)
+    {
+      vtkXMLDataElement* element = group->GetNestedElement(i);
+      const std::string tag = element->GetName();
+      if (std::find(kValueTags.begin(), kValueTags.end(), tag) == kValueTags.end())
+      {
+        continue; // label, description
+      }
+      CliParameter p;
+      p.tag = tag;
+      p.name = childText(element, "name");
+      p.flag = childText(element, "flag");
+      p.longflag = childText(element, "longflag");
+      p.label = childText(element, "label");
+      p.description = childText(element, "description");
+      p.defaultValue = childText(element, "default");
+      p.channel = childText(element, "channel");
+      const std::string index = childText(element, "index");
+      p.index = index.empty() ? -1 : std::stoi(index);
+      p.type = element->GetAttribute("type") ? element->GetAttribute("type") : "";
+      p.coordinateSystem =
+          element->GetAttribute("coordinateSystem") ? element->GetAttribute("coordinateSystem") : "";
+      p.multiple = element->GetAttribute("multiple") &&
+                   std::string(element->GetAttribute("multiple")) == "true";
+      for (int k = 0; k < element->GetNumberOfNestedElements(); ++k)
+      {
+        vtkXMLDataElement* child = element->GetNestedElement(k);
+        if (std::string(child->GetName()) == "element" && child->GetCharacterData())
+        {
+          p.elements.push_back(child->GetCharacterData());
+        }
+      }
+      if (p.name.empty())
+      {
+        p.name = p.longflag;
+      }
+      if (p.name.empty() || (p.index >= 0 && (!p.flag.empty() || !p.longflag.empty())))
+      {
+        throw std::logic_error("CLI parameter '" + p.name + "' is badly described");
+      }
+      parameters_.push_back(p);
+    }
+  }
+}
+
+const CliParameter& CliModule::parameter(const std::string& name) const
+{
+  for (const auto& p : parameters_)
+  {
+    if (p.name == name)
+    {
+      return p;
+    }
+  }
+  throw std::logic_error("no CLI parameter named '" + name + "'");
+}
+
+bool CliModule::parse(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
+                      int& exitCode)
+{
+  const std::string program = argc > 0 ? argv[0] : "module";
+  values_.clear();
+  returnParameterFile_.clear();
+  bool echo = false;
+  std::vector<std::string> positional;
+  const auto fail = [&](const std::string& message) {
+    err << program << ": " << message << "\n\n" << usage(program);
+    exitCode = 2;
+    return false;
+  };
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string argument = argv[i];
+    if (argument == "--xml")
+    {
+      out << xml_;
+      exitCode = 0;
+      return false;
+    }
+    if (argument == "--help" || argument == "-h")
+    {
+      out << usage(program);
+      exitCode = 0;
+      return false;
+    }
+    if (argument == "--echo")
+    {
+      echo = true;
+      continue;
+    }
+    if (argument == "--returnparameterfile" || argument == "--processinformationaddress")
+    {
+      if (i + 1 >= argc)
+      {
+        return fail(argument + " needs a value");
+      }
+      if (argument == "--returnparameterfile")
+      {
+        returnParameterFile_ = argv[i + 1];
+      }
+      ++i;
+      continue;
+    }
+    if (argument.size() > 1 && argument[0] == '-' && !std::isdigit(static_cast<unsigned char>(argument[1])) &&
+        argument[1] != '.')
+    {
+      const bool isLong = argument.rfind("--", 0) == 0;
+      const std::string key = argument.substr(isLong ? 2 : 1);
+      const auto found = std::find_if(parameters_.begin(), parameters_.end(), [&](const CliParameter& p) {
+        return isLong ? p.longflag == key : p.flag == key;
+      });
+      if (found == parameters_.end() || found->index >= 0)
+      {
+        return fail("unknown option '" + argument + "'");
+      }
+      if (found->tag == "boolean")
+      {
+        values_[found->name] = {"true"};
+        continue;
+      }
+      if (i + 1 >= argc)
+      {
+        return fail("option '" + argument + "' needs a value");
+      }
+      const std::string value = argv[++i];
+      const std::string problem = checkValue(*found, value);
+      if (!problem.empty())
+      {
+        return fail("option '" + argument + "' " + problem + ", got '" + value + "'");
+      }
+      auto& slot = values_[found->name];
+      if (!found->multiple)
+      {
+        slot.clear();
+      }
+      slot.push_back(value);
+      continue;
+    }
+    positional.push_back(argument);
+  }
+  std::vector<const CliParameter*> indexed;
+  for (const auto& p : parameters_)
+  {
+    if (p.index >= 0)
+    {
+      indexed.push_back(&p);
+    }
+  }
+  std::sort(indexed.begin(), indexed.end(),
+            [](const CliParameter* a, const CliParameter* b) { return a->index < b->index; });
+  if (positional.size() > indexed.size())
+  {
+    return fail("too many arguments ('" + positional[indexed.size()] + "')");
+  }
+  for (size_t k = 0; k < indexed.size(); ++k)
+  {
+    if (k >= positional.size())
+    {
+      return fail("missing argument <" + indexed[k]->name + ">");
+    }
+    const std::string problem = checkValue(*indexed[k], positional[k]);
+    if (!problem.empty())
+    {
+      return fail("argument <" + indexed[k]->name + "> " + problem);
+    }
+    values_[indexed[k]->name] = {positional[k]};
+  }
+  if (echo)
+  {
+    for (const auto& p : parameters_)
+    {
+      if (!p.isReturnParameter())
+      {
+        out << p.name << ": " << (has(p.name) ? text(p.name) : std::string("(not set)")) << "\n";
+      }
+    }
+  }
+  exitCode = 0;
+  return true;
+}
+
+bool CliModule::has(const std::string& name) const
+{
+  return values_.count(name) || !parameter(name).defaultValue.empty();
+}
+
+std::string CliModule::text(const std::string& name) const
+{
+  const auto found = values_.find(name);
+  if (found != values_.end() && !found->second.empty())
+  {
+    return found->second.back();
+  }
+  return parameter(name).defaultValue;
+}
+
+bool CliModule::boolean(const std::string& name) const { return text(name) == "true"; }
+
+double CliModule::number(const std::string& name) const
+{
+  double value = 0.0;
+  parseNumber(text(name), value);
+  return value;
+}
+
+int CliModule::integer(const std::string& name) const
+{
+  long value = 0;
+  parseInteger(text(name), value);
+  return static_cast<int>(value);
+}
+
+std::vector<double> CliModule::numbers(const std::string& name) const
+{
+  std::vector<double> result;
+  if (!has(name))
+  {
+    return result;
+  }
+  for (const auto& part : split(text(name), ','))
+  {
+    double value = 0.0;
+    parseNumber(part, value);
+    result.push_back(value);
+  }
+  return result;
+}
+
+std::vector<std::array<double, 3>> CliModule::points(const std::string& name) const
+{
+  std::vector<std::array<double, 3>> result;
+  const auto found = values_.find(name);
+  if (found == values_.end())
+  {
+    return result;
+  }
+  for (const auto& value : found->second)
+  {
+    const auto parts = split(value, ',');
+    std::array<double, 3> point{};
+    for (size_t k = 0; k < 3 && k < parts.size(); ++k)
+    {
+      parseNumber(parts[k], point[k]);
+    }
+    result.push_back(point);
+  }
+  return result;
+}
+
+std::string CliModule::usage(const std::string& program) const
+{
+  std::ostringstream out;
+  out << title_ << (version_.empty() ? "" : " " + version_) << "\n";
+  if (!description_.empty())
+  {
+    out << description_ << "\n";
+  }
+  out << "\nUsage: " << program << " [options]";
+  std::vector<const CliParameter*> indexed;
+  for (const auto& p : parameters_)
+  {
+    if (p.index >= 0)
+    {
+      indexed.push_back(&p);
+    }
+  }
+  std::sort(indexed.begin(), indexed.end(),
+            [](const CliParameter* a, const CliParameter* b) { return a->index < b->index; });
+  for (const auto* p : indexed)
+  {
+    out << " <" << p->name << ">";
+  }
+  out << "\n\n";
+  for (const auto* p : indexed)
+  {
+    out << "  <" << p->name << ">  " << p->description << "\n";
+  }
+  for (const auto& p : parameters_)
+  {
+    if (p.index >= 0 || p.isReturnParameter())
+    {
+      continue;
+    }
+    std::string flags = p.flag.empty() ? "" : "-" + p.flag;
+    if (!p.longflag.empty())
+    {
+      flags += (flags.empty() ? "" : ", ") + std::string("--") + p.longflag;
+    }
+    out << "  " << flags << (p.tag == "boolean" ? "" : " <" + p.tag + ">") << "  " << p.description;
+    if (!p.elements.empty())
+    {
+      std::string choices;
+      for (const auto& e : p.elements)
+      {
+        choices += (choices.empty() ? "" : "|") + e;
+      }
+      out << " (" << choices << ")";
+    }
+    if (!p.defaultValue.empty())
+    {
+      out << " [default: " << p.defaultValue << "]";
+    }
+    if (p.multiple)
+    {
+      out << " (may be repeated)";
+    }
+    out << "\n";
+  }
+  out << "  --xml  print the module's XML description\n"
+      << "  --returnparameterfile <file>  write the results as name = value lines\n"
+      << "  --echo  print the parameters before running\n";
+  return out.str();
+}
+
+void CliModule::writeReturnParameters(
+    const std::vector<std::pair<std::string, std::string>>& values) const
+{
+  if (returnParameterFile_.empty())
+  {
+    return;
+  }
+  AtomicFile file(returnParameterFile_);
+  {
+    std::ofstream out(file.temporaryPath());
+    for (const auto& [name, value] : values)
+    {
+      out << name << " = " << value << "\n";
+    }
+    if (!out)
+    {
+      throw InvalidInputError("'" + returnParameterFile_ + "': cannot write the return parameters");
+    }
+  }
+  file.commit();
+}
+
+SlicerProgress::SlicerProgress(std::ostream& out, std::string filterName, const std::string& comment)
+    : out_(out), name_(std::move(filterName)), startTime_(secondsNow())
+{
+  out_ << "<filter-start>\n<filter-name>" << name_ << "</filter-name>\n<filter-comment> \""
+       << comment << "\" </filter-comment>\n</filter-start>" << std::endl;
+}
+
+SlicerProgress::~SlicerProgress() { finish(); }
+
+void SlicerProgress::report(double fraction, const std::string& comment)
+{
+  if (finished_)
+  {
+    return;
+  }
+  fraction = std::clamp(fraction, last_, 1.0);
+  if (!comment.empty() && comment != lastComment_)
+  {
+    out_ << "<filter-comment> \"" << comment << "\" </filter-comment>\n";
+    lastComment_ = comment;
+  }
+  last_ = fraction;
+  out_ << "<filter-progress>" << std::fixed << std::setprecision(4) << fraction
+       << "</filter-progress>" << std::defaultfloat << std::endl;
+}
+
+void SlicerProgress::finish()
+{
+  if (finished_)
+  {
+    return;
+  }
+  finished_ = true;
+  out_ << "<filter-end>\n<filter-name>" << name_ << "</filter-name>\n<filter-time>" << std::fixed
+       << std::setprecision(2) << secondsNow() - startTime_ << "</filter-time>\n</filter-end>"
+       << std::defaultfloat << std::endl;
+}
+
+} // namespace tubular::cli

@@ -1,0 +1,387 @@
+#include "IO/MeshIO.h"
+
+#include "Core/Errors.h"
+#include "IO/AtomicFile.h"
+#include "IO/MeshConversion.h"
+#include "IO/SimpleSurfaceFormats.h"
+#include "Mesh/MeshCleaning.h"
+
+#include <vtkNew.h>
+#include <vtkAlgorithm.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkPLYReader.h>
+#include <vtkPLYWriter.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataReader.h>
+#include <vtkPolyDataWriter.h>
+#include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
+#include <vtkTriangleFilter.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <sys/stat.h>
+
+namespace tubular
+{
+
+namespace
+{
+
+const char* kSpaceArrayName = "SPACE";
+
+// Collects the error messages a VTK algorithm reports instead of letting them go to stderr.
+class VtkErrorCollector
+{
+public:
+  explicit VtkErrorCollector(vtkAlgorithm* algorithm)
+  {
+    callback_->SetClientData(this);
+    callback_->SetCallback([](vtkObject*, unsigned long, void* client, void* data) {
+      auto* self = static_cast<VtkErrorCollector*>(client);
+      if (self->message_.empty() && data)
+      {
+        self->message_ = static_cast<const char*>(data);
+      }
+      self->failed_ = true;
+    });
+    algorithm->AddObserver(vtkCommand::ErrorEvent, callback_);
+    algorithm->AddObserver(vtkCommand::WarningEvent, callback_);
+  }
+  bool failed() const { return failed_; }
+  std::string message() const
+  {
+    // VTK messages start with a source location; keep the part after the last ": ".
+    std::string text = message_;
+    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
+    {
+      text.pop_back();
+    }
+    const auto colon = text.rfind(": ");
+    return colon == std::string::npos ? text : text.substr(colon + 2);
+  }
+
+private:
+  vtkNew<vtkCallbackCommand> callback_;
+  std::string message_;
+  bool failed_ = false;
+};
+
+bool fileExists(const std::string& path)
+{
+  struct stat info;
+  return ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode);
+}
+
+long fileSize(const std::string& path)
+{
+  struct stat info;
+  return ::stat(path.c_str(), &info) == 0 ? static_cast<long>(info.st_size) : -1;
+}
+
+// Negates x and y of points and of normal vectors: LPS <-> RAS (a rotation, so windings and
+// outward normals are kept).
+void flipLeftRight(vtkPolyData* polyData)
+{
+  vtkPoints* points = polyData->GetPoints();
+  if (points)
+  {
+    for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
+    {
+      double x[3];
+      points->GetPoint(i, x);
+      points->SetPoint(i, -x[0], -x[1], x[2]);
+    }
+    points->Modified();
+  }
+  for (vtkDataArray* normals : {polyData->GetPointData()->GetNormals(), polyData->GetCellData()->GetNormals()})
+  {
+    if (normals && normals->GetNumberOfComponents() == 3)
+    {
+      for (vtkIdType i = 0; i < normals->GetNumberOfTuples(); ++i)
+      {
+        double* n = normals->GetTuple3(i);
+        normals->SetTuple3(i, -n[0], -n[1], n[2]);
+      }
+    }
+  }
+}
+
+vtkSmartPointer<vtkPolyData> fromRaw(const detail::RawSurface& raw, bool mergeDuplicates,
+                                     int& merged)
+{
+  if (mergeDuplicates)
+  {
+    const DerivedMesh cleaned = mergeDuplicateVertices(raw.mesh);
+    merged = raw.mesh.vertexCount() - cleaned.mesh.vertexCount();
+    return toPolyData(cleaned.mesh);
+  }
+  merged = 0;
+  return toPolyData(raw.mesh);
+}
+
+vtkSmartPointer<vtkPolyData> readWithVtk(const std::string& path, const std::string& extension,
+                                         std::string& header)
+{
+  vtkSmartPointer<vtkPolyData> output;
+  if (extension == ".vtk")
+  {
+    vtkNew<vtkPolyDataReader> reader;
+    reader->SetFileName(path.c_str());
+    VtkErrorCollector errors(reader);
+    if (!reader->IsFilePolyData())
+    {
+      throw InvalidInputError("is not a VTK polydata file (or it is damaged)");
+    }
+    reader->ReadAllScalarsOn();
+    reader->ReadAllVectorsOn();
+    reader->ReadAllNormalsOn();
+    reader->ReadAllFieldsOn();
+    reader->Update();
+    if (errors.failed())
+    {
+      throw InvalidInputError("cannot be read as VTK polydata: " + errors.message());
+    }
+    header = reader->GetHeader() ? reader->GetHeader() : "";
+    output = reader->GetOutput();
+  }
+  else if (extension == ".vtp")
+  {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName(path.c_str());
+    VtkErrorCollector errors(reader);
+    if (!reader->CanReadFile(path.c_str()))
+    {
+      throw InvalidInputError("is not a VTK XML polydata file (or it is damaged)");
+    }
+    reader->Update();
+    if (errors.failed())
+    {
+      throw InvalidInputError("cannot be read as VTK XML polydata: " + errors.message());
+    }
+    output = reader->GetOutput();
+    auto* space = vtkStringArray::SafeDownCast(output->GetFieldData()->GetAbstractArray(kSpaceArrayName));
+    if (space && space->GetNumberOfValues() > 0)
+    {
+      header = "SPACE=" + space->GetValue(0);
+    }
+  }
+  else
+  {
+    vtkNew<vtkPLYReader> reader;
+    reader->SetFileName(path.c_str());
+    VtkErrorCollector errors(reader);
+    if (!reader->CanReadFile(path.c_str()))
+    {
+      throw InvalidInputError("is not a PLY file (or it is damaged)");
+    }
+    reader->Update();
+    if (errors.failed())
+    {
+      throw InvalidInputError("cannot be read as PLY: " + errors.message());
+    }
+    vtkStringArray* comments = reader->GetComments();
+    for (vtkIdType i = 0; comments && i < comments->GetNumberOfValues(); ++i)
+    {
+      header += comments->GetValue(i) + "\n";
+    }
+    output = reader->GetOutput();
+  }
+  auto copy = vtkSmartPointer<vtkPolyData>::New();
+  copy->DeepCopy(output);
+  copy->GetFieldData()->RemoveArray(kSpaceArrayName);
+  return copy;
+}
+
+// Keeps only triangles: polygons and strips become triangles; lines and vertices are dropped.
+vtkSmartPointer<vtkPolyData> triangulated(vtkPolyData* input)
+{
+  vtkNew<vtkTriangleFilter> filter;
+  filter->SetInputData(input);
+  filter->PassVertsOff();
+  filter->PassLinesOff();
+  filter->Update();
+  auto output = vtkSmartPointer<vtkPolyData>::New();
+  output->DeepCopy(filter->GetOutput());
+  return output;
+}
+
+void writeFormat(vtkPolyData* fileData, const std::string& path, const std::string& extension,
+                 CoordinateSystem space)
+{
+  const std::string tag = std::string("3D Slicer output. SPACE=") + coordinateSystemName(space);
+  if (extension == ".stl" || extension == ".obj")
+  {
+    vtkSmartPointer<vtkPolyData> triangles = triangulated(fileData);
+    const TriangleMesh mesh = toTriangleMesh(triangles);
+    if (extension == ".stl")
+    {
+      detail::writeStl(mesh, path, tag);
+    }
+    else
+    {
+      detail::writeObj(mesh, path, tag);
+    }
+    return;
+  }
+  int ok = 0;
+  if (extension == ".vtk")
+  {
+    vtkNew<vtkPolyDataWriter> writer;
+    writer->SetFileName(path.c_str());
+    writer->SetInputData(fileData);
+    writer->SetHeader(tag.c_str());
+    writer->SetFileVersion(vtkDataWriter::VTK_LEGACY_READER_VERSION_4_2);
+    writer->SetFileTypeToBinary();
+    VtkErrorCollector errors(writer);
+    ok = writer->Write() && !errors.failed();
+  }
+  else if (extension == ".vtp")
+  {
+    auto tagged = vtkSmartPointer<vtkPolyData>::New();
+    tagged->ShallowCopy(fileData);
+    auto fields = vtkSmartPointer<vtkFieldData>::New();
+    fields->DeepCopy(fileData->GetFieldData());
+    vtkNew<vtkStringArray> spaceArray;
+    spaceArray->SetName(kSpaceArrayName);
+    spaceArray->InsertNextValue(coordinateSystemName(space));
+    fields->AddArray(spaceArray);
+    tagged->SetFieldData(fields);
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    writer->SetFileName(path.c_str());
+    writer->SetInputData(tagged);
+    writer->SetDataModeToAppended();
+    writer->SetCompressorTypeToZLib();
+    VtkErrorCollector errors(writer);
+    ok = writer->Write() && !errors.failed();
+  }
+  else
+  {
+    vtkNew<vtkPLYWriter> writer;
+    writer->SetFileName(path.c_str());
+    writer->SetInputData(triangulated(fileData));
+    writer->AddComment(tag);
+    writer->SetFileTypeToBinary();
+    VtkErrorCollector errors(writer);
+    ok = writer->Write() && !errors.failed();
+  }
+  if (!ok)
+  {
+    throw InvalidInputError("could not be written");
+  }
+}
+
+void checkExtension(const std::string& path, const std::string& extension)
+{
+  const auto known = surfaceFileExtensions();
+  if (std::find(known.begin(), known.end(), extension) == known.end())
+  {
+    std::string list;
+    for (const auto& e : known)
+    {
+      list += (list.empty() ? "" : " ") + e;
+    }
+    throw InvalidInputError("'" + path + "': unknown surface file extension '" + extension +
+                            "' (use one of " + list + ")");
+  }
+}
+
+} // namespace
+
+std::string fileExtension(const std::string& path)
+{
+  const auto slash = path.find_last_of('/');
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+  {
+    return "";
+  }
+  std::string extension = path.substr(dot);
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+std::vector<std::string> surfaceFileExtensions() { return {".vtk", ".vtp", ".stl", ".ply", ".obj"}; }
+
+vtkSmartPointer<vtkPolyData> readSurface(const std::string& path, SurfaceFileInfo* info)
+{
+  const std::string extension = fileExtension(path);
+  checkExtension(path, extension);
+  if (!fileExists(path))
+  {
+    throw InvalidInputError("'" + path + "': no such file");
+  }
+  if (fileSize(path) == 0)
+  {
+    throw InvalidInputError("'" + path + "': the file is empty");
+  }
+  SurfaceFileInfo found;
+  vtkSmartPointer<vtkPolyData> surface;
+  std::string header;
+  try
+  {
+    if (extension == ".stl" || extension == ".obj")
+    {
+      const detail::RawSurface raw =
+          extension == ".stl" ? detail::readStl(path) : detail::readObj(path);
+      header = raw.header;
+      surface = fromRaw(raw, extension == ".stl", found.mergedVertexCount);
+    }
+    else
+    {
+      surface = triangulated(readWithVtk(path, extension, header));
+    }
+  }
+  catch (const InvalidInputError& error)
+  {
+    throw InvalidInputError("'" + path + "': " + error.what());
+  }
+  if (surface->GetNumberOfPolys() == 0)
+  {
+    throw InvalidInputError("'" + path + "': the file holds no triangles");
+  }
+  found.spaceTagFound = findSpaceTag(header, found.space);
+  if (found.space == CoordinateSystem::LPS)
+  {
+    flipLeftRight(surface);
+  }
+  if (info)
+  {
+    *info = found;
+  }
+  return surface;
+}
+
+void writeSurface(vtkPolyData* surface, const std::string& path, CoordinateSystem space)
+{
+  const std::string extension = fileExtension(path);
+  checkExtension(path, extension);
+  auto fileData = vtkSmartPointer<vtkPolyData>::New();
+  fileData->DeepCopy(surface);
+  if (space == CoordinateSystem::LPS)
+  {
+    flipLeftRight(fileData);
+  }
+  AtomicFile file(path);
+  try
+  {
+    writeFormat(fileData, file.temporaryPath(), extension, space);
+  }
+  catch (const InvalidInputError& error)
+  {
+    throw InvalidInputError("'" + path + "': " + error.what());
+  }
+  file.commit();
+}
+
+} // namespace tubular

@@ -1,0 +1,228 @@
+#include "Rendering/SurfaceRenderer.h"
+
+#include "Core/Errors.h"
+#include "IO/AtomicFile.h"
+#include "Rendering/ParameterizationDisplay.h"
+
+#include <vtkNew.h>
+#include <Eigen/Geometry>
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkLookupTable.h>
+#include <vtkPNGWriter.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkTexture.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace tubular
+{
+
+namespace
+{
+
+std::array<double, 2> percentileRange(vtkDataArray* values)
+{
+  std::vector<double> sorted(static_cast<size_t>(values->GetNumberOfTuples()));
+  for (vtkIdType i = 0; i < values->GetNumberOfTuples(); ++i)
+  {
+    sorted[static_cast<size_t>(i)] = values->GetComponent(i, 0);
+  }
+  sorted.erase(std::remove_if(sorted.begin(), sorted.end(), [](double v) { return !(v > 0.0) || !std::isfinite(v); }),
+               sorted.end());
+  if (sorted.empty())
+  {
+    return {0.0, 1.0};
+  }
+  std::sort(sorted.begin(), sorted.end());
+  const double low = sorted[sorted.size() / 100];
+  const double high = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
+  return {low, high > low ? high : low * 1.01 + 1e-9};
+}
+
+vtkSmartPointer<vtkActor> surfaceActor(const SurfacePanel& panel, vtkRenderer* renderer)
+{
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(panel.surface);
+  mapper->ScalarVisibilityOff();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  vtkProperty* property = actor->GetProperty();
+  property->SetInterpolationToPhong();
+  property->SetAmbient(0.2);
+  property->SetDiffuse(0.8);
+  property->SetSpecular(0.15);
+  property->SetSpecularPower(20.0);
+  property->SetColor(0.93, 0.86, 0.78);
+  if (panel.isoLines)
+  {
+    vtkNew<vtkTexture> texture;
+    texture->SetInputData(isoLineTexture());
+    texture->RepeatOn();
+    texture->InterpolateOn();
+    texture->MipmapOn();
+    texture->SetMaximumAnisotropicFiltering(8.0f);
+    actor->SetTexture(texture);
+    property->SetColor(1.0, 1.0, 1.0);
+  }
+  else if (!panel.cellArray.empty())
+  {
+    vtkDataArray* values = panel.surface->GetCellData()->GetArray(panel.cellArray.c_str());
+    if (!values)
+    {
+      throw InvalidInputError("the surface has no cell array '" + panel.cellArray + "' to show");
+    }
+    const auto range = panel.range[1] > panel.range[0] ? panel.range : percentileRange(values);
+    vtkNew<vtkLookupTable> colours;
+    colours->SetRange(range[0], range[1]);
+    if (panel.logScale && range[0] > 0.0)
+    {
+      colours->SetScaleToLog10();
+    }
+    colours->SetHueRange(0.667, 0.0); // blue (low) to red (high)
+    colours->SetSaturationRange(0.85, 0.85);
+    colours->SetValueRange(0.95, 0.95);
+    colours->SetNumberOfTableValues(256);
+    colours->SetBelowRangeColor(0.2, 0.3, 0.9, 1.0);
+    colours->SetAboveRangeColor(0.7, 0.0, 0.0, 1.0);
+    colours->UseAboveRangeColorOn();
+    colours->Build();
+    mapper->ScalarVisibilityOn();
+    mapper->SetScalarModeToUseCellFieldData();
+    mapper->SelectColorArray(panel.cellArray.c_str());
+    mapper->SetLookupTable(colours);
+    mapper->UseLookupTableScalarRangeOn();
+    vtkNew<vtkScalarBarActor> bar;
+    bar->SetLookupTable(colours);
+    bar->SetTitle(panel.colorBarTitle.empty() ? panel.cellArray.c_str() : panel.colorBarTitle.c_str());
+    bar->SetNumberOfLabels(5);
+    bar->SetOrientationToHorizontal();
+    bar->SetPosition(0.15, 0.03);
+    bar->SetWidth(0.7);
+    bar->SetHeight(0.1);
+    bar->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
+    bar->GetLabelTextProperty()->SetColor(0.1, 0.1, 0.1);
+    bar->GetTitleTextProperty()->ShadowOff();
+    bar->GetLabelTextProperty()->ShadowOff();
+    bar->GetTitleTextProperty()->ItalicOff();
+    bar->GetLabelTextProperty()->ItalicOff();
+    bar->UnconstrainedFontSizeOn();
+    bar->GetTitleTextProperty()->SetFontSize(16);
+    bar->GetLabelTextProperty()->SetFontSize(14);
+    renderer->AddViewProp(bar);
+  }
+  return actor;
+}
+
+} // namespace
+
+void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int height,
+                         const std::string& path, const SurfaceCamera& camera)
+{
+  if (panels.empty() || width < 16 || height < 16)
+  {
+    throw InvalidInputError("a figure needs at least one panel and a size of 16 pixels or more");
+  }
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(width, height);
+  window->SetMultiSamples(4);
+
+  double bounds[6] = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  for (const SurfacePanel& panel : panels)
+  {
+    double b[6];
+    panel.surface->GetBounds(b);
+    for (int k = 0; k < 3; ++k)
+    {
+      bounds[2 * k] = std::min(bounds[2 * k], b[2 * k]);
+      bounds[2 * k + 1] = std::max(bounds[2 * k + 1], b[2 * k + 1]);
+    }
+  }
+  const Eigen::Vector3d centre(0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+                               0.5 * (bounds[4] + bounds[5]));
+  const Eigen::Vector3d direction =
+      Eigen::Vector3d(camera.direction[0], camera.direction[1], camera.direction[2]).normalized();
+  const Eigen::Vector3d right =
+      direction.cross(Eigen::Vector3d(camera.up[0], camera.up[1], camera.up[2])).normalized();
+  const Eigen::Vector3d up = right.cross(direction);
+  // Half extents of the bounds seen along the viewing direction.
+  double halfWidth = 0.0, halfHeight = 0.0, depth = 0.0;
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const Eigen::Vector3d p(bounds[corner & 1], bounds[2 + ((corner >> 1) & 1)],
+                            bounds[4 + ((corner >> 2) & 1)]);
+    halfWidth = std::max(halfWidth, std::abs((p - centre).dot(right)));
+    halfHeight = std::max(halfHeight, std::abs((p - centre).dot(up)));
+    depth = std::max(depth, (p - centre).norm());
+  }
+  const double panelWidth = 1.0 / static_cast<double>(panels.size());
+  for (size_t i = 0; i < panels.size(); ++i)
+  {
+    const SurfacePanel& panel = panels[i];
+    vtkNew<vtkRenderer> renderer;
+    renderer->SetViewport(i * panelWidth, 0.0, (i + 1) * panelWidth, 1.0);
+    renderer->SetBackground(1.0, 1.0, 1.0);
+    renderer->AddActor(surfaceActor(panel, renderer));
+    if (!panel.title.empty())
+    {
+      vtkNew<vtkTextActor> title;
+      title->SetInput(panel.title.c_str());
+      title->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+      title->GetTextProperty()->SetFontSize(std::max(12, height / 40));
+      title->GetTextProperty()->SetJustificationToCentered();
+      title->GetTextProperty()->SetVerticalJustificationToTop();
+      title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+      title->SetPosition(0.5, 0.97);
+      renderer->AddViewProp(title);
+    }
+    // Parallel projection framed on the surfaces, leaving room for the title and colour bar.
+    const double top = panel.title.empty() ? 0.03 : 0.09;
+    const double bottom = panel.cellArray.empty() || panel.isoLines ? 0.03 : 0.17;
+    const double aspect = panelWidth * width / height;
+    const double scale = std::max(halfHeight, halfWidth / aspect) / (1.0 - top - bottom) * 1.03 /
+                         camera.zoom;
+    const Eigen::Vector3d focal = centre - up * scale * (bottom - top);
+    const Eigen::Vector3d eye = focal - 3.0 * std::max(depth, 1e-6) * direction;
+    vtkCamera* view = renderer->GetActiveCamera();
+    view->ParallelProjectionOn();
+    view->SetFocalPoint(focal.data());
+    view->SetPosition(eye.data());
+    view->SetViewUp(up.data());
+    view->SetParallelScale(scale);
+    renderer->ResetCameraClippingRange(bounds);
+    window->AddRenderer(renderer);
+  }
+  window->Render();
+
+  vtkNew<vtkWindowToImageFilter> capture;
+  capture->SetInput(window);
+  capture->ReadFrontBufferOff();
+  capture->Update();
+  AtomicFile file(path);
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetFileName(file.temporaryPath().c_str());
+  writer->SetInputConnection(capture->GetOutputPort());
+  writer->Write();
+  if (writer->GetErrorCode() != 0)
+  {
+    throw InvalidInputError("'" + path + "': the figure could not be written");
+  }
+  file.commit();
+}
+
+} // namespace tubular

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+class vtkPolyData;
+
+namespace tubular
+{
+
+/// One panel of a rendered figure.
+struct SurfacePanel
+{
+  vtkPolyData* surface = nullptr;
+  std::string title;
+  /// Show the iso-parametric line texture (the surface needs texture coordinates; see
+  /// texturedDisplayCopy()).
+  bool isoLines = false;
+  /// Colour by this cell array instead (empty: a plain surface).
+  std::string cellArray;
+  std::string colorBarTitle;
+  /// Colour range; [0, 0] takes the array's 1st to 99th percentile.
+  std::array<double, 2> range = {0.0, 0.0};
+  bool logScale = false;
+};
+
+/// Camera shared by the panels: it looks along `direction` at the centre of the surfaces'
+/// common bounds, with `up` upwards. The default is an anterior view (RAS: looking from +A
+/// towards -A, superior up), the radiological frontal view.
+struct SurfaceCamera
+{
+  std::array<double, 3> direction = {0.0, -1.0, 0.0};
+  std::array<double, 3> up = {0.0, 0.0, 1.0};
+  double zoom = 1.0;
+};
+
+/// Renders the panels side by side into a PNG of width x height pixels (offscreen; needs an X
+/// display, e.g. xvfb-run). Writes to a temporary name and renames. Throws InvalidInputError
+/// when the file cannot be written or a named array is missing.
+void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int height,
+                         const std::string& path, const SurfaceCamera& camera = {});
+
+} // namespace tubular

@@ -1,0 +1,9 @@
+// The CylParam Slicer CLI module: CylParam --xml prints its description; see CylParam.xml.
+#include "CylParamCommand.h"
+
+#include <iostream>
+
+int main(int argc, char** argv)
+{
+  return runCylParamCommand(argc, argv, CylParamOutputStyle::Slicer, std::cout, std::cerr);
+}

@@ -1,0 +1,150 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<executable>
+  <category>Shape Analysis.TubularShape</category>
+  <title>CylParam</title>
+  <description><![CDATA[Maps a tube-shaped surface (colon, vessel, trachea, or an elongated bone opened at both ends) onto a cylinder of optimal length. The output model carries the cylindrical coordinates (angle, axial) as a point array, the length of the cylinder and the method in its field data, and the Dirichlet, stretch, area and angle distortions as cell arrays.]]></description>
+  <version>0.1.0</version>
+  <documentation-url>https://github.com/tubularshape/TubularShape#cylparam</documentation-url>
+  <license>BSD 3-Clause</license>
+  <contributor>The TubularShape developers</contributor>
+  <acknowledgements>Methods after the cylindrical parameterization of tubular surfaces by conformal and stretch-minimizing maps.</acknowledgements>
+  <parameters>
+    <label>Input and output</label>
+    <description>The surfaces</description>
+    <geometry type="model">
+      <name>inputModel</name>
+      <label>Input model</label>
+      <description>Surface of cylindrical topology (two boundaries, no handles), or a closed genus-0 surface with Open ends</description>
+      <channel>input</channel>
+      <index>0</index>
+    </geometry>
+    <geometry type="model">
+      <name>outputModel</name>
+      <label>Parameterized model</label>
+      <description>The surface with its cylindrical coordinates and distortion arrays</description>
+      <channel>output</channel>
+      <index>1</index>
+    </geometry>
+    <geometry type="model">
+      <name>displayModel</name>
+      <longflag>displayModel</longflag>
+      <label>Display model</label>
+      <description>Optional copy with texture coordinates (seam vertices duplicated) to show iso-parametric lines with a stripe texture</description>
+      <channel>output</channel>
+    </geometry>
+  </parameters>
+  <parameters>
+    <label>Parameterization</label>
+    <description>Method and landmarks</description>
+    <string-enumeration>
+      <name>method</name>
+      <longflag>method</longflag>
+      <flag>m</flag>
+      <label>Method</label>
+      <description>conformal: angle-preserving map in one linear solve; haker: the reference method of Haker et al.</description>
+      <default>conformal</default>
+      <element>conformal</element>
+      <element>haker</element>
+    </string-enumeration>
+    <point coordinateSystem="lps">
+      <name>firstEndPoint</name>
+      <longflag>firstEndPoint</longflag>
+      <label>Point near the first end</label>
+      <description>The boundary nearest this point gets axial coordinate 0 (default: the inferior end)</description>
+    </point>
+    <integer-vector>
+      <name>pinVertices</name>
+      <longflag>pinVertices</longflag>
+      <label>Pinned vertices</label>
+      <description>Vertex ids of the input held at given positions (conformal method)</description>
+    </integer-vector>
+    <double-vector>
+      <name>pinPositions</name>
+      <longflag>pinPositions</longflag>
+      <label>Pinned positions</label>
+      <description>Angle (radians) and axial coordinate of each pinned vertex, in pairs</description>
+    </double-vector>
+  </parameters>
+  <parameters advanced="true">
+    <label>Closed surfaces</label>
+    <description>Opening a closed surface at both ends</description>
+    <boolean>
+      <name>openEnds</name>
+      <longflag>openEnds</longflag>
+      <label>Open ends</label>
+      <description>Open a closed genus-0 surface by removing a small disc at each end</description>
+      <default>false</default>
+    </boolean>
+    <double>
+      <name>openingRadius</name>
+      <longflag>openingRadius</longflag>
+      <label>Opening radius (mm)</label>
+      <description>Radius of each removed disc; 0 chooses 3 % of the length</description>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>1000</maximum>
+        <step>0.5</step>
+      </constraints>
+    </double>
+    <point multiple="true" coordinateSystem="lps">
+      <name>openingPoints</name>
+      <longflag>openingPoint</longflag>
+      <label>Opening points</label>
+      <description>Centres of the two openings (default: the ends of the principal axis)</description>
+    </point>
+  </parameters>
+  <parameters>
+    <label>Results</label>
+    <description>Figures of the map</description>
+    <double>
+      <name>cylinderLength</name>
+      <label>Cylinder length h</label>
+      <description>Length of the unit-radius cylinder</description>
+      <channel>output</channel>
+      <default>0</default>
+    </double>
+    <double>
+      <name>distortionDirichlet</name>
+      <label>Dirichlet energy</label>
+      <description>Area-weighted Dirichlet distortion (1 = none)</description>
+      <channel>output</channel>
+      <default>0</default>
+    </double>
+    <double>
+      <name>distortionStretch</name>
+      <label>Stretch</label>
+      <description>Area-weighted symmetric stretch (1 = isometry)</description>
+      <channel>output</channel>
+      <default>0</default>
+    </double>
+    <double>
+      <name>distortionArea</name>
+      <label>Area distortion</label>
+      <description>Area-weighted area distortion (1 = none)</description>
+      <channel>output</channel>
+      <default>0</default>
+    </double>
+    <double>
+      <name>distortionAngle</name>
+      <label>Angle distortion</label>
+      <description>Area-weighted angle distortion (1 = conformal)</description>
+      <channel>output</channel>
+      <default>0</default>
+    </double>
+    <integer>
+      <name>flippedTriangles</name>
+      <label>Flipped triangles</label>
+      <description>Triangles reversed on the cylinder (a valid map has none)</description>
+      <channel>output</channel>
+      <default>0</default>
+    </integer>
+    <integer>
+      <name>flippedEars</name>
+      <label>Ears flipped</label>
+      <description>Boundary triangles whose interior edge was flipped before mapping</description>
+      <channel>output</channel>
+      <default>0</default>
+    </integer>
+  </parameters>
+</executable>

@@ -1,0 +1,432 @@
+#include "vtkCylParamLogic.h"
+
+#include "Core/Errors.h"
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
+#include "Parameterization/TubeParameterization.h"
+#include "Rendering/ParameterizationDisplay.h"
+#include "Scene/ArrayNames.h"
+#include "Scene/vtkTubularModelNode.h"
+#include "Scene/vtkTubularParameterNode.h"
+#include "Scene/vtkTubularScene.h"
+
+#include <vtkNew.h>
+#include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
+#include <vtkIntArray.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkTriangleFilter.h>
+
+#include <algorithm>
+#include <climits>
+#include <cstdlib>
+#include <sstream>
+
+vtkStandardNewMacro(vtkCylParamLogic);
+
+namespace
+{
+
+std::vector<double> parseNumbers(const char* text, const char* what, size_t expected)
+{
+  std::vector<double> numbers;
+  if (!text || !*text)
+  {
+    return numbers;
+  }
+  std::string list = text;
+  for (char& c : list)
+  {
+    if (c == ',' || c == ';')
+    {
+      c = ' ';
+    }
+  }
+  std::istringstream in(list);
+  double value;
+  while (in >> value)
+  {
+    numbers.push_back(value);
+  }
+  if (!in.eof() || (expected && numbers.size() != expected))
+  {
+    throw tubular::InvalidInputError(std::string("parameter ") + what + " expects " +
+                                     std::to_string(expected) + " numbers, got '" + text + "'");
+  }
+  return numbers;
+}
+
+bool parseBoolean(const char* text)
+{
+  const std::string value = text ? text : "";
+  return value == "true" || value == "1" || value == "yes" || value == "on";
+}
+
+std::vector<tubular::ParameterPin> parsePins(const char* text)
+{
+  std::vector<tubular::ParameterPin> pins;
+  if (!text || !*text)
+  {
+    return pins;
+  }
+  std::stringstream in(text);
+  std::string entry;
+  while (std::getline(in, entry, ';'))
+  {
+    if (entry.find_first_not_of(" \t") == std::string::npos)
+    {
+      continue;
+    }
+    const std::vector<double> values = parseNumbers(entry.c_str(), "Pins (vertex,angle,axial)", 3);
+    pins.push_back({static_cast<int>(values[0]), values[1], values[2]});
+  }
+  return pins;
+}
+
+tubular::TubeParameterizationOptions optionsFrom(vtkTubularParameterNode* parameters)
+{
+  tubular::TubeParameterizationOptions options;
+  const auto get = [parameters](const char* name) -> const char* {
+    return parameters ? parameters->GetParameter(name) : nullptr;
+  };
+  const char* method = get(vtkCylParamLogic::MethodParameter);
+  options.method = tubular::methodFromName(method && *method ? method : vtkCylParamLogic::DefaultMethod);
+  options.preparation.openClosedSurface = parseBoolean(get(vtkCylParamLogic::OpenEndsParameter));
+  const auto radius = parseNumbers(get(vtkCylParamLogic::OpeningRadiusParameter), "OpeningRadius", 1);
+  if (!radius.empty())
+  {
+    options.preparation.opening.radius = radius[0];
+  }
+  const auto points = parseNumbers(get(vtkCylParamLogic::OpeningPointsParameter), "OpeningPoints", 6);
+  if (!points.empty())
+  {
+    options.preparation.opening.centres = {{Eigen::Vector3d(points[0], points[1], points[2]),
+                                            Eigen::Vector3d(points[3], points[4], points[5])}};
+  }
+  const auto first = parseNumbers(get(vtkCylParamLogic::FirstEndPointParameter), "FirstEndPoint", 3);
+  if (!first.empty())
+  {
+    options.preparation.firstEndPoint = Eigen::Vector3d(first[0], first[1], first[2]);
+  }
+  options.pins = parsePins(get(vtkCylParamLogic::PinsParameter));
+  const auto seam = parseNumbers(get(vtkCylParamLogic::SeamStartVertexParameter), "SeamStartVertex", 1);
+  if (!seam.empty())
+  {
+    options.seamStartVertex = static_cast<int>(seam[0]);
+  }
+  return options;
+}
+
+vtkSmartPointer<vtkDoubleArray> cellArray(const char* name, const Eigen::VectorXd& values)
+{
+  auto array = vtkSmartPointer<vtkDoubleArray>::New();
+  array->SetName(name);
+  array->SetNumberOfValues(values.size());
+  for (Eigen::Index i = 0; i < values.size(); ++i)
+  {
+    array->SetValue(i, values[i]);
+  }
+  return array;
+}
+
+void addFieldValue(vtkFieldData* fields, const char* name, double value)
+{
+  vtkNew<vtkDoubleArray> array;
+  array->SetName(name);
+  array->InsertNextValue(value);
+  fields->AddArray(array);
+}
+
+// The parameterized surface as polydata, with the input's point data carried over.
+vtkSmartPointer<vtkPolyData> resultPolyData(const tubular::TubeParameterization& result,
+                                            vtkPolyData* input)
+{
+  namespace arrays = tubular::arrays;
+  vtkSmartPointer<vtkPolyData> output = tubular::toPolyData(result.tube.mesh);
+  const auto& inputVertex = result.tube.inputVertex;
+  vtkPointData* in = input->GetPointData();
+  vtkPointData* out = output->GetPointData();
+  out->CopyAllocate(in, static_cast<vtkIdType>(inputVertex.size()));
+  for (size_t v = 0; v < inputVertex.size(); ++v)
+  {
+    out->CopyData(in, inputVertex[v], static_cast<vtkIdType>(v));
+  }
+  // Normals of the input may face the other way now; the display copy recomputes them.
+  out->SetNormals(nullptr);
+
+  vtkNew<vtkDoubleArray> uv;
+  uv->SetName(arrays::CylindricalCoordinates);
+  uv->SetNumberOfComponents(2);
+  uv->SetNumberOfTuples(result.map.uv.rows());
+  std::copy(result.map.uv.data(), result.map.uv.data() + result.map.uv.size(), uv->GetPointer(0));
+  out->AddArray(uv);
+  vtkNew<vtkIdTypeArray> ids;
+  ids->SetName(arrays::InputVertexId);
+  ids->SetNumberOfValues(static_cast<vtkIdType>(inputVertex.size()));
+  for (size_t v = 0; v < inputVertex.size(); ++v)
+  {
+    ids->SetValue(static_cast<vtkIdType>(v), inputVertex[v]);
+  }
+  out->AddArray(ids);
+
+  const tubular::DistortionReport& d = result.distortion;
+  output->GetCellData()->AddArray(cellArray(arrays::DistortionDirichlet, d.dirichlet));
+  output->GetCellData()->AddArray(cellArray(arrays::DistortionStretch, d.stretch));
+  output->GetCellData()->AddArray(cellArray(arrays::DistortionArea, d.area));
+  output->GetCellData()->AddArray(cellArray(arrays::DistortionAngle, d.angle));
+
+  vtkFieldData* fields = output->GetFieldData();
+  addFieldValue(fields, arrays::CylinderLength, result.map.length);
+  vtkNew<vtkStringArray> method;
+  method->SetName(arrays::ParameterizationMethod);
+  method->InsertNextValue(result.map.method);
+  fields->AddArray(method);
+  addFieldValue(fields, arrays::DistortionDirichlet, d.totalDirichlet);
+  addFieldValue(fields, arrays::DistortionStretch, d.totalStretch);
+  addFieldValue(fields, arrays::DistortionArea, d.totalArea);
+  addFieldValue(fields, arrays::DistortionAngle, d.totalAngle);
+  addFieldValue(fields, arrays::FlippedTriangleCount, static_cast<double>(d.flippedFaces.size()));
+  addFieldValue(fields, arrays::FlippedEarCount, result.tube.flippedEarCount);
+  return output;
+}
+
+std::string describe(const tubular::TubeParameterization& result)
+{
+  std::ostringstream out;
+  const auto& tube = result.tube;
+  const auto& d = result.distortion;
+  out << "Surface: " << tube.mesh.vertexCount() << " vertices, " << tube.mesh.faceCount()
+      << " triangles; ends of " << tube.ends.first.size() << " and " << tube.ends.second.size()
+      << " edges\n";
+  if (tube.opened && tube.opening)
+  {
+    out << "Opened at both ends with a radius of " << tube.opening->radius << " mm\n";
+  }
+  out << "Triangles reoriented: " << tube.reorientedFaceCount
+      << ", boundary ears flipped: " << tube.flippedEarCount;
+  if (!tube.remainingEars.empty())
+  {
+    out << " (" << tube.remainingEars.size() << " could not be flipped)";
+  }
+  out << "\n";
+  out << "Method: " << result.map.method << ", cylinder length h = " << result.map.length << "\n";
+  out << "Distortion (1 = none): Dirichlet " << d.totalDirichlet << ", stretch " << d.totalStretch
+      << ", area " << d.totalArea << ", angle " << d.totalAngle << "\n";
+  out << "Flipped triangles: " << d.flippedFaces.size();
+  for (size_t i = 0; i < d.flippedFaces.size() && i < 10; ++i)
+  {
+    out << (i ? ", " : " (ids ") << d.flippedFaces[i];
+  }
+  if (!d.flippedFaces.empty())
+  {
+    out << (d.flippedFaces.size() > 10 ? ", ...)" : ")");
+  }
+  out << ", degenerate in the map: " << d.degenerateFaces.size() << "\n";
+  return out.str();
+}
+
+} // namespace
+
+void vtkCylParamLogic::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "CylinderLength: " << this->CylinderLength << "\n";
+  os << indent << "ErrorMessage: " << this->ErrorMessage << "\n";
+}
+
+void vtkCylParamLogic::SetDefaultParameters(vtkTubularParameterNode* parameters)
+{
+  if (!parameters)
+  {
+    return;
+  }
+  parameters->SetModuleName("CylParam");
+  const std::pair<const char*, const char*> defaults[] = {
+      {MethodParameter, DefaultMethod}, {OpenEndsParameter, "false"}, {OpeningRadiusParameter, "0"},
+      {SeamStartVertexParameter, "-1"}};
+  for (const auto& [name, value] : defaults)
+  {
+    if (!parameters->HasParameter(name))
+    {
+      parameters->SetParameter(name, value);
+    }
+  }
+}
+
+void vtkCylParamLogic::SetProgress(double fraction, const std::string& text)
+{
+  this->Progress = fraction;
+  this->ProgressText = text;
+  this->InvokeEvent(vtkCommand::ProgressEvent, &fraction);
+}
+
+bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParameterNode* parameters,
+                                    vtkTubularModelNode* output, vtkTubularModelNode* display)
+{
+  this->ErrorMessage.clear();
+  const std::string inputName = input ? input->GetName() : "";
+  if (!input || !input->GetPolyData())
+  {
+    this->ErrorMessage = "CylParam: no input model" + (inputName.empty() ? "" : " in '" + inputName + "'");
+    return false;
+  }
+  if (!output)
+  {
+    this->ErrorMessage = "CylParam: no output model node";
+    return false;
+  }
+  try
+  {
+    tubular::TubeParameterizationOptions options = optionsFrom(parameters);
+    options.progress = [this](double fraction, const std::string& stage) {
+      this->SetProgress(fraction, stage);
+    };
+    vtkNew<vtkTriangleFilter> triangles;
+    triangles->SetInputData(input->GetPolyData());
+    triangles->PassLinesOff();
+    triangles->PassVertsOff();
+    triangles->Update();
+    const tubular::TriangleMesh mesh = tubular::toTriangleMesh(triangles->GetOutput());
+    const tubular::TubeParameterization result = tubular::parameterizeTube(mesh, options);
+
+    vtkSmartPointer<vtkPolyData> parameterized = resultPolyData(result, triangles->GetOutput());
+    vtkSmartPointer<vtkPolyData> textured;
+    if (display)
+    {
+      textured = tubular::texturedDisplayCopy(parameterized);
+    }
+    output->SetAndObservePolyData(parameterized);
+    output->SetAttribute("CylParam.Method", result.map.method.c_str());
+    if (output->GetScene() && input->GetID())
+    {
+      output->SetNodeReferenceID("CylParam.Input", input->GetID());
+    }
+    if (display)
+    {
+      display->SetAndObservePolyData(textured);
+      if (display->GetScene() && output->GetScene())
+      {
+        display->SetNodeReferenceID("CylParam.Parameterized", output->GetID());
+      }
+    }
+    this->CylinderLength = result.map.length;
+    this->DistortionDirichlet = result.distortion.totalDirichlet;
+    this->DistortionStretch = result.distortion.totalStretch;
+    this->DistortionArea = result.distortion.totalArea;
+    this->DistortionAngle = result.distortion.totalAngle;
+    this->NumberOfFlippedTriangles = static_cast<int>(result.distortion.flippedFaces.size());
+    this->NumberOfDegenerateTriangles = static_cast<int>(result.distortion.degenerateFaces.size());
+    this->NumberOfFlippedEars = result.tube.flippedEarCount;
+    this->Report = describe(result);
+    this->SetProgress(1.0, "done");
+    return true;
+  }
+  catch (const tubular::TopologyError& error)
+  {
+    this->ErrorMessage = "CylParam: input '" + inputName + "': " + error.what();
+    if (std::string(error.what()).rfind("closed surface", 0) == 0)
+    {
+      this->ErrorMessage += " (set OpenEnds: --openEnds)";
+    }
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = "CylParam: input '" + inputName + "': " + error.what();
+  }
+  catch (const std::exception& error)
+  {
+    this->ErrorMessage = "CylParam: input '" + inputName + "': unexpected failure: " + error.what();
+  }
+  return false;
+}
+
+namespace
+{
+
+bool samePath(const std::string& a, const std::string& b)
+{
+  char* ra = realpath(a.c_str(), nullptr);
+  char* rb = realpath(b.c_str(), nullptr);
+  const bool same = ra && rb && std::string(ra) == rb;
+  free(ra);
+  free(rb);
+  return same;
+}
+
+} // namespace
+
+bool vtkCylParamLogic::ParameterizeFile(const std::string& inputPath,
+                                        vtkTubularParameterNode* parameters,
+                                        const std::string& outputPath,
+                                        const std::string& displayPath)
+{
+  this->ErrorMessage.clear();
+  const auto known = tubular::surfaceFileExtensions();
+  for (const std::string& path : {outputPath, displayPath})
+  {
+    if (path.empty())
+    {
+      continue;
+    }
+    if (std::find(known.begin(), known.end(), tubular::fileExtension(path)) == known.end())
+    {
+      this->ErrorMessage = "CylParam: output '" + path +
+                           "': unknown surface file extension (use .vtk .vtp .stl .ply .obj)";
+      return false;
+    }
+    if (samePath(path, inputPath))
+    {
+      this->ErrorMessage = "CylParam: output '" + path + "' is the input file; choose another name";
+      return false;
+    }
+  }
+  if (outputPath.empty())
+  {
+    this->ErrorMessage = "CylParam: no output file given";
+    return false;
+  }
+  vtkNew<vtkTubularScene> scene;
+  vtkNew<vtkTubularModelNode> input;
+  input->SetName(inputPath.c_str());
+  scene->AddNode(input);
+  try
+  {
+    this->SetProgress(0.0, "reading " + inputPath);
+    input->SetAndObservePolyData(tubular::readSurface(inputPath));
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = std::string("CylParam: input ") + error.what();
+    return false;
+  }
+  vtkNew<vtkTubularModelNode> output;
+  output->SetName(outputPath.c_str());
+  scene->AddNode(output);
+  vtkNew<vtkTubularModelNode> display;
+  display->SetName(displayPath.c_str());
+  scene->AddNode(display);
+  if (!this->Parameterize(input, parameters, output, displayPath.empty() ? nullptr : display.Get()))
+  {
+    return false;
+  }
+  try
+  {
+    tubular::writeSurface(output->GetPolyData(), outputPath);
+    if (!displayPath.empty())
+    {
+      tubular::writeSurface(display->GetPolyData(), displayPath);
+    }
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = std::string("CylParam: output ") + error.what();
+    return false;
+  }
+  return true;
+}
