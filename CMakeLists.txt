@@ -36,6 +36,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+# Debian's Python has vtk and numpy; another python3 may come first on PATH.
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter for the tests")
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SuiteSparse REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS
@@ -45,6 +51,9 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   ImagingCore
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle)
 
+if(TUBULAR_BUILD_TESTING)
+  enable_testing()
+endif()
 include(TubularTesting)
 include(TubularCLI)
 
@@ -53,6 +62,5 @@ add_subdirectory(Modules/CylParam)
 add_subdirectory(Applications/tubular)
 
 if(TUBULAR_BUILD_TESTING)
-  enable_testing()
   add_subdirectory(Testing)
 endif()

@@ -1,1 +1,17 @@
+# Cross-module tests, real-data tests, Python tests and benchmarks.
 
+tubular_add_gtest(NAME RealDataTests SOURCES RealData/RealDataTest.cpp
+  LIBRARIES TubularCore LABELS realdata)
+
+add_test(NAME DependencyRule
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_dependency_rule.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(DependencyRule PROPERTIES LABELS unit)
+
+add_test(NAME Python.CliDescription
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Python/test_cli_description.py)
+set_tests_properties(Python.CliDescription PROPERTIES LABELS python
+  ENVIRONMENT "TUBULAR_CYLPARAM=$<TARGET_FILE:CylParam>;TUBULAR_COMMAND=$<TARGET_FILE:tubular>")
+
+if(TUBULAR_BUILD_BENCHMARKS)
+  add_subdirectory(Benchmarks)
+endif()

@@ -13,7 +13,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path))
   const auto slash = path_.find_last_of('/');
   const std::string directory = slash == std::string::npos ? "" : path_.substr(0, slash + 1);
   const std::string name = slash == std::string::npos ? path_ : path_.substr(slash + 1);
-  temporary_ = directory + "." + name + ".partial-" + std::to_string(::getpid());
+  // Keep the name at the end: some writers insist on their extension.
+  temporary_ = directory + ".partial-" + std::to_string(::getpid()) + "-" + name;
 }
 
 AtomicFile::~AtomicFile()

@@ -16,7 +16,8 @@ public:
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  /// A hidden name in the same folder (so the rename stays on one file system).
+  /// A hidden name in the same folder (so the rename stays on one file system), ending with the
+  /// final name.
   const std::string& temporaryPath() const { return temporary_; }
   const std::string& path() const { return path_; }
   /// Renames the temporary file to the final path; throws InvalidInputError on failure.

@@ -249,8 +249,16 @@ RawSurface readObj(const std::string& path)
     }
     if (keyword == "v")
     {
+      // strtod rather than >>, so that "nan" and "inf" reach the validation that names them.
       Eigen::Vector3d x;
-      if (!(words >> x[0] >> x[1] >> x[2]))
+      std::string token[3];
+      char* end[3] = {nullptr, nullptr, nullptr};
+      words >> token[0] >> token[1] >> token[2];
+      for (int k = 0; k < 3; ++k)
+      {
+        x[k] = std::strtod(token[k].c_str(), &end[k]);
+      }
+      if (token[2].empty() || *end[0] || *end[1] || *end[2])
       {
         throw InvalidInputError("OBJ line " + std::to_string(lineNumber) +
                                 ": a vertex needs three numbers");

@@ -8,3 +8,9 @@ tubular_add_gtest(NAME TubularAlgorithmsTests
     PathInsertionTest.cpp
     PhantomsTest.cpp
   LIBRARIES TubularCore)
+
+tubular_add_gtest(NAME TubularBoundaryTests
+  SOURCES
+    MeshIOTest.cpp
+    BoundaryZoneTest.cpp
+  LIBRARIES TubularCore)

@@ -1,5 +1,6 @@
 #include "Core/Errors.h"
 #include "Mesh/BoundaryEars.h"
+#include "Mesh/MeshConnectivity.h"
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
 #include "Mesh/SurfaceOpening.h"
@@ -86,28 +87,46 @@ TEST(TubePreparation, RefusesEveryKindOfNonTube)
   EXPECT_NE(refusal(phantoms::torus(), open).find("genus 1"), std::string::npos);
 }
 
-TEST(TubePreparation, FlipsEarsAndReportsThem)
+namespace
 {
-  // Make an ear: on the first ring of a cylinder, replace two faces so that one face has all
-  // three corners on the boundary.
+
+// A cylinder whose first ring has an ear (0, 1, 2): faces 0 and 1 of the staggered grid are
+// rebuilt so that one face has all three corners on the boundary.
+TriangleMesh cylinderWithEar()
+{
   TriangleMesh mesh = phantoms::openCylinder(1.0, 2.0, 12, 4);
-  // Staggered grid: faces (a, b, d) and (b, c, d) with a, b on ring 0. Flip the edge b-d of
-  // the quad formed by faces 0 = (0, 1, 12) and 1 = (1, 13, 12) and its neighbour 2 = (1, 2,
-  // 13) so that (0, 1, 2)-style ears appear: take faces 1 and 2 and flip their edge 1-13.
-  ASSERT_EQ(mesh.F(1, 0), 1);
-  ASSERT_EQ(mesh.F(2, 0), 1);
-  mesh.F.row(1) << 12, 1, 2;  // was (1, 13, 12)
-  mesh.F.row(2) << 12, 2, 13; // was (1, 2, 13)
-  // Now face 0 = (0, 1, 12) and face 1 = (12, 1, 2): replace them by an ear (0, 1, 2) and
-  // (0, 2, 12).
+  // The staggered grid starts with faces 0 = (0, 1, 12), 1 = (1, 13, 12), 2 = (1, 2, 13).
+  // Flip edge 1-13 of faces 1 and 2, then edge 1-12 of faces 0 and 1: face 0 becomes the ear.
+  mesh.F.row(1) << 12, 1, 2;
+  mesh.F.row(2) << 12, 2, 13;
   mesh.F.row(0) << 0, 1, 2;
   mesh.F.row(1) << 0, 2, 12;
+  return mesh;
+}
+
+} // namespace
+
+TEST(TubePreparation, FlipsEarsAndReportsThem)
+{
+  const TriangleMesh mesh = cylinderWithEar();
   ASSERT_EQ(findBoundaryEars(mesh).size(), 1u);
   const PreparedTube tube = prepareTube(mesh);
   EXPECT_EQ(tube.flippedEarCount, 1);
   EXPECT_TRUE(tube.remainingEars.empty());
   EXPECT_TRUE(findBoundaryEars(tube.mesh).empty());
   EXPECT_TRUE(tubeProblems(analyzeTopology(tube.mesh)).empty());
+}
+
+TEST(BoundaryEars, TrimmingRemovesTheEarTip)
+{
+  const TriangleMesh mesh = cylinderWithEar();
+  int trimmed = 0;
+  const DerivedMesh result = trimEarTips(mesh, findBoundaryEars(mesh), trimmed);
+  EXPECT_EQ(trimmed, 1);
+  EXPECT_EQ(result.mesh.faceCount(), mesh.faceCount() - 1);
+  EXPECT_EQ(result.mesh.vertexCount(), mesh.vertexCount() - 1); // the tip, vertex 1
+  EXPECT_TRUE(findBoundaryEars(result.mesh).empty());
+  EXPECT_TRUE(tubeProblems(analyzeTopology(result.mesh)).empty());
 }
 
 TEST(SurfaceOpening, OpensAtGivenPointsWithGivenRadius)
@@ -137,4 +156,37 @@ TEST(SurfaceOpening, OpensAtGivenPointsWithGivenRadius)
     }
   }
   EXPECT_THROW(openClosedSurface(bone, OpeningOptions{options.centres, 200.0}), TopologyError);
+}
+
+TEST(TubePreparation, MergesCoincidentVerticesAndDropsTheirZeroAreaFaces)
+{
+  // Split one vertex of a cylinder into two coincident copies joined by a needle triangle,
+  // as some exporters leave duplicated points.
+  TriangleMesh mesh = phantoms::openCylinder(1.0, 3.0, 12, 6);
+  const int v = 2 * 12 + 5;
+  const int copy = mesh.vertexCount();
+  mesh.V.conservativeResize(copy + 1, 3);
+  mesh.V.row(copy) = mesh.V.row(v);
+  // Faces around v keep using v except one, which uses the copy; then a needle (v, copy, w).
+  int changed = -1;
+  for (int f = 0; f < mesh.faceCount() && changed < 0; ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      if (mesh.F(f, k) == v)
+      {
+        mesh.F(f, k) = copy;
+        changed = f;
+        break;
+      }
+    }
+  }
+  mesh.F.conservativeResize(mesh.faceCount() + 1, 3);
+  mesh.F.row(mesh.faceCount() - 1) << v, copy, mesh.F(changed, (cornerOf(mesh.F, changed, copy) + 1) % 3);
+  EXPECT_GT(analyzeTopology(mesh).degenerateFaceCount, 0);
+  const PreparedTube tube = prepareTube(mesh);
+  EXPECT_EQ(tube.mergedVertexCount, 1);
+  EXPECT_EQ(tube.droppedFaceCount, 1);
+  EXPECT_EQ(tube.topology.degenerateFaceCount, 0);
+  EXPECT_EQ(tube.mesh.vertexCount(), mesh.vertexCount() - 1);
 }

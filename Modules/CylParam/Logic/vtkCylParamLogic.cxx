@@ -204,15 +204,24 @@ std::string describe(const tubular::TubeParameterization& result)
   out << "Surface: " << tube.mesh.vertexCount() << " vertices, " << tube.mesh.faceCount()
       << " triangles; ends of " << tube.ends.first.size() << " and " << tube.ends.second.size()
       << " edges\n";
+  if (tube.mergedVertexCount > 0)
+  {
+    out << "Coincident vertices merged: " << tube.mergedVertexCount << " (" << tube.droppedFaceCount
+        << " zero-area triangles dropped)\n";
+  }
   if (tube.opened && tube.opening)
   {
     out << "Opened at both ends with a radius of " << tube.opening->radius << " mm\n";
   }
   out << "Triangles reoriented: " << tube.reorientedFaceCount
       << ", boundary ears flipped: " << tube.flippedEarCount;
+  if (tube.trimmedEarCount > 0)
+  {
+    out << ", cut off: " << tube.trimmedEarCount;
+  }
   if (!tube.remainingEars.empty())
   {
-    out << " (" << tube.remainingEars.size() << " could not be flipped)";
+    out << " (" << tube.remainingEars.size() << " could not be removed)";
   }
   out << "\n";
   out << "Method: " << result.map.method << ", cylinder length h = " << result.map.length << "\n";

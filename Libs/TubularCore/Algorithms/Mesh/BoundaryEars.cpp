@@ -210,4 +210,25 @@ EarFlipResult flipBoundaryEars(TriangleMesh& mesh)
   return result;
 }
 
+DerivedMesh trimEarTips(const TriangleMesh& mesh, const std::vector<int>& ears, int& trimmed)
+{
+  const MeshConnectivity c = buildConnectivity(mesh);
+  std::vector<char> keep(mesh.faceCount(), 1);
+  trimmed = 0;
+  for (int f : ears)
+  {
+    int boundaryEdges = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      boundaryEdges += c.isBoundaryEdge(c.faceEdges[f][k]);
+    }
+    if (boundaryEdges == 2)
+    {
+      keep[f] = 0;
+      ++trimmed;
+    }
+  }
+  return extractFaces(mesh, keep);
+}
+
 } // namespace tubular

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "Mesh/MeshCleaning.h"
 #include "Mesh/TriangleMesh.h"
 
 #include <vector>
@@ -22,6 +23,11 @@ struct EarFlipResult
 /// side as before, and are not ears. Requires a consistently oriented manifold; edits `mesh`
 /// in place (vertices unchanged, face count unchanged).
 EarFlipResult flipBoundaryEars(TriangleMesh& mesh);
+
+/// Removes the ears among `ears` that have two boundary edges (their tip vertex belongs to no
+/// other face), so the boundary runs along their interior edge instead. Ears whose removal
+/// would pinch the boundary are kept. For ears no flip can remove.
+DerivedMesh trimEarTips(const TriangleMesh& mesh, const std::vector<int>& ears, int& trimmed);
 
 /// Faces whose three corners lie on one boundary loop.
 std::vector<int> findBoundaryEars(const TriangleMesh& mesh);

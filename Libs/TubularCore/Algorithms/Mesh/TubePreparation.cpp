@@ -56,9 +56,17 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
 {
   checkWellFormed(input);
   PreparedTube tube;
-  DerivedMesh used = removeUnusedVertices(input);
-  tube.mesh = std::move(used.mesh);
-  tube.inputVertex = std::move(used.sourceVertex);
+  // Coincident vertices (duplicated points) make zero-area faces; merge them first.
+  const DerivedMesh used = removeUnusedVertices(input);
+  DerivedMesh merged = mergeDuplicateVertices(used.mesh);
+  tube.mergedVertexCount = used.mesh.vertexCount() - merged.mesh.vertexCount();
+  tube.droppedFaceCount = input.faceCount() - merged.mesh.faceCount();
+  tube.mesh = std::move(merged.mesh);
+  tube.inputVertex.resize(merged.sourceVertex.size());
+  for (size_t v = 0; v < merged.sourceVertex.size(); ++v)
+  {
+    tube.inputVertex[v] = used.sourceVertex[merged.sourceVertex[v]];
+  }
 
   TopologyReport report = analyzeTopology(tube.mesh);
   if (report.isClosed() && report.isCleanManifold() && report.genus == 0)
@@ -88,9 +96,30 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
   tube.reorientedFaceCount = orientOutward(tube.mesh);
   if (options.flipEars)
   {
-    const EarFlipResult ears = flipBoundaryEars(tube.mesh);
-    tube.flippedEarCount = ears.flippedEdgeCount;
-    tube.remainingEars = ears.remainingEars;
+    // Flip what can be flipped; cut off ear tips that cannot; trimming may expose new ears.
+    for (int round = 0; round < 8; ++round)
+    {
+      const EarFlipResult ears = flipBoundaryEars(tube.mesh);
+      tube.flippedEarCount += ears.flippedEdgeCount;
+      tube.remainingEars = ears.remainingEars;
+      int trimmed = 0;
+      if (ears.remainingEars.empty())
+      {
+        break;
+      }
+      DerivedMesh trimmedMesh = trimEarTips(tube.mesh, ears.remainingEars, trimmed);
+      if (trimmed == 0)
+      {
+        break;
+      }
+      tube.trimmedEarCount += trimmed;
+      for (int& v : trimmedMesh.sourceVertex)
+      {
+        v = tube.inputVertex[v];
+      }
+      tube.mesh = std::move(trimmedMesh.mesh);
+      tube.inputVertex = std::move(trimmedMesh.sourceVertex);
+    }
   }
   const MeshConnectivity connectivity = buildConnectivity(tube.mesh);
   tube.ends = identifyTubeEnds(tube.mesh, connectivity, options.firstEndPoint);

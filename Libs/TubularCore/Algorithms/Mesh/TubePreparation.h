@@ -34,8 +34,15 @@ struct PreparedTube
   std::vector<int> inputVertex;
   bool opened = false;
   std::optional<OpenedSurface> opening; // centres and radius, when opened (surface left empty)
+  /// Vertices merged into another one at exactly the same position (their zero-area faces
+  /// dropped), as some exporters leave them.
+  int mergedVertexCount = 0;
+  /// Faces dropped because they lost a corner to the merge (or repeated one in the input).
+  int droppedFaceCount = 0;
   int reorientedFaceCount = 0;
   int flippedEarCount = 0;
+  /// Ears no flip could remove, cut off the boundary instead.
+  int trimmedEarCount = 0;
   std::vector<int> remainingEars;
   TopologyReport topology;
 };

@@ -1,0 +1,182 @@
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
+#include "Phantoms/DefectPhantoms.h"
+#include "Phantoms/TubePhantoms.h"
+#include "RunProcess.h"
+
+#include <vtkPolyData.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <regex>
+
+using namespace tubular;
+using tubular::test::fileExists;
+using tubular::test::runProcess;
+using tubular::test::slurp;
+
+namespace
+{
+
+std::string scratch(const std::string& name)
+{
+  return ::testing::TempDir() + "cylparam-cli-" + std::to_string(::getpid()) + "-" + name;
+}
+
+struct BadInput
+{
+  std::string file;
+  std::string expected; // a phrase the message must contain
+};
+
+std::vector<BadInput> writeBadInputs()
+{
+  std::vector<BadInput> inputs;
+  const auto add = [&](const std::string& name, const TriangleMesh& mesh, const std::string& phrase) {
+    const std::string path = scratch(name);
+    writeSurface(toPolyData(mesh), path);
+    inputs.push_back({path, phrase});
+  };
+  add("closed.vtp", phantoms::boneLikeSurface(100.0, 3000), "closed surface");
+  add("three-ends.vtk", phantoms::cylinderWithSideHole(), "3 boundary loops (16, 16, 6 edges)");
+  add("handle.ply", phantoms::torusWithTwoHoles(), "genus 1");
+  add("fin.obj", phantoms::cylinderWithFin(), "non-manifold edge");
+  add("two.stl", phantoms::twoCylinders(), "2 separate components");
+
+  const std::string empty = scratch("empty.stl");
+  std::ofstream(empty).close();
+  inputs.push_back({empty, "empty"});
+
+  const std::string nan = scratch("nan.obj");
+  std::ofstream(nan) << "v 0 0 0\nv 1 0 0\nv nan 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\n";
+  inputs.push_back({nan, "NaN"});
+  TriangleMesh withNan = phantoms::openCylinder(1.0, 3.0, 12, 6);
+  withNan.V(5, 2) = std::nan("");
+  add("nan.vtp", withNan, "NaN");
+
+  const std::string truncated = scratch("truncated.stl");
+  writeSurface(toPolyData(phantoms::openCylinder(1.0, 3.0, 12, 6)), truncated);
+  const std::string bytes = slurp(truncated);
+  std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() - 100);
+  inputs.push_back({truncated, "truncated"});
+
+  const std::string unknown = scratch("surface.xyz");
+  std::ofstream(unknown) << "1 2 3\n";
+  inputs.push_back({unknown, "unknown surface file extension"});
+  return inputs;
+}
+
+} // namespace
+
+TEST(CylParamCli, RefusesBadInputsWithoutOutputAndWithoutTouchingTheInput)
+{
+  for (const BadInput& input : writeBadInputs())
+  {
+    const std::string before = slurp(input.file);
+    const std::string output = scratch("out.vtp");
+    const auto result = runProcess(CYLPARAM_EXECUTABLE, {input.file, output});
+    EXPECT_NE(result.exitCode, 0) << input.file;
+    EXPECT_NE(result.err.find(input.file), std::string::npos) << result.err;
+    EXPECT_NE(result.err.find(input.expected), std::string::npos) << result.err;
+    EXPECT_FALSE(fileExists(output)) << input.file;
+    EXPECT_EQ(slurp(input.file), before) << input.file;
+    std::remove(input.file.c_str());
+  }
+}
+
+TEST(CylParamCli, OpensAClosedSurfaceWhenAsked)
+{
+  const std::string input = scratch("bone.vtk");
+  const std::string output = scratch("bone-out.vtp");
+  writeSurface(toPolyData(phantoms::boneLikeSurface(100.0, 3000)), input);
+  const auto result = runProcess(CYLPARAM_EXECUTABLE, {input, output, "--openEnds"});
+  EXPECT_EQ(result.exitCode, 0) << result.err;
+  EXPECT_TRUE(fileExists(output));
+  std::remove(input.c_str());
+  std::remove(output.c_str());
+}
+
+TEST(CylParamCli, SpeaksSlicersProgressProtocolAndReturnsTheLength)
+{
+  const std::string input = scratch("cylinder.stl");
+  const std::string output = scratch("cylinder-out.vtk");
+  const std::string returns = scratch("returns.txt");
+  const double radius = 2.0, length = 10.0;
+  const TriangleMesh cylinder = phantoms::openCylinder(radius, length, 40, 40);
+  writeSurface(toPolyData(cylinder), input);
+  const auto result = runProcess(CYLPARAM_EXECUTABLE,
+                                 {input, output, "--method", "conformal", "--returnparameterfile", returns});
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  const std::string& text = result.out;
+  const auto start = text.find("<filter-start>");
+  const auto end = text.find("<filter-end>");
+  ASSERT_NE(start, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  const std::regex progress("<filter-progress>([0-9.eE+-]+)</filter-progress>");
+  double last = 0.0;
+  int count = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), progress); it != std::sregex_iterator(); ++it)
+  {
+    const double value = std::stod((*it)[1]);
+    EXPECT_GE(value, 0.0);
+    EXPECT_LE(value, 1.0);
+    EXPECT_GE(value, last);
+    EXPECT_GT(static_cast<size_t>(it->position()), start);
+    EXPECT_LT(static_cast<size_t>(it->position()), end);
+    last = value;
+    ++count;
+  }
+  EXPECT_GE(count, 3);
+  EXPECT_DOUBLE_EQ(last, 1.0);
+
+  const std::string values = slurp(returns);
+  const std::regex lengthLine("cylinderLength = ([0-9.eE+-]+)");
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(values, match, lengthLine)) << values;
+  EXPECT_NEAR(std::stod(match[1]), length / radius, 0.01 * length / radius);
+  for (const char* name : {"distortionDirichlet", "distortionStretch", "distortionArea",
+                           "distortionAngle", "flippedTriangles", "flippedEars"})
+  {
+    EXPECT_NE(values.find(std::string(name) + " = "), std::string::npos) << name;
+  }
+
+  // The output is written in LPS with its tag and reads back onto the input's RAS positions.
+  SurfaceFileInfo info;
+  const TriangleMesh back = toTriangleMesh(readSurface(output, &info));
+  EXPECT_TRUE(info.spaceTagFound);
+  EXPECT_EQ(info.space, CoordinateSystem::LPS);
+  ASSERT_EQ(back.vertexCount(), cylinder.vertexCount());
+  EXPECT_NEAR(back.V.col(0).maxCoeff(), radius, 1e-5);
+  for (const auto& path : {input, output, returns})
+  {
+    std::remove(path.c_str());
+  }
+}
+
+TEST(CylParamCli, NeverWritesOverItsInput)
+{
+  const std::string input = scratch("self.vtp");
+  writeSurface(toPolyData(phantoms::openCylinder(1.0, 3.0, 12, 6)), input);
+  const std::string before = slurp(input);
+  const auto result = runProcess(CYLPARAM_EXECUTABLE, {input, input});
+  EXPECT_NE(result.exitCode, 0);
+  EXPECT_NE(result.err.find("is the input file"), std::string::npos) << result.err;
+  EXPECT_EQ(slurp(input), before);
+  std::remove(input.c_str());
+}
+
+TEST(CylParamCli, RefusesABadCommandLine)
+{
+  const auto unknown = runProcess(CYLPARAM_EXECUTABLE, {"a.vtp", "b.vtp", "--no-such-flag"});
+  EXPECT_EQ(unknown.exitCode, 2);
+  EXPECT_NE(unknown.err.find("unknown option '--no-such-flag'"), std::string::npos);
+  const auto method = runProcess(CYLPARAM_EXECUTABLE, {"a.vtp", "b.vtp", "--method", "best"});
+  EXPECT_EQ(method.exitCode, 2);
+  EXPECT_NE(method.err.find("conformal, haker"), std::string::npos);
+  const auto pins = runProcess(CYLPARAM_EXECUTABLE, {"a.vtp", "b.vtp", "--pinVertices", "1,2", "--pinPositions", "0.5,1"});
+  EXPECT_EQ(pins.exitCode, 2);
+  EXPECT_NE(pins.err.find("--pinPositions"), std::string::npos);
+}

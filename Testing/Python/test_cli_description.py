@@ -1,0 +1,130 @@
+"""The CylParam executable describes itself correctly to 3D Slicer.
+
+Checked with Python's own XML parser, independent of the one the module uses: the --xml output
+is a well-formed Slicer Execution Model description, every flag the binary accepts (its --help)
+is in it and every flag in it is accepted, and a run speaks the progress protocol.
+"""
+
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+import xml.etree.ElementTree as ET
+
+CYLPARAM = os.environ["TUBULAR_CYLPARAM"]
+TUBULAR = os.environ["TUBULAR_COMMAND"]
+
+VALUE_TAGS = {
+    "integer", "float", "double", "boolean", "string", "integer-vector", "float-vector",
+    "double-vector", "string-vector", "integer-enumeration", "float-enumeration",
+    "double-enumeration", "string-enumeration", "point", "point-vector", "pointfile",
+    "region", "file", "directory", "image", "geometry", "transform", "table", "measurement",
+}
+
+SAMPLE_VALUES = {
+    "integer": "3", "double": "1.5", "float": "1.5", "string": "x", "point": "1,2,3",
+    "integer-vector": "1,2", "double-vector": "0.5,1.0", "geometry": "out.vtp",
+}
+
+
+def run(*args):
+    return subprocess.run([CYLPARAM, *args], capture_output=True, text=True)
+
+
+def parameters(root):
+    for group in root.findall("parameters"):
+        for element in group:
+            if element.tag in VALUE_TAGS:
+                yield element
+
+
+class CliDescription(unittest.TestCase):
+    def setUp(self):
+        result = run("--xml")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.root = ET.fromstring(result.stdout)
+
+    def test_root_and_metadata(self):
+        self.assertEqual(self.root.tag, "executable")
+        for child in ("category", "title", "description", "version", "contributor"):
+            self.assertTrue((self.root.findtext(child) or "").strip(), child)
+        self.assertEqual(self.root.findtext("title"), "CylParam")
+
+    def test_parameters_are_well_formed(self):
+        names = set()
+        for element in parameters(self.root):
+            name = element.findtext("name")
+            self.assertTrue(name, ET.tostring(element))
+            self.assertNotIn(name, names)
+            names.add(name)
+            index = element.findtext("index")
+            flagged = element.findtext("flag") or element.findtext("longflag")
+            self.assertFalse(index is not None and flagged, name)
+            channel = element.findtext("channel")
+            if element.tag in ("geometry", "image", "file"):
+                self.assertIn(channel, ("input", "output"), name)
+            if element.tag.endswith("-enumeration"):
+                choices = [e.text for e in element.findall("element")]
+                self.assertIn(element.findtext("default"), choices, name)
+        self.assertIn("inputModel", names)
+        self.assertIn("outputModel", names)
+        self.assertIn("cylinderLength", names)
+
+    def test_every_flag_accepted_is_described_and_every_described_flag_is_accepted(self):
+        described = set()
+        for element in parameters(self.root):
+            for tag, prefix in (("flag", "-"), ("longflag", "--")):
+                value = element.findtext(tag)
+                if value:
+                    described.add(prefix + value.strip().lstrip("-"))
+        helptext = run("--help").stdout
+        offered = set(re.findall(r"(?<![\w-])(--?[A-Za-z][\w]*)", helptext))
+        offered -= {"--xml", "--returnparameterfile", "--echo", "--help", "-h"}
+        self.assertEqual(offered, described)
+        for element in parameters(self.root):
+            flag = element.findtext("longflag")
+            if not flag:
+                continue
+            args = ["in.vtp", "out.vtp", "--echo", "--" + flag]
+            if element.tag != "boolean":
+                value = element.findtext("default") or SAMPLE_VALUES.get(element.tag, "1")
+                if element.tag.endswith("-enumeration"):
+                    value = element.find("element").text
+                args.append(value)
+            result = run(*args)
+            self.assertNotIn("unknown option", result.stderr, flag)
+
+    def test_positional_geometry_in_index_order(self):
+        indexed = sorted(
+            (int(e.findtext("index")), e.findtext("name"))
+            for e in parameters(self.root) if e.findtext("index") is not None)
+        self.assertEqual([name for _, name in indexed], ["inputModel", "outputModel"])
+
+
+class ProgressProtocol(unittest.TestCase):
+    def test_progress_and_return_parameters(self):
+        with tempfile.TemporaryDirectory() as folder:
+            surface = os.path.join(folder, "cylinder.vtp")
+            made = subprocess.run([TUBULAR, "phantom", "cylinder", surface, "4000"],
+                                  capture_output=True, text=True)
+            self.assertEqual(made.returncode, 0, made.stderr)
+            returns = os.path.join(folder, "returns.txt")
+            result = run(surface, os.path.join(folder, "out.vtp"), "--returnparameterfile", returns)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            values = [float(v) for v in re.findall(r"<filter-progress>([^<]+)</filter-progress>",
+                                                   result.stdout)]
+            self.assertGreaterEqual(len(values), 3)
+            self.assertTrue(all(0.0 <= v <= 1.0 for v in values))
+            self.assertEqual(values, sorted(values))
+            self.assertLess(result.stdout.index("<filter-start>"), result.stdout.index("<filter-end>"))
+            with open(returns) as handle:
+                pairs = dict(line.split("=", 1) for line in handle if "=" in line)
+            pairs = {k.strip(): v.strip() for k, v in pairs.items()}
+            # The phantom cylinder has radius 10 and length 60: h = L / r = 6.
+            self.assertAlmostEqual(float(pairs["cylinderLength"]), 6.0, delta=0.06)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
