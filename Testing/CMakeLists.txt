@@ -15,3 +15,8 @@ set_tests_properties(Python.CliDescription PROPERTIES LABELS python
 if(TUBULAR_BUILD_BENCHMARKS)
   add_subdirectory(Benchmarks)
 endif()
+
+add_test(NAME Python.Demo
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Python/test_demo.py)
+set_tests_properties(Python.Demo PROPERTIES LABELS python
+  ENVIRONMENT "TUBULAR_COMMAND=$<TARGET_FILE:tubular>")

@@ -134,9 +134,9 @@ void writeSummary(const std::vector<DemoRow>& rows, const std::vector<std::strin
   text << "shape,method,vertices,h,dirichlet,stretch,area,angle,flipped,seconds\n";
   for (const DemoRow& r : rows)
   {
-    text << r.shape << "," << r.method << "," << r.vertices << "," << r.length << ","
-         << r.dirichlet << "," << r.stretch << "," << r.area << "," << r.angle << "," << r.flipped
-         << "," << r.seconds << "\n";
+    text << r.shape << "," << r.method << "," << r.vertices << "," << r.length << "," << r.dirichlet
+         << "," << r.stretch << "," << r.area << "," << r.angle << "," << r.flipped << ","
+         << r.seconds << "\n";
   }
   std::ofstream html(folder + "/index.html");
   html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>TubularShape demo</title>"
@@ -191,7 +191,8 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
     vtkNew<vtkTubularScene> scene;
     std::vector<DemoRow> rows;
     std::vector<std::string> figures;
-    out << "\n  shape   method    vertices         h Dirichlet   stretch      area     angle flipped  seconds\n";
+    out << "\n  shape   method    vertices         h Dirichlet   stretch      area     angle "
+           "flipped  seconds\n";
     rows.push_back(runCase(scene, cases[0], "conformal", folder, out, figures));
     rows.push_back(runCase(scene, cases[1], "conformal", folder, out, figures));
     rows.push_back(runCase(scene, cases[1], "haker", folder, out, figures));

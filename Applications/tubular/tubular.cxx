@@ -97,7 +97,9 @@ int phantom(const std::vector<std::string>& args)
       {"annulus", [&] { return ph::planarAnnulus(10.0, 30.0, around, std::max(4, along / 4)); }},
       {"cone", [&] { return ph::coneFrustum(15.0, 7.0, 60.0, around, along); }},
       {"vessel", [&] { return ph::curvedVessel(4.0, 80.0, around, along); }},
-      {"colon", [&] {
+      {"colon",
+       [&]
+       {
          ph::ColonSpec spec;
          spec.vertexCount = vertices;
          return ph::colonPhantom(spec).mesh;

@@ -17,14 +17,20 @@ using namespace tubular;
 namespace
 {
 
-std::string realData(const std::string& name) { return std::string(TUBULAR_REAL_DATA_DIR) + "/" + name; }
+std::string realData(const std::string& name)
+{
+  return std::string(TUBULAR_REAL_DATA_DIR) + "/" + name;
+}
 
-bool present(const std::string& path) { return std::ifstream(path).good(); }
+bool present(const std::string& path)
+{
+  return std::ifstream(path).good();
+}
 
 #define REQUIRE_REAL_DATA(path)                                                                    \
   if (!present(path))                                                                              \
   {                                                                                                \
-    GTEST_SKIP() << "real data set absent: " << path;                                             \
+    GTEST_SKIP() << "real data set absent: " << path;                                              \
   }
 
 } // namespace
@@ -57,7 +63,8 @@ TEST(RealData, ArteryWithThreeEndsIsRefusedNamingItsBoundaries)
   }
   catch (const TopologyError& error)
   {
-    EXPECT_NE(std::string(error.what()).find("3 boundary loops"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("3 boundary loops"), std::string::npos)
+        << error.what();
   }
 }
 

@@ -40,7 +40,8 @@ inline std::string slurp(const std::string& path)
 }
 
 /// Runs `program` with `arguments`; stdout and stderr are captured separately.
-inline ProcessResult runProcess(const std::string& program, const std::vector<std::string>& arguments)
+inline ProcessResult runProcess(const std::string& program,
+                                const std::vector<std::string>& arguments)
 {
   static int counter = 0;
   const std::string stem =
@@ -61,6 +62,9 @@ inline ProcessResult runProcess(const std::string& program, const std::vector<st
   return result;
 }
 
-inline bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
+inline bool fileExists(const std::string& path)
+{
+  return std::ifstream(path).good();
+}
 
 } // namespace tubular::test

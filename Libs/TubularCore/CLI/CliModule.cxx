@@ -22,11 +22,30 @@ namespace tubular::cli
 namespace
 {
 
-const std::vector<std::string> kValueTags = {
-    "integer", "float", "double", "boolean", "string", "integer-vector", "float-vector",
-    "double-vector", "string-vector", "integer-enumeration", "float-enumeration",
-    "double-enumeration", "string-enumeration", "point", "point-vector", "pointfile", "region",
-    "file", "directory", "image", "geometry", "transform", "table", "measurement"};
+const std::vector<std::string> kValueTags = {"integer",
+                                             "float",
+                                             "double",
+                                             "boolean",
+                                             "string",
+                                             "integer-vector",
+                                             "float-vector",
+                                             "double-vector",
+                                             "string-vector",
+                                             "integer-enumeration",
+                                             "float-enumeration",
+                                             "double-enumeration",
+                                             "string-enumeration",
+                                             "point",
+                                             "point-vector",
+                                             "pointfile",
+                                             "region",
+                                             "file",
+                                             "directory",
+                                             "image",
+                                             "geometry",
+                                             "transform",
+                                             "table",
+                                             "measurement"};
 
 std::string childText(vtkXMLDataElement* element, const char* name)
 {
@@ -78,7 +97,8 @@ bool parseInteger(const std::string& text, long& value)
 // Checks a value against its parameter's tag; returns an error phrase or "".
 std::string checkValue(const CliParameter& p, const std::string& value)
 {
-  const auto numbersOk = [&](size_t count, bool integers) {
+  const auto numbersOk = [&](size_t count, bool integers)
+  {
     const auto parts = split(value, ',');
     if (count && parts.size() != count)
     {
@@ -174,8 +194,9 @@ CliModule::CliModule(std::string xml) : xml_(std::move(xml))
       const std::string index = childText(element, "index");
       p.index = index.empty() ? -1 : std::stoi(index);
       p.type = element->GetAttribute("type") ? element->GetAttribute("type") : "";
-      p.coordinateSystem =
-          element->GetAttribute("coordinateSystem") ? element->GetAttribute("coordinateSystem") : "";
+      p.coordinateSystem = element->GetAttribute("coordinateSystem")
+                               ? element->GetAttribute("coordinateSystem")
+                               : "";
       p.multiple = element->GetAttribute("multiple") &&
                    std::string(element->GetAttribute("multiple")) == "true";
       for (int k = 0; k < element->GetNumberOfNestedElements(); ++k)
@@ -219,7 +240,8 @@ bool CliModule::parse(int argc, const char* const* argv, std::ostream& out, std:
   returnParameterFile_.clear();
   bool echo = false;
   std::vector<std::string> positional;
-  const auto fail = [&](const std::string& message) {
+  const auto fail = [&](const std::string& message)
+  {
     err << program << ": " << message << "\n\n" << usage(program);
     exitCode = 2;
     return false;
@@ -257,14 +279,14 @@ bool CliModule::parse(int argc, const char* const* argv, std::ostream& out, std:
       ++i;
       continue;
     }
-    if (argument.size() > 1 && argument[0] == '-' && !std::isdigit(static_cast<unsigned char>(argument[1])) &&
-        argument[1] != '.')
+    if (argument.size() > 1 && argument[0] == '-' &&
+        !std::isdigit(static_cast<unsigned char>(argument[1])) && argument[1] != '.')
     {
       const bool isLong = argument.rfind("--", 0) == 0;
       const std::string key = argument.substr(isLong ? 2 : 1);
-      const auto found = std::find_if(parameters_.begin(), parameters_.end(), [&](const CliParameter& p) {
-        return isLong ? p.longflag == key : p.flag == key;
-      });
+      const auto found = std::find_if(parameters_.begin(), parameters_.end(),
+                                      [&](const CliParameter& p)
+                                      { return isLong ? p.longflag == key : p.flag == key; });
       if (found == parameters_.end() || found->index >= 0)
       {
         return fail("unknown option '" + argument + "'");
@@ -350,7 +372,10 @@ std::string CliModule::text(const std::string& name) const
   return parameter(name).defaultValue;
 }
 
-bool CliModule::boolean(const std::string& name) const { return text(name) == "true"; }
+bool CliModule::boolean(const std::string& name) const
+{
+  return text(name) == "true";
+}
 
 double CliModule::number(const std::string& name) const
 {
@@ -490,14 +515,18 @@ void CliModule::writeReturnParameters(
   file.commit();
 }
 
-SlicerProgress::SlicerProgress(std::ostream& out, std::string filterName, const std::string& comment)
+SlicerProgress::SlicerProgress(std::ostream& out, std::string filterName,
+                               const std::string& comment)
     : out_(out), name_(std::move(filterName)), startTime_(secondsNow())
 {
   out_ << "<filter-start>\n<filter-name>" << name_ << "</filter-name>\n<filter-comment> \""
        << comment << "\" </filter-comment>\n</filter-start>" << std::endl;
 }
 
-SlicerProgress::~SlicerProgress() { finish(); }
+SlicerProgress::~SlicerProgress()
+{
+  finish();
+}
 
 void SlicerProgress::report(double fraction, const std::string& comment)
 {

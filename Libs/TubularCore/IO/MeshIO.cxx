@@ -6,13 +6,13 @@
 #include "IO/SimpleSurfaceFormats.h"
 #include "Mesh/MeshCleaning.h"
 
-#include <vtkNew.h>
 #include <vtkAlgorithm.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCellData.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
+#include <vtkNew.h>
 #include <vtkPLYReader.h>
 #include <vtkPLYWriter.h>
 #include <vtkPointData.h>
@@ -46,14 +46,16 @@ public:
   explicit VtkErrorCollector(vtkAlgorithm* algorithm)
   {
     callback_->SetClientData(this);
-    callback_->SetCallback([](vtkObject*, unsigned long, void* client, void* data) {
-      auto* self = static_cast<VtkErrorCollector*>(client);
-      if (self->message_.empty() && data)
-      {
-        self->message_ = static_cast<const char*>(data);
-      }
-      self->failed_ = true;
-    });
+    callback_->SetCallback(
+        [](vtkObject*, unsigned long, void* client, void* data)
+        {
+          auto* self = static_cast<VtkErrorCollector*>(client);
+          if (self->message_.empty() && data)
+          {
+            self->message_ = static_cast<const char*>(data);
+          }
+          self->failed_ = true;
+        });
     algorithm->AddObserver(vtkCommand::ErrorEvent, callback_);
     algorithm->AddObserver(vtkCommand::WarningEvent, callback_);
   }
@@ -103,7 +105,8 @@ void flipLeftRight(vtkPolyData* polyData)
     }
     points->Modified();
   }
-  for (vtkDataArray* normals : {polyData->GetPointData()->GetNormals(), polyData->GetCellData()->GetNormals()})
+  for (vtkDataArray* normals :
+       {polyData->GetPointData()->GetNormals(), polyData->GetCellData()->GetNormals()})
   {
     if (normals && normals->GetNumberOfComponents() == 3)
     {
@@ -169,7 +172,8 @@ vtkSmartPointer<vtkPolyData> readWithVtk(const std::string& path, const std::str
       throw InvalidInputError("cannot be read as VTK XML polydata: " + errors.message());
     }
     output = reader->GetOutput();
-    auto* space = vtkStringArray::SafeDownCast(output->GetFieldData()->GetAbstractArray(kSpaceArrayName));
+    auto* space =
+        vtkStringArray::SafeDownCast(output->GetFieldData()->GetAbstractArray(kSpaceArrayName));
     if (space && space->GetNumberOfValues() > 0)
     {
       header = "SPACE=" + space->GetValue(0);
@@ -311,7 +315,10 @@ std::string fileExtension(const std::string& path)
   return extension;
 }
 
-std::vector<std::string> surfaceFileExtensions() { return {".vtk", ".vtp", ".stl", ".ply", ".obj"}; }
+std::vector<std::string> surfaceFileExtensions()
+{
+  return {".vtk", ".vtp", ".stl", ".ply", ".obj"};
+}
 
 vtkSmartPointer<vtkPolyData> readSurface(const std::string& path, SurfaceFileInfo* info)
 {

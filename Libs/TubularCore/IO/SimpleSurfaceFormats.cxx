@@ -87,8 +87,8 @@ RawSurface readAsciiStl(const std::string& text)
     }
     else if (keyword != "facet" && keyword != "outer" && keyword != "endloop")
     {
-      throw InvalidInputError("ASCII STL line " + std::to_string(lineNumber) +
-                              ": unexpected '" + keyword + "'");
+      throw InvalidInputError("ASCII STL line " + std::to_string(lineNumber) + ": unexpected '" +
+                              keyword + "'");
     }
   }
   if (!ended)

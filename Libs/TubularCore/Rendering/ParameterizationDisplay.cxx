@@ -4,13 +4,13 @@
 #include "Parameterization/CylindricalMap.h"
 #include "Scene/ArrayNames.h"
 
-#include <vtkNew.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
+#include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -90,7 +90,8 @@ vtkSmartPointer<vtkPolyData> texturedDisplayCopy(vtkPolyData* parameterized)
             const vtkIdType copy = points->InsertNextPoint(points->GetPoint(ids[k]));
             outNormals->InsertNextTuple(normals->GetTuple3(ids[k]));
             coordinates->InsertNextTuple2(angle[k] + kTwoPi, uv->GetComponent(ids[k], 1));
-            tcoords->InsertNextTuple2(angle[k] / kTwoPi + 1.0, uv->GetComponent(ids[k], 1) / kTwoPi);
+            tcoords->InsertNextTuple2(angle[k] / kTwoPi + 1.0,
+                                      uv->GetComponent(ids[k], 1) / kTwoPi);
             found = shifted.emplace(ids[k], copy).first;
           }
           corners[k] = found->second;
@@ -120,9 +121,7 @@ vtkSmartPointer<vtkImageData> isoLineTexture(int lines, int size)
   const double period = static_cast<double>(size) / lines;
   const double halfWidth = std::max(1.5, 0.06 * period);
   // Anti-aliased coverage of a line of half-width w at distance d (in pixels).
-  const auto coverage = [halfWidth](double d) {
-    return std::clamp(halfWidth + 0.5 - d, 0.0, 1.0);
-  };
+  const auto coverage = [halfWidth](double d) { return std::clamp(halfWidth + 0.5 - d, 0.0, 1.0); };
   for (int y = 0; y < size; ++y)
   {
     const double dy = std::abs(std::remainder(y + 0.5, period));

@@ -4,8 +4,8 @@
 #include "IO/AtomicFile.h"
 #include "Rendering/ParameterizationDisplay.h"
 
-#include <vtkNew.h>
 #include <Eigen/Geometry>
+#include <vtkNew.h>
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
@@ -42,7 +42,8 @@ std::array<double, 2> percentileRange(vtkDataArray* values)
   {
     sorted[static_cast<size_t>(i)] = values->GetComponent(i, 0);
   }
-  sorted.erase(std::remove_if(sorted.begin(), sorted.end(), [](double v) { return !(v > 0.0) || !std::isfinite(v); }),
+  sorted.erase(std::remove_if(sorted.begin(), sorted.end(),
+                              [](double v) { return !(v > 0.0) || !std::isfinite(v); }),
                sorted.end());
   if (sorted.empty())
   {
@@ -108,7 +109,8 @@ vtkSmartPointer<vtkActor> surfaceActor(const SurfacePanel& panel, vtkRenderer* r
     mapper->UseLookupTableScalarRangeOn();
     vtkNew<vtkScalarBarActor> bar;
     bar->SetLookupTable(colours);
-    bar->SetTitle(panel.colorBarTitle.empty() ? panel.cellArray.c_str() : panel.colorBarTitle.c_str());
+    bar->SetTitle(panel.colorBarTitle.empty() ? panel.cellArray.c_str()
+                                              : panel.colorBarTitle.c_str());
     bar->SetNumberOfLabels(5);
     bar->SetOrientationToHorizontal();
     bar->SetPosition(0.15, 0.03);
@@ -194,8 +196,8 @@ void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int
     const double top = panel.title.empty() ? 0.03 : 0.09;
     const double bottom = panel.cellArray.empty() || panel.isoLines ? 0.03 : 0.17;
     const double aspect = panelWidth * width / height;
-    const double scale = std::max(halfHeight, halfWidth / aspect) / (1.0 - top - bottom) * 1.03 /
-                         camera.zoom;
+    const double scale =
+        std::max(halfHeight, halfWidth / aspect) / (1.0 - top - bottom) * 1.03 / camera.zoom;
     const Eigen::Vector3d focal = centre - up * scale * (bottom - top);
     const Eigen::Vector3d eye = focal - 3.0 * std::max(depth, 1e-6) * direction;
     vtkCamera* view = renderer->GetActiveCamera();

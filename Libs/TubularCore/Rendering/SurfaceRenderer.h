@@ -1,10 +1,11 @@
 #pragma once
 
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
 #include <array>
 #include <string>
 #include <vector>
-
-class vtkPolyData;
 
 namespace tubular
 {
@@ -12,7 +13,7 @@ namespace tubular
 /// One panel of a rendered figure.
 struct SurfacePanel
 {
-  vtkPolyData* surface = nullptr;
+  vtkSmartPointer<vtkPolyData> surface;
   std::string title;
   /// Show the iso-parametric line texture (the surface needs texture coordinates; see
   /// texturedDisplayCopy()).

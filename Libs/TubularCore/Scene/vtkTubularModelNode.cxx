@@ -1,8 +1,8 @@
 #include "Scene/vtkTubularModelNode.h"
 
-#include <vtkNew.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
+#include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
@@ -22,7 +22,8 @@ void vtkTubularModelNode::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Points: " << (this->PolyData ? this->PolyData->GetNumberOfPoints() : 0) << "\n";
-  os << indent << "Triangles: " << (this->PolyData ? this->PolyData->GetNumberOfPolys() : 0) << "\n";
+  os << indent << "Triangles: " << (this->PolyData ? this->PolyData->GetNumberOfPolys() : 0)
+     << "\n";
 }
 
 void vtkTubularModelNode::SetAndObservePolyData(vtkPolyData* polyData)
@@ -41,12 +42,14 @@ void vtkTubularModelNode::SetAndObservePolyData(vtkPolyData* polyData)
   {
     vtkNew<vtkCallbackCommand> forward;
     forward->SetClientData(this);
-    forward->SetCallback([](vtkObject*, unsigned long, void* client, void*) {
-      static_cast<vtkTubularModelNode*>(client)->Modified();
-    });
+    forward->SetCallback([](vtkObject*, unsigned long, void* client, void*)
+                         { static_cast<vtkTubularModelNode*>(client)->Modified(); });
     this->PolyDataObserver = this->PolyData->AddObserver(vtkCommand::ModifiedEvent, forward);
   }
   this->Modified();
 }
 
-vtkPolyData* vtkTubularModelNode::GetPolyData() const { return this->PolyData; }
+vtkPolyData* vtkTubularModelNode::GetPolyData() const
+{
+  return this->PolyData;
+}

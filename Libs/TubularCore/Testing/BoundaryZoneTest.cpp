@@ -2,24 +2,27 @@
 #include "Core/Errors.h"
 #include "IO/MeshConversion.h"
 #include "Parameterization/CylindricalMap.h"
+#include "Phantoms/TubePhantoms.h"
 #include "Rendering/ParameterizationDisplay.h"
+#include "Rendering/SurfaceRenderer.h"
 #include "Scene/ArrayNames.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularScene.h"
-#include "Phantoms/TubePhantoms.h"
 
 #include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkImageData.h>
+#include <vtkPNGReader.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -45,8 +48,8 @@ const char* kXml = R"(<?xml version="1.0"?>
   </parameters>
 </executable>)";
 
-bool parse(cli::CliModule& module, std::vector<const char*> args, std::string& out, std::string& err,
-           int& code)
+bool parse(cli::CliModule& module, std::vector<const char*> args, std::string& out,
+           std::string& err, int& code)
 {
   args.insert(args.begin(), "example");
   std::ostringstream o, e;
@@ -63,8 +66,9 @@ TEST(CliModule, ParsesFlagsPositionalsAndDefaultsFromTheXml)
   cli::CliModule module(kXml);
   std::string out, err;
   int code = -1;
-  ASSERT_TRUE(parse(module, {"in.vtp", "-s", "2.5", "--verbose", "--seed", "1,2,3", "--seed", "4,5,6"},
-                    out, err, code));
+  ASSERT_TRUE(parse(module,
+                    {"in.vtp", "-s", "2.5", "--verbose", "--seed", "1,2,3", "--seed", "4,5,6"}, out,
+                    err, code));
   EXPECT_EQ(module.text("input"), "in.vtp");
   EXPECT_DOUBLE_EQ(module.number("sigma"), 2.5);
   EXPECT_TRUE(module.boolean("verbose"));
@@ -131,15 +135,18 @@ TEST(Scene, GivesUniqueIdsAndTellsObserversOncePerChange)
   int added = 0, removed = 0;
   vtkNew<vtkCallbackCommand> counter;
   counter->SetClientData(&added);
-  counter->SetCallback([](vtkObject*, unsigned long event, void* client, void*) {
-    if (event == vtkTubularScene::NodeAddedEvent)
-    {
-      ++*static_cast<int*>(client);
-    }
-  });
+  counter->SetCallback(
+      [](vtkObject*, unsigned long event, void* client, void*)
+      {
+        if (event == vtkTubularScene::NodeAddedEvent)
+        {
+          ++*static_cast<int*>(client);
+        }
+      });
   vtkNew<vtkCallbackCommand> remover;
   remover->SetClientData(&removed);
-  remover->SetCallback([](vtkObject*, unsigned long, void* client, void*) { ++*static_cast<int*>(client); });
+  remover->SetCallback([](vtkObject*, unsigned long, void* client, void*)
+                       { ++*static_cast<int*>(client); });
   scene->AddObserver(vtkTubularScene::NodeAddedEvent, counter);
   scene->AddObserver(vtkTubularScene::NodeRemovedEvent, remover);
   vtkNew<vtkTubularModelNode> a, b;
@@ -156,7 +163,8 @@ TEST(Scene, GivesUniqueIdsAndTellsObserversOncePerChange)
   int modified = 0;
   vtkNew<vtkCallbackCommand> modifiedCounter;
   modifiedCounter->SetClientData(&modified);
-  modifiedCounter->SetCallback([](vtkObject*, unsigned long, void* client, void*) { ++*static_cast<int*>(client); });
+  modifiedCounter->SetCallback([](vtkObject*, unsigned long, void* client, void*)
+                               { ++*static_cast<int*>(client); });
   p->AddObserver(vtkCommand::ModifiedEvent, modifiedCounter);
   p->SetParameter("Method", "conformal");
   p->SetParameter("Method", "conformal"); // no change, no event
@@ -210,4 +218,55 @@ TEST(ParameterizationDisplay, TextureHasLinesOfBothColours)
   EXPECT_GT(q[0], q[2]); // a red line at y = 0
   const auto* r = static_cast<unsigned char*>(texture->GetScalarPointer(16, 16, 0));
   EXPECT_GT(r[0] + r[1] + r[2], 600); // background between lines
+}
+
+TEST(SurfaceRenderer, RendersANonBlankFigureWithIsoLines)
+{
+  if (!std::getenv("DISPLAY"))
+  {
+    GTEST_SKIP() << "no X display (run under xvfb-run)";
+  }
+  const TriangleMesh mesh = phantoms::openCylinder(5.0, 20.0, 48, 40);
+  vtkSmartPointer<vtkPolyData> surface = toPolyData(mesh);
+  vtkNew<vtkDoubleArray> uv;
+  uv->SetName(arrays::CylindricalCoordinates);
+  uv->SetNumberOfComponents(2);
+  for (int v = 0; v < mesh.vertexCount(); ++v)
+  {
+    uv->InsertNextTuple2(wrapAngle(std::atan2(mesh.V(v, 1), mesh.V(v, 0))), mesh.V(v, 2) / 5.0);
+  }
+  surface->GetPointData()->AddArray(uv);
+  SurfacePanel panel;
+  panel.surface = texturedDisplayCopy(surface);
+  panel.isoLines = true;
+  panel.title = "cylinder";
+  const std::string path =
+      ::testing::TempDir() + "tubular-render-" + std::to_string(::getpid()) + ".png";
+  renderSurfacePanels({panel}, 400, 300, path);
+  vtkNew<vtkPNGReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkImageData* image = reader->GetOutput();
+  int dims[3];
+  image->GetDimensions(dims);
+  EXPECT_EQ(dims[0], 400);
+  EXPECT_EQ(dims[1], 300);
+  int surfacePixels = 0, bluish = 0, reddish = 0;
+  for (int y = 0; y < dims[1]; ++y)
+  {
+    for (int x = 0; x < dims[0]; ++x)
+    {
+      const auto* p = static_cast<unsigned char*>(image->GetScalarPointer(x, y, 0));
+      if (p[0] < 250 || p[1] < 250 || p[2] < 250)
+      {
+        ++surfacePixels;
+      }
+      bluish += p[2] > p[0] + 40;
+      reddish += p[0] > p[2] + 40;
+    }
+  }
+  EXPECT_GT(surfacePixels, 400 * 300 / 10);
+  EXPECT_GT(bluish, 100);
+  EXPECT_GT(reddish, 100);
+  std::remove(path.c_str());
 }

@@ -1,6 +1,6 @@
+#include "Parameterization/ConformalCylindrical.h"
 #include "Mesh/MeshConnectivity.h"
 #include "Mesh/TubePreparation.h"
-#include "Parameterization/ConformalCylindrical.h"
 #include "Parameterization/Distortion.h"
 #include "Parameterization/TubeParameterization.h"
 #include "Phantoms/TubePhantoms.h"
@@ -176,7 +176,8 @@ TEST(ConformalCylindrical, ReversedAndRenumberedTubeGivesTheSameMap)
   {
     angleA[v] = a.map.uv(v, 0);
     angleB[v] = b.map.uv(newIndex[v], 0);
-    axialDifference = std::max(axialDifference, std::abs(a.map.uv(v, 1) - b.map.uv(newIndex[v], 1)));
+    axialDifference =
+        std::max(axialDifference, std::abs(a.map.uv(v, 1) - b.map.uv(newIndex[v], 1)));
   }
   EXPECT_LT(axialDifference, 1e-9);
   // Same sense of rotation, not mirrored.
@@ -197,7 +198,8 @@ TEST(ConformalCylindrical, FirstEndIsTheInferiorOneAndTheAngleIsThePolarAngle)
   {
     const auto& x = result.tube.mesh.V;
     polar[v] = std::atan2(x(v, 1), x(v, 0));
-    axialError = std::max(axialError, std::abs(result.map.uv(v, 1) / result.map.length - x(v, 2) / 6.0));
+    axialError =
+        std::max(axialError, std::abs(result.map.uv(v, 1) / result.map.length - x(v, 2) / 6.0));
   }
   EXPECT_LT(axialError, 1e-9);
   EXPECT_LT(test::maxAngleDeviation(result.map.uv.col(0), polar), 1e-3);
@@ -211,6 +213,7 @@ TEST(ConformalCylindrical, NamedFirstEndPointOverridesTheRule)
   const TubeParameterization result = conformal(cylinder, options);
   for (int v = 0; v < cylinder.vertexCount(); ++v)
   {
-    EXPECT_NEAR(result.map.uv(v, 1) / result.map.length, 1.0 - result.tube.mesh.V(v, 2) / 6.0, 1e-9);
+    EXPECT_NEAR(result.map.uv(v, 1) / result.map.length, 1.0 - result.tube.mesh.V(v, 2) / 6.0,
+                1e-9);
   }
 }

@@ -1,5 +1,5 @@
-#include "Mesh/MeshGeometry.h"
 #include "Parameterization/Distortion.h"
+#include "Mesh/MeshGeometry.h"
 #include "Phantoms/TubePhantoms.h"
 
 #include <gtest/gtest.h>

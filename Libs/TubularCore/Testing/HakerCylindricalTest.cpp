@@ -40,8 +40,7 @@ TEST(HakerCylindrical, AnnulusLengthConvergesToLogOfRadiusRatio)
     polar[v] = std::atan2(result.tube.mesh.V(v, 1), result.tube.mesh.V(v, 0));
   }
   const Eigen::VectorXd angle = result.map.uv.col(0);
-  EXPECT_LT(std::min(test::maxAngleDeviation(angle, polar),
-                     test::maxAngleDeviation(angle, -polar)),
+  EXPECT_LT(std::min(test::maxAngleDeviation(angle, polar), test::maxAngleDeviation(angle, -polar)),
             0.02);
 }
 

@@ -1,6 +1,6 @@
+#include "IO/MeshIO.h"
 #include "Core/Errors.h"
 #include "IO/MeshConversion.h"
-#include "IO/MeshIO.h"
 #include "Phantoms/TubePhantoms.h"
 
 #include <vtkDoubleArray.h>
@@ -71,15 +71,16 @@ TEST_P(MeshIORoundTrip, KeepsGeometryAndConnectivityInRas)
   EXPECT_EQ(info.space, CoordinateSystem::LPS);
   ASSERT_EQ(back.vertexCount(), mesh.vertexCount());
   ASSERT_EQ(back.faceCount(), mesh.faceCount());
-  // STL and PLY store single precision; STL numbers vertices by first appearance: compare the faces.
-  // corner positions.
+  // STL and PLY store single precision; STL numbers vertices by first appearance: compare the
+  // faces. corner positions.
   const double tolerance = GetParam() == ".stl" || GetParam() == ".ply" ? 1e-5 : 1e-12;
   double worst = 0.0;
   for (int f = 0; f < mesh.faceCount(); ++f)
   {
     for (int k = 0; k < 3; ++k)
     {
-      worst = std::max(worst, (back.V.row(back.F(f, k)) - mesh.V.row(mesh.F(f, k))).cwiseAbs().maxCoeff());
+      worst = std::max(worst,
+                       (back.V.row(back.F(f, k)) - mesh.V.row(mesh.F(f, k))).cwiseAbs().maxCoeff());
     }
   }
   EXPECT_LT(worst, tolerance);

@@ -1,6 +1,6 @@
+#include "Mesh/MeshTopology.h"
 #include "Core/Errors.h"
 #include "Mesh/MeshCleaning.h"
-#include "Mesh/MeshTopology.h"
 #include "Phantoms/DefectPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 

@@ -1,8 +1,8 @@
+#include "Mesh/PathInsertion.h"
 #include "Core/Errors.h"
 #include "Mesh/MeshConnectivity.h"
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
-#include "Mesh/PathInsertion.h"
 #include "Phantoms/TubePhantoms.h"
 
 #include <gtest/gtest.h>

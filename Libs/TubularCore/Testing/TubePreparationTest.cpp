@@ -1,10 +1,10 @@
+#include "Mesh/TubePreparation.h"
 #include "Core/Errors.h"
 #include "Mesh/BoundaryEars.h"
 #include "Mesh/MeshConnectivity.h"
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
 #include "Mesh/SurfaceOpening.h"
-#include "Mesh/TubePreparation.h"
 #include "Phantoms/DefectPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 
@@ -182,7 +182,8 @@ TEST(TubePreparation, MergesCoincidentVerticesAndDropsTheirZeroAreaFaces)
     }
   }
   mesh.F.conservativeResize(mesh.faceCount() + 1, 3);
-  mesh.F.row(mesh.faceCount() - 1) << v, copy, mesh.F(changed, (cornerOf(mesh.F, changed, copy) + 1) % 3);
+  mesh.F.row(mesh.faceCount() - 1) << v, copy,
+      mesh.F(changed, (cornerOf(mesh.F, changed, copy) + 1) % 3);
   EXPECT_GT(analyzeTopology(mesh).degenerateFaceCount, 0);
   const PreparedTube tube = prepareTube(mesh);
   EXPECT_EQ(tube.mergedVertexCount, 1);

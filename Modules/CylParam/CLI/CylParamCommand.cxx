@@ -40,8 +40,10 @@ std::string number(double value)
 std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParameterNode* parameters)
 {
   parameters->SetParameter(vtkCylParamLogic::MethodParameter, cli.text("method").c_str());
-  parameters->SetParameter(vtkCylParamLogic::OpenEndsParameter, cli.boolean("openEnds") ? "true" : "false");
-  parameters->SetParameter(vtkCylParamLogic::OpeningRadiusParameter, cli.text("openingRadius").c_str());
+  parameters->SetParameter(vtkCylParamLogic::OpenEndsParameter,
+                           cli.boolean("openEnds") ? "true" : "false");
+  parameters->SetParameter(vtkCylParamLogic::OpeningRadiusParameter,
+                           cli.text("openingRadius").c_str());
   const auto openingPoints = cli.points("openingPoints");
   if (!openingPoints.empty())
   {
@@ -55,7 +57,8 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
   const auto first = cli.points("firstEndPoint");
   if (!first.empty())
   {
-    parameters->SetParameter(vtkCylParamLogic::FirstEndPointParameter, rasText(first.front()).c_str());
+    parameters->SetParameter(vtkCylParamLogic::FirstEndPointParameter,
+                             rasText(first.front()).c_str());
   }
   const auto vertices = cli.numbers("pinVertices");
   const auto positions = cli.numbers("pinPositions");
@@ -106,29 +109,33 @@ int runCylParamCommand(int argc, const char* const* argv, CylParamOutputStyle st
   ProgressListener listener{style, err, nullptr, ""};
   if (style == CylParamOutputStyle::Slicer)
   {
-    listener.slicer = std::make_unique<tubular::cli::SlicerProgress>(out, "CylParam", "Parameterizing " + cli.text("inputModel"));
+    listener.slicer = std::make_unique<tubular::cli::SlicerProgress>(
+        out, "CylParam", "Parameterizing " + cli.text("inputModel"));
   }
   vtkNew<vtkCallbackCommand> onProgress;
   onProgress->SetClientData(&listener);
-  onProgress->SetCallback([](vtkObject* caller, unsigned long, void* client, void* data) {
-    auto* l = static_cast<ProgressListener*>(client);
-    auto* logic = static_cast<vtkCylParamLogic*>(caller);
-    const double fraction = *static_cast<double*>(data);
-    if (l->slicer)
-    {
-      l->slicer->report(fraction, logic->GetProgressText());
-    }
-    else if (logic->GetProgressText() != l->lastStage)
-    {
-      l->lastStage = logic->GetProgressText();
-      l->err << "[" << std::setw(3) << static_cast<int>(std::round(100.0 * fraction)) << "%] "
-             << l->lastStage << std::endl;
-    }
-  });
+  onProgress->SetCallback(
+      [](vtkObject* caller, unsigned long, void* client, void* data)
+      {
+        auto* l = static_cast<ProgressListener*>(client);
+        auto* logic = static_cast<vtkCylParamLogic*>(caller);
+        const double fraction = *static_cast<double*>(data);
+        if (l->slicer)
+        {
+          l->slicer->report(fraction, logic->GetProgressText());
+        }
+        else if (logic->GetProgressText() != l->lastStage)
+        {
+          l->lastStage = logic->GetProgressText();
+          l->err << "[" << std::setw(3) << static_cast<int>(std::round(100.0 * fraction)) << "%] "
+                 << l->lastStage << std::endl;
+        }
+      });
   logic->AddObserver(vtkCommand::ProgressEvent, onProgress);
 
-  const bool ok = logic->ParameterizeFile(cli.text("inputModel"), parameters, cli.text("outputModel"),
-                                          cli.has("displayModel") ? cli.text("displayModel") : "");
+  const bool ok =
+      logic->ParameterizeFile(cli.text("inputModel"), parameters, cli.text("outputModel"),
+                              cli.has("displayModel") ? cli.text("displayModel") : "");
   if (listener.slicer)
   {
     listener.slicer->finish();
@@ -144,13 +151,14 @@ int runCylParamCommand(int argc, const char* const* argv, CylParamOutputStyle st
   }
   try
   {
-    cli.writeReturnParameters({{"cylinderLength", number(logic->GetCylinderLength())},
-                               {"distortionDirichlet", number(logic->GetDistortionDirichlet())},
-                               {"distortionStretch", number(logic->GetDistortionStretch())},
-                               {"distortionArea", number(logic->GetDistortionArea())},
-                               {"distortionAngle", number(logic->GetDistortionAngle())},
-                               {"flippedTriangles", std::to_string(logic->GetNumberOfFlippedTriangles())},
-                               {"flippedEars", std::to_string(logic->GetNumberOfFlippedEars())}});
+    cli.writeReturnParameters(
+        {{"cylinderLength", number(logic->GetCylinderLength())},
+         {"distortionDirichlet", number(logic->GetDistortionDirichlet())},
+         {"distortionStretch", number(logic->GetDistortionStretch())},
+         {"distortionArea", number(logic->GetDistortionArea())},
+         {"distortionAngle", number(logic->GetDistortionAngle())},
+         {"flippedTriangles", std::to_string(logic->GetNumberOfFlippedTriangles())},
+         {"flippedEars", std::to_string(logic->GetNumberOfFlippedEars())}});
   }
   catch (const std::exception& error)
   {

@@ -10,13 +10,13 @@
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularScene.h"
 
-#include <vtkNew.h>
 #include <vtkCellData.h>
 #include <vtkCommand.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
 #include <vtkIntArray.h>
+#include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -92,30 +92,34 @@ std::vector<tubular::ParameterPin> parsePins(const char* text)
 tubular::TubeParameterizationOptions optionsFrom(vtkTubularParameterNode* parameters)
 {
   tubular::TubeParameterizationOptions options;
-  const auto get = [parameters](const char* name) -> const char* {
-    return parameters ? parameters->GetParameter(name) : nullptr;
-  };
+  const auto get = [parameters](const char* name) -> const char*
+  { return parameters ? parameters->GetParameter(name) : nullptr; };
   const char* method = get(vtkCylParamLogic::MethodParameter);
-  options.method = tubular::methodFromName(method && *method ? method : vtkCylParamLogic::DefaultMethod);
+  options.method =
+      tubular::methodFromName(method && *method ? method : vtkCylParamLogic::DefaultMethod);
   options.preparation.openClosedSurface = parseBoolean(get(vtkCylParamLogic::OpenEndsParameter));
-  const auto radius = parseNumbers(get(vtkCylParamLogic::OpeningRadiusParameter), "OpeningRadius", 1);
+  const auto radius =
+      parseNumbers(get(vtkCylParamLogic::OpeningRadiusParameter), "OpeningRadius", 1);
   if (!radius.empty())
   {
     options.preparation.opening.radius = radius[0];
   }
-  const auto points = parseNumbers(get(vtkCylParamLogic::OpeningPointsParameter), "OpeningPoints", 6);
+  const auto points =
+      parseNumbers(get(vtkCylParamLogic::OpeningPointsParameter), "OpeningPoints", 6);
   if (!points.empty())
   {
     options.preparation.opening.centres = {{Eigen::Vector3d(points[0], points[1], points[2]),
                                             Eigen::Vector3d(points[3], points[4], points[5])}};
   }
-  const auto first = parseNumbers(get(vtkCylParamLogic::FirstEndPointParameter), "FirstEndPoint", 3);
+  const auto first =
+      parseNumbers(get(vtkCylParamLogic::FirstEndPointParameter), "FirstEndPoint", 3);
   if (!first.empty())
   {
     options.preparation.firstEndPoint = Eigen::Vector3d(first[0], first[1], first[2]);
   }
   options.pins = parsePins(get(vtkCylParamLogic::PinsParameter));
-  const auto seam = parseNumbers(get(vtkCylParamLogic::SeamStartVertexParameter), "SeamStartVertex", 1);
+  const auto seam =
+      parseNumbers(get(vtkCylParamLogic::SeamStartVertexParameter), "SeamStartVertex", 1);
   if (!seam.empty())
   {
     options.seamStartVertex = static_cast<int>(seam[0]);
@@ -256,9 +260,10 @@ void vtkCylParamLogic::SetDefaultParameters(vtkTubularParameterNode* parameters)
     return;
   }
   parameters->SetModuleName("CylParam");
-  const std::pair<const char*, const char*> defaults[] = {
-      {MethodParameter, DefaultMethod}, {OpenEndsParameter, "false"}, {OpeningRadiusParameter, "0"},
-      {SeamStartVertexParameter, "-1"}};
+  const std::pair<const char*, const char*> defaults[] = {{MethodParameter, DefaultMethod},
+                                                          {OpenEndsParameter, "false"},
+                                                          {OpeningRadiusParameter, "0"},
+                                                          {SeamStartVertexParameter, "-1"}};
   for (const auto& [name, value] : defaults)
   {
     if (!parameters->HasParameter(name))
@@ -282,7 +287,8 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
   const std::string inputName = input ? input->GetName() : "";
   if (!input || !input->GetPolyData())
   {
-    this->ErrorMessage = "CylParam: no input model" + (inputName.empty() ? "" : " in '" + inputName + "'");
+    this->ErrorMessage =
+        "CylParam: no input model" + (inputName.empty() ? "" : " in '" + inputName + "'");
     return false;
   }
   if (!output)
@@ -293,9 +299,8 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
   try
   {
     tubular::TubeParameterizationOptions options = optionsFrom(parameters);
-    options.progress = [this](double fraction, const std::string& stage) {
-      this->SetProgress(fraction, stage);
-    };
+    options.progress = [this](double fraction, const std::string& stage)
+    { this->SetProgress(fraction, stage); };
     vtkNew<vtkTriangleFilter> triangles;
     triangles->SetInputData(input->GetPolyData());
     triangles->PassLinesOff();

@@ -35,7 +35,8 @@ struct BadInput
 std::vector<BadInput> writeBadInputs()
 {
   std::vector<BadInput> inputs;
-  const auto add = [&](const std::string& name, const TriangleMesh& mesh, const std::string& phrase) {
+  const auto add = [&](const std::string& name, const TriangleMesh& mesh, const std::string& phrase)
+  {
     const std::string path = scratch(name);
     writeSurface(toPolyData(mesh), path);
     inputs.push_back({path, phrase});
@@ -107,8 +108,8 @@ TEST(CylParamCli, SpeaksSlicersProgressProtocolAndReturnsTheLength)
   const double radius = 2.0, length = 10.0;
   const TriangleMesh cylinder = phantoms::openCylinder(radius, length, 40, 40);
   writeSurface(toPolyData(cylinder), input);
-  const auto result = runProcess(CYLPARAM_EXECUTABLE,
-                                 {input, output, "--method", "conformal", "--returnparameterfile", returns});
+  const auto result = runProcess(CYLPARAM_EXECUTABLE, {input, output, "--method", "conformal",
+                                                       "--returnparameterfile", returns});
   ASSERT_EQ(result.exitCode, 0) << result.err;
   const std::string& text = result.out;
   const auto start = text.find("<filter-start>");
@@ -118,7 +119,8 @@ TEST(CylParamCli, SpeaksSlicersProgressProtocolAndReturnsTheLength)
   const std::regex progress("<filter-progress>([0-9.eE+-]+)</filter-progress>");
   double last = 0.0;
   int count = 0;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), progress); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), progress);
+       it != std::sregex_iterator(); ++it)
   {
     const double value = std::stod((*it)[1]);
     EXPECT_GE(value, 0.0);
@@ -176,7 +178,8 @@ TEST(CylParamCli, RefusesABadCommandLine)
   const auto method = runProcess(CYLPARAM_EXECUTABLE, {"a.vtp", "b.vtp", "--method", "best"});
   EXPECT_EQ(method.exitCode, 2);
   EXPECT_NE(method.err.find("conformal, haker"), std::string::npos);
-  const auto pins = runProcess(CYLPARAM_EXECUTABLE, {"a.vtp", "b.vtp", "--pinVertices", "1,2", "--pinPositions", "0.5,1"});
+  const auto pins = runProcess(
+      CYLPARAM_EXECUTABLE, {"a.vtp", "b.vtp", "--pinVertices", "1,2", "--pinPositions", "0.5,1"});
   EXPECT_EQ(pins.exitCode, 2);
   EXPECT_NE(pins.err.find("--pinPositions"), std::string::npos);
 }

@@ -35,8 +35,10 @@ struct Fixture
   {
     input->SetName("phantom");
     input->SetAndObservePolyData(toPolyData(mesh));
-    for (vtkTubularNode* node : {static_cast<vtkTubularNode*>(input.Get()), static_cast<vtkTubularNode*>(output.Get()),
-                                 static_cast<vtkTubularNode*>(display.Get()), static_cast<vtkTubularNode*>(parameters.Get())})
+    for (vtkTubularNode* node :
+         {static_cast<vtkTubularNode*>(input.Get()), static_cast<vtkTubularNode*>(output.Get()),
+          static_cast<vtkTubularNode*>(display.Get()),
+          static_cast<vtkTubularNode*>(parameters.Get())})
     {
       scene->AddNode(node);
     }
@@ -56,7 +58,8 @@ TEST(CylParamLogic, WritesCoordinatesLengthAndDistortionsOnTheOutputNode)
 {
   const double radius = 2.0, length = 12.0;
   Fixture f(phantoms::openCylinder(radius, length, 48, 60));
-  ASSERT_TRUE(f.logic->Parameterize(f.input, f.parameters, f.output, f.display)) << f.logic->GetErrorMessage();
+  ASSERT_TRUE(f.logic->Parameterize(f.input, f.parameters, f.output, f.display))
+      << f.logic->GetErrorMessage();
   vtkPolyData* out = f.output->GetPolyData();
   vtkDataArray* uv = out->GetPointData()->GetArray(arrays::CylindricalCoordinates);
   ASSERT_NE(uv, nullptr);
@@ -74,7 +77,8 @@ TEST(CylParamLogic, WritesCoordinatesLengthAndDistortionsOnTheOutputNode)
   // A circular cylinder maps onto a cylinder of length L / r.
   EXPECT_NEAR(fieldValue(out, arrays::CylinderLength), length / radius, 0.01 * length / radius);
   EXPECT_DOUBLE_EQ(f.logic->GetCylinderLength(), fieldValue(out, arrays::CylinderLength));
-  auto* method = vtkStringArray::SafeDownCast(out->GetFieldData()->GetAbstractArray(arrays::ParameterizationMethod));
+  auto* method = vtkStringArray::SafeDownCast(
+      out->GetFieldData()->GetAbstractArray(arrays::ParameterizationMethod));
   ASSERT_NE(method, nullptr);
   EXPECT_EQ(method->GetValue(0), "conformal");
   EXPECT_EQ(f.logic->GetNumberOfFlippedTriangles(), 0);
@@ -88,9 +92,9 @@ TEST(CylParamLogic, ReportsProgressFromZeroToOneWithoutGoingBack)
   std::vector<double> values;
   vtkNew<vtkCallbackCommand> listener;
   listener->SetClientData(&values);
-  listener->SetCallback([](vtkObject*, unsigned long, void* client, void* data) {
-    static_cast<std::vector<double>*>(client)->push_back(*static_cast<double*>(data));
-  });
+  listener->SetCallback(
+      [](vtkObject*, unsigned long, void* client, void* data)
+      { static_cast<std::vector<double>*>(client)->push_back(*static_cast<double*>(data)); });
   f.logic->AddObserver(vtkCommand::ProgressEvent, listener);
   ASSERT_TRUE(f.logic->Parameterize(f.input, f.parameters, f.output));
   ASSERT_GE(values.size(), 3u);
@@ -108,8 +112,9 @@ TEST(CylParamLogic, RefusesBadInputAndLeavesTheOutputUntouched)
   Fixture f(phantoms::cylinderWithSideHole());
   EXPECT_FALSE(f.logic->Parameterize(f.input, f.parameters, f.output));
   EXPECT_EQ(f.output->GetPolyData(), nullptr);
-  EXPECT_STREQ(f.logic->GetErrorMessage(),
-               "CylParam: input 'phantom': 3 boundary loops (16, 16, 6 edges); a tube has exactly 2");
+  EXPECT_STREQ(
+      f.logic->GetErrorMessage(),
+      "CylParam: input 'phantom': 3 boundary loops (16, 16, 6 edges); a tube has exactly 2");
 
   Fixture closed(phantoms::boneLikeSurface(100.0, 3000));
   EXPECT_FALSE(closed.logic->Parameterize(closed.input, closed.parameters, closed.output));
@@ -120,8 +125,10 @@ TEST(CylParamLogic, RefusesBadInputAndLeavesTheOutputUntouched)
 
   Fixture badMethod(phantoms::openCylinder(1.0, 3.0, 12, 6));
   badMethod.parameters->SetParameter(vtkCylParamLogic::MethodParameter, "magic");
-  EXPECT_FALSE(badMethod.logic->Parameterize(badMethod.input, badMethod.parameters, badMethod.output));
-  EXPECT_NE(std::string(badMethod.logic->GetErrorMessage()).find("unknown parameterization method 'magic'"),
+  EXPECT_FALSE(
+      badMethod.logic->Parameterize(badMethod.input, badMethod.parameters, badMethod.output));
+  EXPECT_NE(std::string(badMethod.logic->GetErrorMessage())
+                .find("unknown parameterization method 'magic'"),
             std::string::npos);
 }
 

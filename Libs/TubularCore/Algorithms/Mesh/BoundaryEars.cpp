@@ -99,7 +99,8 @@ public:
   void add(int v, int f)
   {
     auto it = faces_.find(v);
-    if (it != faces_.end() && std::find(it->second.begin(), it->second.end(), f) == it->second.end())
+    if (it != faces_.end() &&
+        std::find(it->second.begin(), it->second.end(), f) == it->second.end())
     {
       it->second.push_back(f);
     }
@@ -147,7 +148,8 @@ EarFlipResult flipBoundaryEars(TriangleMesh& mesh)
   const std::vector<int> loopId = boundaryLoopIds(mesh, c);
   BoundaryFaceIndex index(mesh, loopId);
 
-  const auto tryFlip = [&](int f) {
+  const auto tryFlip = [&](int f)
+  {
     for (int k = 0; k < 3; ++k)
     {
       // Name the corners so that the edge to flip runs c -> a in f = (a, b, c).
@@ -158,8 +160,7 @@ EarFlipResult flipBoundaryEars(TriangleMesh& mesh)
         continue; // boundary edge
       }
       const int d = mesh.F(g, (cornerOf(mesh.F, g, cc) + 1) % 3);
-      if (d == b || index.hasEdge(b, d) || isEar(loopId, a, b, d) ||
-          isEar(loopId, b, cc, d))
+      if (d == b || index.hasEdge(b, d) || isEar(loopId, a, b, d) || isEar(loopId, b, cc, d))
       {
         continue;
       }

@@ -97,7 +97,8 @@ struct Tracer
       {
         continue;
       }
-      const int k = [&] {
+      const int k = [&]
+      {
         for (int j = 0; j < 3; ++j)
         {
           if (mesh.F(f, j) == v)
@@ -187,7 +188,8 @@ struct Tracer
   // The face the segment from p to q lies in, used to know where the next step comes from.
   int faceOfSegment(const SurfacePoint& p, const SurfacePoint& q) const
   {
-    const auto faces = [&](const SurfacePoint& s) {
+    const auto faces = [&](const SurfacePoint& s)
+    {
       std::vector<int> list;
       if (s.isVertex())
       {

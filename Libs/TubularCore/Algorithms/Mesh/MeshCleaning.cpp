@@ -11,7 +11,8 @@ DerivedMesh mergeDuplicateVertices(const TriangleMesh& mesh)
   const int n = mesh.vertexCount();
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  const auto less = [&](int a, int b) {
+  const auto less = [&](int a, int b)
+  {
     for (int k = 0; k < 3; ++k)
     {
       if (mesh.V(a, k) != mesh.V(b, k))

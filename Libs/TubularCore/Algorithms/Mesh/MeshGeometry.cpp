@@ -19,7 +19,10 @@ Eigen::VectorXd faceAreas(const TriangleMesh& mesh)
   return areas;
 }
 
-double surfaceArea(const TriangleMesh& mesh) { return faceAreas(mesh).sum(); }
+double surfaceArea(const TriangleMesh& mesh)
+{
+  return faceAreas(mesh).sum();
+}
 
 double boundingBoxDiagonal(const TriangleMesh& mesh)
 {
@@ -66,12 +69,11 @@ PrincipalAxes principalAxes(const TriangleMesh& mesh)
     const Eigen::Vector3d c = mesh.V.row(mesh.F(f, 2));
     const Eigen::Vector3d s = a + b + c;
     first += areas[f] * s / 3.0;
-    second += areas[f] / 12.0 * (s * s.transpose() + a * a.transpose() + b * b.transpose() +
-                                 c * c.transpose());
+    second += areas[f] / 12.0 *
+              (s * s.transpose() + a * a.transpose() + b * b.transpose() + c * c.transpose());
   }
   result.centroid = first / total;
-  const Eigen::Matrix3d covariance =
-      second / total - result.centroid * result.centroid.transpose();
+  const Eigen::Matrix3d covariance = second / total - result.centroid * result.centroid.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
   // Eigen sorts ascending; reverse to put the largest spread first.
   for (int k = 0; k < 3; ++k)

@@ -148,9 +148,8 @@ TopologyReport analyzeTopology(const TriangleMesh& mesh, const MeshConnectivity&
       }
       ++r.nonManifoldEdgeCount;
     }
-    else if (c.edgeFaceCount[e] == 2 &&
-             edgeDirectionInFace(mesh, c, e, c.edgeFaces[e][0]) ==
-                 edgeDirectionInFace(mesh, c, e, c.edgeFaces[e][1]))
+    else if (c.edgeFaceCount[e] == 2 && edgeDirectionInFace(mesh, c, e, c.edgeFaces[e][0]) ==
+                                            edgeDirectionInFace(mesh, c, e, c.edgeFaces[e][1]))
     {
       ++r.inconsistentlyOrientedEdgeCount;
     }
@@ -167,7 +166,8 @@ TopologyReport analyzeTopology(const TriangleMesh& mesh, const MeshConnectivity&
     }
     std::vector<int> fan(count);
     std::iota(fan.begin(), fan.end(), 0);
-    const std::function<int(int)> root = [&](int x) { return fan[x] == x ? x : fan[x] = root(fan[x]); };
+    const std::function<int(int)> root = [&](int x)
+    { return fan[x] == x ? x : fan[x] = root(fan[x]); };
     bool nonManifold = false;
     for (int k = c.vertexEdgeOffsets[v]; k < c.vertexEdgeOffsets[v + 1]; ++k)
     {
@@ -392,7 +392,8 @@ std::vector<std::string> tubeProblems(const TopologyReport& r)
   }
   else if (loops != 2)
   {
-    problems.push_back(std::to_string(loops) + (loops == 1 ? " boundary loop (" : " boundary loops (") +
+    problems.push_back(std::to_string(loops) +
+                       (loops == 1 ? " boundary loop (" : " boundary loops (") +
                        joinInts(r.boundaryLoopSizes) + " edges); a tube has exactly 2");
   }
   if (r.genus > 0)

@@ -18,7 +18,10 @@ namespace
 
 using Segment = std::pair<int, int>; // unordered: first < second
 
-Segment makeSegment(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
+Segment makeSegment(int a, int b)
+{
+  return {std::min(a, b), std::max(a, b)};
+}
 
 // Faces that contain the refined-mesh vertex `v` (an input vertex, or a point on an edge).
 std::vector<int> facesOfPoint(const MeshConnectivity& c, int inputVertexCount,
@@ -127,8 +130,8 @@ PathInsertion insertPath(const TriangleMesh& mesh, const MeshConnectivity& c,
     {
       if (c.findEdge(a, b) < 0)
       {
-        throw InvalidInputError("the path jumps between vertices " + std::to_string(a) +
-                                " and " + std::to_string(b) + " that share no edge");
+        throw InvalidInputError("the path jumps between vertices " + std::to_string(a) + " and " +
+                                std::to_string(b) + " that share no edge");
       }
       continue; // runs along an existing edge
     }
@@ -140,7 +143,8 @@ PathInsertion insertPath(const TriangleMesh& mesh, const MeshConnectivity& c,
 
   std::vector<std::array<int, 3>> faces;
   faces.reserve(mesh.faceCount() + 3 * vertexOnEdge.size());
-  const auto emit = [&](int source, int a, int b, int cc) {
+  const auto emit = [&](int source, int a, int b, int cc)
+  {
     faces.push_back({a, b, cc});
     result.sourceFace.push_back(source);
   };
@@ -156,10 +160,11 @@ PathInsertion insertPath(const TriangleMesh& mesh, const MeshConnectivity& c,
       splitCount += split[k] >= 0;
     }
     const std::set<Segment>& required = constraints[f];
-    const auto allowed = [&](const std::vector<Segment>& edges) {
-      return std::all_of(required.begin(), required.end(), [&](const Segment& s) {
-        return std::find(edges.begin(), edges.end(), s) != edges.end();
-      });
+    const auto allowed = [&](const std::vector<Segment>& edges)
+    {
+      return std::all_of(required.begin(), required.end(),
+                         [&](const Segment& s)
+                         { return std::find(edges.begin(), edges.end(), s) != edges.end(); });
     };
     if (splitCount == 0)
     {
@@ -209,9 +214,9 @@ PathInsertion insertPath(const TriangleMesh& mesh, const MeshConnectivity& c,
     }
     else
     {
-      const std::vector<Segment> edges = {
-          makeSegment(split[0], split[1]), makeSegment(split[1], split[2]),
-          makeSegment(split[2], split[0])};
+      const std::vector<Segment> edges = {makeSegment(split[0], split[1]),
+                                          makeSegment(split[1], split[2]),
+                                          makeSegment(split[2], split[0])};
       std::vector<Segment> all = edges;
       for (int k = 0; k < 3; ++k)
       {

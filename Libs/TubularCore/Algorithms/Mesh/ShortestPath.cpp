@@ -46,8 +46,8 @@ EdgeDistanceResult edgeDistances(const TriangleMesh& mesh, const MeshConnectivit
     for (int k = c.vertexEdgeOffsets[v]; k < c.vertexEdgeOffsets[v + 1]; ++k)
     {
       const int w = c.otherVertex(c.vertexEdges[k], v);
-      if (settled[w] || (options.blocked && (*options.blocked)[w] &&
-                         !(options.targets && (*options.targets)[w])))
+      if (settled[w] ||
+          (options.blocked && (*options.blocked)[w] && !(options.targets && (*options.targets)[w])))
       {
         continue;
       }

@@ -41,7 +41,8 @@ int keptFanCount(const MeshConnectivity& c, const std::vector<char>& keep, int v
   }
   std::vector<int> parent(faces.size());
   std::iota(parent.begin(), parent.end(), 0);
-  const auto root = [&](int x) {
+  const auto root = [&](int x)
+  {
     while (parent[x] != x)
     {
       x = parent[x];
@@ -130,9 +131,9 @@ OpenedSurface openClosedSurface(const TriangleMesh& mesh, const OpeningOptions& 
     out << "opening needs one closed genus-0 manifold surface, but this one has "
         << report.componentCount << " components, " << report.boundaryLoopSizes.size()
         << " boundary loops, genus "
-        << (report.genus >= 0 ? std::to_string(report.genus) : std::string("undefined"))
-        << ", " << report.nonManifoldEdgeCount << " non-manifold edges and "
-        << report.degenerateFaceCount << " degenerate triangles";
+        << (report.genus >= 0 ? std::to_string(report.genus) : std::string("undefined")) << ", "
+        << report.nonManifoldEdgeCount << " non-manifold edges and " << report.degenerateFaceCount
+        << " degenerate triangles";
     throw TopologyError(out.str());
   }
   if (options.radius < 0.0 || !std::isfinite(options.radius))
@@ -161,7 +162,8 @@ OpenedSurface openClosedSurface(const TriangleMesh& mesh, const OpeningOptions& 
   else
   {
     const Eigen::VectorXd along = mesh.V * axes.axes.col(0);
-    result.radius = std::max(0.03 * (along.maxCoeff() - along.minCoeff()), 2.0 * meanEdgeLength(mesh));
+    result.radius =
+        std::max(0.03 * (along.maxCoeff() - along.minCoeff()), 2.0 * meanEdgeLength(mesh));
   }
 
   std::vector<char> keep(mesh.faceCount(), 1);

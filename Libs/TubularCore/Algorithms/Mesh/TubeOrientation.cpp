@@ -80,8 +80,7 @@ TubeEnds identifyTubeEnds(const TriangleMesh& mesh, const MeshConnectivity& c,
   auto loops = boundaryLoops(mesh, c);
   if (loops.size() != 2)
   {
-    throw TopologyError(std::to_string(loops.size()) +
-                        " boundary loops; a tube has exactly 2");
+    throw TopologyError(std::to_string(loops.size()) + " boundary loops; a tube has exactly 2");
   }
   const Eigen::Vector3d c0 = loopCentroid(mesh, loops[0]);
   const Eigen::Vector3d c1 = loopCentroid(mesh, loops[1]);
@@ -120,8 +119,7 @@ TubeEnds identifyTubeEnds(const TriangleMesh& mesh, const MeshConnectivity& c,
   return ends;
 }
 
-TubeEnds tubeEndsContaining(const TriangleMesh& mesh, const MeshConnectivity& c,
-                            int firstEndVertex)
+TubeEnds tubeEndsContaining(const TriangleMesh& mesh, const MeshConnectivity& c, int firstEndVertex)
 {
   auto loops = boundaryLoops(mesh, c);
   if (loops.size() != 2)

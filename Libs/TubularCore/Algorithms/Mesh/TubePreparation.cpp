@@ -31,8 +31,7 @@ void checkWellFormed(const TriangleMesh& input)
   {
     if (!input.V.row(v).allFinite())
     {
-      throw InvalidInputError("vertex " + std::to_string(v) +
-                              " has a NaN or infinite coordinate");
+      throw InvalidInputError("vertex " + std::to_string(v) + " has a NaN or infinite coordinate");
     }
   }
   const int n = input.vertexCount();

@@ -93,7 +93,8 @@ DistortionReport measureDistortion(const TriangleMesh& mesh, const CylindricalMa
     const double sum2 = gamma * gamma + Gamma * Gamma;
     report.dirichlet[f] = 0.5 * sum2;
     report.stretch[f] =
-        std::sqrt(2.0) / 4.0 * (std::sqrt(sum2) + std::sqrt(1.0 / (gamma * gamma) + 1.0 / (Gamma * Gamma)));
+        std::sqrt(2.0) / 4.0 *
+        (std::sqrt(sum2) + std::sqrt(1.0 / (gamma * gamma) + 1.0 / (Gamma * Gamma)));
     report.area[f] = 0.5 * (gamma * Gamma + 1.0 / (gamma * Gamma));
     report.angle[f] = 0.5 * (gamma / Gamma + Gamma / gamma);
     report.totalDirichlet += areas[f] * report.dirichlet[f];

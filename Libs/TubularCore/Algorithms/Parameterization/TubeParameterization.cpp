@@ -46,8 +46,7 @@ namespace
 {
 
 // Input vertex id -> prepared-tube vertex id.
-int preparedVertex(const std::unordered_map<int, int>& fromInput, int inputVertex,
-                   const char* what)
+int preparedVertex(const std::unordered_map<int, int>& fromInput, int inputVertex, const char* what)
 {
   const auto found = fromInput.find(inputVertex);
   if (found == fromInput.end())

@@ -18,7 +18,10 @@ namespace
 {
 
 // Signed angular difference in (-pi, pi].
-double angleDifference(double a, double b) { return std::remainder(a - b, kTwoPi); }
+double angleDifference(double a, double b)
+{
+  return std::remainder(a - b, kTwoPi);
+}
 
 // Inward displacement of a sessile polyp at footprint distance d (mm): a low dome.
 double sessileProfile(const Polyp& polyp, double d)
@@ -86,8 +89,8 @@ ColonPhantom colonPhantom(const ColonSpec& spec)
   const SmoothCurve curve(control);
 
   const double circumference = kTwoPi * spec.radius;
-  const int around = std::max(12, static_cast<int>(std::round(
-                                       std::sqrt(spec.vertexCount * circumference / spec.length))));
+  const int around = std::max(
+      12, static_cast<int>(std::round(std::sqrt(spec.vertexCount * circumference / spec.length))));
   const int along = std::max(8, (spec.vertexCount + around - 1) / around);
   const double spacing = circumference / around;
 
@@ -118,7 +121,8 @@ ColonPhantom colonPhantom(const ColonSpec& spec)
 
   const double R = spec.radius;
   const double L = spec.length;
-  const auto wallRadius = [=](double theta, double s) {
+  const auto wallRadius = [=](double theta, double s)
+  {
     // Wider in the proximal colon, a fold every foldSpacing mm, deepest between the taeniae.
     const double widening = 1.0 + 0.25 * std::exp(-std::pow(s / 0.2, 2)) - 0.15 * s;
     const double taeniae = 0.5 + 0.5 * std::cos(3.0 * theta);
@@ -128,15 +132,15 @@ ColonPhantom colonPhantom(const ColonSpec& spec)
     return R * widening * (1.0 - spec.foldDepth * fold * taper);
   };
   // Footprint distance (mm) of the wall point (theta, s) from polyp k.
-  const auto footprint = [&](const Polyp& polyp, double theta, double s) {
-    return std::hypot((s - polyp.position) * L, angleDifference(theta, polyp.angle) * R);
-  };
+  const auto footprint = [&](const Polyp& polyp, double theta, double s)
+  { return std::hypot((s - polyp.position) * L, angleDifference(theta, polyp.angle) * R); };
 
   SweepSpec sweep;
   sweep.around = around;
   sweep.along = along;
   sweep.centre = [&curve](double s) { return curve(s); };
-  sweep.radius = [&](double theta, double s) {
+  sweep.radius = [&](double theta, double s)
+  {
     double inward = 0.0;
     for (const Polyp& polyp : phantom.polyps)
     {
@@ -195,7 +199,8 @@ ColonPhantom colonPhantom(const ColonSpec& spec)
     std::sort(rim.begin(), rim.end());
     rim.erase(std::unique(rim.begin(), rim.end()), rim.end());
     // Order the rim counter-clockwise in the (angle, axial) plane around the polyp.
-    const auto polar = [&](int v) {
+    const auto polar = [&](int v)
+    {
       const double dx = angleDifference(vertexAngle(v), polyp.angle) * R;
       const double dy = (vertexPosition(v) - polyp.position) * L;
       return std::atan2(dy, dx);
@@ -239,7 +244,8 @@ ColonPhantom colonPhantom(const ColonSpec& spec)
 
     // Zip the rim to the base circle: both run counter-clockwise around the polyp.
     const std::vector<int>& circle = rings.front();
-    const auto unwrap = [](double angle, double from) {
+    const auto unwrap = [](double angle, double from)
+    {
       while (angle < from)
       {
         angle += kTwoPi;

@@ -57,7 +57,8 @@ TriangleMesh torus(double major, double minor, int around, int along)
     for (int i = 0; i < around; ++i)
     {
       const int a = j * around + i, b = j * around + (i + 1) % around;
-      const int c = ((j + 1) % along) * around + (i + 1) % around, d = ((j + 1) % along) * around + i;
+      const int c = ((j + 1) % along) * around + (i + 1) % around,
+                d = ((j + 1) % along) * around + i;
       mesh.F.row(f++) << a, d, c;
       mesh.F.row(f++) << a, c, b;
     }
@@ -68,8 +69,7 @@ TriangleMesh torus(double major, double minor, int around, int along)
 TriangleMesh torusWithTwoHoles()
 {
   const int around = 24, along = 48;
-  return withoutOneRing(withoutOneRing(torus(3.0, 1.0, around, along), 0),
-                        (along / 2) * around);
+  return withoutOneRing(withoutOneRing(torus(3.0, 1.0, around, along), 0), (along / 2) * around);
 }
 
 TriangleMesh cylinderWithFin()

@@ -36,7 +36,8 @@ public:
   {
     const double target = std::clamp(s, 0.0, 1.0) * lengths_.back();
     const auto it = std::lower_bound(lengths_.begin(), lengths_.end(), target);
-    const size_t i = std::max<size_t>(1, std::min<size_t>(lengths_.size() - 1, it - lengths_.begin()));
+    const size_t i =
+        std::max<size_t>(1, std::min<size_t>(lengths_.size() - 1, it - lengths_.begin()));
     const double span = lengths_[i] - lengths_[i - 1];
     const double t = span > 0.0 ? (target - lengths_[i - 1]) / span : 0.0;
     const double u0 = static_cast<double>(i - 1) / (table_.size() - 1);

@@ -28,7 +28,8 @@ std::vector<SweepFrame> rotationMinimizingFrames(const SweepSpec& spec, int samp
     frames[j].tangent = (spec.centre(s1) - spec.centre(s0)).normalized();
   }
   const Eigen::Vector3d t0 = frames[0].tangent;
-  Eigen::Vector3d helper = std::abs(t0.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  Eigen::Vector3d helper =
+      std::abs(t0.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   frames[0].normal = (helper - helper.dot(t0) * t0).normalized();
   frames[0].binormal = t0.cross(frames[0].normal);
   for (int j = 0; j + 1 < samples; ++j)
@@ -91,7 +92,8 @@ Eigen::Vector3d sweepPoint(const SweepSpec& spec, const std::vector<SweepFrame>&
                            double theta, double s)
 {
   const SweepFrame f = interpolatedFrame(frames, s);
-  return f.centre + spec.radius(theta, s) * (std::cos(theta) * f.normal + std::sin(theta) * f.binormal);
+  return f.centre +
+         spec.radius(theta, s) * (std::cos(theta) * f.normal + std::sin(theta) * f.binormal);
 }
 
 double sweepAngle(const SweepSpec& spec, int i, int j)
@@ -113,7 +115,8 @@ TriangleMesh sweepTube(const SweepSpec& spec)
   const int poles = spec.closed ? 2 : 0;
   TriangleMesh mesh;
   mesh.V.resize(static_cast<Eigen::Index>(rings) * spec.around + poles, 3);
-  const auto index = [&](int i, int j) { return (j - firstRing) * spec.around + (i % spec.around); };
+  const auto index = [&](int i, int j)
+  { return (j - firstRing) * spec.around + (i % spec.around); };
   for (int j = firstRing; j <= lastRing; ++j)
   {
     const double s = static_cast<double>(j) / (spec.along - 1);

@@ -78,7 +78,8 @@ TriangleMesh coneFrustum(double r0, double r1, double length, int around, int al
 TriangleMesh swollenTube(double r0, double rMax, double length, int around, int along)
 {
   SweepSpec spec = straightSweep(length, around, along, true);
-  spec.radius = [r0, rMax](double, double s) {
+  spec.radius = [r0, rMax](double, double s)
+  {
     const double bump = std::sin(M_PI * s);
     return r0 + (rMax - r0) * bump * bump;
   };
@@ -92,17 +93,21 @@ TriangleMesh curvedVessel(double radius, double length, int around, int along)
   spec.along = along;
   const double bend = 2.0 * M_PI / 3.0;
   const double arcRadius = length / bend;
-  spec.centre = [arcRadius, bend, length](double s) {
+  spec.centre = [arcRadius, bend, length](double s)
+  {
     const double a = bend * s;
     // An arc in the x-z plane that also climbs in y: a gentle helix.
     return Eigen::Vector3d(arcRadius * (1.0 - std::cos(a)), 0.15 * length * s * s,
                            arcRadius * std::sin(a));
   };
-  spec.radius = [radius](double theta, double s) {
-    const double profile = radius * (1.0 - 0.3 * s + 0.15 * std::exp(-std::pow((s - 0.45) / 0.12, 2)));
+  spec.radius = [radius](double theta, double s)
+  {
+    const double profile =
+        radius * (1.0 - 0.3 * s + 0.15 * std::exp(-std::pow((s - 0.45) / 0.12, 2)));
     const double turn = theta - M_PI * s; // the ellipse turns by half a turn along the vessel
-    const double a = 1.3, b = 1.0 / 1.3;   // semi-axes ratio 1.3 * 1.3 around a unit mean
-    const double ellipse = 1.0 / std::sqrt(std::pow(std::cos(turn) / a, 2) + std::pow(std::sin(turn) / b, 2));
+    const double a = 1.3, b = 1.0 / 1.3;  // semi-axes ratio 1.3 * 1.3 around a unit mean
+    const double ellipse =
+        1.0 / std::sqrt(std::pow(std::cos(turn) / a, 2) + std::pow(std::sin(turn) / b, 2));
     return profile * ellipse;
   };
   return sweepTube(spec);
@@ -112,22 +117,26 @@ TriangleMesh boneLikeSurface(double length, int vertexCount)
 {
   const double radius = 0.07 * length;
   const double circumference = kTwoPi * radius;
-  const int around = std::max(12, static_cast<int>(std::round(std::sqrt(vertexCount * circumference / length))));
+  const int around =
+      std::max(12, static_cast<int>(std::round(std::sqrt(vertexCount * circumference / length))));
   const int along = std::max(8, vertexCount / around + 2);
-  const std::vector<Eigen::Vector3d> control = {
-      {0, 0, -0.5 * length}, {0.08 * length, 0.02 * length, -0.2 * length},
-      {-0.02 * length, 0.0, 0.1 * length}, {-0.1 * length, -0.05 * length, 0.5 * length}};
+  const std::vector<Eigen::Vector3d> control = {{0, 0, -0.5 * length},
+                                                {0.08 * length, 0.02 * length, -0.2 * length},
+                                                {-0.02 * length, 0.0, 0.1 * length},
+                                                {-0.1 * length, -0.05 * length, 0.5 * length}};
   const SmoothCurve curve(control);
   SweepSpec spec;
   spec.around = around;
   spec.along = along;
   spec.closed = true;
   spec.centre = [curve](double s) { return curve(s); };
-  spec.radius = [radius](double theta, double s) {
+  spec.radius = [radius](double theta, double s)
+  {
     const double ends = 1.0 + 0.7 * std::exp(-std::pow((s - 0.1) / 0.09, 2)) +
                         0.5 * std::exp(-std::pow((s - 0.9) / 0.09, 2));
     const double cap = std::sqrt(std::max(0.0, std::sin(M_PI * s)));
-    const double flattening = 1.0 / std::sqrt(std::pow(std::cos(theta) / 1.25, 2) + std::pow(std::sin(theta) * 1.25, 2));
+    const double flattening =
+        1.0 / std::sqrt(std::pow(std::cos(theta) / 1.25, 2) + std::pow(std::sin(theta) * 1.25, 2));
     return radius * ends * cap * flattening;
   };
   return sweepTube(spec);

@@ -1,0 +1,47 @@
+"""The demo runs on built-in data and writes what the README promises."""
+
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+TUBULAR = os.environ["TUBULAR_COMMAND"]
+
+
+class Demo(unittest.TestCase):
+    def test_demo_writes_models_figures_and_summary(self):
+        if not os.environ.get("DISPLAY"):
+            raise unittest.SkipTest("no X display (run under xvfb-run)")
+        import numpy
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
+
+        with tempfile.TemporaryDirectory() as folder:
+            result = subprocess.run([TUBULAR, "demo", folder], capture_output=True, text=True)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            self.assertIn("flipped", result.stdout)
+            with open(os.path.join(folder, "summary.txt")) as handle:
+                rows = list(csv.DictReader(handle))
+            self.assertEqual({(r["shape"], r["method"]) for r in rows},
+                             {("vessel", "conformal"), ("colon", "conformal"), ("colon", "haker")})
+            for row in rows:
+                self.assertEqual(row["flipped"], "0")
+                self.assertLess(float(row["angle"]), 1.01)
+            for stem in ("vessel-conformal", "colon-conformal", "colon-haker"):
+                for suffix in (".vtp", "-display.vtp", ".png"):
+                    self.assertTrue(os.path.exists(os.path.join(folder, stem + suffix)), stem + suffix)
+                reader = vtk.vtkPNGReader()
+                reader.SetFileName(os.path.join(folder, stem + ".png"))
+                reader.Update()
+                pixels = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())
+                drawn = numpy.count_nonzero(pixels[:, :3].min(axis=1) < 250)
+                self.assertGreater(drawn, 0.05 * len(pixels), stem)
+            with open(os.path.join(folder, "index.html")) as handle:
+                page = handle.read()
+            self.assertIn("colon-conformal.png", page)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
