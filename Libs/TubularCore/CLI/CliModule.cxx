@@ -220,6 +220,21 @@ CliModule::CliModule(std::string xml) : xml_(std::move(xml))
   }
 }
 
+std::vector<const CliParameter*> CliModule::indexedParameters() const
+{
+  std::vector<const CliParameter*> indexed;
+  for (const auto& p : parameters_)
+  {
+    if (p.index >= 0)
+    {
+      indexed.push_back(&p);
+    }
+  }
+  std::sort(indexed.begin(), indexed.end(),
+            [](const CliParameter* a, const CliParameter* b) { return a->index < b->index; });
+  return indexed;
+}
+
 const CliParameter& CliModule::parameter(const std::string& name) const
 {
   for (const auto& p : parameters_)
@@ -316,16 +331,7 @@ bool CliModule::parse(int argc, const char* const* argv, std::ostream& out, std:
     }
     positional.push_back(argument);
   }
-  std::vector<const CliParameter*> indexed;
-  for (const auto& p : parameters_)
-  {
-    if (p.index >= 0)
-    {
-      indexed.push_back(&p);
-    }
-  }
-  std::sort(indexed.begin(), indexed.end(),
-            [](const CliParameter* a, const CliParameter* b) { return a->index < b->index; });
+  const std::vector<const CliParameter*> indexed = indexedParameters();
   if (positional.size() > indexed.size())
   {
     return fail("too many arguments ('" + positional[indexed.size()] + "')");
@@ -437,16 +443,7 @@ std::string CliModule::usage(const std::string& program) const
     out << description_ << "\n";
   }
   out << "\nUsage: " << program << " [options]";
-  std::vector<const CliParameter*> indexed;
-  for (const auto& p : parameters_)
-  {
-    if (p.index >= 0)
-    {
-      indexed.push_back(&p);
-    }
-  }
-  std::sort(indexed.begin(), indexed.end(),
-            [](const CliParameter* a, const CliParameter* b) { return a->index < b->index; });
+  const std::vector<const CliParameter*> indexed = indexedParameters();
   for (const auto* p : indexed)
   {
     out << " <" << p->name << ">";

@@ -73,6 +73,9 @@ public:
   void writeReturnParameters(const std::vector<std::pair<std::string, std::string>>& values) const;
 
 private:
+  /// The positional parameters in index order.
+  std::vector<const CliParameter*> indexedParameters() const;
+
   std::string xml_;
   std::string title_;
   std::string version_;

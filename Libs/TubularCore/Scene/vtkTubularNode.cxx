@@ -6,11 +6,11 @@ void vtkTubularNode::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "ID: " << this->ID << "\n" << indent << "Name: " << this->Name << "\n";
-  for (const auto& [name, value] : this->Attributes)
+  for (const auto& [name, value] : this->Attributes.entries())
   {
     os << indent << "Attribute " << name << ": " << value << "\n";
   }
-  for (const auto& [role, id] : this->References)
+  for (const auto& [role, id] : this->References.entries())
   {
     os << indent << "Reference " << role << ": " << id << "\n";
   }
@@ -28,78 +28,38 @@ void vtkTubularNode::SetName(const char* name)
 
 void vtkTubularNode::SetAttribute(const char* name, const char* value)
 {
-  if (!name)
+  if (this->Attributes.set(name, value))
   {
-    return;
-  }
-  if (!value)
-  {
-    if (this->Attributes.erase(name))
-    {
-      this->Modified();
-    }
-    return;
-  }
-  auto found = this->Attributes.find(name);
-  if (found == this->Attributes.end() || found->second != value)
-  {
-    this->Attributes[name] = value;
     this->Modified();
   }
 }
 
 const char* vtkTubularNode::GetAttribute(const char* name) const
 {
-  const auto found = name ? this->Attributes.find(name) : this->Attributes.end();
-  return found == this->Attributes.end() ? nullptr : found->second.c_str();
+  return this->Attributes.get(name);
 }
 
 std::vector<std::string> vtkTubularNode::GetAttributeNames() const
 {
-  std::vector<std::string> names;
-  for (const auto& entry : this->Attributes)
-  {
-    names.push_back(entry.first);
-  }
-  return names;
+  return this->Attributes.keys();
 }
 
 void vtkTubularNode::SetNodeReferenceID(const char* role, const char* id)
 {
-  if (!role)
+  if (this->References.set(role, id && *id ? id : nullptr))
   {
-    return;
-  }
-  if (!id || !*id)
-  {
-    if (this->References.erase(role))
-    {
-      this->Modified();
-    }
-    return;
-  }
-  auto found = this->References.find(role);
-  if (found == this->References.end() || found->second != id)
-  {
-    this->References[role] = id;
     this->Modified();
   }
 }
 
 const char* vtkTubularNode::GetNodeReferenceID(const char* role) const
 {
-  const auto found = role ? this->References.find(role) : this->References.end();
-  return found == this->References.end() ? nullptr : found->second.c_str();
+  return this->References.get(role);
 }
 
 std::vector<std::string> vtkTubularNode::GetNodeReferenceRoles() const
 {
-  std::vector<std::string> roles;
-  for (const auto& entry : this->References)
-  {
-    roles.push_back(entry.first);
-  }
-  return roles;
+  return this->References.keys();
 }
 
 vtkTubularNode* vtkTubularNode::GetNodeReference(const char* role) const

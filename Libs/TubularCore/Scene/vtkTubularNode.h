@@ -1,8 +1,9 @@
 #pragma once
 
+#include "Scene/StringMap.h"
+
 #include <vtkObject.h>
 
-#include <map>
 #include <string>
 #include <vector>
 
@@ -49,8 +50,8 @@ private:
   vtkTubularScene* Scene = nullptr; // not owned: the scene owns its nodes
   std::string ID;
   std::string Name;
-  std::map<std::string, std::string> Attributes;
-  std::map<std::string, std::string> References;
+  tubular::detail::StringMap Attributes;
+  tubular::detail::StringMap References;
 
   vtkTubularNode(const vtkTubularNode&) = delete;
   void operator=(const vtkTubularNode&) = delete;

@@ -1,8 +1,8 @@
 #pragma once
 
+#include "Scene/StringMap.h"
 #include "Scene/vtkTubularNode.h"
 
-#include <map>
 #include <string>
 #include <vector>
 
@@ -31,7 +31,7 @@ protected:
   ~vtkTubularParameterNode() override = default;
 
 private:
-  std::map<std::string, std::string> Parameters;
+  tubular::detail::StringMap Parameters;
 
   vtkTubularParameterNode(const vtkTubularParameterNode&) = delete;
   void operator=(const vtkTubularParameterNode&) = delete;

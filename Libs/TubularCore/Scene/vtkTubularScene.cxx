@@ -79,29 +79,23 @@ vtkTubularNode* vtkTubularScene::GetNthNode(int n) const
 
 vtkTubularNode* vtkTubularScene::GetNodeByID(const char* id) const
 {
-  if (!id)
-  {
-    return nullptr;
-  }
-  for (const auto& node : this->Nodes)
-  {
-    if (node->GetID() == std::string(id))
-    {
-      return node;
-    }
-  }
-  return nullptr;
+  return id ? this->FindNode([id](vtkTubularNode* node)
+                             { return std::string(node->GetID()) == id; })
+            : nullptr;
 }
 
 vtkTubularNode* vtkTubularScene::GetFirstNodeByName(const char* name) const
 {
-  if (!name)
-  {
-    return nullptr;
-  }
+  return name ? this->FindNode([name](vtkTubularNode* node)
+                               { return std::string(node->GetName()) == name; })
+              : nullptr;
+}
+
+vtkTubularNode* vtkTubularScene::FindNode(const std::function<bool(vtkTubularNode*)>& matches) const
+{
   for (const auto& node : this->Nodes)
   {
-    if (node->GetName() == std::string(name))
+    if (matches(node))
     {
       return node;
     }

@@ -6,6 +6,7 @@
 #include <vtkObject.h>
 #include <vtkSmartPointer.h>
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -42,6 +43,8 @@ protected:
   ~vtkTubularScene() override;
 
 private:
+  vtkTubularNode* FindNode(const std::function<bool(vtkTubularNode*)>& matches) const;
+
   std::vector<vtkSmartPointer<vtkTubularNode>> Nodes;
   std::map<std::string, int> NextIndex;
 
