@@ -44,6 +44,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SuiteSparse REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMisc
   FiltersCore FiltersGeneral FiltersSources FiltersModeling

@@ -4,7 +4,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/build.sh"
 status=0
-for benchmark in ConformalBenchmark; do
+for benchmark in ConformalBenchmark StretchBenchmark; do
   echo "== $benchmark"
   "$root/build/bin/$benchmark" || status=1
 done

@@ -97,7 +97,7 @@ DemoRow runCase(vtkTubularScene* scene, const DemoCase& demo, const std::string&
   area.cellArray = tubular::arrays::DistortionArea;
   area.colorBarTitle = "area distortion";
   area.logScale = true;
-  area.range = {1.0, 10.0};
+  area.range = {1.0, 4.0};
   area.title = "area distortion (1 = none)";
   tubular::SurfacePanel angle;
   angle.surface = output->GetPolyData();
@@ -193,7 +193,10 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
     std::vector<std::string> figures;
     out << "\n  shape   method    vertices         h Dirichlet   stretch      area     angle "
            "flipped  seconds\n";
+    rows.push_back(runCase(scene, cases[0], "stretch", folder, out, figures));
     rows.push_back(runCase(scene, cases[0], "conformal", folder, out, figures));
+    // The colon: the stretch map keeps areas; the conformal maps shrink the polyps.
+    rows.push_back(runCase(scene, cases[1], "stretch", folder, out, figures));
     rows.push_back(runCase(scene, cases[1], "conformal", folder, out, figures));
     rows.push_back(runCase(scene, cases[1], "haker", folder, out, figures));
     writeSummary(rows, figures, folder);

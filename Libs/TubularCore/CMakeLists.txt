@@ -22,7 +22,9 @@ set(TUBULAR_ALGORITHM_SOURCES
   Algorithms/Parameterization/CylindricalMap.cpp
   Algorithms/Parameterization/Distortion.cpp
   Algorithms/Parameterization/HakerCylindrical.cpp
+  Algorithms/Parameterization/ProgressiveMesh.cpp
   Algorithms/Parameterization/SeamPath.cpp
+  Algorithms/Parameterization/StretchCylindrical.cpp
   Algorithms/Parameterization/TubeParameterization.cpp
   Algorithms/Phantoms/ColonPhantom.cpp
   Algorithms/Phantoms/DefectPhantoms.cpp
@@ -32,7 +34,8 @@ set(TUBULAR_ALGORITHM_SOURCES
 
 add_library(TubularAlgorithms OBJECT ${TUBULAR_ALGORITHM_SOURCES})
 target_include_directories(TubularAlgorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms)
-target_link_libraries(TubularAlgorithms PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD)
+target_link_libraries(TubularAlgorithms PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
+  OpenMeshCore Boost::headers)
 target_compile_options(TubularAlgorithms PRIVATE -Wall -Wextra)
 
 set(TUBULAR_BOUNDARY_SOURCES
@@ -53,7 +56,7 @@ add_library(TubularCore SHARED $<TARGET_OBJECTS:TubularAlgorithms> ${TUBULAR_BOU
 target_include_directories(TubularCore PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms
   ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(TubularCore PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
+target_link_libraries(TubularCore PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD OpenMeshCore Boost::headers
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
   VTK::IOLegacy VTK::IOXML VTK::IOXMLParser VTK::IOPLY VTK::IOImage
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::RenderingAnnotation

@@ -1,3 +1,6 @@
 # Benchmarks: separate executables, not part of the test run. scripts/benchmark.sh runs them.
 add_executable(ConformalBenchmark ConformalBenchmark.cpp)
 target_link_libraries(ConformalBenchmark PRIVATE TubularCore)
+
+add_executable(StretchBenchmark StretchBenchmark.cpp)
+target_link_libraries(StretchBenchmark PRIVATE TubularCore)

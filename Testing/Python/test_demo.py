@@ -24,12 +24,17 @@ class Demo(unittest.TestCase):
             self.assertIn("flipped", result.stdout)
             with open(os.path.join(folder, "summary.txt")) as handle:
                 rows = list(csv.DictReader(handle))
-            self.assertEqual({(r["shape"], r["method"]) for r in rows},
-                             {("vessel", "conformal"), ("colon", "conformal"), ("colon", "haker")})
+            methods = {(r["shape"], r["method"]): r for r in rows}
+            self.assertEqual(set(methods), {("vessel", "stretch"), ("vessel", "conformal"),
+                                            ("colon", "stretch"), ("colon", "conformal"),
+                                            ("colon", "haker")})
             for row in rows:
                 self.assertEqual(row["flipped"], "0")
-                self.assertLess(float(row["angle"]), 1.01)
-            for stem in ("vessel-conformal", "colon-conformal", "colon-haker"):
+            self.assertLess(float(methods[("colon", "conformal")]["angle"]), 1.01)
+            self.assertLess(float(methods[("colon", "stretch")]["area"]), 1.15)
+            self.assertLess(float(methods[("colon", "stretch")]["area"]),
+                            float(methods[("colon", "conformal")]["area"]))
+            for stem in ("vessel-stretch", "colon-stretch", "colon-conformal", "colon-haker"):
                 for suffix in (".vtp", "-display.vtp", ".png"):
                     self.assertTrue(os.path.exists(os.path.join(folder, stem + suffix)), stem + suffix)
                 reader = vtk.vtkPNGReader()

@@ -42,13 +42,20 @@ TEST(RealData, VeinIsMappedWithoutFlipsAfterFlippingItsTwoEars)
   const TriangleMesh vein = toTriangleMesh(readSurface(path));
   EXPECT_EQ(vein.vertexCount(), 330);
   EXPECT_EQ(vein.faceCount(), 600);
-  const TubeParameterization result = parameterizeTube(vein);
+  TubeParameterizationOptions conformal;
+  conformal.method = ParameterizationMethod::Conformal;
+  const TubeParameterization result = parameterizeTube(vein, conformal);
   EXPECT_EQ(result.tube.flippedEarCount, 2);
   EXPECT_TRUE(result.distortion.flippedFaces.empty());
   EXPECT_NEAR(result.distortion.totalAngle, 1.0003, 0.0005);
   TubeParameterizationOptions haker;
   haker.method = ParameterizationMethod::Haker;
   EXPECT_TRUE(parameterizeTube(vein, haker).distortion.flippedFaces.empty());
+  TubeParameterizationOptions stretch;
+  stretch.method = ParameterizationMethod::Stretch;
+  const TubeParameterization balanced = parameterizeTube(vein, stretch);
+  EXPECT_TRUE(balanced.distortion.flippedFaces.empty());
+  EXPECT_LE(balanced.distortion.totalStretch, result.distortion.totalStretch);
 }
 
 TEST(RealData, ArteryWithThreeEndsIsRefusedNamingItsBoundaries)
@@ -89,11 +96,16 @@ TEST(RealData, FemurOpenedAtItsEndsIsAGenusZeroTubeMappedWithoutFlips)
     EXPECT_TRUE(closed.isClosed());
     EXPECT_EQ(closed.genus, 0);
     TubeParameterizationOptions options;
+    options.method = ParameterizationMethod::Conformal;
     options.preparation.openClosedSurface = true;
     const TubeParameterization result = parameterizeTube(femur, options);
     EXPECT_EQ(result.tube.topology.boundaryLoopSizes.size(), 2u) << name;
     EXPECT_EQ(result.tube.topology.genus, 0) << name;
     EXPECT_TRUE(result.distortion.flippedFaces.empty()) << name;
     EXPECT_TRUE(result.distortion.degenerateFaces.empty()) << name;
+    options.method = ParameterizationMethod::Stretch;
+    const TubeParameterization stretch = parameterizeTube(femur, options);
+    EXPECT_TRUE(stretch.distortion.flippedFaces.empty()) << name;
+    EXPECT_LT(stretch.distortion.totalStretch, result.distortion.totalStretch) << name;
   }
 }

@@ -7,6 +7,7 @@ tubular_add_gtest(NAME TubularAlgorithmsTests
     DistortionTest.cpp
     PathInsertionTest.cpp
     PhantomsTest.cpp
+    StretchCylindricalTest.cpp
   LIBRARIES TubularCore)
 
 tubular_add_gtest(NAME TubularBoundaryTests

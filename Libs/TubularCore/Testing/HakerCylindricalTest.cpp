@@ -49,6 +49,7 @@ TEST(HakerCylindrical, AgreesWithTheConformalMethodOnACurvedVessel)
   const TriangleMesh vessel = phantoms::curvedVessel(3.0, 40.0, 48, 160);
   const TubeParameterization reference = haker(vessel);
   TubeParameterizationOptions options;
+  options.method = ParameterizationMethod::Conformal;
   const TubeParameterization conformal = parameterizeTube(vessel, options);
   EXPECT_TRUE(reference.distortion.flippedFaces.empty());
   EXPECT_NEAR(reference.map.length / conformal.map.length, 1.0, 0.02);

@@ -41,8 +41,9 @@
       <longflag>method</longflag>
       <flag>m</flag>
       <label>Method</label>
-      <description>conformal: angle-preserving map in one linear solve; haker: the reference method of Haker et al.</description>
-      <default>conformal</default>
+      <description>stretch: balances angle and area distortion (progressive stretch minimization); conformal: angle-preserving map in one linear solve; haker: the reference conformal method of Haker et al.</description>
+      <default>stretch</default>
+      <element>stretch</element>
       <element>conformal</element>
       <element>haker</element>
     </string-enumeration>

@@ -26,7 +26,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Names of the settings on the parameter node (values are strings).
-  static constexpr const char* MethodParameter = "Method";               // conformal | haker
+  static constexpr const char* MethodParameter = "Method"; // stretch | conformal | haker
   static constexpr const char* OpenEndsParameter = "OpenEnds";           // true | false
   static constexpr const char* OpeningRadiusParameter = "OpeningRadius"; // mm, 0 = automatic
   static constexpr const char* OpeningPointsParameter = "OpeningPoints"; // 6 numbers, RAS
@@ -35,7 +35,7 @@ public:
   static constexpr const char* SeamStartVertexParameter = "SeamStartVertex"; // input id, -1
 
   /// The method used when the parameter node does not name one.
-  static constexpr const char* DefaultMethod = "conformal";
+  static constexpr const char* DefaultMethod = "stretch";
 
   /// Fills `parameters` with the default settings (keeps values already set).
   void SetDefaultParameters(vtkTubularParameterNode* parameters);

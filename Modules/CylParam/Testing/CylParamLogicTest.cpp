@@ -80,7 +80,7 @@ TEST(CylParamLogic, WritesCoordinatesLengthAndDistortionsOnTheOutputNode)
   auto* method = vtkStringArray::SafeDownCast(
       out->GetFieldData()->GetAbstractArray(arrays::ParameterizationMethod));
   ASSERT_NE(method, nullptr);
-  EXPECT_EQ(method->GetValue(0), "conformal");
+  EXPECT_EQ(method->GetValue(0), "stretch"); // the default method
   EXPECT_EQ(f.logic->GetNumberOfFlippedTriangles(), 0);
   EXPECT_STREQ(f.output->GetNodeReferenceID("CylParam.Input"), f.input->GetID());
   EXPECT_NE(f.display->GetPolyData()->GetPointData()->GetTCoords(), nullptr);
@@ -135,6 +135,7 @@ TEST(CylParamLogic, RefusesBadInputAndLeavesTheOutputUntouched)
 TEST(CylParamLogic, PinsFromTheParameterNodeLandWhereAsked)
 {
   Fixture f(phantoms::curvedVessel(3.0, 30.0, 32, 80));
+  f.parameters->SetParameter(vtkCylParamLogic::MethodParameter, "conformal");
   f.parameters->SetParameter(vtkCylParamLogic::PinsParameter, "1000,1.5,4.0;1500,4.0,6.5");
   ASSERT_TRUE(f.logic->Parameterize(f.input, f.parameters, f.output)) << f.logic->GetErrorMessage();
   vtkPolyData* out = f.output->GetPolyData();
@@ -152,6 +153,15 @@ TEST(CylParamLogic, PinsFromTheParameterNodeLandWhereAsked)
     }
   }
   EXPECT_EQ(found, 2);
+}
+
+TEST(CylParamLogic, PinsNeedTheConformalMethod)
+{
+  Fixture f(phantoms::curvedVessel(3.0, 30.0, 32, 80));
+  f.parameters->SetParameter(vtkCylParamLogic::PinsParameter, "1000,1.5,4.0");
+  EXPECT_FALSE(f.logic->Parameterize(f.input, f.parameters, f.output));
+  EXPECT_NE(std::string(f.logic->GetErrorMessage()).find("conformal method only"),
+            std::string::npos);
 }
 
 TEST(CylParamLogic, HakerMethodIsOffered)

@@ -16,18 +16,22 @@ std::string methodName(ParameterizationMethod method)
     return "conformal";
   case ParameterizationMethod::Haker:
     return "haker";
+  case ParameterizationMethod::Stretch:
+    return "stretch";
   }
   return "unknown";
 }
 
 std::vector<std::string> methodNames()
 {
-  return {methodName(ParameterizationMethod::Conformal), methodName(ParameterizationMethod::Haker)};
+  return {methodName(ParameterizationMethod::Conformal), methodName(ParameterizationMethod::Haker),
+          methodName(ParameterizationMethod::Stretch)};
 }
 
 ParameterizationMethod methodFromName(const std::string& name)
 {
-  for (auto method : {ParameterizationMethod::Conformal, ParameterizationMethod::Haker})
+  for (auto method : {ParameterizationMethod::Conformal, ParameterizationMethod::Haker,
+                      ParameterizationMethod::Stretch})
   {
     if (methodName(method) == name)
     {
@@ -102,6 +106,14 @@ TubeParameterization parameterizeTube(const TriangleMesh& input,
     HakerOptions haker;
     haker.progress = methodProgress;
     result.map = hakerCylindricalMap(result.tube.mesh, result.tube.ends, haker);
+    break;
+  }
+  case ParameterizationMethod::Stretch:
+  {
+    StretchOptions stretch = options.stretch;
+    stretch.progress = methodProgress;
+    result.map = stretchCylindricalMap(result.tube.mesh, result.tube.ends, stretch,
+                                       &result.stretchStatistics);
     break;
   }
   }

@@ -6,6 +6,7 @@
 #include "Parameterization/ConformalCylindrical.h"
 #include "Parameterization/CylindricalMap.h"
 #include "Parameterization/Distortion.h"
+#include "Parameterization/StretchCylindrical.h"
 
 #include <string>
 #include <vector>
@@ -17,9 +18,10 @@ enum class ParameterizationMethod
 {
   Conformal, // §2.4, well-posed form
   Haker,     // reference method of §2.6
+  Stretch,   // §2.5, progressive stretch minimization
 };
 
-/// "conformal", "haker".
+/// "conformal", "haker", "stretch".
 std::string methodName(ParameterizationMethod method);
 /// Inverse of methodName(); throws InvalidInputError listing the valid names.
 ParameterizationMethod methodFromName(const std::string& name);
@@ -28,12 +30,14 @@ std::vector<std::string> methodNames();
 
 struct TubeParameterizationOptions
 {
-  ParameterizationMethod method = ParameterizationMethod::Conformal;
+  ParameterizationMethod method = ParameterizationMethod::Stretch;
   TubePreparationOptions preparation;
   /// Landmarks (conformal method only); vertex ids refer to the input mesh.
   std::vector<ParameterPin> pins;
   /// First seam vertex as an input vertex id (conformal method only; -1: automatic).
   int seamStartVertex = -1;
+  /// Settings of the stretch method (its progress callback is ignored; use `progress`).
+  StretchOptions stretch;
   ProgressCallback progress;
 };
 
@@ -42,6 +46,8 @@ struct TubeParameterization
   PreparedTube tube;
   CylindricalMap map;
   DistortionReport distortion;
+  /// Stage times and counts of the stretch method (zero for the others).
+  StretchStatistics stretchStatistics;
 };
 
 /// Prepares the tube (see prepareTube), maps it with the chosen method and measures the
