@@ -150,6 +150,11 @@ public:
     {
       optimizeLevel();
     }
+    if (options_.globalIterations > 0)
+    {
+      polishGlobally(options_.globalIterations);
+      optimizeLength();
+    }
     CylindricalMap map;
     map.method = "stretch";
     map.length = h_;
@@ -166,6 +171,7 @@ private:
 
   void attachFace(int f)
   {
+    aliveFaces_.push_back(f);
     frames_[f] = faceFrame(mesh_.V, F_(f, 0), F_(f, 1), F_(f, 2));
     surfaceArea_ += frames_[f].area;
     for (int k = 0; k < 3; ++k)
@@ -743,18 +749,182 @@ private:
     return improvement;
   }
 
+  // Sum of A_t xi_t over the alive faces at the coordinates x (the angles of the alive
+  // vertices in the order of alive_, then their axial coordinates; `slot` maps a vertex to its
+  // position), and its gradient. Infinite when a face is flat or reversed.
+  double energyAndGradient(const Eigen::VectorXd& x, const std::vector<int>& slot,
+                           Eigen::VectorXd* gradient) const
+  {
+    const int m = static_cast<int>(alive_.size());
+    const double s = scale();
+    const double c1 = kSqrt2Over4 / s, c2 = kSqrt2Over4 * s;
+    if (gradient)
+    {
+      gradient->setZero(2 * m);
+    }
+    double total = 0.0;
+    for (int f : aliveFaces_)
+    {
+      const FaceFrame& frame = frames_[f];
+      int index[3];
+      double J[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+      for (int k = 0; k < 3; ++k)
+      {
+        index[k] = slot[F_(f, k)];
+        const double q0 = x[index[k]] + kTwoPi * O_(f, k), q1 = x[m + index[k]];
+        for (int c = 0; c < 2; ++c)
+        {
+          J[0][c] += q0 * frame.b[k][c];
+          J[1][c] += q1 * frame.b[k][c];
+        }
+      }
+      const double D = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+      if (!(D > 0.0))
+      {
+        return kInfinity;
+      }
+      const double F =
+          std::sqrt(J[0][0] * J[0][0] + J[0][1] * J[0][1] + J[1][0] * J[1][0] + J[1][1] * J[1][1]);
+      total += frame.area * (c1 * F + c2 * F / D);
+      if (!gradient)
+      {
+        continue;
+      }
+      const double invD = 1.0 / D;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double b0 = frame.b[k][0], b1 = frame.b[k][1];
+        const double gF[2] = {(J[0][0] * b0 + J[0][1] * b1) / F, (J[1][0] * b0 + J[1][1] * b1) / F};
+        const double gD[2] = {b0 * J[1][1] - b1 * J[1][0], b1 * J[0][0] - b0 * J[0][1]};
+        for (int i = 0; i < 2; ++i)
+        {
+          (*gradient)[i * m + index[k]] +=
+              frame.area * (c1 * gF[i] + c2 * (gF[i] * invD - F * gD[i] * invD * invD));
+        }
+      }
+    }
+    if (gradient)
+    {
+      for (int i = 0; i < m; ++i)
+      {
+        if (boundary_[alive_[i]] >= 0)
+        {
+          (*gradient)[m + i] = 0.0; // the ends stay on their circles
+        }
+      }
+    }
+    return total;
+  }
+
+  // Limited-memory BFGS over all alive vertices at once, with a backtracking line search that
+  // never accepts a reversed face (the energy is infinite there). It moves what vertex-by-vertex
+  // sweeps move only slowly: whole regions that must grow or shrink together.
+  void polishGlobally(int iterations)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    const int m = static_cast<int>(alive_.size());
+    std::vector<int> slot(mesh_.vertexCount(), -1);
+    Eigen::VectorXd x(2 * m);
+    for (int i = 0; i < m; ++i)
+    {
+      slot[alive_[i]] = i;
+      x[i] = U_(alive_[i], 0);
+      x[m + i] = U_(alive_[i], 1);
+    }
+    Eigen::VectorXd g(2 * m), gNew(2 * m);
+    double energy = energyAndGradient(x, slot, &g);
+    const int memory = 8;
+    std::vector<Eigen::VectorXd> steps, changes;
+    std::vector<double> rhos;
+    for (int iteration = 0; iteration < iterations && std::isfinite(energy); ++iteration)
+    {
+      // Two-loop recursion.
+      Eigen::VectorXd direction = -g;
+      std::vector<double> alphas(steps.size());
+      for (int i = static_cast<int>(steps.size()) - 1; i >= 0; --i)
+      {
+        alphas[i] = rhos[i] * steps[i].dot(direction);
+        direction -= alphas[i] * changes[i];
+      }
+      if (!steps.empty())
+      {
+        direction *= steps.back().dot(changes.back()) / changes.back().squaredNorm();
+      }
+      else
+      {
+        direction *= 1e-3 / std::max(1e-300, g.cwiseAbs().maxCoeff());
+      }
+      for (size_t i = 0; i < steps.size(); ++i)
+      {
+        const double beta = rhos[i] * changes[i].dot(direction);
+        direction += (alphas[i] - beta) * steps[i];
+      }
+      double slope = g.dot(direction);
+      if (!(slope < 0.0))
+      {
+        direction = -g * (1e-3 / std::max(1e-300, g.cwiseAbs().maxCoeff()));
+        slope = g.dot(direction);
+        steps.clear();
+        changes.clear();
+        rhos.clear();
+      }
+      double t = 1.0, trialEnergy = kInfinity;
+      Eigen::VectorXd trial;
+      for (int halving = 0; halving < 40; ++halving)
+      {
+        trial = x + t * direction;
+        trialEnergy = energyAndGradient(trial, slot, nullptr);
+        if (trialEnergy <= energy + 1e-4 * t * slope)
+        {
+          break;
+        }
+        t *= 0.5;
+      }
+      if (!(trialEnergy < energy))
+      {
+        break;
+      }
+      energyAndGradient(trial, slot, &gNew);
+      const Eigen::VectorXd step = trial - x, change = gNew - g;
+      const double curvature = step.dot(change);
+      if (curvature > 1e-16 * step.norm() * change.norm())
+      {
+        steps.push_back(step);
+        changes.push_back(change);
+        rhos.push_back(1.0 / curvature);
+        if (static_cast<int>(steps.size()) > memory)
+        {
+          steps.erase(steps.begin());
+          changes.erase(changes.begin());
+          rhos.erase(rhos.begin());
+        }
+      }
+      const double previous = energy;
+      x = trial;
+      g = gNew;
+      energy = trialEnergy;
+      if (previous - energy < 1e-9 * previous)
+      {
+        break;
+      }
+    }
+    for (int i = 0; i < m; ++i)
+    {
+      U_(alive_[i], 0) = x[i];
+      U_(alive_[i], 1) = x[m + i];
+    }
+    statistics_.embeddingSeconds += secondsSince(start);
+  }
+
   double totalStretch() const
   {
     double total = 0.0;
     const double s = scale();
-    for (int f = 0; f < mesh_.faceCount(); ++f)
+    for (int f : aliveFaces_)
     {
-      if (faceAlive_[f])
-      {
-        double J[2][2];
-        jacobian(f, J);
-        total += faceStretch(frames_[f].area, J, s);
-      }
+      double J[2][2];
+      jacobian(f, J);
+      total += faceStretch(frames_[f].area, J, s);
     }
     return total;
   }
@@ -798,6 +968,12 @@ private:
         break;
       }
     }
+    if (static_cast<int>(alive_.size()) <= options_.globalLevelVertices &&
+        options_.globalLevelIterations > 0)
+    {
+      polishGlobally(options_.globalLevelIterations);
+      optimizeLength();
+    }
   }
 
   // Brent's method on the stored Jacobians: scaling h by sigma multiplies the axial row of
@@ -806,15 +982,12 @@ private:
   {
     const auto start = std::chrono::steady_clock::now();
     std::vector<std::array<double, 5>> stored; // area, J00, J01, J10, J11
-    stored.reserve(static_cast<size_t>(mesh_.faceCount()));
-    for (int f = 0; f < mesh_.faceCount(); ++f)
+    stored.reserve(aliveFaces_.size());
+    for (int f : aliveFaces_)
     {
-      if (faceAlive_[f])
-      {
-        double J[2][2];
-        jacobian(f, J);
-        stored.push_back({frames_[f].area, J[0][0], J[0][1], J[1][0], J[1][1]});
-      }
+      double J[2][2];
+      jacobian(f, J);
+      stored.push_back({frames_[f].area, J[0][0], J[0][1], J[1][0], J[1][1]});
     }
     const auto energy = [&](double sigma)
     {
@@ -853,6 +1026,7 @@ private:
   std::vector<std::vector<int>> vertexFaces_;
   std::vector<double> lastImprovement_;
   std::vector<int> alive_;
+  std::vector<int> aliveFaces_;
   std::vector<LocalFace> faces_;
   ParameterCoordinates U_;
   double h_ = 1.0;

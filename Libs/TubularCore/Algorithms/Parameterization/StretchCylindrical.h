@@ -16,6 +16,13 @@ struct StretchOptions
   double tolerance = 1e-3;
   /// Upper bound on the sweeps run at one level.
   int maximumSweepsPerLevel = 30;
+  /// Iterations of a global quasi-Newton pass over all vertices after the last level.
+  int globalIterations = 0;
+  /// Up to this many vertices, every sweep is followed by a global quasi-Newton pass of
+  /// `globalLevelIterations` iterations (cheap at coarse levels, where it moves whole regions
+  /// that vertex-by-vertex sweeps move only slowly).
+  int globalLevelVertices = 4000;
+  int globalLevelIterations = 50;
   ProgressCallback progress;
 };
 

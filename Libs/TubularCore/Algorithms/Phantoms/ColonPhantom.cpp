@@ -44,10 +44,12 @@ struct FaceList
 
 // Geometry of one finger-like polyp: a flared base, a stalk and a rounded head, as a profile
 // (radius, height) sampled into rings of about `spacing` mm.
-std::vector<Eigen::Vector2d> fingerRings(const Polyp& polyp, double baseRadius, double spacing)
+std::vector<Eigen::Vector2d> fingerRings(const Polyp& polyp, double stalk, double baseRadius,
+                                         double spacing)
 {
-  const double a = 0.55 * polyp.radius; // stalk
-  const double b = polyp.radius;        // head
+  const double a = stalk;
+
+  const double b = polyp.radius; // head
   const double H = polyp.height;
   const SmoothCurve profile({{baseRadius, 0.0, 0.0},
                              {1.15 * a, 0.6 * a, 0.0},
@@ -99,10 +101,17 @@ ColonPhantom colonPhantom(const ColonSpec& spec)
   phantom.along = along;
   Random random(spec.seed);
   const int total = spec.sessilePolyps + spec.pedunculatedPolyps;
+  // Spread the finger-like polyps among the sessile ones, the first one in the cecum.
+  std::vector<Polyp::Kind> kinds(total, Polyp::Kind::Sessile);
+  for (int p = 0; p < spec.pedunculatedPolyps; ++p)
+  {
+    const double step = (total - 1.0) / std::max(1, spec.pedunculatedPolyps - 1);
+    kinds[static_cast<size_t>(std::lround(p * step))] = Polyp::Kind::Pedunculated;
+  }
   for (int k = 0; k < total; ++k)
   {
     Polyp polyp;
-    polyp.kind = k < spec.sessilePolyps ? Polyp::Kind::Sessile : Polyp::Kind::Pedunculated;
+    polyp.kind = kinds[k];
     // Spread polyps along the colon, away from the ends, with seeded jitter.
     polyp.position = 0.08 + 0.84 * (k + random.uniform(0.2, 0.8)) / total;
     polyp.angle = random.uniform(0.0, kTwoPi);
@@ -113,8 +122,8 @@ ColonPhantom colonPhantom(const ColonSpec& spec)
     }
     else
     {
-      polyp.height = spec.radius * random.uniform(0.6, 0.7);
-      polyp.radius = spec.radius * random.uniform(0.12, 0.15);
+      polyp.height = spec.radius * spec.fingerHeight * random.uniform(0.93, 1.07);
+      polyp.radius = spec.radius * spec.fingerHeadRadius * random.uniform(0.9, 1.1);
     }
     phantom.polyps.push_back(polyp);
   }
@@ -173,8 +182,10 @@ ColonPhantom colonPhantom(const ColonSpec& spec)
     }
     const int label = static_cast<int>(p) + 1;
     // Cut a round hole in the wall grid around the polyp.
-    const double baseRadius = 2.0 * 0.55 * polyp.radius;
-    const double holeRadius = baseRadius + 1.5 * spacing;
+    const double stalk = spec.stalkRatio * polyp.radius;
+    const double baseRadius = 2.0 * stalk;
+    // The polyp's footprint on the wall: a disc of 1.6 base radii (wider on coarse grids).
+    const double holeRadius = std::max(1.6 * baseRadius, baseRadius + 1.2 * spacing);
     std::vector<char> inside(wall.vertexCount(), 0);
     for (int v = 0; v < wall.vertexCount(); ++v)
     {
@@ -214,7 +225,7 @@ ColonPhantom colonPhantom(const ColonSpec& spec)
     const Eigen::Vector3d axial =
         (sweepPoint(sweep, frames, polyp.angle, polyp.position + 1e-4) - base).normalized();
     const Eigen::Vector3d around3 = axial.cross(outward).normalized();
-    const std::vector<Eigen::Vector2d> profile = fingerRings(polyp, baseRadius, spacing);
+    const std::vector<Eigen::Vector2d> profile = fingerRings(polyp, stalk, baseRadius, spacing);
     const double start = random.uniform(0.0, kTwoPi / M);
     std::vector<std::vector<int>> rings;
     for (size_t k = 0; k <= profile.size(); ++k)

@@ -53,6 +53,11 @@ struct ColonSpec
   double radius = 22.0;      // mm, mean lumen radius
   double foldSpacing = 28.0; // mm between haustral folds
   double foldDepth = 0.28;   // fraction of the radius
+  /// Height of the finger-like polyps (fraction of the radius) and radius of their stalk
+  /// (fraction of the head's radius).
+  double fingerHeight = 0.65;
+  double fingerHeadRadius = 0.135;
+  double stalkRatio = 0.55;
   int sessilePolyps = 4;
   int pedunculatedPolyps = 3;
   std::uint64_t seed = 7;
