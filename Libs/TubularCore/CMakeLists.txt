@@ -15,6 +15,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Algorithms/Mesh/ShortestPath.cpp
   Algorithms/Mesh/SurfaceOpening.cpp
   Algorithms/Mesh/TubeOrientation.cpp
+  Algorithms/Mesh/TriangleTree.cpp
   Algorithms/Mesh/TubePreparation.cpp
   Algorithms/Parameterization/ConformalCylindrical.cpp
   Algorithms/Parameterization/ConstrainedLaplacianSolver.cpp
@@ -30,6 +31,10 @@ set(TUBULAR_ALGORITHM_SOURCES
   Algorithms/Phantoms/DefectPhantoms.cpp
   Algorithms/Phantoms/SweptTube.cpp
   Algorithms/Phantoms/TubePhantoms.cpp
+  Algorithms/Unfolding/Centreline.cpp
+  Algorithms/Unfolding/FlatMesh.cpp
+  Algorithms/Unfolding/FlatNavigation.cpp
+  Algorithms/Unfolding/ShadingNormals.cpp
 )
 
 add_library(TubularAlgorithms OBJECT ${TUBULAR_ALGORITHM_SOURCES})

@@ -8,6 +8,7 @@ tubular_add_gtest(NAME TubularAlgorithmsTests
     PathInsertionTest.cpp
     PhantomsTest.cpp
     StretchCylindricalTest.cpp
+    UnfoldingTest.cpp
   LIBRARIES TubularCore)
 
 tubular_add_gtest(NAME TubularBoundaryTests

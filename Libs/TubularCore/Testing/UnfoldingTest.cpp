@@ -1,0 +1,239 @@
+#include "Core/Errors.h"
+#include "Mesh/MeshGeometry.h"
+#include "Mesh/TriangleTree.h"
+#include "Parameterization/TubeParameterization.h"
+#include "Phantoms/TubePhantoms.h"
+#include "Unfolding/Centreline.h"
+#include "Unfolding/FlatMesh.h"
+#include "Unfolding/FlatNavigation.h"
+#include "Unfolding/ShadingNormals.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+using namespace tubular;
+
+namespace
+{
+
+struct Unfolded
+{
+  TubeParameterization map;
+  FlatMesh flat;
+};
+
+const phantoms::ColonPhantom& colon()
+{
+  static const phantoms::ColonPhantom phantom = []
+  {
+    phantoms::ColonSpec spec;
+    spec.vertexCount = 40000;
+    return phantoms::colonPhantom(spec);
+  }();
+  return phantom;
+}
+
+Unfolded unfold(const TriangleMesh& mesh, ParameterizationMethod method)
+{
+  TubeParameterizationOptions options;
+  options.method = method;
+  Unfolded result{parameterizeTube(mesh, options), {}};
+  result.flat = unfoldToRectangle(result.map.tube.mesh, result.map.map);
+  return result;
+}
+
+double signedArea2D(const FlatMesh& flat, int f)
+{
+  const auto& V = flat.plane.V;
+  const auto& F = flat.plane.F;
+  const double ax = V(F(f, 1), 0) - V(F(f, 0), 0), ay = V(F(f, 1), 1) - V(F(f, 0), 1);
+  const double bx = V(F(f, 2), 0) - V(F(f, 0), 0), by = V(F(f, 2), 1) - V(F(f, 0), 1);
+  return 0.5 * (ax * by - ay * bx);
+}
+
+double surfaceArea3D(const FlatMesh& flat, int f)
+{
+  const Eigen::Vector3d a = flat.surface.row(flat.plane.F(f, 0)),
+                        b = flat.surface.row(flat.plane.F(f, 1)),
+                        c = flat.surface.row(flat.plane.F(f, 2));
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
+// Share of each polyp's flat area relative to its share of the surface: 1 means kept.
+std::map<int, double> polypShares(const Unfolded& u, const std::vector<int>& labels)
+{
+  std::map<int, double> flatArea, realArea;
+  double flatTotal = 0.0, realTotal = 0.0;
+  for (int f = 0; f < u.flat.plane.faceCount(); ++f)
+  {
+    const int label = labels[u.flat.sourceFace[f]];
+    const double a = signedArea2D(u.flat, f), r = surfaceArea3D(u.flat, f);
+    flatArea[label] += a;
+    realArea[label] += r;
+    flatTotal += a;
+    realTotal += r;
+  }
+  std::map<int, double> shares;
+  for (const auto& [label, area] : flatArea)
+  {
+    if (label > 0)
+    {
+      shares[label] = (area / flatTotal) / (realArea[label] / realTotal);
+    }
+  }
+  return shares;
+}
+
+} // namespace
+
+TEST(Unfolding, CoversTheRectangleOnceAndKeepsEveryBitOfSurface)
+{
+  for (auto method : {ParameterizationMethod::Stretch, ParameterizationMethod::Conformal})
+  {
+    const Unfolded u = unfold(colon().mesh, method);
+    double flatTotal = 0.0, absoluteTotal = 0.0, realTotal = 0.0;
+    int flipped = 0;
+    for (int f = 0; f < u.flat.plane.faceCount(); ++f)
+    {
+      const double a = signedArea2D(u.flat, f);
+      flipped += a <= 0.0;
+      flatTotal += a;
+      absoluteTotal += std::abs(a);
+      realTotal += surfaceArea3D(u.flat, f);
+    }
+    const double rectangle = kTwoPi * u.map.map.length;
+    EXPECT_EQ(flipped, 0);
+    EXPECT_NEAR(flatTotal / rectangle, 1.0, 1e-6);
+    // All positive and summing to the rectangle: nothing overlaps.
+    EXPECT_NEAR(absoluteTotal / rectangle, 1.0, 1e-6);
+    EXPECT_NEAR(realTotal / surfaceArea(u.map.tube.mesh), 1.0, 1e-9);
+    EXPECT_GE(u.flat.plane.V.col(0).minCoeff(), 0.0);
+    EXPECT_LE(u.flat.plane.V.col(0).maxCoeff(), kTwoPi);
+  }
+}
+
+TEST(Unfolding, StretchKeepsThePolypsTheConformalMapShrinks)
+{
+  const phantoms::ColonPhantom& phantom = colon();
+  const Unfolded stretch = unfold(phantom.mesh, ParameterizationMethod::Stretch);
+  const Unfolded conformal = unfold(phantom.mesh, ParameterizationMethod::Conformal);
+  ASSERT_EQ(stretch.map.tube.mesh.faceCount(), phantom.mesh.faceCount()); // labels still apply
+  const auto kept = polypShares(stretch, phantom.polypLabel);
+  const auto shrunk = polypShares(conformal, phantom.polypLabel);
+  double smallestFinger = 1e9;
+  for (size_t k = 0; k < phantom.polyps.size(); ++k)
+  {
+    const int label = static_cast<int>(k) + 1;
+    if (phantom.polyps[k].kind == phantoms::Polyp::Kind::Sessile)
+    {
+      EXPECT_GE(kept.at(label), 0.7) << "sessile polyp " << label;
+    }
+    else
+    {
+      // The symmetric stretch trades some area of a long finger for angles: it keeps at least
+      // half of its share and clearly more than the conformal map does.
+      EXPECT_GE(kept.at(label), 0.5) << "finger " << label;
+      EXPECT_GE(kept.at(label), 1.5 * shrunk.at(label)) << "finger " << label;
+      smallestFinger = std::min(smallestFinger, shrunk.at(label));
+    }
+  }
+  EXPECT_LT(smallestFinger, 0.3);
+}
+
+TEST(Centreline, OfACylinderIsItsAxis)
+{
+  const TubeParameterization result = parameterizeTube(phantoms::openCylinder(2.0, 10.0, 48, 40));
+  const Centreline line = computeCentreline(result.tube.mesh, result.map, 21);
+  ASSERT_EQ(line.points.rows(), 21);
+  for (int j = 0; j < 21; ++j)
+  {
+    EXPECT_LT(line.points.row(j).head<2>().norm(), 1e-3);
+    EXPECT_NEAR(line.points(j, 2), 10.0 * line.axial[j] / result.map.length, 0.05);
+  }
+}
+
+TEST(Centreline, FollowsACurvedVessel)
+{
+  const TriangleMesh vessel = phantoms::curvedVessel(3.0, 40.0, 48, 160);
+  const TubeParameterization result = parameterizeTube(vessel);
+  const Centreline line = computeCentreline(result.tube.mesh, result.map);
+  // The vessel's wall is 2-4 mm from its axis: every centreline point lies well inside.
+  const TriangleTree tree(result.tube.mesh.V, result.tube.mesh.F);
+  for (Eigen::Index j = 1; j + 1 < line.points.rows(); ++j)
+  {
+    EXPECT_GT(tree.closestPoint(line.points.row(j).transpose()).distance, 1.5);
+  }
+}
+
+TEST(ShadingNormals, FaceTheViewerWhereTheWallFacesTheCentreline)
+{
+  const Unfolded u =
+      unfold(phantoms::openCylinder(2.0, 10.0, 48, 40), ParameterizationMethod::Stretch);
+  const Centreline line = computeCentreline(u.map.tube.mesh, u.map.map);
+  const Eigen::MatrixX3d normals = centrelineViewNormals(
+      u.flat, flatSurfaceNormals(u.flat, vertexNormals(u.map.tube.mesh)), line);
+  for (int v = 0; v < u.flat.plane.vertexCount(); ++v)
+  {
+    EXPECT_GT(normals(v, 2), 0.99); // a cylinder's wall faces its axis everywhere
+    EXPECT_NEAR(normals.row(v).norm(), 1.0, 1e-12);
+  }
+}
+
+TEST(FlatNavigation, PixelToSurfaceToPixelRoundTripsAndTheCameraSeesThePoint)
+{
+  const Unfolded u = unfold(colon().mesh, ParameterizationMethod::Stretch);
+  const Centreline line = computeCentreline(u.map.tube.mesh, u.map.map);
+  const Eigen::MatrixX3d normals = flatSurfaceNormals(u.flat, vertexNormals(u.map.tube.mesh));
+  const FlatNavigator navigator(u.flat, line, normals);
+  const FlatImageLayout layout = layoutFlatImage(u.map.map.length, 300, 0);
+  int fallbacks = 0, checked = 0;
+  for (int y = 3; y < layout.height; y += 37)
+  {
+    for (int x = 2; x < layout.width; x += 23)
+    {
+      const auto hit = navigator.hitAtParameter(layout.parameterOfPixel(x, y));
+      if (!hit)
+      {
+        continue;
+      }
+      const Eigen::Vector2d back = navigator.parameterOfPoint(hit->point);
+      const Eigen::Vector2i pixel = layout.pixelOfParameter(back.x(), back.y());
+      EXPECT_LE(std::abs(pixel.x() - x), 1);
+      EXPECT_LE(std::abs(pixel.y() - y), 1);
+      const CameraPose pose = navigator.cameraFor(*hit);
+      fallbacks += pose.fallback;
+      // An independent, brute-force ray cast: nothing between the camera and the point.
+      const Eigen::Vector3d towards = hit->point - pose.position;
+      const Eigen::Vector3d end = hit->point - towards * 1e-4;
+      bool blocked = false;
+      const TriangleMesh& surface = u.map.tube.mesh;
+      for (int f = 0; f < surface.faceCount() && !blocked; ++f)
+      {
+        blocked =
+            segmentCrossesTriangle(pose.position, end, surface.V.row(surface.F(f, 0)),
+                                   surface.V.row(surface.F(f, 1)), surface.V.row(surface.F(f, 2)));
+      }
+      EXPECT_FALSE(blocked) << "pixel " << x << "," << y;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 50);
+  RecordProperty("fallbacks", fallbacks);
+}
+
+TEST(FlatNavigation, LayoutFitsTheRectangleAndCountsPixelsFromTheTopLeft)
+{
+  const FlatImageLayout layout = layoutFlatImage(4.0 * kTwoPi, 100, 0);
+  EXPECT_EQ(layout.height, 400);
+  // Top-left pixel: angle near 0, axial near h (the second end is at the top).
+  const Eigen::Vector2d topLeft = layout.parameterOfPixel(0, 0);
+  EXPECT_NEAR(topLeft.x(), 0.5 * kTwoPi / 100, 1e-12);
+  EXPECT_NEAR(topLeft.y(), 4.0 * kTwoPi - 0.5 * kTwoPi / 100, 1e-12);
+  const Eigen::Vector2i pixel = layout.pixelOfParameter(topLeft.x(), topLeft.y());
+  EXPECT_EQ(pixel.x(), 0);
+  EXPECT_EQ(pixel.y(), 0);
+  EXPECT_THROW(layoutFlatImage(1.0, 0, 0), InvalidInputError);
+}
