@@ -46,6 +46,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SuiteSparse REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMisc
   FiltersCore FiltersGeneral FiltersSources FiltersModeling
@@ -61,6 +62,7 @@ include(TubularCLI)
 
 add_subdirectory(Libs/TubularCore)
 add_subdirectory(Modules/CylParam)
+add_subdirectory(Modules/VirtualDissection)
 add_subdirectory(Applications/tubular)
 
 if(TUBULAR_BUILD_TESTING)

@@ -2,6 +2,7 @@
 // the corresponding Slicer CLI module.
 #include "CylParamCommand.h"
 #include "Demo.h"
+#include "VirtualDissectionCommand.h"
 
 #include "Core/Errors.h"
 #include "IO/MeshConversion.h"
@@ -34,6 +35,9 @@ Usage:
   tubular param <input> <output> [options]   map a tube onto a cylinder of optimal length
                                              (the options of the CylParam module; see
                                              'tubular param --help')
+  tubular unfold <input> <flat> [options]    unfold a colon to a flat dissection view and
+                                             navigate it (the options of VirtualDissection;
+                                             see 'tubular unfold --help')
   tubular topology <surface>                 print the topology of a surface and whether it
                                              is a valid tube
   tubular phantom <name> <output> [vertices] write a built-in phantom: cylinder, annulus,
@@ -142,15 +146,17 @@ int main(int argc, char** argv)
     return 0;
   }
   std::vector<std::string> rest(argv + 2, argv + argc);
-  if (command == "param")
+  if (command == "param" || command == "unfold")
   {
-    std::vector<const char*> forwarded = {"tubular param"};
+    const std::string program = "tubular " + command;
+    std::vector<const char*> forwarded = {program.c_str()};
     for (int i = 2; i < argc; ++i)
     {
       forwarded.push_back(argv[i]);
     }
-    return runCylParamCommand(static_cast<int>(forwarded.size()), forwarded.data(),
-                              CylParamOutputStyle::Shell, std::cout, std::cerr);
+    const auto run = command == "param" ? runCylParamCommand : runVirtualDissectionCommand;
+    return run(static_cast<int>(forwarded.size()), forwarded.data(),
+               tubular::cli::OutputStyle::Shell, std::cout, std::cerr);
   }
   if (command == "topology")
   {

@@ -45,12 +45,19 @@ target_compile_options(TubularAlgorithms PRIVATE -Wall -Wextra)
 
 set(TUBULAR_BOUNDARY_SOURCES
   CLI/CliModule.cxx
+  CLI/CommandProgress.cxx
   IO/AtomicFile.cxx
   IO/MeshConversion.cxx
   IO/MeshIO.cxx
   IO/SimpleSurfaceFormats.cxx
+  Rendering/DissectionRenderer.cxx
   Rendering/ParameterizationDisplay.cxx
+  Rendering/RenderingSupport.cxx
   Rendering/SurfaceRenderer.cxx
+  IO/MarkupsIO.cxx
+  Scene/FlatModel.cxx
+  Scene/ParameterizedModel.cxx
+  Scene/vtkTubularMarkupsNode.cxx
   Scene/vtkTubularModelNode.cxx
   Scene/vtkTubularNode.cxx
   Scene/vtkTubularParameterNode.cxx
@@ -62,6 +69,7 @@ target_include_directories(TubularCore PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms
   ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(TubularCore PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD OpenMeshCore Boost::headers
+  nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
   VTK::IOLegacy VTK::IOXML VTK::IOXMLParser VTK::IOPLY VTK::IOImage
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::RenderingAnnotation

@@ -1,8 +1,8 @@
 #include "Rendering/SurfaceRenderer.h"
 
 #include "Core/Errors.h"
-#include "IO/AtomicFile.h"
 #include "Rendering/ParameterizationDisplay.h"
+#include "Rendering/RenderingSupport.h"
 
 #include <Eigen/Geometry>
 #include <vtkNew.h>
@@ -13,7 +13,6 @@
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkLookupTable.h>
-#include <vtkPNGWriter.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
@@ -23,7 +22,6 @@
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 #include <vtkTexture.h>
-#include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
 #include <cmath>
@@ -34,26 +32,6 @@ namespace tubular
 
 namespace
 {
-
-std::array<double, 2> percentileRange(vtkDataArray* values)
-{
-  std::vector<double> sorted(static_cast<size_t>(values->GetNumberOfTuples()));
-  for (vtkIdType i = 0; i < values->GetNumberOfTuples(); ++i)
-  {
-    sorted[static_cast<size_t>(i)] = values->GetComponent(i, 0);
-  }
-  sorted.erase(std::remove_if(sorted.begin(), sorted.end(),
-                              [](double v) { return !(v > 0.0) || !std::isfinite(v); }),
-               sorted.end());
-  if (sorted.empty())
-  {
-    return {0.0, 1.0};
-  }
-  std::sort(sorted.begin(), sorted.end());
-  const double low = sorted[sorted.size() / 100];
-  const double high = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
-  return {low, high > low ? high : low * 1.01 + 1e-9};
-}
 
 vtkSmartPointer<vtkActor> surfaceActor(const SurfacePanel& panel, vtkRenderer* renderer)
 {
@@ -87,44 +65,17 @@ vtkSmartPointer<vtkActor> surfaceActor(const SurfacePanel& panel, vtkRenderer* r
     {
       throw InvalidInputError("the surface has no cell array '" + panel.cellArray + "' to show");
     }
-    const auto range = panel.range[1] > panel.range[0] ? panel.range : percentileRange(values);
-    vtkNew<vtkLookupTable> colours;
-    colours->SetRange(range[0], range[1]);
-    if (panel.logScale && range[0] > 0.0)
-    {
-      colours->SetScaleToLog10();
-    }
-    colours->SetHueRange(0.667, 0.0); // blue (low) to red (high)
-    colours->SetSaturationRange(0.85, 0.85);
-    colours->SetValueRange(0.95, 0.95);
-    colours->SetNumberOfTableValues(256);
-    colours->SetBelowRangeColor(0.2, 0.3, 0.9, 1.0);
-    colours->SetAboveRangeColor(0.7, 0.0, 0.0, 1.0);
-    colours->UseAboveRangeColorOn();
-    colours->Build();
+    const detail::ColourMapping colours = detail::makeColourMapping(
+        values, panel.range, panel.logScale,
+        panel.colorBarTitle.empty() ? panel.cellArray : panel.colorBarTitle);
     mapper->ScalarVisibilityOn();
     mapper->SetScalarModeToUseCellFieldData();
     mapper->SelectColorArray(panel.cellArray.c_str());
-    mapper->SetLookupTable(colours);
+    mapper->SetLookupTable(colours.lookupTable);
     mapper->UseLookupTableScalarRangeOn();
-    vtkNew<vtkScalarBarActor> bar;
-    bar->SetLookupTable(colours);
-    bar->SetTitle(panel.colorBarTitle.empty() ? panel.cellArray.c_str()
-                                              : panel.colorBarTitle.c_str());
-    bar->SetNumberOfLabels(5);
-    bar->SetOrientationToHorizontal();
+    vtkScalarBarActor* bar = colours.bar;
     bar->SetPosition(0.15, 0.03);
     bar->SetWidth(0.7);
-    bar->SetHeight(0.1);
-    bar->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
-    bar->GetLabelTextProperty()->SetColor(0.1, 0.1, 0.1);
-    bar->GetTitleTextProperty()->ShadowOff();
-    bar->GetLabelTextProperty()->ShadowOff();
-    bar->GetTitleTextProperty()->ItalicOff();
-    bar->GetLabelTextProperty()->ItalicOff();
-    bar->UnconstrainedFontSizeOn();
-    bar->GetTitleTextProperty()->SetFontSize(16);
-    bar->GetLabelTextProperty()->SetFontSize(14);
     renderer->AddViewProp(bar);
   }
   return actor;
@@ -209,22 +160,7 @@ void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int
     renderer->ResetCameraClippingRange(bounds);
     window->AddRenderer(renderer);
   }
-  window->Render();
-
-  vtkNew<vtkWindowToImageFilter> capture;
-  capture->SetInput(window);
-  capture->ReadFrontBufferOff();
-  capture->Update();
-  AtomicFile file(path);
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(file.temporaryPath().c_str());
-  writer->SetInputConnection(capture->GetOutputPort());
-  writer->Write();
-  if (writer->GetErrorCode() != 0)
-  {
-    throw InvalidInputError("'" + path + "': the figure could not be written");
-  }
-  file.commit();
+  detail::writeWindowPng(window, path);
 }
 
 } // namespace tubular

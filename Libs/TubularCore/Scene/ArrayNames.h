@@ -25,4 +25,11 @@ inline constexpr const char* FlippedEarCount = "FlippedEarCount";
 /// tile covers one turn by the same axial distance.
 inline constexpr const char* TextureCoordinates = "TextureCoordinates";
 
+/// Point arrays of a flat (unfolded) model: the surface point each flat vertex stands for (RAS
+/// mm) and the surface's outward normal there.
+inline constexpr const char* SurfacePosition = "SurfacePosition";
+inline constexpr const char* SurfaceNormal = "SurfaceNormal";
+/// Field data of a flat model: millimetres per parameter unit (1 when not scaled).
+inline constexpr const char* FlatScale = "FlatScale";
+
 } // namespace tubular::arrays

@@ -5,5 +5,5 @@
 
 int main(int argc, char** argv)
 {
-  return runCylParamCommand(argc, argv, CylParamOutputStyle::Slicer, std::cout, std::cerr);
+  return runCylParamCommand(argc, argv, tubular::cli::OutputStyle::Slicer, std::cout, std::cerr);
 }

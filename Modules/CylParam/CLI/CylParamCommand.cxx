@@ -5,13 +5,8 @@
 #include "Scene/vtkTubularParameterNode.h"
 #include "vtkCylParamLogic.h"
 
-#include <vtkCallbackCommand.h>
-#include <vtkCommand.h>
 #include <vtkNew.h>
 
-#include <cmath>
-#include <iomanip>
-#include <memory>
 #include <ostream>
 #include <sstream>
 
@@ -77,17 +72,9 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
   return "";
 }
 
-struct ProgressListener
-{
-  CylParamOutputStyle style;
-  std::ostream& err;
-  std::unique_ptr<tubular::cli::SlicerProgress> slicer;
-  std::string lastStage;
-};
-
 } // namespace
 
-int runCylParamCommand(int argc, const char* const* argv, CylParamOutputStyle style,
+int runCylParamCommand(int argc, const char* const* argv, tubular::cli::OutputStyle style,
                        std::ostream& out, std::ostream& err)
 {
   tubular::cli::CliModule cli(kCylParamXml);
@@ -106,46 +93,20 @@ int runCylParamCommand(int argc, const char* const* argv, CylParamOutputStyle st
     return 2;
   }
 
-  ProgressListener listener{style, err, nullptr, ""};
-  if (style == CylParamOutputStyle::Slicer)
-  {
-    listener.slicer = std::make_unique<tubular::cli::SlicerProgress>(
-        out, "CylParam", "Parameterizing " + cli.text("inputModel"));
-  }
-  vtkNew<vtkCallbackCommand> onProgress;
-  onProgress->SetClientData(&listener);
-  onProgress->SetCallback(
-      [](vtkObject* caller, unsigned long, void* client, void* data)
-      {
-        auto* l = static_cast<ProgressListener*>(client);
-        auto* logic = static_cast<vtkCylParamLogic*>(caller);
-        const double fraction = *static_cast<double*>(data);
-        if (l->slicer)
-        {
-          l->slicer->report(fraction, logic->GetProgressText());
-        }
-        else if (logic->GetProgressText() != l->lastStage)
-        {
-          l->lastStage = logic->GetProgressText();
-          l->err << "[" << std::setw(3) << static_cast<int>(std::round(100.0 * fraction)) << "%] "
-                 << l->lastStage << std::endl;
-        }
-      });
-  logic->AddObserver(vtkCommand::ProgressEvent, onProgress);
+  tubular::cli::CommandProgress progress(style, out, err, "CylParam",
+                                         "Parameterizing " + cli.text("inputModel"));
+  progress.observe(logic, [&logic]() { return std::string(logic->GetProgressText()); });
 
   const bool ok =
       logic->ParameterizeFile(cli.text("inputModel"), parameters, cli.text("outputModel"),
                               cli.has("displayModel") ? cli.text("displayModel") : "");
-  if (listener.slicer)
-  {
-    listener.slicer->finish();
-  }
+  progress.finish();
   if (!ok)
   {
     err << logic->GetErrorMessage() << std::endl;
     return 1;
   }
-  if (style == CylParamOutputStyle::Shell)
+  if (style == tubular::cli::OutputStyle::Shell)
   {
     out << logic->GetReport();
   }

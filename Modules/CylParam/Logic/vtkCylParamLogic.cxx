@@ -6,6 +6,7 @@
 #include "Parameterization/TubeParameterization.h"
 #include "Rendering/ParameterizationDisplay.h"
 #include "Scene/ArrayNames.h"
+#include "Scene/ParameterizedModel.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularScene.h"
@@ -127,79 +128,6 @@ tubular::TubeParameterizationOptions optionsFrom(vtkTubularParameterNode* parame
   return options;
 }
 
-vtkSmartPointer<vtkDoubleArray> cellArray(const char* name, const Eigen::VectorXd& values)
-{
-  auto array = vtkSmartPointer<vtkDoubleArray>::New();
-  array->SetName(name);
-  array->SetNumberOfValues(values.size());
-  for (Eigen::Index i = 0; i < values.size(); ++i)
-  {
-    array->SetValue(i, values[i]);
-  }
-  return array;
-}
-
-void addFieldValue(vtkFieldData* fields, const char* name, double value)
-{
-  vtkNew<vtkDoubleArray> array;
-  array->SetName(name);
-  array->InsertNextValue(value);
-  fields->AddArray(array);
-}
-
-// The parameterized surface as polydata, with the input's point data carried over.
-vtkSmartPointer<vtkPolyData> resultPolyData(const tubular::TubeParameterization& result,
-                                            vtkPolyData* input)
-{
-  namespace arrays = tubular::arrays;
-  vtkSmartPointer<vtkPolyData> output = tubular::toPolyData(result.tube.mesh);
-  const auto& inputVertex = result.tube.inputVertex;
-  vtkPointData* in = input->GetPointData();
-  vtkPointData* out = output->GetPointData();
-  out->CopyAllocate(in, static_cast<vtkIdType>(inputVertex.size()));
-  for (size_t v = 0; v < inputVertex.size(); ++v)
-  {
-    out->CopyData(in, inputVertex[v], static_cast<vtkIdType>(v));
-  }
-  // Normals of the input may face the other way now; the display copy recomputes them.
-  out->SetNormals(nullptr);
-
-  vtkNew<vtkDoubleArray> uv;
-  uv->SetName(arrays::CylindricalCoordinates);
-  uv->SetNumberOfComponents(2);
-  uv->SetNumberOfTuples(result.map.uv.rows());
-  std::copy(result.map.uv.data(), result.map.uv.data() + result.map.uv.size(), uv->GetPointer(0));
-  out->AddArray(uv);
-  vtkNew<vtkIdTypeArray> ids;
-  ids->SetName(arrays::InputVertexId);
-  ids->SetNumberOfValues(static_cast<vtkIdType>(inputVertex.size()));
-  for (size_t v = 0; v < inputVertex.size(); ++v)
-  {
-    ids->SetValue(static_cast<vtkIdType>(v), inputVertex[v]);
-  }
-  out->AddArray(ids);
-
-  const tubular::DistortionReport& d = result.distortion;
-  output->GetCellData()->AddArray(cellArray(arrays::DistortionDirichlet, d.dirichlet));
-  output->GetCellData()->AddArray(cellArray(arrays::DistortionStretch, d.stretch));
-  output->GetCellData()->AddArray(cellArray(arrays::DistortionArea, d.area));
-  output->GetCellData()->AddArray(cellArray(arrays::DistortionAngle, d.angle));
-
-  vtkFieldData* fields = output->GetFieldData();
-  addFieldValue(fields, arrays::CylinderLength, result.map.length);
-  vtkNew<vtkStringArray> method;
-  method->SetName(arrays::ParameterizationMethod);
-  method->InsertNextValue(result.map.method);
-  fields->AddArray(method);
-  addFieldValue(fields, arrays::DistortionDirichlet, d.totalDirichlet);
-  addFieldValue(fields, arrays::DistortionStretch, d.totalStretch);
-  addFieldValue(fields, arrays::DistortionArea, d.totalArea);
-  addFieldValue(fields, arrays::DistortionAngle, d.totalAngle);
-  addFieldValue(fields, arrays::FlippedTriangleCount, static_cast<double>(d.flippedFaces.size()));
-  addFieldValue(fields, arrays::FlippedEarCount, result.tube.flippedEarCount);
-  return output;
-}
-
 std::string describe(const tubular::TubeParameterization& result)
 {
   std::ostringstream out;
@@ -309,7 +237,8 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
     const tubular::TriangleMesh mesh = tubular::toTriangleMesh(triangles->GetOutput());
     const tubular::TubeParameterization result = tubular::parameterizeTube(mesh, options);
 
-    vtkSmartPointer<vtkPolyData> parameterized = resultPolyData(result, triangles->GetOutput());
+    vtkSmartPointer<vtkPolyData> parameterized =
+        tubular::parameterizedPolyData(result, triangles->GetOutput());
     vtkSmartPointer<vtkPolyData> textured;
     if (display)
     {

@@ -52,7 +52,9 @@ DerivedMesh mergeDuplicateVertices(const TriangleMesh& mesh)
       merged.F(static_cast<Eigen::Index>(i), k) = representative[mesh.F(rows[i], k)];
     }
   }
-  return removeUnusedVertices(merged);
+  DerivedMesh result = removeUnusedVertices(merged);
+  result.sourceFace.assign(rows.begin(), rows.end());
+  return result;
 }
 
 DerivedMesh removeUnusedVertices(const TriangleMesh& mesh)
@@ -84,12 +86,14 @@ DerivedMesh removeUnusedVertices(const TriangleMesh& mesh)
     result.mesh.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(result.sourceVertex[i]);
   }
   result.mesh.F.resize(mesh.faceCount(), 3);
+  result.sourceFace.resize(mesh.faceCount());
   for (int f = 0; f < mesh.faceCount(); ++f)
   {
     for (int k = 0; k < 3; ++k)
     {
       result.mesh.F(f, k) = newIndex[mesh.F(f, k)];
     }
+    result.sourceFace[f] = f;
   }
   return result;
 }
@@ -102,14 +106,18 @@ DerivedMesh extractFaces(const TriangleMesh& mesh, const std::vector<char>& keep
       std::count_if(keep.begin(), keep.end(), [](char k) { return k != 0; }));
   subset.F.resize(kept, 3);
   Eigen::Index row = 0;
+  std::vector<int> rows;
   for (int f = 0; f < mesh.faceCount(); ++f)
   {
     if (keep[f])
     {
       subset.F.row(row++) = mesh.F.row(f);
+      rows.push_back(f);
     }
   }
-  return removeUnusedVertices(subset);
+  DerivedMesh result = removeUnusedVertices(subset);
+  result.sourceFace = std::move(rows);
+  return result;
 }
 
 TriangleMesh reversedWinding(const TriangleMesh& mesh)

@@ -13,6 +13,8 @@ struct DerivedMesh
   TriangleMesh mesh;
   /// #V of `mesh`: index of each vertex in the source mesh.
   std::vector<int> sourceVertex;
+  /// #F of `mesh`: index of each face in the source mesh.
+  std::vector<int> sourceFace;
 };
 
 /// Merges vertices with bit-identical coordinates (STL files store each triangle's corners

@@ -61,6 +61,7 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
   tube.mergedVertexCount = used.mesh.vertexCount() - merged.mesh.vertexCount();
   tube.droppedFaceCount = input.faceCount() - merged.mesh.faceCount();
   tube.mesh = std::move(merged.mesh);
+  tube.inputFace = merged.sourceFace; // removeUnusedVertices keeps the faces in order
   tube.inputVertex.resize(merged.sourceVertex.size());
   for (size_t v = 0; v < merged.sourceVertex.size(); ++v)
   {
@@ -80,6 +81,11 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
     {
       v = tube.inputVertex[v];
     }
+    for (int& f : opened.surface.sourceFace)
+    {
+      f = tube.inputFace[f];
+    }
+    tube.inputFace = opened.surface.sourceFace;
     tube.mesh = std::move(opened.surface.mesh);
     tube.inputVertex = std::move(opened.surface.sourceVertex);
     tube.opened = true;
@@ -116,6 +122,11 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
       {
         v = tube.inputVertex[v];
       }
+      for (int& f : trimmedMesh.sourceFace)
+      {
+        f = tube.inputFace[f];
+      }
+      tube.inputFace = std::move(trimmedMesh.sourceFace);
       tube.mesh = std::move(trimmedMesh.mesh);
       tube.inputVertex = std::move(trimmedMesh.sourceVertex);
     }

@@ -32,6 +32,8 @@ struct PreparedTube
   TubeEnds ends;
   /// #V of `mesh`: index of each vertex in the input mesh.
   std::vector<int> inputVertex;
+  /// #F of `mesh`: the input face each face stands for (a flipped ear keeps its face's index).
+  std::vector<int> inputFace;
   bool opened = false;
   std::optional<OpenedSurface> opening; // centres and radius, when opened (surface left empty)
   /// Vertices merged into another one at exactly the same position (their zero-area faces

@@ -1,0 +1,118 @@
+#include "IO/MarkupsIO.h"
+
+#include "Core/Errors.h"
+#include "IO/AtomicFile.h"
+#include "Scene/vtkTubularMarkupsNode.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <regex>
+
+namespace tubular
+{
+
+void writeMarkups(vtkTubularMarkupsNode* node, const std::string& path, CoordinateSystem space)
+{
+  using nlohmann::json;
+  const double flip = space == CoordinateSystem::LPS ? -1.0 : 1.0;
+  json points = json::array();
+  for (int i = 0; i < node->GetNumberOfControlPoints(); ++i)
+  {
+    double p[3];
+    node->GetNthControlPointPosition(i, p);
+    points.push_back({{"id", std::to_string(i + 1)},
+                      {"label", node->GetNthControlPointLabel(i)},
+                      {"description", ""},
+                      {"associatedNodeID", ""},
+                      {"position", {flip * p[0], flip * p[1], p[2]}},
+                      {"orientation", {-1.0, -0.0, -0.0, -0.0, -1.0, -0.0, 0.0, 0.0, 1.0}},
+                      {"selected", true},
+                      {"locked", false},
+                      {"visibility", true},
+                      {"positionStatus", "defined"}});
+  }
+  const json markup = {{"type", node->GetMarkupType()},
+                       {"name", node->GetName()},
+                       {"coordinateSystem", coordinateSystemName(space)},
+                       {"coordinateUnits", "mm"},
+                       {"locked", false},
+                       {"fixedNumberOfControlPoints", false},
+                       {"labelFormat", "%N-%d"},
+                       {"lastUsedControlPointNumber", node->GetNumberOfControlPoints()},
+                       {"controlPoints", points},
+                       {"measurements", json::array()}};
+  const json document = {{"@schema", kMarkupsSchema}, {"markups", json::array({markup})}};
+  AtomicFile file(path);
+  {
+    std::ofstream out(file.temporaryPath());
+    out << document.dump(4) << "\n";
+    if (!out)
+    {
+      throw InvalidInputError("'" + path + "': could not be written");
+    }
+  }
+  file.commit();
+}
+
+vtkSmartPointer<vtkTubularMarkupsNode> readMarkups(const std::string& path)
+{
+  using nlohmann::json;
+  std::ifstream in(path);
+  if (!in)
+  {
+    throw InvalidInputError("'" + path + "': no such file");
+  }
+  json document;
+  try
+  {
+    in >> document;
+  }
+  catch (const json::exception& error)
+  {
+    throw InvalidInputError("'" + path + "': not valid JSON (" + error.what() + ")");
+  }
+  const std::regex schema(".*markups-schema-v1\\.[0-9]+\\.[0-9]+\\.json#*$", std::regex::icase);
+  if (!document.is_object() || !document.contains("@schema") || !document["@schema"].is_string() ||
+      !std::regex_match(document["@schema"].get<std::string>(), schema))
+  {
+    throw InvalidInputError("'" + path + "': not a Slicer markups file (no markups @schema)");
+  }
+  if (!document.contains("markups") || !document["markups"].is_array() ||
+      document["markups"].empty())
+  {
+    throw InvalidInputError("'" + path + "': the file holds no markup");
+  }
+  const json& markup = document["markups"][0];
+  if (!markup.contains("type") || !markup["type"].is_string())
+  {
+    throw InvalidInputError("'" + path + "': the markup has no type");
+  }
+  auto node = vtkSmartPointer<vtkTubularMarkupsNode>::New();
+  node->SetMarkupType(markup["type"].get<std::string>().c_str());
+  if (markup.contains("name") && markup["name"].is_string())
+  {
+    node->SetName(markup["name"].get<std::string>().c_str());
+  }
+  const std::string space = markup.value("coordinateSystem", std::string("LPS"));
+  if (space != "LPS" && space != "RAS")
+  {
+    throw InvalidInputError("'" + path + "': unknown coordinate system '" + space + "'");
+  }
+  const double flip = space == "LPS" ? -1.0 : 1.0;
+  for (const json& point : markup.value("controlPoints", json::array()))
+  {
+    if (!point.contains("position") || !point["position"].is_array() ||
+        point["position"].size() != 3)
+    {
+      continue; // a control point without a position is undefined; Slicer allows it
+    }
+    const auto& p = point["position"];
+    const std::string label = point.value("label", std::string());
+    node->AddControlPoint(flip * p[0].get<double>(), flip * p[1].get<double>(), p[2].get<double>(),
+                          label.c_str());
+  }
+  return node;
+}
+
+} // namespace tubular

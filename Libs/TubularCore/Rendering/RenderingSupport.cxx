@@ -1,0 +1,113 @@
+#include "Rendering/RenderingSupport.h"
+
+#include "Core/Errors.h"
+#include "IO/AtomicFile.h"
+
+#include <vtkDataArray.h>
+#include <vtkLookupTable.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkRenderWindow.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextProperty.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace tubular::detail
+{
+
+namespace
+{
+
+std::array<double, 2> percentileRange(vtkDataArray* values)
+{
+  std::vector<double> sorted;
+  sorted.reserve(static_cast<size_t>(values->GetNumberOfTuples()));
+  for (vtkIdType i = 0; i < values->GetNumberOfTuples(); ++i)
+  {
+    const double v = values->GetComponent(i, 0);
+    if (v > 0.0 && std::isfinite(v))
+    {
+      sorted.push_back(v);
+    }
+  }
+  if (sorted.empty())
+  {
+    return {0.0, 1.0};
+  }
+  std::sort(sorted.begin(), sorted.end());
+  const double low = sorted[sorted.size() / 100];
+  const double high = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
+  return {low, high > low ? high : low * 1.01 + 1e-9};
+}
+
+} // namespace
+
+ColourMapping makeColourMapping(vtkDataArray* values, std::array<double, 2> range, bool logScale,
+                                const std::string& title)
+{
+  if (!(range[1] > range[0]))
+  {
+    range = percentileRange(values);
+  }
+  ColourMapping mapping;
+  mapping.lookupTable = vtkSmartPointer<vtkLookupTable>::New();
+  vtkLookupTable* colours = mapping.lookupTable;
+  colours->SetRange(range[0], range[1]);
+  if (logScale && range[0] > 0.0)
+  {
+    colours->SetScaleToLog10();
+  }
+  colours->SetHueRange(0.667, 0.0); // blue (low) to red (high)
+  colours->SetSaturationRange(0.85, 0.85);
+  colours->SetValueRange(0.95, 0.95);
+  colours->SetNumberOfTableValues(256);
+  colours->SetBelowRangeColor(0.2, 0.3, 0.9, 1.0);
+  colours->SetAboveRangeColor(0.7, 0.0, 0.0, 1.0);
+  colours->UseAboveRangeColorOn();
+  colours->Build();
+
+  mapping.bar = vtkSmartPointer<vtkScalarBarActor>::New();
+  vtkScalarBarActor* bar = mapping.bar;
+  bar->SetLookupTable(colours);
+  bar->SetTitle(title.c_str());
+  bar->SetNumberOfLabels(5);
+  bar->SetOrientationToHorizontal();
+  bar->SetPosition(0.1, 0.02);
+  bar->SetWidth(0.8);
+  bar->SetHeight(0.1);
+  bar->UnconstrainedFontSizeOn();
+  for (vtkTextProperty* text : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()})
+  {
+    text->SetColor(0.1, 0.1, 0.1);
+    text->ShadowOff();
+    text->ItalicOff();
+  }
+  bar->GetTitleTextProperty()->SetFontSize(16);
+  bar->GetLabelTextProperty()->SetFontSize(14);
+  return mapping;
+}
+
+void writeWindowPng(vtkRenderWindow* window, const std::string& path)
+{
+  window->Render();
+  vtkNew<vtkWindowToImageFilter> capture;
+  capture->SetInput(window);
+  capture->ReadFrontBufferOff();
+  capture->Update();
+  AtomicFile file(path);
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetFileName(file.temporaryPath().c_str());
+  writer->SetInputConnection(capture->GetOutputPort());
+  writer->Write();
+  if (writer->GetErrorCode() != 0)
+  {
+    throw InvalidInputError("'" + path + "': the figure could not be written");
+  }
+  file.commit();
+}
+
+} // namespace tubular::detail

@@ -1,0 +1,173 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<executable>
+  <category>Shape Analysis.TubularShape</category>
+  <title>VirtualDissection</title>
+  <description><![CDATA[Unfolds a colon (or any tube) to a flat dissection view: the surface is cut along its angle-0 line and laid out on the 2 pi x h rectangle of its cylindrical parameterization, shaded as seen from the centreline. Writes the flat model, a rendered flat view, the centreline, and answers where a pixel of the flat view lies in 3D (and the reverse).]]></description>
+  <version>0.1.0</version>
+  <documentation-url>https://github.com/tubularshape/TubularShape#virtualdissection</documentation-url>
+  <license>BSD 3-Clause</license>
+  <contributor>The TubularShape developers</contributor>
+  <acknowledgements>Methods after the virtual colon flattening by stretch-minimizing cylindrical parameterization.</acknowledgements>
+  <parameters>
+    <label>Input and output</label>
+    <description>The surfaces</description>
+    <geometry type="model">
+      <name>inputModel</name>
+      <label>Colon model</label>
+      <description>A tube-shaped surface, already parameterized (CylParam output) or to be parameterized here</description>
+      <channel>input</channel>
+      <index>0</index>
+    </geometry>
+    <geometry type="model">
+      <name>flatModel</name>
+      <label>Flat model</label>
+      <description>The unfolded rectangle with centreline-view normals, the surface position of every vertex and the input's cell arrays</description>
+      <channel>output</channel>
+      <index>1</index>
+    </geometry>
+    <file fileExtensions=".png">
+      <name>flatImage</name>
+      <longflag>flatImage</longflag>
+      <label>Flat view image</label>
+      <description>The rendered flat view (PNG; needs a display)</description>
+      <channel>output</channel>
+    </file>
+    <pointfile type="curve" fileExtensions=".mrk.json">
+      <name>centerline</name>
+      <longflag>centerline</longflag>
+      <label>Centreline</label>
+      <description>The centreline as a Slicer markups curve, its points evenly spaced in the axial coordinate from the first end</description>
+      <channel>output</channel>
+    </pointfile>
+    <geometry type="model">
+      <name>centerlineModel</name>
+      <longflag>centerlineModel</longflag>
+      <label>Centreline polyline</label>
+      <description>The centreline as a polyline model</description>
+      <channel>output</channel>
+    </geometry>
+  </parameters>
+  <parameters>
+    <label>Flattening</label>
+    <description>Parameterization and view</description>
+    <string-enumeration>
+      <name>method</name>
+      <longflag>method</longflag>
+      <flag>m</flag>
+      <label>Method</label>
+      <description>Parameterization for a model without cylindrical coordinates: stretch keeps polyps visible, conformal preserves angles; none refuses such a model</description>
+      <default>stretch</default>
+      <element>stretch</element>
+      <element>conformal</element>
+      <element>haker</element>
+      <element>none</element>
+    </string-enumeration>
+    <boolean>
+      <name>millimetres</name>
+      <longflag>millimetres</longflag>
+      <label>Flat model in millimetres</label>
+      <description>Scale the flat model uniformly to millimetres (sqrt of surface area over 2 pi h)</description>
+      <default>false</default>
+    </boolean>
+    <integer>
+      <name>imageWidth</name>
+      <longflag>imageWidth</longflag>
+      <label>Image width</label>
+      <description>Width of the flat view in pixels (0: from the height and the aspect)</description>
+      <default>512</default>
+      <constraints><minimum>0</minimum><maximum>32768</maximum><step>1</step></constraints>
+    </integer>
+    <integer>
+      <name>imageHeight</name>
+      <longflag>imageHeight</longflag>
+      <label>Image height</label>
+      <description>Height of the flat view in pixels (0: from the width and the aspect)</description>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>32768</maximum><step>1</step></constraints>
+    </integer>
+    <string>
+      <name>overlay</name>
+      <longflag>overlay</longflag>
+      <label>Overlay</label>
+      <description>Colour the flat view by this cell or point array (for example DistortionArea, DistortionAngle, or a p-value map)</description>
+      <default></default>
+    </string>
+  </parameters>
+  <parameters>
+    <label>Navigation</label>
+    <description>From the flat view to 3D and back</description>
+    <integer-vector>
+      <name>queryPixel</name>
+      <longflag>query-pixel</longflag>
+      <label>Query pixel</label>
+      <description>Pixel X,Y of the flat view (from its top-left corner) to locate in 3D</description>
+    </integer-vector>
+    <point coordinateSystem="lps">
+      <name>queryPoint</name>
+      <longflag>query-point</longflag>
+      <label>Query point</label>
+      <description>A 3D point to locate in the flat view</description>
+    </point>
+    <file fileExtensions=".png">
+      <name>cameraImage</name>
+      <longflag>cameraImage</longflag>
+      <label>Camera view image</label>
+      <description>The surface seen by the camera of the query (PNG; needs a display)</description>
+      <channel>output</channel>
+    </file>
+  </parameters>
+  <parameters>
+    <label>Results</label>
+    <description>Answers of the query; 3D values in RAS millimetres</description>
+    <double>
+      <name>cylinderLength</name>
+      <label>Cylinder length h</label>
+      <description>Height of the flat rectangle in parameter units</description>
+      <channel>output</channel>
+      <default>0</default>
+    </double>
+    <string>
+      <name>surfacePointRAS</name>
+      <label>Surface point (RAS mm)</label>
+      <description>The 3D surface point of the query</description>
+      <channel>output</channel>
+    </string>
+    <string>
+      <name>centerlinePointRAS</name>
+      <label>Centreline point (RAS mm)</label>
+      <description>The centreline point at the query's axial coordinate</description>
+      <channel>output</channel>
+    </string>
+    <string>
+      <name>cameraPositionRAS</name>
+      <label>Camera position (RAS mm)</label>
+      <description>Where the camera stands</description>
+      <channel>output</channel>
+    </string>
+    <string>
+      <name>cameraFocalPointRAS</name>
+      <label>Camera focal point (RAS mm)</label>
+      <description>What the camera looks at</description>
+      <channel>output</channel>
+    </string>
+    <string>
+      <name>cameraViewUpRAS</name>
+      <label>Camera view up (RAS)</label>
+      <description>The camera's up direction</description>
+      <channel>output</channel>
+    </string>
+    <boolean>
+      <name>cameraFallback</name>
+      <label>Camera on the inward normal</label>
+      <description>True when the centreline point does not see the target and the camera stands on its inward normal</description>
+      <channel>output</channel>
+      <default>false</default>
+    </boolean>
+    <string>
+      <name>pointPixel</name>
+      <label>Pixel of the query point</label>
+      <description>X,Y of the flat view pixel that shows the query point</description>
+      <channel>output</channel>
+    </string>
+  </parameters>
+</executable>

@@ -1,0 +1,19 @@
+# VirtualDissection: unfold, shade and navigate the colon.
+
+add_library(VirtualDissectionLogic SHARED Logic/vtkVirtualDissectionLogic.cxx)
+target_include_directories(VirtualDissectionLogic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Logic)
+target_link_libraries(VirtualDissectionLogic PUBLIC TubularCore)
+
+tubular_embed_cli_xml(${CMAKE_CURRENT_BINARY_DIR}/VirtualDissectionXml.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/CLI/VirtualDissection.xml kVirtualDissectionXml)
+add_library(VirtualDissectionCommand STATIC CLI/VirtualDissectionCommand.cxx)
+target_include_directories(VirtualDissectionCommand PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/CLI
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(VirtualDissectionCommand PUBLIC VirtualDissectionLogic)
+
+tubular_add_cli_module(NAME VirtualDissection XML CLI/VirtualDissection.xml
+  SOURCES CLI/VirtualDissection.cxx LIBRARIES VirtualDissectionCommand)
+
+if(TUBULAR_BUILD_TESTING)
+  add_subdirectory(Testing)
+endif()

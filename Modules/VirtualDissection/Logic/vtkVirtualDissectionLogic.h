@@ -1,0 +1,96 @@
+#pragma once
+
+#include <vtkObject.h>
+
+#include <memory>
+#include <string>
+
+class vtkPolyData;
+class vtkTubularMarkupsNode;
+class vtkTubularModelNode;
+class vtkTubularParameterNode;
+
+/// The logic of the VirtualDissection module: unfolds a colon to a flat, shaded dissection
+/// view (§4.2) and links the flat view with the 3D surface. No GUI code.
+///
+/// Unfold() writes a flat model (see Scene/FlatModel.h) and the centreline as a Curve markups
+/// node whose control points are sampled evenly in the axial coordinate, from the first end to
+/// the second. The navigation (QueryPixel, QueryPoint) works on those two nodes; pixels count
+/// from the top-left corner of a flat view of the given size; 3D answers are RAS millimetres.
+class vtkVirtualDissectionLogic : public vtkObject
+{
+public:
+  static vtkVirtualDissectionLogic* New();
+  vtkTypeMacro(vtkVirtualDissectionLogic, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Settings on the parameter node.
+  static constexpr const char* MethodParameter = "Method";           // stretch|conformal|haker|none
+  static constexpr const char* MillimetresParameter = "Millimetres"; // true: flat model in mm
+  static constexpr const char* DefaultMethod = "stretch";
+  void SetDefaultParameters(vtkTubularParameterNode* parameters);
+
+  /// Unfolds the model of `input`. A model that carries cylindrical coordinates is unfolded as
+  /// it is; otherwise it is parameterized first with the method on the parameter node, and
+  /// refused when that method is "none". Writes the flat model into `flat`, the centreline into
+  /// `centreline` and, when given, its polyline into `centrelineModel`. Returns true on
+  /// success; on failure the outputs are untouched and GetErrorMessage() says why.
+  bool Unfold(vtkTubularModelNode* input, vtkTubularParameterNode* parameters,
+              vtkTubularModelNode* flat, vtkTubularMarkupsNode* centreline,
+              vtkTubularModelNode* centrelineModel = nullptr);
+
+  /// Renders the flat view of `flat` to a PNG of width x height pixels (a zero height or width
+  /// follows the rectangle's aspect), coloured by the cell or point array `overlay` when it is
+  /// not empty. Needs an X display.
+  bool RenderFlatView(vtkTubularModelNode* flat, int width, int height, const char* overlay,
+                      const char* path);
+
+  /// Finds the surface point under pixel (x, y) of a width x height flat view, its centreline
+  /// point and a camera looking at it from the centreline (or, where the centreline does not
+  /// see it, from its inward normal). Results through the getters below.
+  bool QueryPixel(vtkTubularModelNode* flat, vtkTubularMarkupsNode* centreline, int width,
+                  int height, int x, int y);
+  /// The pixel of a width x height flat view that shows the surface point nearest `point`
+  /// (RAS); also sets the surface point, centreline point and camera for it.
+  bool QueryPoint(vtkTubularModelNode* flat, vtkTubularMarkupsNode* centreline, int width,
+                  int height, const double point[3]);
+  /// Renders the surface seen by the camera of the last query.
+  bool RenderCameraView(vtkTubularModelNode* flat, int width, int height, const char* path);
+
+  /// Results of the last query (RAS millimetres).
+  void GetSurfacePoint(double point[3]) const;
+  void GetCentrelinePoint(double point[3]) const;
+  void GetCameraPosition(double point[3]) const;
+  void GetCameraFocalPoint(double point[3]) const;
+  void GetCameraViewUp(double direction[3]) const;
+  bool GetCameraFallback() const;
+  void GetPixel(int pixel[2]) const;
+
+  /// Results of the last Unfold.
+  vtkGetMacro(CylinderLength, double);
+  const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
+  const char* GetReport() const { return this->Report.c_str(); }
+  const char* GetProgressText() const { return this->ProgressText.c_str(); }
+
+protected:
+  vtkVirtualDissectionLogic();
+  ~vtkVirtualDissectionLogic() override;
+
+private:
+  struct Navigation;
+  struct QueryResult;
+  /// The navigator for a flat model and centreline, rebuilt when either changed.
+  const Navigation* NavigationFor(vtkTubularModelNode* flat, vtkTubularMarkupsNode* centreline);
+  void SetProgress(double fraction, const std::string& text);
+  bool Fail(const std::string& message);
+
+  std::unique_ptr<Navigation> Cache;
+  std::unique_ptr<QueryResult> Query;
+  std::string ErrorMessage;
+  std::string Report;
+  std::string ProgressText;
+  double CylinderLength = 0.0;
+
+  vtkVirtualDissectionLogic(const vtkVirtualDissectionLogic&) = delete;
+  void operator=(const vtkVirtualDissectionLogic&) = delete;
+};

@@ -1,0 +1,320 @@
+#include "IO/MarkupsIO.h"
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
+#include "Phantoms/DefectPhantoms.h"
+#include "Phantoms/TubePhantoms.h"
+#include "RunProcess.h"
+#include "Scene/ArrayNames.h"
+#include "Scene/vtkTubularMarkupsNode.h"
+#include "Scene/vtkTubularModelNode.h"
+#include "Scene/vtkTubularParameterNode.h"
+#include "Unfolding/FlatNavigation.h"
+#include "vtkVirtualDissectionLogic.h"
+
+#include <nlohmann/json.hpp>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkPNGReader.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <regex>
+
+using namespace tubular;
+
+namespace
+{
+
+std::string scratch(const std::string& name)
+{
+  return ::testing::TempDir() + "vd-" + std::to_string(::getpid()) + "-" + name;
+}
+
+const phantoms::ColonPhantom& colon()
+{
+  static const phantoms::ColonPhantom phantom = []
+  {
+    phantoms::ColonSpec spec;
+    spec.vertexCount = 30000;
+    return phantoms::colonPhantom(spec);
+  }();
+  return phantom;
+}
+
+// The colon phantom as a model with its polyp labels as a cell array.
+vtkSmartPointer<vtkPolyData> colonModel()
+{
+  vtkSmartPointer<vtkPolyData> model = toPolyData(colon().mesh);
+  vtkNew<vtkIntArray> labels;
+  labels->SetName("PolypLabel");
+  for (int label : colon().polypLabel)
+  {
+    labels->InsertNextValue(label);
+  }
+  model->GetCellData()->AddArray(labels);
+  return model;
+}
+
+struct Dissection
+{
+  vtkNew<vtkVirtualDissectionLogic> logic;
+  vtkNew<vtkTubularModelNode> input, flat;
+  vtkNew<vtkTubularMarkupsNode> centreline;
+  vtkNew<vtkTubularParameterNode> parameters;
+
+  explicit Dissection(vtkPolyData* model)
+  {
+    input->SetName("colon");
+    input->SetAndObservePolyData(model);
+    logic->SetDefaultParameters(parameters);
+  }
+};
+
+double brightness(vtkImageData* image, const Eigen::Vector2i& pixel)
+{
+  int dims[3];
+  image->GetDimensions(dims);
+  // PNG rows run top to bottom; vtkImageData rows bottom to top.
+  const int x = std::clamp(pixel.x(), 0, dims[0] - 1),
+            y = std::clamp(dims[1] - 1 - pixel.y(), 0, dims[1] - 1);
+  const auto* p = static_cast<unsigned char*>(image->GetScalarPointer(x, y, 0));
+  return p[0] + p[1] + p[2];
+}
+
+} // namespace
+
+TEST(VirtualDissectionLogic, RefusesAModelWithoutCoordinatesWhenNoMethodIsChosen)
+{
+  Dissection d(toPolyData(phantoms::openCylinder(2.0, 10.0, 24, 20)));
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::MethodParameter, "none");
+  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline));
+  EXPECT_EQ(std::string(d.logic->GetErrorMessage()),
+            "VirtualDissection: input 'colon': the model has no cylindrical coordinates (point "
+            "array CylindricalCoordinates), and no parameterization method was chosen");
+  EXPECT_EQ(d.flat->GetPolyData(), nullptr);
+}
+
+TEST(VirtualDissectionLogic, RefusesASurfaceWithThreeBoundaries)
+{
+  Dissection d(toPolyData(phantoms::cylinderWithSideHole()));
+  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline));
+  EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("3 boundary loops (16, 16, 6 edges)"),
+            std::string::npos);
+  EXPECT_EQ(d.flat->GetPolyData(), nullptr);
+}
+
+TEST(VirtualDissectionLogic, FlatModelCarriesSurfacePositionsAndTheInputsCellArrays)
+{
+  Dissection d(colonModel());
+  ASSERT_TRUE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline))
+      << d.logic->GetErrorMessage();
+  vtkPolyData* flat = d.flat->GetPolyData();
+  ASSERT_NE(flat->GetPointData()->GetArray(arrays::SurfacePosition), nullptr);
+  ASSERT_NE(flat->GetPointData()->GetNormals(), nullptr);
+  vtkDataArray* labels = flat->GetCellData()->GetArray("PolypLabel");
+  ASSERT_NE(labels, nullptr);
+  EXPECT_EQ(labels->GetNumberOfTuples(), flat->GetNumberOfPolys());
+  EXPECT_NE(flat->GetCellData()->GetArray(arrays::DistortionArea), nullptr);
+  EXPECT_EQ(std::string(d.centreline->GetMarkupType()), "Curve");
+  EXPECT_GT(d.centreline->GetNumberOfControlPoints(), 100);
+  EXPECT_GT(d.logic->GetCylinderLength(), 0.0);
+}
+
+TEST(VirtualDissectionLogic, ShadedViewShowsTheFlanksOfSessilePolypsDarker)
+{
+  if (!std::getenv("DISPLAY"))
+  {
+    GTEST_SKIP() << "no X display (run under xvfb-run)";
+  }
+  Dissection d(colonModel());
+  ASSERT_TRUE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline))
+      << d.logic->GetErrorMessage();
+  const std::string png = scratch("flat.png");
+  const int width = 240;
+  ASSERT_TRUE(d.logic->RenderFlatView(d.flat, width, 0, "", png.c_str()))
+      << d.logic->GetErrorMessage();
+  vtkNew<vtkPNGReader> reader;
+  reader->SetFileName(png.c_str());
+  reader->Update();
+  vtkImageData* image = reader->GetOutput();
+  const FlatImageLayout layout = layoutFlatImage(d.logic->GetCylinderLength(), width, 0);
+
+  vtkPolyData* flat = d.flat->GetPolyData();
+  vtkDataArray* labels = flat->GetCellData()->GetArray("PolypLabel");
+  vtkDataArray* uv = flat->GetPointData()->GetArray(arrays::CylindricalCoordinates);
+  vtkDataArray* normals = flat->GetPointData()->GetNormals();
+  // Not blank: the wall is lit.
+  double total = 0.0;
+  int pixels = 0;
+  for (int y = 0; y < layout.height; y += 7)
+  {
+    for (int x = 0; x < layout.width; x += 7)
+    {
+      total += brightness(image, {x, y});
+      ++pixels;
+    }
+  }
+  EXPECT_GT(total / pixels, 150.0);
+
+  int checked = 0;
+  for (size_t k = 0; k < colon().polyps.size(); ++k)
+  {
+    if (colon().polyps[k].kind != phantoms::Polyp::Kind::Sessile)
+    {
+      continue;
+    }
+    const int label = static_cast<int>(k) + 1;
+    // The polyp's vertices in the flat view and their centroid and extent there.
+    std::vector<vtkIdType> vertices;
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (vtkIdType f = 0; f < flat->GetNumberOfPolys(); ++f)
+    {
+      if (static_cast<int>(labels->GetComponent(f, 0)) != label)
+      {
+        continue;
+      }
+      vtkIdType size;
+      const vtkIdType* ids;
+      flat->GetCellPoints(f, size, ids);
+      for (vtkIdType i = 0; i < size; ++i)
+      {
+        vertices.push_back(ids[i]);
+        centre += Eigen::Vector2d(uv->GetComponent(ids[i], 0), uv->GetComponent(ids[i], 1));
+      }
+    }
+    ASSERT_FALSE(vertices.empty());
+    centre /= static_cast<double>(vertices.size());
+    double extent = 0.0;
+    for (vtkIdType v : vertices)
+    {
+      extent = std::max(
+          extent,
+          (Eigen::Vector2d(uv->GetComponent(v, 0), uv->GetComponent(v, 1)) - centre).norm());
+    }
+    // Flanks: the polyp's vertices whose normals turn furthest from the viewer.
+    std::sort(vertices.begin(), vertices.end(),
+              [&](vtkIdType a, vtkIdType b)
+              { return normals->GetComponent(a, 2) < normals->GetComponent(b, 2); });
+    double flank = 0.0;
+    const size_t flankCount = std::max<size_t>(3, vertices.size() / 10);
+    for (size_t i = 0; i < flankCount; ++i)
+    {
+      flank += brightness(image, layout.pixelOfParameter(uv->GetComponent(vertices[i], 0),
+                                                         uv->GetComponent(vertices[i], 1)));
+    }
+    flank /= static_cast<double>(flankCount);
+    // A ring of wall around the polyp.
+    std::vector<double> ring;
+    for (vtkIdType v = 0; v < flat->GetNumberOfPoints(); ++v)
+    {
+      const Eigen::Vector2d p(uv->GetComponent(v, 0), uv->GetComponent(v, 1));
+      const double distance = (p - centre).norm();
+      if (distance > 1.5 * extent && distance < 2.5 * extent)
+      {
+        ring.push_back(brightness(image, layout.pixelOfParameter(p.x(), p.y())));
+      }
+    }
+    ASSERT_GT(ring.size(), 10u);
+    std::nth_element(ring.begin(), ring.begin() + ring.size() / 2, ring.end());
+    EXPECT_LT(flank, ring[ring.size() / 2]) << "sessile polyp " << label;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+  std::remove(png.c_str());
+}
+
+TEST(Markups, CentrelineFileFollowsSlicersSchemaAndReadsBack)
+{
+  vtkNew<vtkTubularMarkupsNode> node;
+  node->SetName("Centreline");
+  node->SetMarkupType("Curve");
+  node->AddControlPoint(1.0, 2.0, 3.0);
+  node->AddControlPoint(-4.0, 5.5, 6.0);
+  const std::string path = scratch("curve.mrk.json");
+  writeMarkups(node, path);
+  nlohmann::json document;
+  std::ifstream(path) >> document;
+  ASSERT_TRUE(document["@schema"].is_string());
+  EXPECT_TRUE(std::regex_match(document["@schema"].get<std::string>(),
+                               std::regex(".*markups-schema-v1\\.[0-9]+\\.[0-9]+\\.json#*$")));
+  ASSERT_TRUE(document["markups"].is_array());
+  const auto& markup = document["markups"][0];
+  EXPECT_EQ(markup["type"], "Curve");
+  EXPECT_EQ(markup["coordinateSystem"], "LPS");
+  ASSERT_EQ(markup["controlPoints"].size(), 2u);
+  // RAS (1, 2, 3) is LPS (-1, -2, 3).
+  EXPECT_DOUBLE_EQ(markup["controlPoints"][0]["position"][0].get<double>(), -1.0);
+  EXPECT_DOUBLE_EQ(markup["controlPoints"][0]["position"][1].get<double>(), -2.0);
+  EXPECT_EQ(markup["controlPoints"][0]["positionStatus"], "defined");
+  vtkSmartPointer<vtkTubularMarkupsNode> back = readMarkups(path);
+  EXPECT_EQ(std::string(back->GetMarkupType()), "Curve");
+  ASSERT_EQ(back->GetNumberOfControlPoints(), 2);
+  double p[3];
+  back->GetNthControlPointPosition(1, p);
+  EXPECT_DOUBLE_EQ(p[0], -4.0);
+  EXPECT_DOUBLE_EQ(p[1], 5.5);
+  EXPECT_DOUBLE_EQ(p[2], 6.0);
+  std::remove(path.c_str());
+}
+
+TEST(VirtualDissectionCli, QueriesAPixelAndFindsItAgainFromItsPoint)
+{
+  const std::string input = scratch("colon.vtp"), flat = scratch("flat.vtp");
+  const std::string centreline = scratch("centreline.mrk.json"), returns = scratch("returns.txt");
+  writeSurface(colonModel(), input);
+  const auto first = test::runProcess(
+      VIRTUALDISSECTION_EXECUTABLE, {input, flat, "--centerline", centreline, "--imageWidth", "200",
+                                     "--query-pixel", "100,700", "--returnparameterfile", returns});
+  ASSERT_EQ(first.exitCode, 0) << first.err;
+  EXPECT_NE(first.out.find("<filter-end>"), std::string::npos);
+  const std::string values = test::slurp(returns);
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(
+      values, match, std::regex("surfacePointRAS = ([-0-9.e+]+),([-0-9.e+]+),([-0-9.e+]+)")))
+      << values;
+  for (const char* name : {"centerlinePointRAS", "cameraPositionRAS", "cameraFocalPointRAS",
+                           "cameraViewUpRAS", "cameraFallback", "cylinderLength"})
+  {
+    EXPECT_NE(values.find(std::string(name) + " = "), std::string::npos) << name;
+  }
+  // Back from the 3D point (given in LPS, as Slicer passes points) to its pixel.
+  const std::string lps = std::to_string(-std::stod(match[1])) + "," +
+                          std::to_string(-std::stod(match[2])) + "," + std::string(match[3]);
+  const std::string parameterized = scratch("flat-again.vtp");
+  const auto second = test::runProcess(VIRTUALDISSECTION_EXECUTABLE,
+                                       {input, parameterized, "--imageWidth", "200",
+                                        "--query-point", lps, "--returnparameterfile", returns});
+  ASSERT_EQ(second.exitCode, 0) << second.err;
+  std::smatch pixel;
+  const std::string again = test::slurp(returns);
+  ASSERT_TRUE(std::regex_search(again, pixel, std::regex("pointPixel = ([0-9]+),([0-9]+)")))
+      << again;
+  EXPECT_LE(std::abs(std::stoi(pixel[1]) - 100), 1);
+  EXPECT_LE(std::abs(std::stoi(pixel[2]) - 700), 1);
+  vtkSmartPointer<vtkTubularMarkupsNode> line = readMarkups(centreline);
+  EXPECT_EQ(std::string(line->GetMarkupType()), "Curve");
+  for (const auto& path : {input, flat, centreline, returns, parameterized})
+  {
+    std::remove(path.c_str());
+  }
+}
+
+TEST(VirtualDissectionCli, RefusesAModelWithThreeBoundariesWithoutWritingAnything)
+{
+  const std::string input = scratch("three.vtp"), flat = scratch("three-flat.vtp");
+  writeSurface(toPolyData(phantoms::cylinderWithSideHole()), input);
+  const auto result = test::runProcess(VIRTUALDISSECTION_EXECUTABLE, {input, flat});
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_NE(result.err.find("3 boundary loops"), std::string::npos) << result.err;
+  EXPECT_FALSE(test::fileExists(flat));
+  std::remove(input.c_str());
+}
