@@ -4,8 +4,11 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/build.sh"
 status=0
-for benchmark in ConformalBenchmark StretchBenchmark; do
+mkdir -p "$root/benchmark-output"
+cd "$root/benchmark-output"
+for benchmark in ConformalBenchmark StretchBenchmark DissectionBenchmark; do
   echo "== $benchmark"
-  "$root/build/bin/$benchmark" || status=1
+  # The dissection benchmark renders: give it a virtual display.
+  xvfb-run -a -s "-screen 0 1920x1080x24" "$root/build/bin/$benchmark" || status=1
 done
 exit $status

@@ -8,11 +8,20 @@
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularScene.h"
+#include "Rendering/DissectionRenderer.h"
+#include "Scene/vtkTubularMarkupsNode.h"
 #include "vtkCylParamLogic.h"
+#include "vtkVirtualDissectionLogic.h"
+#include "IO/MarkupsIO.h"
 
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkIntArray.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPolyData.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -34,6 +43,7 @@ struct DemoRow
   double dirichlet = 0.0, stretch = 0.0, area = 0.0, angle = 0.0;
   int flipped = 0;
   double seconds = 0.0;
+  vtkSmartPointer<vtkPolyData> parameterized;
 };
 
 struct DemoCase
@@ -119,12 +129,111 @@ DemoRow runCase(vtkTubularScene* scene, const DemoCase& demo, const std::string&
   row.angle = logic->GetDistortionAngle();
   row.flipped = logic->GetNumberOfFlippedTriangles();
   row.seconds = seconds;
+  row.parameterized = output->GetPolyData();
   out << "  " << std::left << std::setw(8) << demo.name << std::setw(10) << method << std::right
       << std::setw(8) << row.vertices << std::setw(10) << fixed(row.length, 3) << std::setw(10)
       << fixed(row.dirichlet, 4) << std::setw(10) << fixed(row.stretch, 4) << std::setw(10)
       << fixed(row.area, 4) << std::setw(10) << fixed(row.angle, 4) << std::setw(8) << row.flipped
       << std::setw(9) << fixed(row.seconds, 2) << std::endl;
   return row;
+}
+
+// The virtual dissection of the colon with both maps side by side, a centreline, and the view
+// from the centreline at the first finger-like polyp.
+void dissect(vtkTubularScene* scene, const DemoRow& stretch, const DemoRow& conformal,
+             const std::vector<tubular::phantoms::Polyp>& polyps, const std::string& folder,
+             std::ostream& out, std::vector<std::string>& figures)
+{
+  vtkNew<vtkVirtualDissectionLogic> logic;
+  vtkNew<vtkTubularParameterNode> parameters;
+  logic->SetDefaultParameters(parameters);
+  parameters->SetParameter(vtkVirtualDissectionLogic::MethodParameter, "none");
+  std::vector<tubular::FlatPanel> panels;
+  double length = 0.0;
+  vtkSmartPointer<vtkTubularModelNode> stretchFlat;
+  vtkSmartPointer<vtkTubularMarkupsNode> stretchCentreline;
+  for (const DemoRow* row : {&stretch, &conformal})
+  {
+    vtkNew<vtkTubularModelNode> input, flat;
+    vtkNew<vtkTubularMarkupsNode> centreline;
+    input->SetName(("colon-" + row->method).c_str());
+    input->SetAndObservePolyData(row->parameterized);
+    centreline->SetName("Centreline");
+    for (vtkTubularNode* node : {static_cast<vtkTubularNode*>(input.Get()), static_cast<vtkTubularNode*>(flat.Get()),
+                                 static_cast<vtkTubularNode*>(centreline.Get())})
+    {
+      scene->AddNode(node);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    if (!logic->Unfold(input, parameters, flat, centreline))
+    {
+      throw std::runtime_error(logic->GetErrorMessage());
+    }
+    out << "  unfolded the " << row->method << " map in "
+        << fixed(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2)
+        << " s" << std::endl;
+    tubular::writeSurface(flat->GetPolyData(), folder + "/colon-" + row->method + "-flat.vtp");
+    length = std::max(length, logic->GetCylinderLength());
+    tubular::FlatPanel shaded, area;
+    shaded.flat = area.flat = flat->GetPolyData();
+    shaded.title = row->method;
+    area.title = row->method + ": area";
+    area.overlay = tubular::arrays::DistortionArea;
+    area.colorBarTitle = "area distortion";
+    area.range = {1.0, 4.0};
+    area.logScale = true;
+    panels.push_back(shaded);
+    panels.push_back(area);
+    if (row == &stretch)
+    {
+      tubular::writeMarkups(centreline, folder + "/colon-centreline.mrk.json");
+      stretchFlat = flat.Get();
+      stretchCentreline = centreline.Get();
+    }
+  }
+  const int panelWidth = 200;
+  const int panelHeight = static_cast<int>(panelWidth * length / tubular::kTwoPi * 1.04) + 30;
+  tubular::renderFlatViews(panels, panelWidth, panelHeight, folder + "/colon-dissection.png");
+  figures.push_back("colon-dissection.png");
+
+  // The camera at the first finger-like polyp: the centroid of its faces on the surface.
+  vtkPolyData* flat = stretchFlat->GetPolyData();
+  vtkDataArray* labels = flat->GetCellData()->GetArray("PolypLabel");
+  vtkDataArray* surface = flat->GetPointData()->GetArray(tubular::arrays::SurfacePosition);
+  int finger = 0;
+  while (finger < static_cast<int>(polyps.size()) &&
+         polyps[finger].kind != tubular::phantoms::Polyp::Kind::Pedunculated)
+  {
+    ++finger;
+  }
+  double centre[3] = {0.0, 0.0, 0.0};
+  int count = 0;
+  for (vtkIdType f = 0; labels && f < flat->GetNumberOfPolys(); ++f)
+  {
+    if (static_cast<int>(labels->GetComponent(f, 0)) == finger + 1)
+    {
+      vtkIdType size;
+      const vtkIdType* ids;
+      flat->GetCellPoints(f, size, ids);
+      for (int k = 0; k < 3; ++k)
+      {
+        centre[k] += surface->GetComponent(ids[0], k);
+      }
+      ++count;
+    }
+  }
+  if (count > 0)
+  {
+    for (double& c : centre)
+    {
+      c /= count;
+    }
+    if (logic->QueryPoint(stretchFlat, stretchCentreline, panelWidth, 0, centre) &&
+        logic->RenderCameraView(stretchFlat, 800, 600, (folder + "/colon-polyp-view.png").c_str()))
+    {
+      figures.push_back("colon-polyp-view.png");
+    }
+  }
 }
 
 void writeSummary(const std::vector<DemoRow>& rows, const std::vector<std::string>& figures,
@@ -181,8 +290,16 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
                      tubular::toPolyData(tubular::phantoms::curvedVessel(4.0, 80.0, 64, 240))});
     tubular::phantoms::ColonSpec colonSpec;
     colonSpec.vertexCount = 60000;
-    cases.push_back({"colon", "colon phantom",
-                     tubular::toPolyData(tubular::phantoms::colonPhantom(colonSpec).mesh)});
+    const tubular::phantoms::ColonPhantom colon = tubular::phantoms::colonPhantom(colonSpec);
+    vtkSmartPointer<vtkPolyData> colonSurface = tubular::toPolyData(colon.mesh);
+    vtkNew<vtkIntArray> polypLabels;
+    polypLabels->SetName("PolypLabel");
+    for (int label : colon.polypLabel)
+    {
+      polypLabels->InsertNextValue(label);
+    }
+    colonSurface->GetCellData()->AddArray(polypLabels);
+    cases.push_back({"colon", "colon phantom", colonSurface});
     for (const DemoCase& demo : cases)
     {
       tubular::writeSurface(demo.surface, folder + "/" + demo.name + "-input.vtp");
@@ -199,6 +316,8 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
     rows.push_back(runCase(scene, cases[1], "stretch", folder, out, figures));
     rows.push_back(runCase(scene, cases[1], "conformal", folder, out, figures));
     rows.push_back(runCase(scene, cases[1], "haker", folder, out, figures));
+    out << "\nVirtual dissection of the colon:" << std::endl;
+    dissect(scene, rows[2], rows[3], colon.polyps, folder, out, figures);
     writeSummary(rows, figures, folder);
     out << "\nModels (.vtp, LPS), figures (.png), summary.txt and index.html are in " << folder
         << "/" << std::endl;

@@ -4,3 +4,6 @@ target_link_libraries(ConformalBenchmark PRIVATE TubularCore)
 
 add_executable(StretchBenchmark StretchBenchmark.cpp)
 target_link_libraries(StretchBenchmark PRIVATE TubularCore)
+
+add_executable(DissectionBenchmark DissectionBenchmark.cpp)
+target_link_libraries(DissectionBenchmark PRIVATE VirtualDissectionLogic)

@@ -14,7 +14,10 @@ import unittest
 import xml.etree.ElementTree as ET
 
 CYLPARAM = os.environ["TUBULAR_CYLPARAM"]
+VIRTUALDISSECTION = os.environ["TUBULAR_VIRTUALDISSECTION"]
 TUBULAR = os.environ["TUBULAR_COMMAND"]
+MODULES = {"CylParam": (CYLPARAM, ["inputModel", "outputModel"], "cylinderLength"),
+           "VirtualDissection": (VIRTUALDISSECTION, ["inputModel", "flatModel"], "surfacePointRAS")}
 
 VALUE_TAGS = {
     "integer", "float", "double", "boolean", "string", "integer-vector", "float-vector",
@@ -26,11 +29,12 @@ VALUE_TAGS = {
 SAMPLE_VALUES = {
     "integer": "3", "double": "1.5", "float": "1.5", "string": "x", "point": "1,2,3",
     "integer-vector": "1,2", "double-vector": "0.5,1.0", "geometry": "out.vtp",
+    "file": "out.png", "pointfile": "out.mrk.json",
 }
 
 
-def run(*args):
-    return subprocess.run([CYLPARAM, *args], capture_output=True, text=True)
+def run(*args, executable=CYLPARAM):
+    return subprocess.run([executable, *args], capture_output=True, text=True)
 
 
 def parameters(root):
@@ -41,66 +45,71 @@ def parameters(root):
 
 
 class CliDescription(unittest.TestCase):
-    def setUp(self):
-        result = run("--xml")
-        self.assertEqual(result.returncode, 0, result.stderr)
-        self.root = ET.fromstring(result.stdout)
+    """Each module's --xml is a valid description of exactly what it accepts."""
+
+    def descriptions(self):
+        for title, (executable, positional, returned) in MODULES.items():
+            result = run("--xml", executable=executable)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            yield title, executable, positional, returned, ET.fromstring(result.stdout)
 
     def test_root_and_metadata(self):
-        self.assertEqual(self.root.tag, "executable")
-        for child in ("category", "title", "description", "version", "contributor"):
-            self.assertTrue((self.root.findtext(child) or "").strip(), child)
-        self.assertEqual(self.root.findtext("title"), "CylParam")
+        for title, _, _, _, root in self.descriptions():
+            self.assertEqual(root.tag, "executable")
+            for child in ("category", "title", "description", "version", "contributor"):
+                self.assertTrue((root.findtext(child) or "").strip(), child)
+            self.assertEqual(root.findtext("title"), title)
 
     def test_parameters_are_well_formed(self):
-        names = set()
-        for element in parameters(self.root):
-            name = element.findtext("name")
-            self.assertTrue(name, ET.tostring(element))
-            self.assertNotIn(name, names)
-            names.add(name)
-            index = element.findtext("index")
-            flagged = element.findtext("flag") or element.findtext("longflag")
-            self.assertFalse(index is not None and flagged, name)
-            channel = element.findtext("channel")
-            if element.tag in ("geometry", "image", "file"):
-                self.assertIn(channel, ("input", "output"), name)
-            if element.tag.endswith("-enumeration"):
-                choices = [e.text for e in element.findall("element")]
-                self.assertIn(element.findtext("default"), choices, name)
-        self.assertIn("inputModel", names)
-        self.assertIn("outputModel", names)
-        self.assertIn("cylinderLength", names)
+        for title, _, _, returned, root in self.descriptions():
+            names = set()
+            for element in parameters(root):
+                name = element.findtext("name")
+                self.assertTrue(name, ET.tostring(element))
+                self.assertNotIn(name, names)
+                names.add(name)
+                index = element.findtext("index")
+                flagged = element.findtext("flag") or element.findtext("longflag")
+                self.assertFalse(index is not None and flagged, name)
+                channel = element.findtext("channel")
+                if element.tag in ("geometry", "image", "file", "pointfile"):
+                    self.assertIn(channel, ("input", "output"), name)
+                if element.tag.endswith("-enumeration"):
+                    choices = [e.text for e in element.findall("element")]
+                    self.assertIn(element.findtext("default"), choices, name)
+            self.assertIn(returned, names, title)
 
     def test_every_flag_accepted_is_described_and_every_described_flag_is_accepted(self):
-        described = set()
-        for element in parameters(self.root):
-            for tag, prefix in (("flag", "-"), ("longflag", "--")):
-                value = element.findtext(tag)
-                if value:
-                    described.add(prefix + value.strip().lstrip("-"))
-        helptext = run("--help").stdout
-        offered = set(re.findall(r"(?<![\w-])(--?[A-Za-z][\w]*)", helptext))
-        offered -= {"--xml", "--returnparameterfile", "--echo", "--help", "-h"}
-        self.assertEqual(offered, described)
-        for element in parameters(self.root):
-            flag = element.findtext("longflag")
-            if not flag:
-                continue
-            args = ["in.vtp", "out.vtp", "--echo", "--" + flag]
-            if element.tag != "boolean":
-                value = element.findtext("default") or SAMPLE_VALUES.get(element.tag, "1")
-                if element.tag.endswith("-enumeration"):
-                    value = element.find("element").text
-                args.append(value)
-            result = run(*args)
-            self.assertNotIn("unknown option", result.stderr, flag)
+        for title, executable, _, _, root in self.descriptions():
+            described = set()
+            for element in parameters(root):
+                for tag, prefix in (("flag", "-"), ("longflag", "--")):
+                    value = element.findtext(tag)
+                    if value:
+                        described.add(prefix + value.strip().lstrip("-"))
+            helptext = run("--help", executable=executable).stdout
+            offered = set(re.findall(r"(?<![\w-])(--?[A-Za-z][\w-]*)", helptext))
+            offered -= {"--xml", "--returnparameterfile", "--echo", "--help", "-h"}
+            self.assertEqual(offered, described, title)
+            for element in parameters(root):
+                flag = element.findtext("longflag")
+                if not flag:
+                    continue
+                args = ["in.vtp", "out.vtp", "--echo", "--" + flag]
+                if element.tag != "boolean":
+                    value = element.findtext("default") or SAMPLE_VALUES.get(element.tag, "1")
+                    if element.tag.endswith("-enumeration"):
+                        value = element.find("element").text
+                    args.append(value)
+                result = run(*args, executable=executable)
+                self.assertNotIn("unknown option", result.stderr, flag)
 
     def test_positional_geometry_in_index_order(self):
-        indexed = sorted(
-            (int(e.findtext("index")), e.findtext("name"))
-            for e in parameters(self.root) if e.findtext("index") is not None)
-        self.assertEqual([name for _, name in indexed], ["inputModel", "outputModel"])
+        for title, _, positional, _, root in self.descriptions():
+            indexed = sorted(
+                (int(e.findtext("index")), e.findtext("name"))
+                for e in parameters(root) if e.findtext("index") is not None)
+            self.assertEqual([name for _, name in indexed], positional, title)
 
 
 class ProgressProtocol(unittest.TestCase):

@@ -43,6 +43,9 @@ class Demo(unittest.TestCase):
                 pixels = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())
                 drawn = numpy.count_nonzero(pixels[:, :3].min(axis=1) < 250)
                 self.assertGreater(drawn, 0.05 * len(pixels), stem)
+            for name in ("colon-dissection.png", "colon-polyp-view.png",
+                         "colon-centreline.mrk.json", "colon-stretch-flat.vtp"):
+                self.assertTrue(os.path.exists(os.path.join(folder, name)), name)
             with open(os.path.join(folder, "index.html")) as handle:
                 page = handle.read()
             self.assertIn("colon-conformal.png", page)
