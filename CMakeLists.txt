@@ -16,6 +16,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(BUILD_SHARED_LIBS ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -40,7 +41,13 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter for the tests")
 endif()
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import vtkmodules.vtkCommonCore, numpy"
+  RESULT_VARIABLE TUBULAR_PYTHON_CHECK OUTPUT_QUIET ERROR_QUIET)
+if(NOT TUBULAR_PYTHON_CHECK EQUAL 0)
+  message(FATAL_ERROR "${Python3_EXECUTABLE} cannot import vtk and numpy; use Debian's "
+    "/usr/bin/python3 with python3-vtk9 and python3-numpy (-DPython3_EXECUTABLE=/usr/bin/python3)")
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SuiteSparse REQUIRED)
@@ -52,7 +59,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   FiltersCore FiltersGeneral FiltersSources FiltersModeling
   IOLegacy IOXML IOXMLParser IOPLY IOImage IOCore
   ImagingCore
-  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle)
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
+  Python WrappingPythonCore)
 
 if(TUBULAR_BUILD_TESTING)
   enable_testing()
@@ -60,7 +68,24 @@ endif()
 include(TubularTesting)
 include(TubularCLI)
 
-add_subdirectory(Libs/TubularCore)
+# The algorithms, then the VTK modules (TubularCore and the module logics) and their Python
+# wrapping, then everything that uses them.
+add_subdirectory(Libs/TubularCore/Algorithms)
+vtk_module_scan(
+  MODULE_FILES
+    ${CMAKE_CURRENT_SOURCE_DIR}/Libs/TubularCore/vtk.module
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/CylParam/Logic/vtk.module
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/VirtualDissection/Logic/vtk.module
+  REQUEST_MODULES TubularShape::TubularCore TubularShape::CylParamLogic
+    TubularShape::VirtualDissectionLogic
+  PROVIDES_MODULES TUBULAR_VTK_MODULES
+  ENABLE_TESTS OFF)
+vtk_module_build(MODULES ${TUBULAR_VTK_MODULES} INSTALL_HEADERS OFF PACKAGE TubularShape)
+include(TubularPython)
+
+if(TUBULAR_BUILD_TESTING)
+  add_subdirectory(Libs/TubularCore/Testing)
+endif()
 add_subdirectory(Modules/CylParam)
 add_subdirectory(Modules/VirtualDissection)
 add_subdirectory(Applications/tubular)

@@ -1,52 +1,23 @@
-# TubularCore: the shared library of the suite.
+# TubularCore: the shared library of the suite, a VTK module so that its scene classes are
+# wrapped for Python.
 #
-# Two zones with one border, enforced here: the algorithms (TubularAlgorithms) see only Eigen
-# and SuiteSparse; the boundary zone (IO, Scene, Rendering, CLI) adds VTK. Everything is linked
-# into one shared library, TubularCore.
+# Two zones with one border: the algorithms (Algorithms/, the object library TubularAlgorithms)
+# see only Eigen, CHOLMOD, OpenMesh and Boost; the boundary zone (IO, Scene, Rendering, CLI)
+# adds VTK. Both are linked into the one library TubularCore.
 
-set(TUBULAR_ALGORITHM_SOURCES
-  Algorithms/Mesh/BoundaryEars.cpp
-  Algorithms/Mesh/DescentLine.cpp
-  Algorithms/Mesh/MeshCleaning.cpp
-  Algorithms/Mesh/MeshConnectivity.cpp
-  Algorithms/Mesh/MeshGeometry.cpp
-  Algorithms/Mesh/MeshTopology.cpp
-  Algorithms/Mesh/PathInsertion.cpp
-  Algorithms/Mesh/ShortestPath.cpp
-  Algorithms/Mesh/SurfaceOpening.cpp
-  Algorithms/Mesh/TubeOrientation.cpp
-  Algorithms/Mesh/TriangleTree.cpp
-  Algorithms/Mesh/TubePreparation.cpp
-  Algorithms/Parameterization/ConformalCylindrical.cpp
-  Algorithms/Parameterization/ConstrainedLaplacianSolver.cpp
-  Algorithms/Parameterization/CotangentLaplacian.cpp
-  Algorithms/Parameterization/CylindricalMap.cpp
-  Algorithms/Parameterization/Distortion.cpp
-  Algorithms/Parameterization/HakerCylindrical.cpp
-  Algorithms/Parameterization/ProgressiveMesh.cpp
-  Algorithms/Parameterization/SeamPath.cpp
-  Algorithms/Parameterization/StretchCylindrical.cpp
-  Algorithms/Parameterization/TubeParameterization.cpp
-  Algorithms/Phantoms/ColonPhantom.cpp
-  Algorithms/Phantoms/DefectPhantoms.cpp
-  Algorithms/Phantoms/SweptTube.cpp
-  Algorithms/Phantoms/TubePhantoms.cpp
-  Algorithms/Unfolding/Centreline.cpp
-  Algorithms/Unfolding/FlatMesh.cpp
-  Algorithms/Unfolding/FlatNavigation.cpp
-  Algorithms/Unfolding/ShadingNormals.cpp
+set(TUBULAR_WRAPPED_HEADERS
+  Scene/vtkTubularMarkupsNode.h
+  Scene/vtkTubularModelNode.h
+  Scene/vtkTubularNode.h
+  Scene/vtkTubularParameterNode.h
+  Scene/vtkTubularScene.h
 )
-
-add_library(TubularAlgorithms OBJECT ${TUBULAR_ALGORITHM_SOURCES})
-target_include_directories(TubularAlgorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms)
-target_link_libraries(TubularAlgorithms PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
-  OpenMeshCore Boost::headers)
-target_compile_options(TubularAlgorithms PRIVATE -Wall -Wextra)
 
 set(TUBULAR_BOUNDARY_SOURCES
   CLI/CliModule.cxx
   CLI/CommandProgress.cxx
   IO/AtomicFile.cxx
+  IO/MarkupsIO.cxx
   IO/MeshConversion.cxx
   IO/MeshIO.cxx
   IO/SimpleSurfaceFormats.cxx
@@ -54,7 +25,6 @@ set(TUBULAR_BOUNDARY_SOURCES
   Rendering/ParameterizationDisplay.cxx
   Rendering/RenderingSupport.cxx
   Rendering/SurfaceRenderer.cxx
-  IO/MarkupsIO.cxx
   Scene/FlatModel.cxx
   Scene/ParameterizedModel.cxx
   Scene/vtkTubularMarkupsNode.cxx
@@ -64,20 +34,15 @@ set(TUBULAR_BOUNDARY_SOURCES
   Scene/vtkTubularScene.cxx
 )
 
-add_library(TubularCore SHARED $<TARGET_OBJECTS:TubularAlgorithms> ${TUBULAR_BOUNDARY_SOURCES})
-target_include_directories(TubularCore PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms
-  ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(TubularCore PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD OpenMeshCore Boost::headers
-  nlohmann_json::nlohmann_json
-  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
-  VTK::IOLegacy VTK::IOXML VTK::IOXMLParser VTK::IOPLY VTK::IOImage
-  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::RenderingAnnotation
-  VTK::InteractionStyle)
+vtk_module_add_module(TubularShape::TubularCore
+  SOURCES ${TUBULAR_BOUNDARY_SOURCES} $<TARGET_OBJECTS:TubularAlgorithms>
+  HEADERS ${TUBULAR_WRAPPED_HEADERS})
+vtk_module_include(TubularShape::TubularCore PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms
+  # The Python wrapper finds superclass headers by their bare names.
+  ${CMAKE_CURRENT_SOURCE_DIR}/Scene)
+vtk_module_link(TubularShape::TubularCore PUBLIC
+  Eigen3::Eigen SuiteSparse::CHOLMOD OpenMeshCore Boost::headers nlohmann_json::nlohmann_json)
 target_compile_options(TubularCore PRIVATE -Wall)
 vtk_module_autoinit(TARGETS TubularCore MODULES
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
-
-if(TUBULAR_BUILD_TESTING)
-  add_subdirectory(Testing)
-endif()

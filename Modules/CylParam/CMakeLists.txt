@@ -1,8 +1,6 @@
 # CylParam: parameterize a tube onto a cylinder of optimal length.
 
-add_library(CylParamLogic SHARED Logic/vtkCylParamLogic.cxx)
-target_include_directories(CylParamLogic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Logic)
-target_link_libraries(CylParamLogic PUBLIC TubularCore)
+# The logic (Logic/) is a VTK module built by the top level.
 
 tubular_embed_cli_xml(${CMAKE_CURRENT_BINARY_DIR}/CylParamXml.h
   ${CMAKE_CURRENT_SOURCE_DIR}/CLI/CylParam.xml kCylParamXml)

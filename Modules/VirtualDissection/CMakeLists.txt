@@ -1,8 +1,6 @@
 # VirtualDissection: unfold, shade and navigate the colon.
 
-add_library(VirtualDissectionLogic SHARED Logic/vtkVirtualDissectionLogic.cxx)
-target_include_directories(VirtualDissectionLogic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Logic)
-target_link_libraries(VirtualDissectionLogic PUBLIC TubularCore)
+# The logic (Logic/) is a VTK module built by the top level.
 
 tubular_embed_cli_xml(${CMAKE_CURRENT_BINARY_DIR}/VirtualDissectionXml.h
   ${CMAKE_CURRENT_SOURCE_DIR}/CLI/VirtualDissection.xml kVirtualDissectionXml)

@@ -9,10 +9,10 @@ tubular_add_gtest(NAME TubularAlgorithmsTests
     PhantomsTest.cpp
     StretchCylindricalTest.cpp
     UnfoldingTest.cpp
-  LIBRARIES TubularCore)
+  LIBRARIES TubularCore VTK::IOImage)
 
 tubular_add_gtest(NAME TubularBoundaryTests
   SOURCES
     MeshIOTest.cpp
     BoundaryZoneTest.cpp
-  LIBRARIES TubularCore)
+  LIBRARIES TubularCore VTK::IOImage)

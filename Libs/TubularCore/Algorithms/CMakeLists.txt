@@ -1,0 +1,42 @@
+# The algorithms of TubularCore: Eigen, CHOLMOD, OpenMesh and Boost only. No VTK, ITK or Qt:
+# this target gets no include path to them (the design's dependency rule), and its objects are
+# linked into the TubularCore library.
+
+set(TUBULAR_ALGORITHM_SOURCES
+  Mesh/BoundaryEars.cpp
+  Mesh/DescentLine.cpp
+  Mesh/MeshCleaning.cpp
+  Mesh/MeshConnectivity.cpp
+  Mesh/MeshGeometry.cpp
+  Mesh/MeshTopology.cpp
+  Mesh/PathInsertion.cpp
+  Mesh/ShortestPath.cpp
+  Mesh/SurfaceOpening.cpp
+  Mesh/TubeOrientation.cpp
+  Mesh/TriangleTree.cpp
+  Mesh/TubePreparation.cpp
+  Parameterization/ConformalCylindrical.cpp
+  Parameterization/ConstrainedLaplacianSolver.cpp
+  Parameterization/CotangentLaplacian.cpp
+  Parameterization/CylindricalMap.cpp
+  Parameterization/Distortion.cpp
+  Parameterization/HakerCylindrical.cpp
+  Parameterization/ProgressiveMesh.cpp
+  Parameterization/SeamPath.cpp
+  Parameterization/StretchCylindrical.cpp
+  Parameterization/TubeParameterization.cpp
+  Phantoms/ColonPhantom.cpp
+  Phantoms/DefectPhantoms.cpp
+  Phantoms/SweptTube.cpp
+  Phantoms/TubePhantoms.cpp
+  Unfolding/Centreline.cpp
+  Unfolding/FlatMesh.cpp
+  Unfolding/FlatNavigation.cpp
+  Unfolding/ShadingNormals.cpp
+)
+
+add_library(TubularAlgorithms OBJECT ${TUBULAR_ALGORITHM_SOURCES})
+target_include_directories(TubularAlgorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(TubularAlgorithms PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
+  OpenMeshCore Boost::headers)
+target_compile_options(TubularAlgorithms PRIVATE -Wall -Wextra)
