@@ -20,3 +20,8 @@ add_test(NAME Python.Demo
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Python/test_demo.py)
 set_tests_properties(Python.Demo PROPERTIES LABELS python
   ENVIRONMENT "TUBULAR_COMMAND=$<TARGET_FILE:tubular>")
+
+add_test(NAME Python.Api
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Python/test_python_api.py)
+set_tests_properties(Python.Api PROPERTIES LABELS python
+  ENVIRONMENT "PYTHONPATH=${TUBULAR_PYTHON_DIR};TUBULAR_COMMAND=$<TARGET_FILE:tubular>")

@@ -6,11 +6,16 @@
 # adds VTK. Both are linked into the one library TubularCore.
 
 set(TUBULAR_WRAPPED_HEADERS
+  Scene/vtkTubularLabelMapNode.h
   Scene/vtkTubularMarkupsNode.h
   Scene/vtkTubularModelNode.h
   Scene/vtkTubularNode.h
   Scene/vtkTubularParameterNode.h
+  Scene/vtkTubularPlateSetNode.h
   Scene/vtkTubularScene.h
+  Scene/vtkTubularShapeModelNode.h
+  Scene/vtkTubularTableNode.h
+  Scene/vtkTubularVolumeNode.h
 )
 
 set(TUBULAR_BOUNDARY_SOURCES
@@ -20,18 +25,26 @@ set(TUBULAR_BOUNDARY_SOURCES
   IO/MarkupsIO.cxx
   IO/MeshConversion.cxx
   IO/MeshIO.cxx
+  IO/NrrdIO.cxx
   IO/SimpleSurfaceFormats.cxx
+  IO/TableIO.cxx
   Rendering/DissectionRenderer.cxx
   Rendering/ParameterizationDisplay.cxx
   Rendering/RenderingSupport.cxx
   Rendering/SurfaceRenderer.cxx
   Scene/FlatModel.cxx
   Scene/ParameterizedModel.cxx
+  Scene/SceneStorage.cxx
+  Scene/vtkTubularLabelMapNode.cxx
   Scene/vtkTubularMarkupsNode.cxx
   Scene/vtkTubularModelNode.cxx
   Scene/vtkTubularNode.cxx
   Scene/vtkTubularParameterNode.cxx
+  Scene/vtkTubularPlateSetNode.cxx
   Scene/vtkTubularScene.cxx
+  Scene/vtkTubularShapeModelNode.cxx
+  Scene/vtkTubularTableNode.cxx
+  Scene/vtkTubularVolumeNode.cxx
 )
 
 vtk_module_add_module(TubularShape::TubularCore

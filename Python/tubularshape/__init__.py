@@ -1,10 +1,120 @@
 """TubularShape from Python: the scene, its nodes and the module logics.
 
 The classes are VTK classes (vtkTubularScene, vtkTubularModelNode, vtkCylParamLogic, ...), used
-alongside `vtk` objects as in 3D Slicer's Python console. The helpers below raise
-`TubularShapeError` with the logic's message where the C++ API returns False.
+alongside `vtk` objects as in 3D Slicer's Python console; a vtkPolyData made with `vtk` can be
+given to any node. The C++ methods report failure by returning False (or None) and keep the
+reason in GetErrorMessage(); the helpers below turn that into a TubularShapeError.
+
+    import tubularshape as ts
+    scene = ts.vtkTubularScene()
+    colon = ts.load_model(scene, "colon.vtk")
+    result = ts.parameterize(scene, colon, method="stretch")
+    angle_axial = ts.coordinates(result)      # numpy array, one row per vertex
+    ts.save_scene(scene, "colon-scene")
 """
 
 from .TubularCore import *  # noqa: F401,F403
 from .CylParamLogic import *  # noqa: F401,F403
 from .VirtualDissectionLogic import *  # noqa: F401,F403
+
+from .TubularCore import vtkTubularModelNode, vtkTubularMarkupsNode, vtkTubularParameterNode
+from .CylParamLogic import vtkCylParamLogic
+from .VirtualDissectionLogic import vtkVirtualDissectionLogic
+
+#: Array and field names a parameterized model carries (see Scene/ArrayNames.h).
+CYLINDRICAL_COORDINATES = "CylindricalCoordinates"
+CYLINDER_LENGTH = "CylinderLength"
+DISTORTIONS = ("DistortionDirichlet", "DistortionStretch", "DistortionArea", "DistortionAngle")
+
+
+class TubularShapeError(RuntimeError):
+    """A refused input or a failed step, with the message the C++ side gave."""
+
+
+def _check(ok, owner):
+    if not ok:
+        raise TubularShapeError(owner.GetErrorMessage())
+
+
+def load_model(scene, path):
+    """Reads a surface file (.vtk .vtp .stl .ply .obj; LPS unless tagged RAS) into a new model node."""
+    node = scene.AddModelFromFile(str(path))
+    if node is None:
+        raise TubularShapeError(scene.GetErrorMessage())
+    return node
+
+
+def save_model(scene, node, path):
+    """Writes a node's data to `path` (surfaces in LPS with the SPACE tag, like Slicer)."""
+    _check(scene.WriteNodeData(node, str(path)), scene)
+
+
+def save_scene(scene, folder):
+    """Saves the scene to a folder; the previous content stays intact if this fails."""
+    _check(scene.Save(str(folder)), scene)
+
+
+def load_scene(scene, folder):
+    """Replaces the scene's nodes by those saved in `folder`."""
+    _check(scene.Load(str(folder)), scene)
+
+
+def parameterize(scene, model, method="stretch", display=False, **settings):
+    """Maps `model` onto a cylinder with CylParam; returns the parameterized model node (and the
+    textured display node when display=True). Extra settings go to the parameter node by name,
+    e.g. OpenEnds="true", FirstEndPoint="0,0,-100"."""
+    logic = vtkCylParamLogic()
+    parameters = vtkTubularParameterNode()
+    logic.SetDefaultParameters(parameters)
+    parameters.SetParameter("Method", method)
+    for name, value in settings.items():
+        parameters.SetParameter(name, str(value))
+    output = vtkTubularModelNode()
+    output.SetName(model.GetName() + " (" + method + ")")
+    scene.AddNode(parameters)
+    scene.AddNode(output)
+    display_node = None
+    if display:
+        display_node = vtkTubularModelNode()
+        scene.AddNode(display_node)
+    ok = logic.Parameterize(model, parameters, output, display_node)
+    if not ok:
+        scene.RemoveNode(output)
+        if display_node is not None:
+            scene.RemoveNode(display_node)
+        _check(ok, logic)
+    return (output, display_node) if display else output
+
+
+def unfold(scene, model, method="stretch", millimetres=False):
+    """Unfolds `model` with VirtualDissection; returns (flat model node, centreline node) and
+    the logic, whose QueryPixel/QueryPoint navigate between the flat view and 3D."""
+    logic = vtkVirtualDissectionLogic()
+    parameters = vtkTubularParameterNode()
+    logic.SetDefaultParameters(parameters)
+    parameters.SetParameter("Method", method)
+    parameters.SetParameter("Millimetres", "true" if millimetres else "false")
+    flat = vtkTubularModelNode()
+    centreline = vtkTubularMarkupsNode()
+    for node in (parameters, flat, centreline):
+        scene.AddNode(node)
+    _check(logic.Unfold(model, parameters, flat, centreline), logic)
+    return flat, centreline, logic
+
+
+def coordinates(model):
+    """The (angle, axial) coordinates of a parameterized model as a numpy array (#V x 2)."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    array = model.GetPolyData().GetPointData().GetArray(CYLINDRICAL_COORDINATES)
+    if array is None:
+        raise TubularShapeError("the model '%s' has no %s" % (model.GetName(), CYLINDRICAL_COORDINATES))
+    return vtk_to_numpy(array)
+
+
+def field_value(model, name):
+    """A one-value field of a model (CylinderLength, the distortion totals, ...)."""
+    array = model.GetPolyData().GetFieldData().GetArray(name)
+    if array is None:
+        raise TubularShapeError("the model '%s' has no field %s" % (model.GetName(), name))
+    return array.GetValue(0)

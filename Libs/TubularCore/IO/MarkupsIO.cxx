@@ -6,7 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <regex>
 
 namespace tubular
@@ -55,9 +57,107 @@ void writeMarkups(vtkTubularMarkupsNode* node, const std::string& path, Coordina
   file.commit();
 }
 
+namespace
+{
+
+// Legacy Slicer fiducial list: '#' header lines (coordinate system, columns), then
+// id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID per point.
+vtkSmartPointer<vtkTubularMarkupsNode> readFcsv(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in)
+  {
+    throw InvalidInputError("'" + path + "': no such file");
+  }
+  auto node = vtkSmartPointer<vtkTubularMarkupsNode>::New();
+  node->SetMarkupType("Fiducial");
+  bool lps = false; // fcsv files without a coordinate system line are RAS (Slicer before 4.11)
+  std::vector<std::string> columns = {"id", "x", "y", "z"};
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line))
+  {
+    ++number;
+    if (!line.empty() && line.back() == '\r')
+    {
+      line.pop_back();
+    }
+    if (line.empty())
+    {
+      continue;
+    }
+    if (line[0] == '#')
+    {
+      const auto equals = line.find('=');
+      if (equals == std::string::npos)
+      {
+        continue;
+      }
+      std::string key = line.substr(1, equals - 1), value = line.substr(equals + 1);
+      key.erase(0, key.find_first_not_of(' '));
+      key.erase(key.find_last_not_of(' ') + 1);
+      value.erase(0, value.find_first_not_of(' '));
+      if (key == "CoordinateSystem")
+      {
+        lps = value.rfind("LPS", 0) == 0 || value.rfind("1", 0) == 0;
+      }
+      else if (key == "columns")
+      {
+        columns.clear();
+        std::stringstream names(value);
+        std::string name;
+        while (std::getline(names, name, ','))
+        {
+          columns.push_back(name);
+        }
+      }
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    std::string cell;
+    while (std::getline(row, cell, ','))
+    {
+      cells.push_back(cell);
+    }
+    const auto column = [&](const char* name) -> int {
+      const auto found = std::find(columns.begin(), columns.end(), name);
+      return found == columns.end() ? -1 : static_cast<int>(found - columns.begin());
+    };
+    const int x = column("x"), y = column("y"), z = column("z"), label = column("label");
+    if (x < 0 || y < 0 || z < 0 || static_cast<int>(cells.size()) <= std::max({x, y, z}))
+    {
+      throw InvalidInputError("'" + path + "': line " + std::to_string(number) +
+                              " has no x, y and z");
+    }
+    double p[3];
+    try
+    {
+      p[0] = std::stod(cells[x]);
+      p[1] = std::stod(cells[y]);
+      p[2] = std::stod(cells[z]);
+    }
+    catch (const std::exception&)
+    {
+      throw InvalidInputError("'" + path + "': line " + std::to_string(number) +
+                              " has a coordinate that is not a number");
+    }
+    const double flip = lps ? -1.0 : 1.0;
+    const std::string name = label >= 0 && label < static_cast<int>(cells.size()) ? cells[label] : "";
+    node->AddControlPoint(flip * p[0], flip * p[1], p[2], name.empty() ? nullptr : name.c_str());
+  }
+  return node;
+}
+
+} // namespace
+
 vtkSmartPointer<vtkTubularMarkupsNode> readMarkups(const std::string& path)
 {
   using nlohmann::json;
+  if (path.size() > 5 && path.compare(path.size() - 5, 5, ".fcsv") == 0)
+  {
+    return readFcsv(path);
+  }
   std::ifstream in(path);
   if (!in)
   {

@@ -21,8 +21,9 @@ constexpr const char* kMarkupsSchema =
 void writeMarkups(vtkTubularMarkupsNode* node, const std::string& path,
                   CoordinateSystem space = CoordinateSystem::LPS);
 
-/// Reads the first markup of a Slicer markups JSON file into a new node (RAS). Throws
-/// InvalidInputError naming the file when it is missing, not JSON, or not a markups file.
+/// Reads the first markup of a Slicer markups JSON file (.mrk.json), or a legacy fiducial list
+/// (.fcsv), into a new node (RAS). Throws InvalidInputError naming the file when it is missing,
+/// malformed, or not a markups file.
 vtkSmartPointer<vtkTubularMarkupsNode> readMarkups(const std::string& path);
 
 } // namespace tubular

@@ -1,8 +1,15 @@
 #include "Scene/vtkTubularScene.h"
 
+#include "Core/Errors.h"
+#include "IO/MeshIO.h"
+#include "Scene/SceneStorage.h"
+#include "Scene/vtkTubularModelNode.h"
+
 #include <vtkObjectFactory.h>
+#include <vtkPolyData.h>
 
 #include <algorithm>
+#include <string>
 
 vtkStandardNewMacro(vtkTubularScene);
 
@@ -101,4 +108,107 @@ vtkTubularNode* vtkTubularScene::FindNode(const std::function<bool(vtkTubularNod
     }
   }
   return nullptr;
+}
+
+void vtkTubularScene::Clear()
+{
+  while (!this->Nodes.empty())
+  {
+    this->RemoveNode(this->Nodes.back());
+  }
+}
+
+void vtkTubularScene::ReplaceNodes(
+    const std::vector<std::pair<std::string, vtkSmartPointer<vtkTubularNode>>>& nodes)
+{
+  this->Clear();
+  this->NextIndex.clear();
+  for (const auto& [id, node] : nodes)
+  {
+    node->SetSceneAndID(this, id);
+    this->Nodes.push_back(node);
+    // Keep new IDs clear of loaded ones: "<Class><n>" advances the class's counter.
+    const std::string className = node->GetClassName();
+    if (id.rfind(className, 0) == 0)
+    {
+      const std::string suffix = id.substr(className.size());
+      if (!suffix.empty() && suffix.find_first_not_of("0123456789") == std::string::npos)
+      {
+        this->NextIndex[className] = std::max(this->NextIndex[className], std::stoi(suffix));
+      }
+    }
+  }
+  for (const auto& entry : nodes)
+  {
+    this->InvokeEvent(NodeAddedEvent, entry.second.Get());
+  }
+  this->Modified();
+}
+
+bool vtkTubularScene::Save(const char* folder)
+{
+  this->ErrorMessage.clear();
+  try
+  {
+    tubular::saveScene(this, folder ? folder : "");
+    return true;
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = error.what();
+    return false;
+  }
+}
+
+bool vtkTubularScene::Load(const char* folder)
+{
+  this->ErrorMessage.clear();
+  try
+  {
+    tubular::loadScene(this, folder ? folder : "");
+    return true;
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = error.what();
+    return false;
+  }
+}
+
+vtkTubularModelNode* vtkTubularScene::AddModelFromFile(const char* path)
+{
+  this->ErrorMessage.clear();
+  try
+  {
+    vtkNew<vtkTubularModelNode> node;
+    node->SetAndObservePolyData(tubular::readSurface(path ? path : ""));
+    const std::string name = path ? path : "";
+    node->SetName(name.substr(name.find_last_of('/') + 1).c_str());
+    this->AddNode(node);
+    return node;
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = error.what();
+    return nullptr;
+  }
+}
+
+bool vtkTubularScene::WriteNodeData(vtkTubularNode* node, const char* path)
+{
+  this->ErrorMessage.clear();
+  try
+  {
+    if (!node || !path)
+    {
+      throw tubular::InvalidInputError("no node or no file name");
+    }
+    tubular::writeNodeData(node, path);
+    return true;
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = error.what();
+    return false;
+  }
 }

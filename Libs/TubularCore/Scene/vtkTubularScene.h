@@ -1,6 +1,6 @@
 #pragma once
 
-#include "Scene/vtkTubularNode.h"
+#include "vtkTubularNode.h"
 
 #include <vtkCommand.h>
 #include <vtkObject.h>
@@ -14,6 +14,8 @@
 /// Owns the nodes. Gives each added node a unique ID ("<Class><n>", as Slicer does) and tells
 /// observers when a node is added or removed (the node is the call data). Removing a node
 /// clears the references other nodes hold to it.
+class vtkTubularModelNode;
+
 class vtkTubularScene : public vtkObject
 {
 public:
@@ -37,6 +39,25 @@ public:
   vtkTubularNode* GetNodeByID(const char* id) const;
   /// The first node with this name, or nullptr.
   vtkTubularNode* GetFirstNodeByName(const char* name) const;
+  /// Removes every node.
+  void Clear();
+
+  /// Saves the scene to a folder (a scene file and one data file per node; see
+  /// SceneStorage.h). Returns false, with GetErrorMessage(), on failure; the previous content
+  /// of the folder is then intact.
+  bool Save(const char* folder);
+  /// Replaces the scene's nodes by those of a saved scene folder. Returns false, with
+  /// GetErrorMessage(), on failure; the scene is then unchanged.
+  bool Load(const char* folder);
+  /// Reads a surface file (.vtk .vtp .stl .ply .obj) into a new model node added to the scene;
+  /// nullptr, with GetErrorMessage(), on failure.
+  vtkTubularModelNode* AddModelFromFile(const char* path);
+  /// Writes a node's data to a file in the format of its extension; false on failure.
+  bool WriteNodeData(vtkTubularNode* node, const char* path);
+  const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
+
+  /// Replaces all nodes by `nodes`, keeping their IDs (for loading).
+  void ReplaceNodes(const std::vector<std::pair<std::string, vtkSmartPointer<vtkTubularNode>>>& nodes);
 
 protected:
   vtkTubularScene() = default;
@@ -47,6 +68,7 @@ private:
 
   std::vector<vtkSmartPointer<vtkTubularNode>> Nodes;
   std::map<std::string, int> NextIndex;
+  std::string ErrorMessage;
 
   vtkTubularScene(const vtkTubularScene&) = delete;
   void operator=(const vtkTubularScene&) = delete;

@@ -15,4 +15,5 @@ tubular_add_gtest(NAME TubularBoundaryTests
   SOURCES
     MeshIOTest.cpp
     BoundaryZoneTest.cpp
+    SceneStorageTest.cpp
   LIBRARIES TubularCore VTK::IOImage)

@@ -1,0 +1,5 @@
+#include "vtkTubularLabelMapNode.h"
+
+#include <vtkObjectFactory.h>
+
+vtkStandardNewMacro(vtkTubularLabelMapNode);

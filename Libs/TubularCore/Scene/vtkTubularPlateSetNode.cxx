@@ -1,0 +1,5 @@
+#include "vtkTubularPlateSetNode.h"
+
+#include <vtkObjectFactory.h>
+
+vtkStandardNewMacro(vtkTubularPlateSetNode);

@@ -1,0 +1,5 @@
+#include "vtkTubularShapeModelNode.h"
+
+#include <vtkObjectFactory.h>
+
+vtkStandardNewMacro(vtkTubularShapeModelNode);

@@ -1,0 +1,133 @@
+"""The scene, the nodes and the module logics from /usr/bin/python3, as in Slicer's console."""
+
+import csv
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy
+import vtk
+from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
+
+import tubularshape as ts
+
+TUBULAR = os.environ["TUBULAR_COMMAND"]
+BATCH = pathlib.Path(__file__).with_name("batch_parameterize.py")
+
+
+def cylinder_made_in_python(radius=2.0, length=12.0, around=32, rings=24):
+    """An open cylinder built with numpy and plain vtk, no TubularShape code."""
+    angle = numpy.linspace(0.0, 2.0 * numpy.pi, around, endpoint=False)
+    z = numpy.linspace(0.0, length, rings)
+    points = numpy.array([[radius * numpy.cos(a + 0.5 * (2 * numpy.pi / around) * j), radius * numpy.sin(a + 0.5 * (2 * numpy.pi / around) * j), zj]
+                          for j, zj in enumerate(z) for a in angle])
+    faces = []
+    for j in range(rings - 1):
+        for i in range(around):
+            a, b = j * around + i, j * around + (i + 1) % around
+            c, d = (j + 1) * around + (i + 1) % around, (j + 1) * around + i
+            faces += [[3, a, b, d], [3, b, c, d]]
+    polydata = vtk.vtkPolyData()
+    vtk_points = vtk.vtkPoints()
+    vtk_points.SetData(numpy_to_vtk(points, deep=True))
+    polydata.SetPoints(vtk_points)
+    cells = vtk.vtkCellArray()
+    cells.SetCells(len(faces), numpy_to_vtkIdTypeArray(numpy.array(faces, dtype=numpy.int64).ravel(), deep=True))
+    polydata.SetPolys(cells)
+    return polydata
+
+
+class PythonApi(unittest.TestCase):
+    def test_scene_mesh_logic_numpy_and_save(self):
+        with tempfile.TemporaryDirectory() as folder:
+            surface = os.path.join(folder, "vessel.stl")
+            subprocess.run([TUBULAR, "phantom", "vessel", surface, "6000"], check=True)
+            scene = ts.vtkTubularScene()
+            vessel = ts.load_model(scene, surface)
+            result = ts.parameterize(scene, vessel, method="conformal")
+            uv = ts.coordinates(result)
+            self.assertEqual(uv.shape, (result.GetPolyData().GetNumberOfPoints(), 2))
+            self.assertTrue(numpy.all(uv[:, 0] >= 0.0) and numpy.all(uv[:, 0] < 2 * numpy.pi))
+            h = ts.field_value(result, ts.CYLINDER_LENGTH)
+            self.assertAlmostEqual(uv[:, 1].max(), h, places=9)
+            ts.save_scene(scene, os.path.join(folder, "scene"))
+            again = ts.vtkTubularScene()
+            ts.load_scene(again, os.path.join(folder, "scene"))
+            self.assertEqual(again.GetNumberOfNodes(), scene.GetNumberOfNodes())
+            loaded = again.GetNodeByID(result.GetID())
+            numpy.testing.assert_array_equal(ts.coordinates(loaded), uv)
+
+    def test_polydata_made_in_python_is_accepted(self):
+        scene = ts.vtkTubularScene()
+        model = ts.vtkTubularModelNode()
+        model.SetName("python cylinder")
+        model.SetAndObservePolyData(cylinder_made_in_python())
+        scene.AddNode(model)
+        result = ts.parameterize(scene, model, method="stretch")
+        # A circular cylinder of radius 2 and length 12 maps onto h = L / r = 6.
+        self.assertAlmostEqual(ts.field_value(result, ts.CYLINDER_LENGTH), 6.0, delta=0.06)
+        self.assertEqual(ts.field_value(result, "FlippedTriangleCount"), 0)
+
+    def test_logic_errors_reach_python_as_exceptions(self):
+        scene = ts.vtkTubularScene()
+        model = ts.vtkTubularModelNode()
+        model.SetName("sphere")
+        sphere = vtk.vtkSphereSource()
+        sphere.Update()
+        model.SetAndObservePolyData(sphere.GetOutput())
+        scene.AddNode(model)
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.parameterize(scene, model)
+        self.assertIn("closed surface", str(caught.exception))
+        self.assertIn("'sphere'", str(caught.exception))
+        with self.assertRaises(ts.TubularShapeError) as missing:
+            ts.load_model(scene, "/nonexistent/file.stl")
+        self.assertIn("no such file", str(missing.exception))
+        # The raw API says False and keeps the message.
+        logic = ts.vtkCylParamLogic()
+        self.assertFalse(logic.Parameterize(model, None, ts.vtkTubularModelNode()))
+        self.assertIn("closed surface", logic.GetErrorMessage())
+
+    def test_unfold_and_navigate(self):
+        scene = ts.vtkTubularScene()
+        model = ts.vtkTubularModelNode()
+        model.SetName("cylinder")
+        model.SetAndObservePolyData(cylinder_made_in_python())
+        scene.AddNode(model)
+        flat, centreline, logic = ts.unfold(scene, model)
+        self.assertGreater(centreline.GetNumberOfControlPoints(), 10)
+        # h = L / r = 6: a 64-pixel-wide view is 61 pixels high.
+        self.assertTrue(logic.QueryPixel(flat, centreline, 64, 0, 32, 30), logic.GetErrorMessage())
+        self.assertFalse(logic.QueryPixel(flat, centreline, 64, 0, 32, 100))
+        self.assertIn("outside", logic.GetErrorMessage())
+        point = [0.0, 0.0, 0.0]
+        logic.GetSurfacePoint(point)
+        self.assertAlmostEqual(numpy.hypot(point[0], point[1]), 2.0, delta=0.05)
+
+    def test_batch_example_reports_and_skips_a_bad_file(self):
+        with tempfile.TemporaryDirectory() as folder:
+            for name, size in (("cylinder", "3000"), ("cone", "3000"), ("vessel", "4000"), ("colon", "6000")):
+                subprocess.run([TUBULAR, "phantom", name, os.path.join(folder, name + ".vtp"), size], check=True)
+            with open(os.path.join(folder, "broken.stl"), "wb") as handle:
+                handle.write(b"\0" * 80 + (1000).to_bytes(4, "little") + b"\1" * 200)
+            output = os.path.join(folder, "results.csv")
+            result = subprocess.run([sys.executable, str(BATCH), folder, output, "conformal"],
+                                    capture_output=True, text=True, env=dict(os.environ))
+            self.assertEqual(result.returncode, 1, result.stderr)
+            self.assertIn("broken.stl: skipped:", result.stderr)
+            self.assertIn("truncated", result.stderr)
+            self.assertEqual(result.stderr.count("[") - result.stderr.count("skipped"), 4)
+            with open(output) as handle:
+                rows = list(csv.DictReader(handle))
+            self.assertEqual(sorted(r["file"] for r in rows),
+                             ["colon.vtp", "cone.vtp", "cylinder.vtp", "vessel.vtp"])
+            for row in rows:
+                self.assertGreater(float(row["h"]), 0.0)
+                self.assertEqual(row["flipped"], "0")
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
