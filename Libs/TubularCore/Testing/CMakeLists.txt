@@ -9,11 +9,12 @@ tubular_add_gtest(NAME TubularAlgorithmsTests
     PhantomsTest.cpp
     StretchCylindricalTest.cpp
     UnfoldingTest.cpp
-  LIBRARIES TubularCore VTK::IOImage)
+  LIBRARIES TubularCore VTK::IOImage nlohmann_json::nlohmann_json)
 
 tubular_add_gtest(NAME TubularBoundaryTests
   SOURCES
     MeshIOTest.cpp
     BoundaryZoneTest.cpp
     SceneStorageTest.cpp
-  LIBRARIES TubularCore VTK::IOImage)
+    MarkupsSchemaTest.cpp
+  LIBRARIES TubularCore VTK::IOImage nlohmann_json::nlohmann_json)
