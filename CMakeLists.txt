@@ -54,6 +54,13 @@ find_package(SuiteSparse REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# ITK reads images and does the voxel work of Segmentation/. Only the IO modules listed here are
+# registered. ITK bundles its own Eigen: no translation unit may see both (see Segmentation/).
+find_package(ITK 5.2 REQUIRED COMPONENTS
+  ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKIOGDCM
+  ITKThresholding ITKConnectedComponents ITKBinaryMathematicalMorphology ITKLabelMap
+  ITKImageGrid ITKImageIntensity ITKMathematicalMorphology)
+
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMisc
   FiltersCore FiltersGeneral FiltersSources FiltersModeling

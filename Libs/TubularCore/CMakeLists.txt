@@ -3,7 +3,8 @@
 #
 # Two zones with one border: the algorithms (Algorithms/, the object library TubularAlgorithms)
 # see only Eigen, CHOLMOD, OpenMesh and Boost; the boundary zone (IO, Scene, Rendering, CLI)
-# adds VTK. Both are linked into the one library TubularCore.
+# adds VTK, and ITK in the translation units that read images and segment them (never together
+# with Eigen, which ITK bundles in its own copy). Both are linked into the one library TubularCore.
 
 set(TUBULAR_WRAPPED_HEADERS
   Scene/vtkTubularLabelMapNode.h
@@ -22,12 +23,18 @@ set(TUBULAR_BOUNDARY_SOURCES
   CLI/CliModule.cxx
   CLI/CommandProgress.cxx
   IO/AtomicFile.cxx
+  IO/ImageConversion.cxx
+  IO/ImageIO.cxx
   IO/MarkupsIO.cxx
   IO/MeshConversion.cxx
   IO/MeshIO.cxx
   IO/NrrdIO.cxx
   IO/SimpleSurfaceFormats.cxx
   IO/TableIO.cxx
+  Segmentation/MaskFilters.cxx
+  Segmentation/SegmentationPipeline.cxx
+  Segmentation/SurfaceExtraction.cxx
+  Segmentation/VoxelMask.cxx
   Rendering/DissectionRenderer.cxx
   Rendering/ParameterizationDisplay.cxx
   Rendering/RenderingSupport.cxx
@@ -56,6 +63,8 @@ vtk_module_include(TubularShape::TubularCore PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/Scene)
 vtk_module_link(TubularShape::TubularCore PUBLIC
   Eigen3::Eigen SuiteSparse::CHOLMOD OpenMeshCore Boost::headers nlohmann_json::nlohmann_json)
+# ITK stays private: no public header of TubularCore includes it.
+vtk_module_link(TubularShape::TubularCore PRIVATE ${ITK_LIBRARIES})
 target_compile_options(TubularCore PRIVATE -Wall)
 vtk_module_autoinit(TARGETS TubularCore MODULES
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)

@@ -5,6 +5,7 @@
 set(TUBULAR_ALGORITHM_SOURCES
   Mesh/BoundaryEars.cpp
   Mesh/DescentLine.cpp
+  Mesh/Handles.cpp
   Mesh/MeshCleaning.cpp
   Mesh/MeshConnectivity.cpp
   Mesh/MeshGeometry.cpp
@@ -26,6 +27,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Parameterization/StretchCylindrical.cpp
   Parameterization/TubeParameterization.cpp
   Phantoms/ColonPhantom.cpp
+  Phantoms/CTPhantoms.cpp
   Phantoms/DefectPhantoms.cpp
   Phantoms/SweptTube.cpp
   Phantoms/TubePhantoms.cpp
@@ -37,6 +39,7 @@ set(TUBULAR_ALGORITHM_SOURCES
 
 add_library(TubularAlgorithms OBJECT ${TUBULAR_ALGORITHM_SOURCES})
 target_include_directories(TubularAlgorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+find_package(Threads REQUIRED)
 target_link_libraries(TubularAlgorithms PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
-  OpenMeshCore Boost::headers)
+  OpenMeshCore Boost::headers Threads::Threads)
 target_compile_options(TubularAlgorithms PRIVATE -Wall -Wextra)

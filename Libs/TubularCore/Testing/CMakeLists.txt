@@ -18,3 +18,8 @@ tubular_add_gtest(NAME TubularBoundaryTests
     SceneStorageTest.cpp
     MarkupsSchemaTest.cpp
   LIBRARIES TubularCore VTK::IOImage nlohmann_json::nlohmann_json)
+
+tubular_add_gtest(NAME TubularSegmentationTests
+  SOURCES
+    SegmentationTest.cpp
+  LIBRARIES TubularCore)

@@ -71,24 +71,29 @@ std::vector<Eigen::Vector2d> fingerRings(const Polyp& polyp, double stalk, doubl
 
 } // namespace
 
-ColonPhantom colonPhantom(const ColonSpec& spec)
+SmoothCurve colonCentreline(double length)
 {
-  if (spec.vertexCount < 1000 || !(spec.length > 0.0) || !(spec.radius > 0.0))
-  {
-    throw InvalidInputError("a colon phantom needs at least 1000 vertices and a positive size");
-  }
   // Control points in RAS millimetres: cecum low on the right, up the ascending colon, across
   // the transverse colon (sagging), down the descending colon, an S-shaped sigmoid, rectum.
   std::vector<Eigen::Vector3d> control = {
       {70, 10, -80},  {80, 15, -20},  {75, 20, 40},  {55, 35, 70},  {20, 50, 45},
       {-20, 50, 40},  {-55, 35, 70},  {-78, 15, 55}, {-82, 10, 0},  {-75, 10, -60},
       {-45, 30, -90}, {-10, 20, -70}, {10, 5, -100}, {0, -20, -130}};
-  const double scale = spec.length / SmoothCurve(control).length();
+  const double scale = length / SmoothCurve(control).length();
   for (auto& p : control)
   {
     p *= scale;
   }
-  const SmoothCurve curve(control);
+  return SmoothCurve(control);
+}
+
+ColonPhantom colonPhantom(const ColonSpec& spec)
+{
+  if (spec.vertexCount < 1000 || !(spec.length > 0.0) || !(spec.radius > 0.0))
+  {
+    throw InvalidInputError("a colon phantom needs at least 1000 vertices and a positive size");
+  }
+  const SmoothCurve curve = colonCentreline(spec.length);
 
   const double circumference = kTwoPi * spec.radius;
   const int around = std::max(

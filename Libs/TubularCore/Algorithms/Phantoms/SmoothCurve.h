@@ -65,4 +65,8 @@ private:
   std::vector<double> lengths_;
 };
 
+/// The centreline of the colon phantoms, `length` mm long, in RAS millimetres around the origin:
+/// cecum low on the right, ascending, transverse (sagging), descending and sigmoid colon, rectum.
+SmoothCurve colonCentreline(double length);
+
 } // namespace tubular::phantoms

@@ -1,0 +1,462 @@
+#include "Phantoms/CTPhantoms.h"
+
+#include "Core/Errors.h"
+#include "Core/Random.h"
+#include "Phantoms/SmoothCurve.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+namespace tubular::phantoms
+{
+
+namespace
+{
+
+// The phantom's own frame: millimetres along the grid axes, centred on the volume. A voxel's
+// frame position is spacing * (ijk - centre index); RAS = centre + direction * frame.
+struct GridFrame
+{
+  std::array<int, 3> size;
+  Eigen::Vector3d spacing;
+  Eigen::Vector3d centreIndex;
+  Eigen::Matrix3d direction;
+  Eigen::Vector3d centreRas;
+
+  GridFrame(const std::array<int, 3>& s, const std::array<double, 3>& sp, const Eigen::Matrix3d& d)
+      : size(s), spacing(sp[0], sp[1], sp[2]), direction(d)
+  {
+    centreIndex = 0.5 * Eigen::Vector3d(s[0] - 1, s[1] - 1, s[2] - 1);
+    centreRas = Eigen::Vector3d::Zero(); // the volume is centred on the RAS origin
+  }
+
+  Eigen::Vector3d extent() const
+  {
+    return spacing.cwiseProduct(Eigen::Vector3d(size[0] - 1, size[1] - 1, size[2] - 1));
+  }
+  Eigen::Vector3d toRas(const Eigen::Vector3d& frame) const
+  {
+    return centreRas + direction * frame;
+  }
+  Eigen::Vector3d toFrame(const Eigen::Vector3d& ras) const
+  {
+    return direction.transpose() * (ras - centreRas);
+  }
+  Eigen::Matrix4d ijkToRas() const
+  {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.topLeftCorner<3, 3>() = direction * spacing.asDiagonal();
+    m.topRightCorner<3, 1>() = centreRas - direction * spacing.cwiseProduct(centreIndex);
+    return m;
+  }
+};
+
+void validate(const std::array<int, 3>& size, const std::array<double, 3>& spacing,
+              const Eigen::Matrix3d& direction)
+{
+  for (int d = 0; d < 3; ++d)
+  {
+    if (size[d] < 8 || !(spacing[d] > 0.0))
+    {
+      throw InvalidInputError(
+          "a CT phantom needs at least 8 voxels and a positive spacing per axis");
+    }
+  }
+  if (!(direction.transpose() * direction).isIdentity(1e-9))
+  {
+    throw InvalidInputError("the CT phantom's direction matrix must be orthonormal");
+  }
+}
+
+// Runs fn(kBegin, kEnd) on slabs of slices in parallel.
+template <typename Function>
+void forSlabs(int slices, Function fn)
+{
+  const int threads =
+      std::max(1, std::min<int>(slices, static_cast<int>(std::thread::hardware_concurrency())));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+  {
+    const int begin = slices * t / threads, end = slices * (t + 1) / threads;
+    pool.emplace_back([=, &fn] { fn(begin, end); });
+  }
+  for (auto& thread : pool)
+  {
+    thread.join();
+  }
+}
+
+// Approximately Gaussian noise of unit variance from a hash of (seed, voxel): the sum of four
+// 16-bit uniforms (bounded by +-3.5), the same for any thread layout.
+double voxelNoise(std::uint64_t seed, std::uint64_t voxel)
+{
+  std::uint64_t z = seed ^ (voxel * 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  double sum = 0.0;
+  for (int part = 0; part < 4; ++part)
+  {
+    sum += static_cast<double>((z >> (16 * part)) & 0xFFFFu) / 65535.0;
+  }
+  return (sum - 2.0) * std::sqrt(3.0);
+}
+
+// Signed distance to a tube swept along a polyline with per-point radii (negative inside),
+// evaluated as the minimum over segments of a cone-capped capsule.
+double polylineTubeDistance(const std::vector<Eigen::Vector3d>& points,
+                            const std::vector<double>& radii, const Eigen::Vector3d& q)
+{
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t s = 0; s + 1 < points.size(); ++s)
+  {
+    const Eigen::Vector3d ab = points[s + 1] - points[s];
+    const double t = std::clamp((q - points[s]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double d = (q - points[s] - t * ab).norm() - ((1.0 - t) * radii[s] + t * radii[s + 1]);
+    best = std::min(best, d);
+  }
+  return best;
+}
+
+// Writes min(current, tube distance) into `field` (frame millimetres) for the voxels near the
+// polyline: each segment visits only its own bounding box.
+void rasterizeTube(const GridFrame& grid, const std::vector<Eigen::Vector3d>& points,
+                   const std::vector<double>& radii, double margin, std::vector<float>& field)
+{
+  const int nx = grid.size[0], ny = grid.size[1], nz = grid.size[2];
+  forSlabs(nz,
+           [&](int kBegin, int kEnd)
+           {
+             for (size_t s = 0; s + 1 < points.size(); ++s)
+             {
+               const Eigen::Vector3d a = points[s], b = points[s + 1];
+               const double reach = std::max(radii[s], radii[s + 1]) + margin;
+               int lo[3], hi[3];
+               for (int d = 0; d < 3; ++d)
+               {
+                 const double low = std::min(a[d], b[d]) - reach;
+                 const double high = std::max(a[d], b[d]) + reach;
+                 lo[d] = std::max(
+                     0, static_cast<int>(std::floor(low / grid.spacing[d] + grid.centreIndex[d])));
+                 hi[d] = std::min(
+                     grid.size[d] - 1,
+                     static_cast<int>(std::ceil(high / grid.spacing[d] + grid.centreIndex[d])));
+               }
+               lo[2] = std::max(lo[2], kBegin);
+               hi[2] = std::min(hi[2], kEnd - 1);
+               const Eigen::Vector3d ab = b - a;
+               const double ab2 = ab.squaredNorm();
+               for (int k = lo[2]; k <= hi[2]; ++k)
+               {
+                 for (int j = lo[1]; j <= hi[1]; ++j)
+                 {
+                   for (int i = lo[0]; i <= hi[0]; ++i)
+                   {
+                     const Eigen::Vector3d q((i - grid.centreIndex[0]) * grid.spacing[0],
+                                             (j - grid.centreIndex[1]) * grid.spacing[1],
+                                             (k - grid.centreIndex[2]) * grid.spacing[2]);
+                     const double t = std::clamp((q - a).dot(ab) / ab2, 0.0, 1.0);
+                     const double d =
+                         (q - a - t * ab).norm() - ((1.0 - t) * radii[s] + t * radii[s + 1]);
+                     float& value =
+                         field[static_cast<size_t>(i) +
+                               static_cast<size_t>(nx) * (j + static_cast<size_t>(ny) * k)];
+                     value = std::min(value, static_cast<float>(d));
+                   }
+                 }
+               }
+             }
+           });
+}
+
+// Samples `curve` about every `step` mm.
+std::vector<Eigen::Vector3d> samplePolyline(const SmoothCurve& curve, double step)
+{
+  const int count = std::max(2, static_cast<int>(std::ceil(curve.length() / step)) + 1);
+  std::vector<Eigen::Vector3d> points(count);
+  for (int i = 0; i < count; ++i)
+  {
+    points[i] = curve(static_cast<double>(i) / (count - 1));
+  }
+  return points;
+}
+
+// A unit vector perpendicular to `tangent`, turned by `angle` around it.
+Eigen::Vector3d perpendicular(const Eigen::Vector3d& tangent, double angle)
+{
+  const Eigen::Vector3d t = tangent.normalized();
+  const Eigen::Vector3d helper =
+      std::abs(t.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d n = (helper - helper.dot(t) * t).normalized();
+  return std::cos(angle) * n + std::sin(angle) * t.cross(n);
+}
+
+} // namespace
+
+double CTColonPhantom::tubeWallDistance(const Eigen::Vector3d& ras) const
+{
+  return polylineTubeDistance(centreline, std::vector<double>(centreline.size(), radius), ras);
+}
+
+CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& progress)
+{
+  validate(spec.size, spec.spacing, spec.direction);
+  if (!(spec.radius > 0.0) || !(spec.colonLength > 10.0 * spec.radius))
+  {
+    throw InvalidInputError("the CT colon phantom needs a positive radius and a colon at least "
+                            "ten radii long");
+  }
+  const ProgressRange report(progress, 0.0, 1.0);
+  const GridFrame grid(spec.size, spec.spacing, spec.direction);
+  const Eigen::Vector3d extent = grid.extent();
+  const double ax = 0.45 * extent.x(), ay = 0.34 * extent.y(); // body ellipse semi-axes
+  const double fatLayer = std::min(15.0, 0.1 * std::min(ax, ay));
+
+  // The centreline in the frame, centred on the body.
+  std::vector<Eigen::Vector3d> line = samplePolyline(colonCentreline(spec.colonLength), 1.0);
+  Eigen::Vector3d low = line.front(), high = line.front();
+  for (const auto& p : line)
+  {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  const Eigen::Vector3d middle = 0.5 * (low + high);
+  for (auto& p : line)
+  {
+    p -= middle;
+  }
+  std::vector<double> arc(line.size(), 0.0);
+  for (size_t i = 1; i < line.size(); ++i)
+  {
+    arc[i] = arc[i - 1] + (line[i] - line[i - 1]).norm();
+  }
+  const double margin = spec.radius + fatLayer + 5.0;
+  for (const auto& p : line)
+  {
+    const double ex = (std::abs(p.x()) + margin) / ax, ey = (std::abs(p.y()) + margin) / ay;
+    if (ex * ex + ey * ey > 1.0 ||
+        std::abs(p.z()) + spec.radius + 3.0 * grid.spacing.z() > 0.5 * extent.z())
+    {
+      throw InvalidInputError("the CT phantom's colon does not fit in the volume: use a larger "
+                              "volume, a shorter colon or a smaller radius");
+    }
+  }
+  for (size_t i = 0; i < line.size(); i += 4)
+  {
+    for (size_t j = i; j < line.size(); j += 4)
+    {
+      if (arc[j] - arc[i] > M_PI * spec.radius &&
+          (line[i] - line[j]).norm() < 2.0 * spec.radius + 4.0)
+      {
+        throw InvalidInputError("the CT phantom's colon would touch itself: use a longer colon "
+                                "or a smaller radius");
+      }
+    }
+  }
+
+  // Radii: haustral folds narrow the lumen, away from the ends.
+  std::vector<double> radii(line.size(), spec.radius);
+  if (spec.folds && spec.foldSpacing > 0.0)
+  {
+    for (size_t i = 0; i < line.size(); ++i)
+    {
+      const double s = arc[i];
+      if (s < spec.foldSpacing || s > arc.back() - spec.foldSpacing)
+      {
+        continue;
+      }
+      const double offset = std::remainder(s, spec.foldSpacing);
+      radii[i] = spec.radius * (1.0 - spec.foldDepth * std::exp(-0.5 * offset * offset /
+                                                                (spec.foldWidth * spec.foldWidth)));
+    }
+  }
+
+  CTColonPhantom phantom;
+  phantom.radius = spec.radius;
+  for (const auto& p : line)
+  {
+    phantom.centreline.push_back(grid.toRas(p));
+  }
+  Random random(spec.seed);
+  std::vector<Eigen::Vector3d> polypFrame;
+  for (int p = 0; p < spec.polyps; ++p)
+  {
+    const double position = 0.1 + 0.8 * (p + random.uniform(0.2, 0.8)) / spec.polyps;
+    const size_t i = static_cast<size_t>(position * (line.size() - 1));
+    const Eigen::Vector3d tangent = line[std::min(i + 1, line.size() - 1)] - line[i - 1];
+    const double radius = random.uniform(3.0, 7.0);
+    const Eigen::Vector3d centre =
+        line[i] + (radii[i] - 0.3 * radius) * perpendicular(tangent, random.uniform(0.0, 2 * M_PI));
+    polypFrame.push_back(centre);
+    phantom.polypCentres.push_back(grid.toRas(centre));
+    phantom.polypRadii.push_back(radius);
+  }
+  std::vector<Eigen::Vector3d> gasFrame;
+  for (int attempt = 0; attempt < 1000 && static_cast<int>(gasFrame.size()) < spec.gasPockets;
+       ++attempt)
+  {
+    const double radius = random.uniform(3.0, 8.0);
+    const Eigen::Vector3d centre(random.uniform(-0.7, 0.7) * ax, random.uniform(-0.6, 0.6) * ay,
+                                 random.uniform(-0.4, 0.4) * extent.z());
+    const double clearance =
+        polylineTubeDistance(line, std::vector<double>(line.size(), spec.radius), centre);
+    const double ex = centre.x() / ax, ey = centre.y() / ay;
+    const bool apart =
+        std::all_of(gasFrame.begin(), gasFrame.end(),
+                    [&](const Eigen::Vector3d& g) { return (g - centre).norm() > 25.0; });
+    if (clearance > radius + 12.0 && ex * ex + ey * ey < 0.5 && apart &&
+        std::abs(centre.y() + 0.7 * ay) > 30.0)
+    {
+      gasFrame.push_back(centre);
+      phantom.gasPocketCentres.push_back(grid.toRas(centre));
+      phantom.gasPocketRadii.push_back(radius);
+    }
+  }
+  report.report(0.05, "colon centreline");
+
+  const size_t voxels = static_cast<size_t>(spec.size[0]) * spec.size[1] * spec.size[2];
+  std::vector<float> lumen(voxels, std::numeric_limits<float>::max());
+  rasterizeTube(grid, line, radii, 2.0, lumen);
+  report.report(0.6, "colon lumen");
+
+  phantom.image.size = spec.size;
+  phantom.image.ijkToRas = grid.ijkToRas();
+  phantom.image.values.resize(voxels);
+  const int nx = spec.size[0], ny = spec.size[1];
+  const double spineY = -0.7 * ay, spineRadius = std::min(15.0, 0.25 * ay);
+  forSlabs(spec.size[2],
+           [&](int kBegin, int kEnd)
+           {
+             for (int k = kBegin; k < kEnd; ++k)
+             {
+               for (int j = 0; j < ny; ++j)
+               {
+                 for (int i = 0; i < nx; ++i)
+                 {
+                   const size_t index = static_cast<size_t>(i) +
+                                        static_cast<size_t>(nx) * (j + static_cast<size_t>(ny) * k);
+                   const Eigen::Vector3d q((i - grid.centreIndex[0]) * grid.spacing[0],
+                                           (j - grid.centreIndex[1]) * grid.spacing[1],
+                                           (k - grid.centreIndex[2]) * grid.spacing[2]);
+                   const double ex = q.x() / ax, ey = q.y() / ay;
+                   const double rho = std::sqrt(ex * ex + ey * ey);
+                   double value = hu::kAir;
+                   if (rho < 1.0)
+                   {
+                     value = (1.0 - rho) * std::min(ax, ay) < fatLayer ? hu::kFat : hu::kSoftTissue;
+                     const double spine = std::hypot(q.x(), q.y() - spineY);
+                     if (spine < spineRadius)
+                     {
+                       value = spine > spineRadius - 3.0 ? hu::kCorticalBone : hu::kCancellousBone;
+                     }
+                     bool air = false;
+                     if (lumen[index] < 0.0f)
+                     {
+                       air = true;
+                       for (size_t p = 0; p < polypFrame.size() && air; ++p)
+                       {
+                         air = (q - polypFrame[p]).norm() >= phantom.polypRadii[p];
+                       }
+                     }
+                     for (size_t g = 0; g < gasFrame.size() && !air; ++g)
+                     {
+                       air = (q - gasFrame[g]).norm() < phantom.gasPocketRadii[g];
+                     }
+                     if (air)
+                     {
+                       value = hu::kAir;
+                     }
+                   }
+                   value += spec.noise * voxelNoise(spec.seed, index);
+                   phantom.image.values[index] =
+                       static_cast<std::int16_t>(std::lround(std::clamp(value, -1024.0, 3071.0)));
+                 }
+               }
+             }
+           });
+  report.report(1.0, "CT values");
+  return phantom;
+}
+
+double CTBonePhantom::surfaceDistance(const Eigen::Vector3d& ras) const
+{
+  return polylineTubeDistance(axis, radii, ras);
+}
+
+CTBonePhantom ctBonePhantom(const CTBoneSpec& spec)
+{
+  validate(spec.size, spec.spacing, spec.direction);
+  if (!(spec.radius > spec.cortexThickness) || !(spec.cortexThickness > 0.0) ||
+      !(spec.length > 4.0 * spec.radius))
+  {
+    throw InvalidInputError("the CT bone phantom needs a radius larger than its cortex and a "
+                            "length of at least four radii");
+  }
+  const GridFrame grid(spec.size, spec.spacing, spec.direction);
+  // A gentle S in the frame's x-y plane along x, like a clavicle seen from above.
+  const double L = spec.length;
+  std::vector<Eigen::Vector3d> control;
+  for (int c = 0; c <= 6; ++c)
+  {
+    const double x = (c / 6.0 - 0.5) * L;
+    control.emplace_back(x, 0.12 * L * std::sin(2.0 * M_PI * c / 6.0),
+                         0.03 * L * std::sin(M_PI * c / 6.0));
+  }
+  SmoothCurve curve(control);
+  const double scale = L / curve.length();
+  for (auto& p : control)
+  {
+    p *= scale;
+  }
+  const std::vector<Eigen::Vector3d> line = samplePolyline(SmoothCurve(control), 1.0);
+  std::vector<double> radii(line.size());
+  for (size_t i = 0; i < line.size(); ++i)
+  {
+    const double s = static_cast<double>(i) / (line.size() - 1);
+    const double swell =
+        std::exp(-std::pow((s - 0.08) / 0.08, 2)) + std::exp(-std::pow((s - 0.92) / 0.08, 2));
+    radii[i] = spec.radius * (1.0 + 0.6 * swell);
+  }
+  const Eigen::Vector3d half = 0.5 * grid.extent();
+  for (size_t i = 0; i < line.size(); ++i)
+  {
+    if ((line[i].cwiseAbs().array() + radii[i] + 4.0 * grid.spacing.maxCoeff() > half.array())
+            .any())
+    {
+      throw InvalidInputError("the CT bone phantom does not fit in the volume: use a larger "
+                              "volume or a shorter bone");
+    }
+  }
+
+  CTBonePhantom phantom;
+  for (const auto& p : line)
+  {
+    phantom.axis.push_back(grid.toRas(p));
+  }
+  phantom.radii = radii;
+  const size_t voxels = static_cast<size_t>(spec.size[0]) * spec.size[1] * spec.size[2];
+  std::vector<float> distance(voxels, std::numeric_limits<float>::max());
+  rasterizeTube(grid, line, radii, 2.0, distance);
+  phantom.image.size = spec.size;
+  phantom.image.ijkToRas = grid.ijkToRas();
+  phantom.image.values.resize(voxels);
+  for (size_t index = 0; index < voxels; ++index)
+  {
+    const double d = distance[index];
+    double value = hu::kSoftTissue;
+    if (d < 0.0)
+    {
+      value = d > -spec.cortexThickness ? hu::kCorticalBone : hu::kMarrow;
+    }
+    value += spec.noise * voxelNoise(spec.seed, index);
+    phantom.image.values[index] =
+        static_cast<std::int16_t>(std::lround(std::clamp(value, -1024.0, 3071.0)));
+  }
+  return phantom;
+}
+
+} // namespace tubular::phantoms

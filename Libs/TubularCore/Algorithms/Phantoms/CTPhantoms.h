@@ -1,0 +1,106 @@
+#pragma once
+
+#include "Core/Progress.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace tubular::phantoms
+{
+
+/// A scalar image as plain data: voxel (i, j, k) is values[i + size[0] * (j + size[1] * k)],
+/// and ijkToRas places voxel centres in RAS millimetres.
+struct VoxelImage
+{
+  std::array<int, 3> size{};
+  Eigen::Matrix4d ijkToRas = Eigen::Matrix4d::Identity();
+  std::vector<std::int16_t> values;
+};
+
+/// Hounsfield units of the phantom tissues.
+namespace hu
+{
+constexpr double kAir = -1000.0;
+constexpr double kFat = -100.0;
+constexpr double kSoftTissue = 40.0;
+constexpr double kCancellousBone = 300.0;
+constexpr double kMarrow = 250.0;
+constexpr double kCorticalBone = 1200.0;
+} // namespace hu
+
+struct CTColonSpec
+{
+  std::array<int, 3> size{512, 512, 532};
+  std::array<double, 3> spacing{0.78, 0.78, 0.8};
+  /// RAS directions of the i, j and k axes (columns of an orthonormal matrix; a mirrored
+  /// frame is allowed). The anatomy is laid out along the grid, as a patient in the scanner.
+  Eigen::Matrix3d direction = Eigen::Matrix3d::Identity();
+  double colonLength = 1000.0; // mm along the centreline
+  double radius = 20.0;        // mm, lumen radius between folds
+  bool folds = true;
+  double foldSpacing = 30.0; // mm between haustral folds
+  double foldDepth = 0.25;   // fraction of the radius
+  double foldWidth = 2.5;    // mm, standard deviation of a fold's profile
+  int polyps = 5;            // sessile polyps, 3 to 7 mm in radius
+  int gasPockets = 6;        // small air pockets in the abdomen, apart from the colon
+  double noise = 20.0;       // HU, standard deviation of the image noise
+  std::uint64_t seed = 11;
+};
+
+/// A CT colonography-like volume: an elliptic body of soft tissue under a fat layer, a spine,
+/// a winding air-filled colon (the colon phantom's centreline) with haustral folds and polyps,
+/// a few separate gas pockets, air around the body, Gaussian noise. The wall is sharp (values
+/// are sampled at voxel centres), so the thresholded lumen is the analytic one.
+struct CTColonPhantom
+{
+  VoxelImage image;
+  /// The colon centreline in RAS, cecum to rectum, sampled about every millimetre. The lumen is
+  /// this polyline swept by a ball of radius `radius` (narrowed at folds, minus the polyps); its
+  /// ends are closed by half balls.
+  std::vector<Eigen::Vector3d> centreline;
+  double radius = 0.0;
+  std::vector<Eigen::Vector3d> polypCentres;
+  std::vector<double> polypRadii;
+  std::vector<Eigen::Vector3d> gasPocketCentres;
+  std::vector<double> gasPocketRadii;
+
+  /// Signed distance (mm, negative inside) from a RAS point to the wall of the plain tube: the
+  /// centreline swept by `radius`, without folds or polyps. With folds and polyps turned off,
+  /// this is the exact distance to the lumen wall.
+  double tubeWallDistance(const Eigen::Vector3d& ras) const;
+};
+
+/// Builds the phantom (deterministic for a given spec). Throws InvalidInputError when the colon
+/// does not fit in the volume or would touch itself.
+CTColonPhantom ctColonPhantom(const CTColonSpec& spec = {}, const ProgressCallback& progress = {});
+
+struct CTBoneSpec
+{
+  std::array<int, 3> size{320, 140, 120};
+  std::array<double, 3> spacing{0.5, 0.5, 0.6};
+  Eigen::Matrix3d direction = Eigen::Matrix3d::Identity();
+  double length = 140.0;        // mm along the bone's axis
+  double radius = 7.0;          // mm, of the shaft
+  double cortexThickness = 2.0; // mm
+  double noise = 30.0;
+  std::uint64_t seed = 5;
+};
+
+/// An elongated bone in soft tissue, S-shaped like a clavicle with swollen ends: a cortical
+/// shell around marrow whose values lie below the bone thresholds, so that segmenting it needs
+/// the interior closed, as for the clavicles of §5.2.
+struct CTBonePhantom
+{
+  VoxelImage image;
+  std::vector<Eigen::Vector3d> axis; // RAS, end to end
+  std::vector<double> radii;         // outer radius at each axis point
+  /// Signed distance (mm, negative inside) from a RAS point to the outer bone surface.
+  double surfaceDistance(const Eigen::Vector3d& ras) const;
+};
+
+CTBonePhantom ctBonePhantom(const CTBoneSpec& spec = {});
+
+} // namespace tubular::phantoms

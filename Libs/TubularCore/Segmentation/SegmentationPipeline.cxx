@@ -1,0 +1,694 @@
+#include "Segmentation/SegmentationPipeline.h"
+
+#include "Core/Errors.h"
+#include "IO/MeshConversion.h"
+#include "Mesh/MeshConnectivity.h"
+#include "Mesh/SurfaceOpening.h"
+#include "Segmentation/MaskFilters.h"
+#include "Segmentation/SurfaceExtraction.h"
+
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkType.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+namespace tubular
+{
+
+namespace
+{
+
+std::string point(const RasPoint& p)
+{
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+  return out.str();
+}
+
+std::string point(const Eigen::Vector3d& p)
+{
+  return point(RasPoint{p.x(), p.y(), p.z()});
+}
+
+std::string grouped(size_t n)
+{
+  std::string digits = std::to_string(n);
+  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3)
+  {
+    digits.insert(static_cast<size_t>(i), ",");
+  }
+  return digits;
+}
+
+std::string number(double value)
+{
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// Timing and progress of the steps.
+class StepClock
+{
+public:
+  StepClock(SegmentationResult& result, const ProgressCallback& progress)
+      : result_(result), progress_(progress, 0.0, 1.0), start_(std::chrono::steady_clock::now())
+  {
+  }
+
+  void begin(const std::string& name, double fraction)
+  {
+    progress_.report(fraction, name);
+    start_ = std::chrono::steady_clock::now();
+    name_ = name;
+  }
+
+  void end(const std::string& detail = "")
+  {
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    result_.steps.push_back({name_, seconds, detail});
+  }
+
+  void finish() { progress_.report(1.0, "done"); }
+
+private:
+  SegmentationResult& result_;
+  ProgressRange progress_;
+  std::chrono::steady_clock::time_point start_;
+  std::string name_;
+};
+
+struct ImageGrid
+{
+  int dims[3] = {0, 0, 0};
+  vtkNew<vtkMatrix4x4> ijkToRas;
+  vtkNew<vtkMatrix4x4> rasToIjk;
+
+  std::array<double, 3> index(const RasPoint& ras) const
+  {
+    const double p[4] = {ras[0], ras[1], ras[2], 1.0};
+    double q[4];
+    rasToIjk->MultiplyPoint(p, q);
+    return {q[0], q[1], q[2]};
+  }
+  RasPoint ras(double i, double j, double k) const
+  {
+    const double p[4] = {i, j, k, 1.0};
+    double q[4];
+    ijkToRas->MultiplyPoint(p, q);
+    return {q[0], q[1], q[2]};
+  }
+};
+
+// The image voxel box [low, high] (inclusive) to work on.
+std::array<int, 6> workingBox(const ImageGrid& grid, const SegmentationSettings& settings)
+{
+  std::array<int, 6> box = {0, grid.dims[0] - 1, 0, grid.dims[1] - 1, 0, grid.dims[2] - 1};
+  if (!settings.clipBox)
+  {
+    return box;
+  }
+  const auto& c = *settings.clipBox;
+  if (!(c[0] <= c[1] && c[2] <= c[3] && c[4] <= c[5]))
+  {
+    throw InvalidInputError("the clip box needs xmin <= xmax, ymin <= ymax and zmin <= zmax");
+  }
+  double low[3] = {1e300, 1e300, 1e300}, high[3] = {-1e300, -1e300, -1e300};
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const auto ijk =
+        grid.index({c[corner & 1 ? 1 : 0], c[corner & 2 ? 3 : 2], c[corner & 4 ? 5 : 4]});
+    for (int d = 0; d < 3; ++d)
+    {
+      low[d] = std::min(low[d], ijk[d]);
+      high[d] = std::max(high[d], ijk[d]);
+    }
+  }
+  for (int d = 0; d < 3; ++d)
+  {
+    box[2 * d] = std::max(0, static_cast<int>(std::ceil(low[d] - 1e-9)));
+    box[2 * d + 1] = std::min(grid.dims[d] - 1, static_cast<int>(std::floor(high[d] + 1e-9)));
+    if (box[2 * d] > box[2 * d + 1])
+    {
+      throw InvalidInputError("the clip box lies outside the image");
+    }
+  }
+  return box;
+}
+
+template <typename T>
+void selectVoxels(const T* data, const int dims[3], const std::array<int, 6>& box,
+                  const SegmentationSettings& settings, VoxelMask& mask, double range[2])
+{
+  range[0] = std::numeric_limits<double>::infinity();
+  range[1] = -std::numeric_limits<double>::infinity();
+  const bool byLabel = !settings.labels.empty();
+  for (int k = box[4]; k <= box[5]; ++k)
+  {
+    for (int j = box[2]; j <= box[3]; ++j)
+    {
+      const T* row = data + static_cast<size_t>(dims[0]) * (j + static_cast<size_t>(dims[1]) * k);
+      std::uint8_t* out = &mask.voxels[mask.index(0, j - box[2], k - box[4])];
+      for (int i = box[0]; i <= box[1]; ++i)
+      {
+        const double value = static_cast<double>(row[i]);
+        range[0] = std::min(range[0], value);
+        range[1] = std::max(range[1], value);
+        bool selected;
+        if (byLabel)
+        {
+          const long long label = std::llround(value);
+          selected = value == static_cast<double>(label) &&
+                     std::find(settings.labels.begin(), settings.labels.end(), label) !=
+                         settings.labels.end();
+        }
+        else
+        {
+          selected = value >= settings.lower && value <= settings.upper;
+        }
+        out[i - box[0]] = selected ? 1 : 0;
+      }
+    }
+  }
+}
+
+template <typename T>
+std::set<long long> presentLabels(const T* data, size_t count)
+{
+  std::set<long long> labels;
+  for (size_t v = 0; v < count && labels.size() <= 40; ++v)
+  {
+    labels.insert(std::llround(static_cast<double>(data[v])));
+  }
+  return labels;
+}
+
+// The image value at a voxel, for messages.
+double valueAt(vtkImageData* image, int i, int j, int k)
+{
+  return image->GetScalarComponentAsDouble(i, j, k, 0);
+}
+
+std::string selectionText(const SegmentationSettings& settings)
+{
+  if (!settings.labels.empty())
+  {
+    std::string text = settings.labels.size() == 1 ? "label " : "labels ";
+    for (size_t l = 0; l < settings.labels.size(); ++l)
+    {
+      text += (l ? ", " : "") + std::to_string(settings.labels[l]);
+    }
+    return text;
+  }
+  if (std::isinf(settings.lower))
+  {
+    return "values <= " + number(settings.upper);
+  }
+  if (std::isinf(settings.upper))
+  {
+    return "values >= " + number(settings.lower);
+  }
+  return "values in [" + number(settings.lower) + ", " + number(settings.upper) + "]";
+}
+
+void validateImage(vtkImageData* image, vtkMatrix4x4* ijkToRas)
+{
+  if (!image || !image->GetPointData()->GetScalars())
+  {
+    throw InvalidInputError("the volume holds no image");
+  }
+  if (image->GetNumberOfScalarComponents() != 1)
+  {
+    throw InvalidInputError("the volume has " +
+                            std::to_string(image->GetNumberOfScalarComponents()) +
+                            " values per voxel; segmentation needs a scalar image");
+  }
+  int dims[3];
+  image->GetDimensions(dims);
+  const int thin = std::count_if(dims, dims + 3, [](int d) { return d < 2; });
+  if (thin > 0)
+  {
+    throw InvalidInputError("the volume is a 2D image (" + std::to_string(dims[0]) + " x " +
+                            std::to_string(dims[1]) + " x " + std::to_string(dims[2]) +
+                            " voxels); segmentation needs a 3D volume with at least 2 voxels "
+                            "along every axis");
+  }
+  if (!ijkToRas || !(std::abs(ijkToRas->Determinant()) > 0.0))
+  {
+    throw InvalidInputError("the volume's IJK-to-RAS matrix is singular");
+  }
+}
+
+// Image voxel nearest to the seed, checked against the image and the selection.
+std::array<int, 3> seedVoxel(const ImageGrid& grid, const RasPoint& seed, const VoxelMask& mask,
+                             vtkImageData* image, const SegmentationSettings& settings)
+{
+  const auto ijk = grid.index(seed);
+  std::array<int, 3> voxel;
+  for (int d = 0; d < 3; ++d)
+  {
+    voxel[d] = static_cast<int>(std::lround(ijk[d]));
+    if (voxel[d] < 0 || voxel[d] >= grid.dims[d])
+    {
+      throw InvalidInputError("the seed point " + point(seed) + " RAS lies outside the image (" +
+                              std::to_string(grid.dims[0]) + " x " + std::to_string(grid.dims[1]) +
+                              " x " + std::to_string(grid.dims[2]) + " voxels)");
+    }
+  }
+  std::array<int, 3> local;
+  for (int d = 0; d < 3; ++d)
+  {
+    local[d] = voxel[d] - mask.offset[d];
+  }
+  if (!mask.inside(local[0], local[1], local[2]))
+  {
+    throw InvalidInputError("the seed point " + point(seed) + " RAS lies outside the clip box");
+  }
+  // A seed placed a voxel or two off the selection (a click near a wall) still counts.
+  int best = std::numeric_limits<int>::max();
+  std::array<int, 3> found = local;
+  for (int dz = -2; dz <= 2; ++dz)
+  {
+    for (int dy = -2; dy <= 2; ++dy)
+    {
+      for (int dx = -2; dx <= 2; ++dx)
+      {
+        const int x = local[0] + dx, y = local[1] + dy, z = local[2] + dz;
+        const int d2 = dx * dx + dy * dy + dz * dz;
+        if (mask.inside(x, y, z) && mask.at(x, y, z) && d2 < best)
+        {
+          best = d2;
+          found = {x, y, z};
+        }
+      }
+    }
+  }
+  if (best == std::numeric_limits<int>::max())
+  {
+    throw InvalidInputError("the seed point " + point(seed) +
+                            " RAS is not in the selected voxels (" + selectionText(settings) +
+                            "; the value there is " +
+                            number(valueAt(image, voxel[0], voxel[1], voxel[2])) + ")");
+  }
+  return found;
+}
+
+RasPoint voxelCentre(const ImageGrid& grid, const VoxelMask& mask, const std::array<int, 3>& v)
+{
+  return grid.ras(v[0] + mask.offset[0], v[1] + mask.offset[1], v[2] + mask.offset[2]);
+}
+
+// Centroids of the boundary loops, largest loop first (as TopologyReport lists their sizes).
+std::vector<RasPoint> loopCentres(const TriangleMesh& mesh)
+{
+  auto loops = boundaryLoops(mesh, buildConnectivity(mesh));
+  std::stable_sort(loops.begin(), loops.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  std::vector<RasPoint> centres;
+  for (const auto& loop : loops)
+  {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const int v : loop)
+    {
+      c += mesh.V.row(v).transpose();
+    }
+    c /= static_cast<double>(loop.size());
+    centres.push_back({c.x(), c.y(), c.z()});
+  }
+  return centres;
+}
+
+std::string handleText(const std::vector<HandleLoop>& handles)
+{
+  std::ostringstream out;
+  for (size_t h = 0; h < handles.size(); ++h)
+  {
+    out << (h ? "; " : "") << "near " << point(handles[h].location) << " RAS (a loop of "
+        << std::fixed << std::setprecision(1) << handles[h].length << " mm around it)";
+  }
+  return out.str();
+}
+
+} // namespace
+
+SegmentationSettings colonLumenSettings()
+{
+  SegmentationSettings s;
+  s.upper = -800.0;
+  s.component = SegmentationSettings::Component::LargestInside;
+  s.repair = ManifoldRepair::Carve;
+  s.fillCavities = true;
+  s.smoothing = 0.15;
+  s.opening = SegmentationSettings::Opening::FarthestEnds;
+  return s;
+}
+
+SegmentationSettings boneSettings()
+{
+  SegmentationSettings s;
+  s.lower = 700.0;
+  s.minimumComponentVoxels = 50;
+  s.closingIterations = 10;
+  s.component = SegmentationSettings::Component::Largest;
+  s.repair = ManifoldRepair::Fill;
+  s.smoothing = 0.15;
+  s.opening = SegmentationSettings::Opening::PrincipalAxis;
+  return s;
+}
+
+SegmentationSettings labelMapSettings(std::vector<int> labels)
+{
+  SegmentationSettings s;
+  s.labels = std::move(labels);
+  s.component = SegmentationSettings::Component::Largest;
+  s.repair = ManifoldRepair::Fill;
+  return s;
+}
+
+std::string SegmentationResult::report() const
+{
+  std::ostringstream out;
+  for (const auto& step : steps)
+  {
+    out << "  " << std::left << std::setw(26) << step.name << std::right << std::fixed
+        << std::setprecision(2) << std::setw(7) << step.seconds << " s";
+    if (!step.detail.empty())
+    {
+      out << "  " << step.detail;
+    }
+    out << "\n";
+  }
+  out << topology.toString();
+  if (!handles.empty())
+  {
+    out << handles.size() << (handles.size() == 1 ? " handle: " : " handles: ")
+        << handleText(handles) << "\n";
+  }
+  for (size_t b = 0; b < boundaryCentres.size(); ++b)
+  {
+    out << "boundary " << b + 1 << " (" << topology.boundaryLoopSizes[b] << " edges) around "
+        << point(boundaryCentres[b]) << " RAS\n";
+  }
+  if (opened)
+  {
+    out << "opened at " << point(openingCentres[0]) << " and " << point(openingCentres[1])
+        << " RAS, radius " << std::fixed << std::setprecision(1) << openingRadius << " mm\n";
+  }
+  return out.str();
+}
+
+SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
+                                const SegmentationSettings& settings,
+                                const ProgressCallback& progress)
+{
+  using Component = SegmentationSettings::Component;
+  using Opening = SegmentationSettings::Opening;
+  validateImage(image, ijkToRas);
+  if (settings.labels.empty() && !(settings.lower <= settings.upper))
+  {
+    throw InvalidInputError("the threshold range is empty (lower " + number(settings.lower) +
+                            " > upper " + number(settings.upper) + ")");
+  }
+  if (settings.component == Component::Seed && !settings.seedPoint)
+  {
+    throw InvalidInputError("keeping the seeded component needs a seed point");
+  }
+  if (settings.opening == Opening::Points && !settings.openingPoints)
+  {
+    throw InvalidInputError("opening at given points needs two opening points");
+  }
+  if (settings.closingIterations < 0 || settings.closingIterations > 50 ||
+      settings.smoothing < 0.0 || settings.smoothing > 1.0 || settings.targetTriangles < 0 ||
+      settings.openingRadius < 0.0)
+  {
+    throw InvalidInputError("closing iterations must be in [0, 50], smoothing in [0, 1], and the "
+                            "triangle target and opening radius not negative");
+  }
+
+  ImageGrid grid;
+  image->GetDimensions(grid.dims);
+  grid.ijkToRas->DeepCopy(ijkToRas);
+  vtkMatrix4x4::Invert(ijkToRas, grid.rasToIjk);
+
+  SegmentationResult result;
+  StepClock clock(result, progress);
+
+  // Select voxels in the working box.
+  clock.begin("select voxels", 0.0);
+  const std::array<int, 6> box = workingBox(grid, settings);
+  VoxelMask mask({box[1] - box[0] + 1, box[3] - box[2] + 1, box[5] - box[4] + 1},
+                 {box[0], box[2], box[4]});
+  double range[2];
+  switch (image->GetScalarType())
+  {
+    vtkTemplateMacro(selectVoxels(static_cast<const VTK_TT*>(image->GetScalarPointer()), grid.dims,
+                                  box, settings, mask, range));
+  default:
+    throw InvalidInputError("the volume's voxel type is not supported");
+  }
+  result.selectedVoxels = mask.count();
+  if (result.selectedVoxels == 0)
+  {
+    if (!settings.labels.empty())
+    {
+      std::set<long long> labels;
+      switch (image->GetScalarType())
+      {
+        vtkTemplateMacro(labels =
+                             presentLabels(static_cast<const VTK_TT*>(image->GetScalarPointer()),
+                                           static_cast<size_t>(image->GetNumberOfPoints())));
+      }
+      std::string present;
+      for (const long long l : labels)
+      {
+        present += (present.empty() ? "" : ", ") + std::to_string(l);
+      }
+      throw InvalidInputError("no voxel has " + selectionText(settings) +
+                              " (the labels present are " + present +
+                              (labels.size() > 40 ? ", ..." : "") + ")");
+    }
+    throw InvalidInputError("no voxel has " + selectionText(settings) + " (the " +
+                            (settings.clipBox ? "clipped " : "") + "image holds values from " +
+                            number(range[0]) + " to " + number(range[1]) + ")");
+  }
+  clock.end(grouped(result.selectedVoxels) + " voxels (" + selectionText(settings) + ")");
+
+  if (settings.minimumComponentVoxels > 1)
+  {
+    clock.begin("remove small components", 0.1);
+    const size_t removed = removeSmallComponents(mask, settings.minimumComponentVoxels);
+    clock.end(std::to_string(removed) + " under " +
+              std::to_string(settings.minimumComponentVoxels) + " voxels removed");
+    if (mask.count() == 0)
+    {
+      throw InvalidInputError("every component of the selection (" + selectionText(settings) +
+                              ") is smaller than " +
+                              std::to_string(settings.minimumComponentVoxels) + " voxels");
+    }
+  }
+
+  // Components that need the image border or the seed are chosen before padding.
+  if (settings.component == Component::LargestInside || settings.component == Component::Seed)
+  {
+    clock.begin("choose component", 0.2);
+    const std::vector<size_t> sizes = componentSizes(mask);
+    result.componentCount = sizes.size();
+    size_t kept = 0;
+    if (settings.component == Component::Seed)
+    {
+      kept = keepComponentAt(mask, seedVoxel(grid, *settings.seedPoint, mask, image, settings));
+    }
+    else
+    {
+      kept = keepLargestComponent(mask, true);
+      if (kept == 0)
+      {
+        throw InvalidInputError("every component of the selection (" + selectionText(settings) +
+                                ") touches the image border; give a seed point inside the "
+                                "structure");
+      }
+    }
+    clock.end(grouped(kept) + " voxels kept of " + std::to_string(sizes.size()) + " components");
+  }
+
+  clock.begin("crop and pad", 0.35);
+  mask = cropToContent(mask, settings.closingIterations + 2);
+  clock.end(std::to_string(mask.size[0]) + " x " + std::to_string(mask.size[1]) + " x " +
+            std::to_string(mask.size[2]) + " voxels");
+
+  if (settings.closingIterations > 0)
+  {
+    clock.begin("closing", 0.4);
+    const size_t before = mask.count();
+    closeMask(mask, settings.closingIterations);
+    clock.end(std::to_string(settings.closingIterations) + " dilations and erosions, " +
+              grouped(mask.count() - before) + " voxels added");
+  }
+
+  if (settings.component == Component::Largest)
+  {
+    clock.begin("keep largest component", 0.45);
+    const std::vector<size_t> sizes = componentSizes(mask);
+    result.componentCount = sizes.size();
+    const size_t kept = keepLargestComponent(mask, false);
+    clock.end(grouped(kept) + " voxels kept of " + std::to_string(sizes.size()) + " components");
+  }
+
+  clock.begin("manifold repair", 0.5);
+  const size_t repaired = makeManifold(mask, settings.repair);
+  if (settings.repair == ManifoldRepair::Carve && repaired > 0 &&
+      settings.component != Component::All)
+  {
+    keepLargestComponent(mask, false); // separating may cut off small pieces
+  }
+  clock.end(grouped(repaired) +
+            (settings.repair == ManifoldRepair::Fill ? " voxels added" : " voxels removed") +
+            " where parts met only along an edge or at a corner");
+
+  if (settings.fillCavities)
+  {
+    clock.begin("fill cavities", 0.55);
+    const size_t filled = fillCavities(mask);
+    clock.end(grouped(filled) + " voxels");
+  }
+  result.voxels = mask.count();
+
+  clock.begin("marching cubes", 0.6);
+  vtkSmartPointer<vtkPolyData> surface = extractMaskSurface(mask, ijkToRas);
+  clock.end(grouped(static_cast<size_t>(surface->GetNumberOfPolys())) + " triangles");
+
+  if (settings.smoothing > 0.0)
+  {
+    clock.begin("smoothing", 0.7);
+    surface = smoothSurface(surface, settings.smoothing);
+    clock.end("strength " + number(settings.smoothing));
+  }
+  if (settings.targetTriangles > 0)
+  {
+    clock.begin("decimation", 0.8);
+    surface = decimateSurface(surface, settings.targetTriangles);
+    clock.end(grouped(static_cast<size_t>(surface->GetNumberOfPolys())) + " triangles");
+  }
+
+  clock.begin("topology", 0.85);
+  TriangleMesh mesh = toTriangleMesh(surface);
+  result.topology = analyzeTopology(mesh);
+  if (result.topology.isCleanManifold() && result.topology.isClosed() && result.topology.genus > 0)
+  {
+    result.handles = findHandleLoops(mesh);
+  }
+  clock.end(result.topology.isCleanManifold() ? "one manifold" : "not one manifold");
+
+  if (settings.opening != Opening::None)
+  {
+    clock.begin("open ends", 0.9);
+    const TopologyReport& t = result.topology;
+    if (!t.isCleanManifold() || !t.isClosed() || t.genus != 0)
+    {
+      std::string problem = "the segmented surface cannot be opened into a tube: ";
+      if (t.componentCount > 1)
+      {
+        problem += "it has " + std::to_string(t.componentCount) +
+                   " separate parts (keep one component, or fill the cavities)";
+      }
+      else if (!result.handles.empty())
+      {
+        problem += "it has " + std::to_string(result.handles.size()) +
+                   (result.handles.size() == 1 ? " handle, " : " handles, ") +
+                   handleText(result.handles) +
+                   "; change the threshold, close less, or separate parts that touch (carve)";
+      }
+      else
+      {
+        const auto problems = tubeProblems(t);
+        for (size_t p = 0; p < problems.size(); ++p)
+        {
+          problem += (p ? "; " : "") + problems[p];
+        }
+      }
+      throw TopologyError(problem);
+    }
+    OpeningOptions options;
+    options.radius = settings.openingRadius;
+    if (settings.opening == Opening::Points)
+    {
+      const auto& p = *settings.openingPoints;
+      options.centres = std::array<Eigen::Vector3d, 2>{Eigen::Vector3d(p[0][0], p[0][1], p[0][2]),
+                                                       Eigen::Vector3d(p[1][0], p[1][1], p[1][2])};
+    }
+    else if (settings.opening == Opening::FarthestEnds)
+    {
+      const auto ends = farthestVoxelPair(mask);
+      const RasPoint a = voxelCentre(grid, mask, ends[0]), b = voxelCentre(grid, mask, ends[1]);
+      options.centres = std::array<Eigen::Vector3d, 2>{Eigen::Vector3d(a[0], a[1], a[2]),
+                                                       Eigen::Vector3d(b[0], b[1], b[2])};
+    }
+    const OpenedSurface opened = openClosedSurface(mesh, options);
+    mesh = opened.surface.mesh;
+    surface = toPolyData(mesh);
+    result.opened = true;
+    result.openingRadius = opened.radius;
+    for (int e = 0; e < 2; ++e)
+    {
+      result.openingCentres[e] = {opened.centres[e].x(), opened.centres[e].y(),
+                                  opened.centres[e].z()};
+    }
+    result.topology = analyzeTopology(mesh);
+    clock.end("radius " + number(std::round(opened.radius * 10.0) / 10.0) + " mm");
+  }
+  result.boundaryCentres = loopCentres(mesh);
+  result.surface = surface;
+  clock.finish();
+  return result;
+}
+
+std::vector<ThresholdCandidate> compareThresholds(vtkImageData* image, vtkMatrix4x4* ijkToRas,
+                                                  const SegmentationSettings& settings,
+                                                  const std::vector<double>& lowers,
+                                                  const ProgressCallback& progress)
+{
+  if (lowers.empty())
+  {
+    throw InvalidInputError("no candidate threshold given");
+  }
+  std::vector<ThresholdCandidate> candidates;
+  const ProgressRange range(progress, 0.0, 1.0);
+  for (size_t c = 0; c < lowers.size(); ++c)
+  {
+    ThresholdCandidate candidate;
+    candidate.lower = lowers[c];
+    SegmentationSettings run = settings;
+    run.labels.clear();
+    run.lower = lowers[c];
+    try
+    {
+      candidate.result = segmentImage(image, ijkToRas, run,
+                                      range.subrange(static_cast<double>(c) / lowers.size(),
+                                                     static_cast<double>(c + 1) / lowers.size()));
+      const auto problems = tubeProblems(candidate.result.topology);
+      if (candidate.result.opened && !problems.empty())
+      {
+        candidate.problem = problems.front();
+      }
+    }
+    catch (const Error& error)
+    {
+      candidate.problem = error.what();
+    }
+    candidates.push_back(std::move(candidate));
+  }
+  return candidates;
+}
+
+} // namespace tubular

@@ -1,0 +1,132 @@
+#pragma once
+
+// From an image to a clean surface: select voxels, clean the mask, extract, smooth, decimate and
+// open. Each step is optional. The voxel work is done by ITK behind MaskFilters.h; this header
+// and its translation unit see VTK and the algorithms but no ITK.
+
+#include "Core/Progress.h"
+#include "Mesh/Handles.h"
+#include "Mesh/MeshTopology.h"
+#include "Segmentation/VoxelMask.h"
+
+#include <vtkSmartPointer.h>
+
+#include <array>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+class vtkImageData;
+class vtkMatrix4x4;
+class vtkPolyData;
+
+namespace tubular
+{
+
+using RasPoint = std::array<double, 3>;
+
+struct SegmentationSettings
+{
+  /// Label-map input: the voxels whose value is one of these. When empty, the voxels with
+  /// lower <= value <= upper are selected.
+  std::vector<int> labels;
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  /// Clip to a RAS box (xmin, xmax, ymin, ymax, zmin, zmax) before anything else.
+  std::optional<std::array<double, 6>> clipBox;
+  /// Remove components smaller than this many voxels (0 or 1 keeps all).
+  size_t minimumComponentVoxels = 0;
+  /// n dilations followed by n erosions.
+  int closingIterations = 0;
+  enum class Component
+  {
+    All,           // keep every component
+    Largest,       // the largest component
+    LargestInside, // the largest one not touching the image border (air inside the body)
+    Seed           // the one containing seedPoint
+  };
+  Component component = Component::Largest;
+  std::optional<RasPoint> seedPoint;
+  /// Fill holes inside the object (cavities) so that it has a single outer surface.
+  bool fillCavities = true;
+  /// How parts that meet only along an edge or at a corner are made manifold.
+  ManifoldRepair repair = ManifoldRepair::Fill;
+  /// Smoothing strength in [0, 1] (0: none), as 3D Slicer's smoothing factor.
+  double smoothing = 0.0;
+  /// Decimate towards this many triangles (0: keep all).
+  long long targetTriangles = 0;
+  enum class Opening
+  {
+    None,          // keep the closed surface
+    FarthestEnds,  // open at the two voxels farthest apart along the mask (a tube's ends)
+    PrincipalAxis, // open at the two extremities along the principal axis
+    Points         // open at openingPoints
+  };
+  Opening opening = Opening::None;
+  std::optional<std::array<RasPoint, 2>> openingPoints;
+  /// Geodesic radius (mm) of each opening; 0 chooses one from the surface's size.
+  double openingRadius = 0.0;
+};
+
+/// Defaults for a CT colonography lumen: air below -800 HU, the largest air component inside
+/// the body (or the seeded one), parts touching only diagonally separated, light smoothing,
+/// opened at its two ends.
+SegmentationSettings colonLumenSettings();
+/// Defaults for an elongated bone in CT (§5.2): above 700 HU, components under 50 voxels
+/// removed, ten dilations and erosions, the largest component, opened at the extremities of its
+/// principal axis.
+SegmentationSettings boneSettings();
+/// Defaults for a label map: the given labels, the largest component, closed surface.
+SegmentationSettings labelMapSettings(std::vector<int> labels);
+
+struct SegmentationStep
+{
+  std::string name;
+  double seconds = 0.0;
+  std::string detail; // e.g. voxel counts
+};
+
+struct SegmentationResult
+{
+  vtkSmartPointer<vtkPolyData> surface; // RAS millimetres, normals out of the object
+  size_t selectedVoxels = 0;            // by the threshold or labels
+  size_t componentCount = 0;            // of the selection, after small ones were removed
+  size_t voxels = 0;                    // in the final mask
+  std::vector<SegmentationStep> steps;
+  TopologyReport topology;         // of the returned surface
+  std::vector<HandleLoop> handles; // of the closed surface, when it has handles
+  /// Centre of each boundary loop of the returned surface (in topology.boundaryLoopSizes order).
+  std::vector<RasPoint> boundaryCentres;
+  bool opened = false;
+  std::array<RasPoint, 2> openingCentres{};
+  double openingRadius = 0.0;
+
+  /// Steps with their times, the topology, and where handles or extra boundaries are.
+  std::string report() const;
+};
+
+/// Runs the pipeline on a scalar 3D image (origin 0, spacing 1; `ijkToRas` places it). Throws
+/// InvalidInputError for a bad image or settings (a 2D image, no voxel selected, an empty label,
+/// a seed outside the image or the selection) and TopologyError when the surface cannot be
+/// opened into a tube (the message says where the handles are).
+SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
+                                const SegmentationSettings& settings,
+                                const ProgressCallback& progress = {});
+
+/// One row of a threshold comparison (§5.2): the same pipeline with another lower threshold.
+struct ThresholdCandidate
+{
+  double lower = 0.0;
+  SegmentationResult result; // surface empty when the run failed
+  std::string problem;       // why it failed, or why it is not a valid tube
+};
+
+/// Runs the pipeline once per lower threshold (the upper one and the other settings as given)
+/// and reports each; failures are recorded, not thrown.
+std::vector<ThresholdCandidate> compareThresholds(vtkImageData* image, vtkMatrix4x4* ijkToRas,
+                                                  const SegmentationSettings& settings,
+                                                  const std::vector<double>& lowers,
+                                                  const ProgressCallback& progress = {});
+
+} // namespace tubular

@@ -1,0 +1,269 @@
+#include "Segmentation/VoxelMask.h"
+
+#include "Core/Errors.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace tubular
+{
+
+namespace
+{
+
+// The corners of a 2 x 2 x 2 cube are numbered x + 2y + 4z; each face lists its corners in
+// cyclic order, so that corners 0 and 2 (and 1 and 3) of a face are diagonal.
+constexpr int kFaces[6][4] = {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                              {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}};
+
+// For each pattern of set corners, the corner to set so that an ambiguous configuration goes
+// away, or -1 when the cube is unambiguous.
+struct RepairTable
+{
+  std::array<int, 256> corner{};
+
+  RepairTable()
+  {
+    for (int pattern = 0; pattern < 256; ++pattern)
+    {
+      const auto set = [pattern](int c) { return (pattern >> c) & 1; };
+      int choice = -1;
+      for (const auto& face : kFaces)
+      {
+        if (set(face[0]) == set(face[2]) && set(face[1]) == set(face[3]) &&
+            set(face[0]) != set(face[1]))
+        {
+          choice = set(face[0]) ? std::min(face[1], face[3]) : std::min(face[0], face[2]);
+          break;
+        }
+      }
+      if (choice < 0)
+      {
+        const int count = __builtin_popcount(static_cast<unsigned>(pattern));
+        for (int c = 0; c < 4 && choice < 0; ++c)
+        {
+          if (count == 2 && set(c) && set(7 - c))
+          {
+            choice = c == 0 ? 1 : 0; // any unset corner; the next fixes finish the path
+          }
+          else if (count == 6 && !set(c) && !set(7 - c))
+          {
+            choice = c;
+          }
+        }
+      }
+      corner[pattern] = choice;
+    }
+  }
+};
+
+const RepairTable& repairTable()
+{
+  static const RepairTable table;
+  return table;
+}
+
+int cubePattern(const VoxelMask& mask, int i, int j, int k)
+{
+  const size_t sx = mask.size[0], sxy = static_cast<size_t>(mask.size[0]) * mask.size[1];
+  const size_t base = mask.index(i, j, k);
+  const std::uint8_t* v = mask.voxels.data();
+  return v[base] | v[base + 1] << 1 | v[base + sx] << 2 | v[base + sx + 1] << 3 |
+         v[base + sxy] << 4 | v[base + sxy + 1] << 5 | v[base + sxy + sx] << 6 |
+         v[base + sxy + sx + 1] << 7;
+}
+
+// Sets voxels until no cube is ambiguous; returns how many were set.
+size_t fillAmbiguities(VoxelMask& mask)
+{
+  const RepairTable& table = repairTable();
+  const int cx = mask.size[0] - 1, cy = mask.size[1] - 1, cz = mask.size[2] - 1;
+  if (cx < 1 || cy < 1 || cz < 1)
+  {
+    return 0;
+  }
+  size_t changed = 0;
+  std::vector<std::array<int, 3>> pending;
+  const auto repair = [&](int i, int j, int k)
+  {
+    pending.push_back({i, j, k});
+    while (!pending.empty())
+    {
+      const auto [a, b, c] = pending.back();
+      pending.pop_back();
+      const int corner = table.corner[cubePattern(mask, a, b, c)];
+      if (corner < 0)
+      {
+        continue;
+      }
+      const int vi = a + (corner & 1), vj = b + ((corner >> 1) & 1), vk = c + ((corner >> 2) & 1);
+      mask.voxels[mask.index(vi, vj, vk)] = 1;
+      ++changed;
+      // Every cube holding the changed voxel may have become ambiguous (this one included).
+      for (int dz = -1; dz <= 0; ++dz)
+      {
+        for (int dy = -1; dy <= 0; ++dy)
+        {
+          for (int dx = -1; dx <= 0; ++dx)
+          {
+            const int x = vi + dx, y = vj + dy, z = vk + dz;
+            if (x >= 0 && y >= 0 && z >= 0 && x < cx && y < cy && z < cz)
+            {
+              pending.push_back({x, y, z});
+            }
+          }
+        }
+      }
+    }
+  };
+  for (int k = 0; k < cz; ++k)
+  {
+    for (int j = 0; j < cy; ++j)
+    {
+      for (int i = 0; i < cx; ++i)
+      {
+        if (table.corner[cubePattern(mask, i, j, k)] >= 0)
+        {
+          repair(i, j, k);
+        }
+      }
+    }
+  }
+  return changed;
+}
+
+} // namespace
+
+size_t VoxelMask::count() const
+{
+  return static_cast<size_t>(std::count(voxels.begin(), voxels.end(), std::uint8_t{1}));
+}
+
+VoxelMask cropToContent(const VoxelMask& mask, int margin)
+{
+  std::array<int, 3> low = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max(),
+                            std::numeric_limits<int>::max()};
+  std::array<int, 3> high = {-1, -1, -1};
+  for (int k = 0; k < mask.size[2]; ++k)
+  {
+    for (int j = 0; j < mask.size[1]; ++j)
+    {
+      const std::uint8_t* row = &mask.voxels[mask.index(0, j, k)];
+      const auto first = std::find(row, row + mask.size[0], std::uint8_t{1});
+      if (first == row + mask.size[0])
+      {
+        continue;
+      }
+      const int last = static_cast<int>(mask.size[0] - 1 -
+                                        (std::find(std::reverse_iterator(row + mask.size[0]),
+                                                   std::reverse_iterator(row), std::uint8_t{1}) -
+                                         std::reverse_iterator(row + mask.size[0])));
+      low = {std::min(low[0], static_cast<int>(first - row)), std::min(low[1], j),
+             std::min(low[2], k)};
+      high = {std::max(high[0], last), std::max(high[1], j), std::max(high[2], k)};
+    }
+  }
+  if (high[0] < 0)
+  {
+    return VoxelMask({0, 0, 0}, mask.offset);
+  }
+  std::array<int, 3> size, offset;
+  for (int d = 0; d < 3; ++d)
+  {
+    size[d] = high[d] - low[d] + 1 + 2 * margin;
+    offset[d] = mask.offset[d] + low[d] - margin;
+  }
+  VoxelMask result(size, offset);
+  for (int k = low[2]; k <= high[2]; ++k)
+  {
+    for (int j = low[1]; j <= high[1]; ++j)
+    {
+      std::copy_n(&mask.voxels[mask.index(low[0], j, k)], high[0] - low[0] + 1,
+                  &result.voxels[result.index(margin, j - low[1] + margin, k - low[2] + margin)]);
+    }
+  }
+  return result;
+}
+
+size_t makeManifold(VoxelMask& mask, ManifoldRepair repair)
+{
+  if (repair == ManifoldRepair::Fill)
+  {
+    return fillAmbiguities(mask);
+  }
+  // Carving the mask is filling its complement.
+  for (auto& v : mask.voxels)
+  {
+    v ^= 1;
+  }
+  const size_t changed = fillAmbiguities(mask);
+  for (auto& v : mask.voxels)
+  {
+    v ^= 1;
+  }
+  return changed;
+}
+
+size_t countAmbiguousConfigurations(const VoxelMask& mask)
+{
+  const RepairTable& table = repairTable();
+  size_t count = 0;
+  for (int k = 0; k + 1 < mask.size[2]; ++k)
+  {
+    for (int j = 0; j + 1 < mask.size[1]; ++j)
+    {
+      for (int i = 0; i + 1 < mask.size[0]; ++i)
+      {
+        count += table.corner[cubePattern(mask, i, j, k)] >= 0;
+      }
+    }
+  }
+  return count;
+}
+
+std::array<std::array<int, 3>, 2> farthestVoxelPair(const VoxelMask& mask)
+{
+  const auto start = std::find(mask.voxels.begin(), mask.voxels.end(), std::uint8_t{1});
+  if (start == mask.voxels.end())
+  {
+    throw InvalidInputError("the mask is empty");
+  }
+  const size_t sx = mask.size[0], sxy = sx * mask.size[1];
+  const auto coordinates = [&](size_t index) -> std::array<int, 3>
+  {
+    return {static_cast<int>(index % sx), static_cast<int>((index / sx) % mask.size[1]),
+            static_cast<int>(index / sxy)};
+  };
+  std::vector<std::uint32_t> distance(mask.voxels.size());
+  const auto farthest = [&](size_t from)
+  {
+    std::fill(distance.begin(), distance.end(), std::numeric_limits<std::uint32_t>::max());
+    std::vector<size_t> queue = {from};
+    distance[from] = 0;
+    size_t last = from;
+    for (size_t head = 0; head < queue.size(); ++head)
+    {
+      const size_t v = queue[head];
+      last = v;
+      const auto [i, j, k] = coordinates(v);
+      const std::array<std::pair<bool, size_t>, 6> neighbours = {
+          std::pair{i > 0, v - 1}, {i + 1 < mask.size[0], v + 1},
+          {j > 0, v - sx},         {j + 1 < mask.size[1], v + sx},
+          {k > 0, v - sxy},        {k + 1 < mask.size[2], v + sxy}};
+      for (const auto& [valid, n] : neighbours)
+      {
+        if (valid && mask.voxels[n] && distance[n] == std::numeric_limits<std::uint32_t>::max())
+        {
+          distance[n] = distance[v] + 1;
+          queue.push_back(n);
+        }
+      }
+    }
+    return last; // breadth-first order ends at a farthest voxel
+  };
+  const size_t a = farthest(static_cast<size_t>(start - mask.voxels.begin()));
+  const size_t b = farthest(a);
+  return {coordinates(a), coordinates(b)};
+}
+
+} // namespace tubular
