@@ -65,7 +65,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMisc
   FiltersCore FiltersGeneral FiltersSources FiltersModeling
   IOLegacy IOXML IOXMLParser IOPLY IOImage IOCore
-  ImagingCore
+  ImagingCore ImagingColor
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
   Python WrappingPythonCore)
 
@@ -95,6 +95,7 @@ if(TUBULAR_BUILD_TESTING)
 endif()
 add_subdirectory(Modules/CylParam)
 add_subdirectory(Modules/VirtualDissection)
+add_subdirectory(Applications/TubularSegment)
 add_subdirectory(Applications/tubular)
 
 if(TUBULAR_BUILD_TESTING)

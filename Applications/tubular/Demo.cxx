@@ -1,22 +1,30 @@
 #include "Demo.h"
 
+#include "IO/ImageConversion.h"
+#include "IO/ImageIO.h"
+#include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "Phantoms/CTPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
+#include "Rendering/DissectionRenderer.h"
+#include "Rendering/SliceRenderer.h"
 #include "Rendering/SurfaceRenderer.h"
 #include "Scene/ArrayNames.h"
+#include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularScene.h"
-#include "Rendering/DissectionRenderer.h"
-#include "Scene/vtkTubularMarkupsNode.h"
+#include "Scene/vtkTubularVolumeNode.h"
 #include "vtkCylParamLogic.h"
+#include "vtkTubularSegmentationLogic.h"
 #include "vtkVirtualDissectionLogic.h"
-#include "IO/MarkupsIO.h"
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkImageData.h>
 #include <vtkIntArray.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -159,8 +167,9 @@ void dissect(vtkTubularScene* scene, const DemoRow& stretch, const DemoRow& conf
     input->SetName(("colon-" + row->method).c_str());
     input->SetAndObservePolyData(row->parameterized);
     centreline->SetName("Centreline");
-    for (vtkTubularNode* node : {static_cast<vtkTubularNode*>(input.Get()), static_cast<vtkTubularNode*>(flat.Get()),
-                                 static_cast<vtkTubularNode*>(centreline.Get())})
+    for (vtkTubularNode* node :
+         {static_cast<vtkTubularNode*>(input.Get()), static_cast<vtkTubularNode*>(flat.Get()),
+          static_cast<vtkTubularNode*>(centreline.Get())})
     {
       scene->AddNode(node);
     }
@@ -234,6 +243,84 @@ void dissect(vtkTubularScene* scene, const DemoRow& stretch, const DemoRow& conf
       figures.push_back("colon-polyp-view.png");
     }
   }
+}
+
+// Index of the slice along IJK `axis` through the RAS point `p`.
+int sliceThrough(vtkMatrix4x4* ijkToRas, const Eigen::Vector3d& p, int axis)
+{
+  vtkNew<vtkMatrix4x4> rasToIjk;
+  vtkMatrix4x4::Invert(ijkToRas, rasToIjk);
+  const double ras[4] = {p.x(), p.y(), p.z(), 1.0};
+  double ijk[4];
+  rasToIjk->MultiplyPoint(ras, ijk);
+  return static_cast<int>(std::lround(ijk[axis]));
+}
+
+// A CT colonography phantom segmented into an opened colon surface: the volume, the surface,
+// slices with the surface's outline and a 3D view. Returns the surface for parameterization.
+vtkSmartPointer<vtkPolyData> segmentCT(vtkTubularScene* scene, const std::string& folder,
+                                       std::ostream& out, std::vector<std::string>& figures)
+{
+  tubular::phantoms::CTColonSpec spec;
+  spec.size = {320, 320, 332};
+  spec.colonLength = 600.0;
+  spec.radius = 14.0;
+  spec.gasPockets = 4;
+  const tubular::phantoms::CTColonPhantom phantom = tubular::phantoms::ctColonPhantom(spec);
+  vtkNew<vtkTubularVolumeNode> volume;
+  volume->SetName("ct-colon");
+  vtkNew<vtkMatrix4x4> ijkToRas;
+  volume->SetAndObserveImageData(tubular::toImageData(phantom.image, ijkToRas));
+  volume->SetIJKToRASMatrix(ijkToRas);
+  scene->AddNode(volume);
+  tubular::writeImage(volume->GetImageData(), ijkToRas, folder + "/ct-colon.nrrd");
+  out << "  CT phantom " << spec.size[0] << " x " << spec.size[1] << " x " << spec.size[2]
+      << " voxels of " << spec.spacing[0] << " x " << spec.spacing[1] << " x " << spec.spacing[2]
+      << " mm: ct-colon.nrrd" << std::endl;
+
+  vtkNew<vtkTubularSegmentationLogic> logic;
+  vtkNew<vtkTubularParameterNode> parameters;
+  logic->SetDefaultParameters(parameters, "colon");
+  parameters->SetParameter(vtkTubularSegmentationLogic::TargetTrianglesParameter, "60000");
+  scene->AddNode(parameters);
+  vtkNew<vtkTubularModelNode> surface;
+  surface->SetName("ct-colon-surface");
+  scene->AddNode(surface);
+  if (!logic->Segment(volume, parameters, surface))
+  {
+    throw std::runtime_error(logic->GetErrorMessage());
+  }
+  std::istringstream report(logic->GetReport());
+  for (std::string line; std::getline(report, line);)
+  {
+    out << "  " << line << std::endl;
+  }
+  tubular::writeSurface(surface->GetPolyData(), folder + "/ct-colon-surface.vtp");
+
+  // Slices through two polyps, with the wall found by the segmentation in red.
+  std::vector<tubular::SlicePanel> slices;
+  const std::array<std::pair<int, const char*>, 2> views = {{{1, "coronal"}, {2, "axial"}}};
+  for (size_t v = 0; v < views.size(); ++v)
+  {
+    tubular::SlicePanel panel;
+    panel.image = volume->GetImageData();
+    panel.ijkToRas = ijkToRas;
+    panel.axis = views[v].first;
+    panel.index =
+        sliceThrough(ijkToRas, phantom.polypCentres[v % phantom.polypCentres.size()], panel.axis);
+    panel.outline = surface->GetPolyData();
+    panel.title = std::string(views[v].second) + " slice " + std::to_string(panel.index) +
+                  " with the segmented wall";
+    slices.push_back(panel);
+  }
+  tubular::renderSlicePanels(slices, 1600, 800, folder + "/ct-colon-slices.png");
+  figures.push_back("ct-colon-slices.png");
+  tubular::SurfacePanel view;
+  view.surface = surface->GetPolyData();
+  view.title = "colon lumen segmented from CT, opened at both ends";
+  tubular::renderSurfacePanels({view}, 900, 900, folder + "/ct-colon-surface.png");
+  figures.push_back("ct-colon-surface.png");
+  return surface->GetPolyData();
 }
 
 void writeSummary(const std::vector<DemoRow>& rows, const std::vector<std::string>& figures,
@@ -318,9 +405,16 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
     rows.push_back(runCase(scene, cases[1], "haker", folder, out, figures));
     out << "\nVirtual dissection of the colon:" << std::endl;
     dissect(scene, rows[2], rows[3], colon.polyps, folder, out, figures);
+    out << "\nSegmentation of a CT colonography phantom:" << std::endl;
+    const DemoCase ct = {"ct-colon", "colon segmented from CT",
+                         segmentCT(scene, folder, out, figures)};
+    out << "\n  shape   method    vertices         h Dirichlet   stretch      area     angle "
+           "flipped  seconds\n";
+    rows.push_back(runCase(scene, ct, "stretch", folder, out, figures));
     writeSummary(rows, figures, folder);
-    out << "\nModels (.vtp, LPS), figures (.png), summary.txt and index.html are in " << folder
-        << "/" << std::endl;
+    out << "\nVolumes (.nrrd), models (.vtp, LPS), figures (.png), summary.txt and index.html are "
+           "in "
+        << folder << "/" << std::endl;
     return 0;
   }
   catch (const std::exception& error)

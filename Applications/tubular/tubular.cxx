@@ -2,14 +2,21 @@
 // the corresponding Slicer CLI module.
 #include "CylParamCommand.h"
 #include "Demo.h"
+#include "SegmentCommand.h"
 #include "VirtualDissectionCommand.h"
 
 #include "Core/Errors.h"
+#include "IO/ImageConversion.h"
+#include "IO/ImageIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
 #include "Mesh/MeshTopology.h"
+#include "Phantoms/CTPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 
+#include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
+#include <vtkNew.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
@@ -38,16 +45,23 @@ Usage:
   tubular unfold <input> <flat> [options]    unfold a colon to a flat dissection view and
                                              navigate it (the options of VirtualDissection;
                                              see 'tubular unfold --help')
+  tubular segment <image> <surface> [options]
+                                             segment a CT volume or label map into a clean
+                                             surface, opened at both ends for a tube (the
+                                             options of TubularSegment; see
+                                             'tubular segment --help')
   tubular topology <surface>                 print the topology of a surface and whether it
                                              is a valid tube
   tubular phantom <name> <output> [vertices] write a built-in phantom: cylinder, annulus,
-                                             cone, vessel, colon, bone
+                                             cone, vessel, colon, bone (surfaces), or ct-colon,
+                                             ct-bone (CT volumes: .nrrd .nii.gz .nii .mha)
   tubular demo [folder]                      run the demo on built-in data (default:
                                              demo-output)
   tubular --help | --version
 
 Surfaces: .vtk .vtp .stl .ply .obj, read as LPS unless the file says SPACE=RAS; written in
-LPS with the SPACE tag, as 3D Slicer does. Points on the command line are LPS millimetres.
+LPS with the SPACE tag, as 3D Slicer does. Images: .nrrd .nii .nii.gz .mha, a DICOM file or a
+folder holding a DICOM series. Points on the command line are LPS millimetres.
 )";
 
 int topology(const std::vector<std::string>& args)
@@ -87,6 +101,23 @@ int phantom(const std::vector<std::string>& args)
     std::cerr << "tubular phantom: expects <name> <output> [vertices]\n";
     return 2;
   }
+  namespace ph = tubular::phantoms;
+  if (args[0] == "ct-colon" || args[0] == "ct-bone")
+  {
+    try
+    {
+      vtkNew<vtkMatrix4x4> ijkToRas;
+      const ph::VoxelImage image =
+          args[0] == "ct-colon" ? ph::ctColonPhantom().image : ph::ctBonePhantom().image;
+      tubular::writeImage(tubular::toImageData(image, ijkToRas), ijkToRas, args[1]);
+      return 0;
+    }
+    catch (const tubular::Error& error)
+    {
+      std::cerr << "tubular phantom: " << error.what() << "\n";
+      return 1;
+    }
+  }
   const int vertices = args.size() == 3 ? std::atoi(args[2].c_str()) : 20000;
   if (vertices < 100)
   {
@@ -95,7 +126,6 @@ int phantom(const std::vector<std::string>& args)
   }
   const int around = std::max(12, static_cast<int>(std::sqrt(vertices / 4.0)));
   const int along = std::max(4, vertices / around);
-  namespace ph = tubular::phantoms;
   const std::map<std::string, std::function<tubular::TriangleMesh()>> makers = {
       {"cylinder", [&] { return ph::openCylinder(10.0, 60.0, around, along); }},
       {"annulus", [&] { return ph::planarAnnulus(10.0, 30.0, around, std::max(4, along / 4)); }},
@@ -114,7 +144,7 @@ int phantom(const std::vector<std::string>& args)
   if (found == makers.end())
   {
     std::cerr << "tubular phantom: unknown phantom '" << args[0]
-              << "' (cylinder, annulus, cone, vessel, colon, bone)\n";
+              << "' (cylinder, annulus, cone, vessel, colon, bone, ct-colon, ct-bone)\n";
     return 2;
   }
   try
@@ -146,7 +176,7 @@ int main(int argc, char** argv)
     return 0;
   }
   std::vector<std::string> rest(argv + 2, argv + argc);
-  if (command == "param" || command == "unfold")
+  if (command == "param" || command == "unfold" || command == "segment")
   {
     const std::string program = "tubular " + command;
     std::vector<const char*> forwarded = {program.c_str()};
@@ -154,7 +184,9 @@ int main(int argc, char** argv)
     {
       forwarded.push_back(argv[i]);
     }
-    const auto run = command == "param" ? runCylParamCommand : runVirtualDissectionCommand;
+    const auto run = command == "param"    ? runCylParamCommand
+                     : command == "unfold" ? runVirtualDissectionCommand
+                                           : runSegmentCommand;
     return run(static_cast<int>(forwarded.size()), forwarded.data(),
                tubular::cli::OutputStyle::Shell, std::cout, std::cerr);
   }

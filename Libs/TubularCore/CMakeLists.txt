@@ -17,6 +17,7 @@ set(TUBULAR_WRAPPED_HEADERS
   Scene/vtkTubularShapeModelNode.h
   Scene/vtkTubularTableNode.h
   Scene/vtkTubularVolumeNode.h
+  Segmentation/vtkTubularSegmentationLogic.h
 )
 
 set(TUBULAR_BOUNDARY_SOURCES
@@ -35,11 +36,14 @@ set(TUBULAR_BOUNDARY_SOURCES
   Segmentation/SegmentationPipeline.cxx
   Segmentation/SurfaceExtraction.cxx
   Segmentation/VoxelMask.cxx
+  Segmentation/vtkTubularSegmentationLogic.cxx
   Rendering/DissectionRenderer.cxx
   Rendering/ParameterizationDisplay.cxx
   Rendering/RenderingSupport.cxx
+  Rendering/SliceRenderer.cxx
   Rendering/SurfaceRenderer.cxx
   Scene/FlatModel.cxx
+  Scene/ParameterValues.cxx
   Scene/ParameterizedModel.cxx
   Scene/SceneStorage.cxx
   Scene/vtkTubularLabelMapNode.cxx
@@ -60,7 +64,7 @@ vtk_module_add_module(TubularShape::TubularCore
 vtk_module_include(TubularShape::TubularCore PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/Algorithms
   # The Python wrapper finds superclass headers by their bare names.
-  ${CMAKE_CURRENT_SOURCE_DIR}/Scene)
+  ${CMAKE_CURRENT_SOURCE_DIR}/Scene ${CMAKE_CURRENT_SOURCE_DIR}/Segmentation)
 vtk_module_link(TubularShape::TubularCore PUBLIC
   Eigen3::Eigen SuiteSparse::CHOLMOD OpenMeshCore Boost::headers nlohmann_json::nlohmann_json)
 # ITK stays private: no public header of TubularCore includes it.

@@ -11,6 +11,11 @@ reason in GetErrorMessage(); the helpers below turn that into a TubularShapeErro
     result = ts.parameterize(scene, colon, method="stretch")
     angle_axial = ts.coordinates(result)      # numpy array, one row per vertex
     ts.save_scene(scene, "colon-scene")
+
+From images (CT volumes, label maps, DICOM series):
+
+    ct = ts.load_volume(scene, "ct.nrrd")
+    lumen = ts.segment(scene, ct, preset="colon")   # opened at both ends, ready for CylParam
 """
 
 from .TubularCore import *  # noqa: F401,F403
@@ -18,6 +23,7 @@ from .CylParamLogic import *  # noqa: F401,F403
 from .VirtualDissectionLogic import *  # noqa: F401,F403
 
 from .TubularCore import vtkTubularModelNode, vtkTubularMarkupsNode, vtkTubularParameterNode
+from .TubularCore import vtkTubularSegmentationLogic
 from .CylParamLogic import vtkCylParamLogic
 from .VirtualDissectionLogic import vtkVirtualDissectionLogic
 
@@ -42,6 +48,36 @@ def load_model(scene, path):
     if node is None:
         raise TubularShapeError(scene.GetErrorMessage())
     return node
+
+
+def load_volume(scene, path, label_map=False):
+    """Reads an image (.nrrd .nii .nii.gz .mha .mhd .dcm, or a DICOM series folder) into a new
+    volume node (a label map node with label_map=True)."""
+    node = scene.AddVolumeFromFile(str(path), bool(label_map))
+    if node is None:
+        raise TubularShapeError(scene.GetErrorMessage())
+    return node
+
+
+def segment(scene, volume, preset=None, **settings):
+    """Segments a volume or label map node into a new model node. `preset` is "colon", "bone"
+    or "labels" (default: "labels" for a label map node, else "colon"); other settings go to the
+    parameter node by name, e.g. Labels="20", SeedPoint="10,-40,25", Opening="none"."""
+    logic = vtkTubularSegmentationLogic()
+    parameters = vtkTubularParameterNode()
+    if preset is not None:
+        parameters.SetParameter("Preset", preset)
+    for name, value in settings.items():
+        parameters.SetParameter(name, str(value))
+    output = vtkTubularModelNode()
+    output.SetName(volume.GetName() + " surface")
+    scene.AddNode(parameters)
+    scene.AddNode(output)
+    ok = logic.Segment(volume, parameters, output)
+    if not ok:
+        scene.RemoveNode(output)
+        _check(ok, logic)
+    return output
 
 
 def save_model(scene, node, path):

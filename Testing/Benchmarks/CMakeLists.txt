@@ -7,3 +7,6 @@ target_link_libraries(StretchBenchmark PRIVATE TubularCore)
 
 add_executable(DissectionBenchmark DissectionBenchmark.cpp)
 target_link_libraries(DissectionBenchmark PRIVATE VirtualDissectionLogic)
+
+add_executable(SegmentationBenchmark SegmentationBenchmark.cpp)
+target_link_libraries(SegmentationBenchmark PRIVATE TubularCore VTK::FiltersCore)

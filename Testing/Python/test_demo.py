@@ -27,14 +27,17 @@ class Demo(unittest.TestCase):
             methods = {(r["shape"], r["method"]): r for r in rows}
             self.assertEqual(set(methods), {("vessel", "stretch"), ("vessel", "conformal"),
                                             ("colon", "stretch"), ("colon", "conformal"),
-                                            ("colon", "haker")})
+                                            ("colon", "haker"), ("ct-colon", "stretch")})
             for row in rows:
                 self.assertEqual(row["flipped"], "0")
             self.assertLess(float(methods[("colon", "conformal")]["angle"]), 1.01)
             self.assertLess(float(methods[("colon", "stretch")]["area"]), 1.15)
             self.assertLess(float(methods[("colon", "stretch")]["area"]),
                             float(methods[("colon", "conformal")]["area"]))
-            for stem in ("vessel-stretch", "colon-stretch", "colon-conformal", "colon-haker"):
+            # The colon segmented from the CT phantom is a tube mapped with little distortion.
+            self.assertLess(float(methods[("ct-colon", "stretch")]["area"]), 1.15)
+            for stem in ("vessel-stretch", "colon-stretch", "colon-conformal", "colon-haker",
+                         "ct-colon-stretch"):
                 for suffix in (".vtp", "-display.vtp", ".png"):
                     self.assertTrue(os.path.exists(os.path.join(folder, stem + suffix)), stem + suffix)
                 reader = vtk.vtkPNGReader()
@@ -44,11 +47,22 @@ class Demo(unittest.TestCase):
                 drawn = numpy.count_nonzero(pixels[:, :3].min(axis=1) < 250)
                 self.assertGreater(drawn, 0.05 * len(pixels), stem)
             for name in ("colon-dissection.png", "colon-polyp-view.png",
-                         "colon-centreline.mrk.json", "colon-stretch-flat.vtp"):
+                         "colon-centreline.mrk.json", "colon-stretch-flat.vtp", "ct-colon.nrrd",
+                         "ct-colon-surface.vtp", "ct-colon-slices.png", "ct-colon-surface.png"):
                 self.assertTrue(os.path.exists(os.path.join(folder, name)), name)
             with open(os.path.join(folder, "index.html")) as handle:
                 page = handle.read()
             self.assertIn("colon-conformal.png", page)
+            self.assertIn("ct-colon-slices.png", page)
+            # The slice figure shows the CT (grey tissue) and the wall outline (red).
+            reader = vtk.vtkPNGReader()
+            reader.SetFileName(os.path.join(folder, "ct-colon-slices.png"))
+            reader.Update()
+            rgb = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())[:, :3].astype(int)
+            grey = numpy.count_nonzero((abs(rgb[:, 0] - rgb[:, 1]) < 8) & (rgb[:, 0] > 120))
+            red = numpy.count_nonzero((rgb[:, 0] > 200) & (rgb[:, 1] < 120) & (rgb[:, 2] < 120))
+            self.assertGreater(grey, 0.2 * len(rgb))
+            self.assertGreater(red, 500)
 
 
 if __name__ == "__main__":

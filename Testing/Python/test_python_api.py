@@ -91,6 +91,47 @@ class PythonApi(unittest.TestCase):
         self.assertFalse(logic.Parameterize(model, None, ts.vtkTubularModelNode()))
         self.assertIn("closed surface", logic.GetErrorMessage())
 
+    def test_label_map_made_in_numpy_is_segmented_into_a_tube(self):
+        import numpy
+        from vtkmodules.util.numpy_support import numpy_to_vtk
+
+        # A straight tube of label 4 along k (radius 6 voxels), 2 mm voxels.
+        k, j, i = numpy.mgrid[0:40, 0:24, 0:24]
+        labels = numpy.where((i - 11.5) ** 2 + (j - 11.5) ** 2 < 36.0, 4, 0).astype(numpy.uint8)
+        labels[:3] = 0
+        labels[-3:] = 0
+        image = vtk.vtkImageData()
+        image.SetDimensions(24, 24, 40)
+        image.GetPointData().SetScalars(numpy_to_vtk(labels.ravel(), deep=True))
+        matrix = vtk.vtkMatrix4x4()
+        for axis in range(3):
+            matrix.SetElement(axis, axis, 2.0)
+        scene = ts.vtkTubularScene()
+        volume = ts.vtkTubularLabelMapNode()
+        volume.SetName("tube labels")
+        volume.SetAndObserveImageData(image)
+        volume.SetIJKToRASMatrix(matrix)
+        scene.AddNode(volume)
+
+        closed = ts.segment(scene, volume, Labels="4")
+        self.assertEqual(closed.GetPolyData().GetNumberOfPoints() > 0, True)
+        # Opened at its ends with discs nearly as wide as the flat caps.
+        tube = ts.segment(scene, volume, Labels="4", Opening="ends", OpeningRadius="11")
+        mapped = ts.parameterize(scene, tube, method="conformal")
+        h = ts.field_value(mapped, ts.CYLINDER_LENGTH)
+        # 34 slices of 2 mm and a radius of about 12 mm: h near L / r = 5.6 (the rims of the caps
+        # add a little, the voxel staircase takes a little).
+        self.assertGreater(h, 5.0)
+        self.assertLess(h, 6.2)
+
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.segment(scene, volume, Labels="9")
+        self.assertIn("no voxel has label 9", str(caught.exception))
+        self.assertIn("tube labels", str(caught.exception))
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.load_volume(scene, "/nonexistent/ct.nrrd")
+        self.assertIn("no such file", str(caught.exception))
+
     def test_unfold_and_navigate(self):
         scene = ts.vtkTubularScene()
         model = ts.vtkTubularModelNode()

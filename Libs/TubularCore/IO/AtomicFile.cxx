@@ -3,6 +3,7 @@
 #include "Core/Errors.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <unistd.h>
 
 namespace tubular
@@ -32,6 +33,12 @@ void AtomicFile::commit()
     throw InvalidInputError("'" + path_ + "': could not be written (rename failed)");
   }
   committed_ = true;
+}
+
+bool isSameFile(const std::string& a, const std::string& b)
+{
+  std::error_code error;
+  return std::filesystem::equivalent(a, b, error) && !error;
 }
 
 } // namespace tubular

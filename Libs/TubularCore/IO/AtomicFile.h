@@ -29,4 +29,7 @@ private:
   bool committed_ = false;
 };
 
+/// True when both paths name the same existing file (after resolving links and relative parts).
+bool isSameFile(const std::string& a, const std::string& b);
+
 } // namespace tubular

@@ -3,12 +3,15 @@
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
 
+#include <vtkCoordinate.h>
 #include <vtkDataArray.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
 #include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 #include <vtkWindowToImageFilter.h>
 
@@ -108,6 +111,20 @@ void writeWindowPng(vtkRenderWindow* window, const std::string& path)
     throw InvalidInputError("'" + path + "': the figure could not be written");
   }
   file.commit();
+}
+
+void addPanelTitle(vtkRenderer* renderer, const std::string& text, int height, bool light)
+{
+  vtkNew<vtkTextActor> title;
+  title->SetInput(text.c_str());
+  const double grey = light ? 0.95 : 0.1;
+  title->GetTextProperty()->SetColor(grey, grey, grey);
+  title->GetTextProperty()->SetFontSize(std::max(12, height / 40));
+  title->GetTextProperty()->SetJustificationToCentered();
+  title->GetTextProperty()->SetVerticalJustificationToTop();
+  title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  title->SetPosition(0.5, 0.97);
+  renderer->AddViewProp(title);
 }
 
 } // namespace tubular::detail

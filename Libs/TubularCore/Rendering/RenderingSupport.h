@@ -10,6 +10,7 @@
 class vtkDataArray;
 class vtkLookupTable;
 class vtkRenderWindow;
+class vtkRenderer;
 class vtkScalarBarActor;
 
 namespace tubular::detail
@@ -24,6 +25,10 @@ struct ColourMapping
 };
 ColourMapping makeColourMapping(vtkDataArray* values, std::array<double, 2> range, bool logScale,
                                 const std::string& title);
+
+/// A title centred at the top of the renderer's viewport, sized for a window `height` pixels
+/// tall; dark for light backgrounds, or light.
+void addPanelTitle(vtkRenderer* renderer, const std::string& text, int height, bool light = false);
 
 /// Renders `window` and writes it as a PNG (atomically). Throws InvalidInputError on failure.
 void writeWindowPng(vtkRenderWindow* window, const std::string& path);

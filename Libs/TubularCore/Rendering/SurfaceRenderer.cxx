@@ -133,15 +133,7 @@ void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int
     renderer->AddActor(surfaceActor(panel, renderer));
     if (!panel.title.empty())
     {
-      vtkNew<vtkTextActor> title;
-      title->SetInput(panel.title.c_str());
-      title->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
-      title->GetTextProperty()->SetFontSize(std::max(12, height / 40));
-      title->GetTextProperty()->SetJustificationToCentered();
-      title->GetTextProperty()->SetVerticalJustificationToTop();
-      title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-      title->SetPosition(0.5, 0.97);
-      renderer->AddViewProp(title);
+      detail::addPanelTitle(renderer, panel.title, height);
     }
     // Parallel projection framed on the surfaces, leaving room for the title and colour bar.
     const double top = panel.title.empty() ? 0.03 : 0.09;

@@ -1,10 +1,14 @@
 #include "Scene/vtkTubularScene.h"
 
 #include "Core/Errors.h"
+#include "IO/ImageIO.h"
 #include "IO/MeshIO.h"
 #include "Scene/SceneStorage.h"
+#include "Scene/vtkTubularLabelMapNode.h"
 #include "Scene/vtkTubularModelNode.h"
 
+#include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
@@ -183,6 +187,39 @@ vtkTubularModelNode* vtkTubularScene::AddModelFromFile(const char* path)
     vtkNew<vtkTubularModelNode> node;
     node->SetAndObservePolyData(tubular::readSurface(path ? path : ""));
     const std::string name = path ? path : "";
+    node->SetName(name.substr(name.find_last_of('/') + 1).c_str());
+    this->AddNode(node);
+    return node;
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = error.what();
+    return nullptr;
+  }
+}
+
+vtkTubularVolumeNode* vtkTubularScene::AddVolumeFromFile(const char* path, bool labelMap)
+{
+  this->ErrorMessage.clear();
+  try
+  {
+    vtkSmartPointer<vtkTubularVolumeNode> node;
+    if (labelMap)
+    {
+      node = vtkSmartPointer<vtkTubularLabelMapNode>::New();
+    }
+    else
+    {
+      node = vtkSmartPointer<vtkTubularVolumeNode>::New();
+    }
+    vtkNew<vtkMatrix4x4> ijkToRas;
+    node->SetAndObserveImageData(tubular::readImage(path ? path : "", ijkToRas));
+    node->SetIJKToRASMatrix(ijkToRas);
+    std::string name = path ? path : "";
+    while (name.size() > 1 && name.back() == '/')
+    {
+      name.pop_back();
+    }
     node->SetName(name.substr(name.find_last_of('/') + 1).c_str());
     this->AddNode(node);
     return node;

@@ -15,6 +15,7 @@
 /// observers when a node is added or removed (the node is the call data). Removing a node
 /// clears the references other nodes hold to it.
 class vtkTubularModelNode;
+class vtkTubularVolumeNode;
 
 class vtkTubularScene : public vtkObject
 {
@@ -52,12 +53,17 @@ public:
   /// Reads a surface file (.vtk .vtp .stl .ply .obj) into a new model node added to the scene;
   /// nullptr, with GetErrorMessage(), on failure.
   vtkTubularModelNode* AddModelFromFile(const char* path);
+  /// Reads an image (.nrrd .nii .nii.gz .mha .mhd .dcm, or a folder holding a DICOM series)
+  /// into a new volume node, or a label map node when `labelMap` is true, added to the scene;
+  /// nullptr, with GetErrorMessage(), on failure.
+  vtkTubularVolumeNode* AddVolumeFromFile(const char* path, bool labelMap = false);
   /// Writes a node's data to a file in the format of its extension; false on failure.
   bool WriteNodeData(vtkTubularNode* node, const char* path);
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
 
   /// Replaces all nodes by `nodes`, keeping their IDs (for loading).
-  void ReplaceNodes(const std::vector<std::pair<std::string, vtkSmartPointer<vtkTubularNode>>>& nodes);
+  void
+  ReplaceNodes(const std::vector<std::pair<std::string, vtkSmartPointer<vtkTubularNode>>>& nodes);
 
 protected:
   vtkTubularScene() = default;

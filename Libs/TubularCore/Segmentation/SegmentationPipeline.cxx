@@ -304,11 +304,6 @@ std::array<int, 3> seedVoxel(const ImageGrid& grid, const RasPoint& seed, const 
   return found;
 }
 
-RasPoint voxelCentre(const ImageGrid& grid, const VoxelMask& mask, const std::array<int, 3>& v)
-{
-  return grid.ras(v[0] + mask.offset[0], v[1] + mask.offset[1], v[2] + mask.offset[2]);
-}
-
 // Centroids of the boundary loops, largest loop first (as TopologyReport lists their sizes).
 std::vector<RasPoint> loopCentres(const TriangleMesh& mesh)
 {
@@ -629,8 +624,19 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
     }
     else if (settings.opening == Opening::FarthestEnds)
     {
-      const auto ends = farthestVoxelPair(mask);
-      const RasPoint a = voxelCentre(grid, mask, ends[0]), b = voxelCentre(grid, mask, ends[1]);
+      std::array<double, 9> axes;
+      for (int c = 0; c < 3; ++c)
+      {
+        for (int r = 0; r < 3; ++r)
+        {
+          axes[3 * c + r] = ijkToRas->GetElement(r, c);
+        }
+      }
+      const auto ends = tubeEndCentres(mask, axes);
+      const RasPoint a = grid.ras(ends[0][0] + mask.offset[0], ends[0][1] + mask.offset[1],
+                                  ends[0][2] + mask.offset[2]);
+      const RasPoint b = grid.ras(ends[1][0] + mask.offset[0], ends[1][1] + mask.offset[1],
+                                  ends[1][2] + mask.offset[2]);
       options.centres = std::array<Eigen::Vector3d, 2>{Eigen::Vector3d(a[0], a[1], a[2]),
                                                        Eigen::Vector3d(b[0], b[1], b[2])};
     }

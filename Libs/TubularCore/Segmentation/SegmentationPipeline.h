@@ -59,7 +59,7 @@ struct SegmentationSettings
   enum class Opening
   {
     None,          // keep the closed surface
-    FarthestEnds,  // open at the two voxels farthest apart along the mask (a tube's ends)
+    FarthestEnds,  // open at the two ends of a tube-like mask (tubeEndCentres)
     PrincipalAxis, // open at the two extremities along the principal axis
     Points         // open at openingPoints
   };

@@ -2,7 +2,10 @@
 
 #include "Core/Errors.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace tubular
@@ -221,49 +224,159 @@ size_t countAmbiguousConfigurations(const VoxelMask& mask)
   return count;
 }
 
-std::array<std::array<int, 3>, 2> farthestVoxelPair(const VoxelMask& mask)
+namespace
+{
+
+// Breadth-first distances (6-connected steps) from `from` over the set voxels.
+struct Distances
+{
+  std::vector<std::uint32_t> steps;
+  size_t farthest = 0;
+  static constexpr std::uint32_t kUnreached = std::numeric_limits<std::uint32_t>::max();
+};
+
+Distances breadthFirst(const VoxelMask& mask, size_t from)
+{
+  const size_t sx = mask.size[0], sxy = sx * mask.size[1];
+  Distances result;
+  result.steps.assign(mask.voxels.size(), Distances::kUnreached);
+  std::vector<size_t> queue = {from};
+  result.steps[from] = 0;
+  for (size_t head = 0; head < queue.size(); ++head)
+  {
+    const size_t v = queue[head];
+    const int i = static_cast<int>(v % sx), j = static_cast<int>((v / sx) % mask.size[1]),
+              k = static_cast<int>(v / sxy);
+    const std::array<std::pair<bool, size_t>, 6> neighbours = {
+        std::pair{i > 0, v - 1}, {i + 1 < mask.size[0], v + 1},
+        {j > 0, v - sx},         {j + 1 < mask.size[1], v + sx},
+        {k > 0, v - sxy},        {k + 1 < mask.size[2], v + sxy}};
+    for (const auto& [valid, n] : neighbours)
+    {
+      if (valid && mask.voxels[n] && result.steps[n] == Distances::kUnreached)
+      {
+        result.steps[n] = result.steps[v] + 1;
+        queue.push_back(n);
+      }
+    }
+  }
+  result.farthest = queue.back(); // breadth-first order ends at a farthest voxel
+  return result;
+}
+
+size_t firstSetVoxel(const VoxelMask& mask)
 {
   const auto start = std::find(mask.voxels.begin(), mask.voxels.end(), std::uint8_t{1});
   if (start == mask.voxels.end())
   {
     throw InvalidInputError("the mask is empty");
   }
+  return static_cast<size_t>(start - mask.voxels.begin());
+}
+
+std::array<int, 3> coordinatesOf(const VoxelMask& mask, size_t index)
+{
   const size_t sx = mask.size[0], sxy = sx * mask.size[1];
-  const auto coordinates = [&](size_t index) -> std::array<int, 3>
+  return {static_cast<int>(index % sx), static_cast<int>((index / sx) % mask.size[1]),
+          static_cast<int>(index / sxy)};
+}
+
+} // namespace
+
+std::array<std::array<int, 3>, 2> farthestVoxelPair(const VoxelMask& mask)
+{
+  const size_t a = breadthFirst(mask, firstSetVoxel(mask)).farthest;
+  const size_t b = breadthFirst(mask, a).farthest;
+  return {coordinatesOf(mask, a), coordinatesOf(mask, b)};
+}
+
+std::array<std::array<double, 3>, 2> tubeEndCentres(const VoxelMask& mask,
+                                                    const std::array<double, 9>& axes)
+{
+  const size_t a = breadthFirst(mask, firstSetVoxel(mask)).farthest;
+  const Distances fromA = breadthFirst(mask, a);
+  const size_t b = fromA.farthest;
+  const Distances fromB = breadthFirst(mask, b);
+  const Eigen::Map<const Eigen::Matrix3d> toMillimetres(axes.data());
+  const auto position = [&](const std::array<int, 3>& c)
+  { return Eigen::Vector3d(toMillimetres * Eigen::Vector3d(c[0], c[1], c[2])); };
+  // The tube's radius if it were a straight cylinder of that volume and length.
+  size_t volume = 0;
+  for (const auto s : fromA.steps)
   {
-    return {static_cast<int>(index % sx), static_cast<int>((index / sx) % mask.size[1]),
-            static_cast<int>(index / sxy)};
-  };
-  std::vector<std::uint32_t> distance(mask.voxels.size());
-  const auto farthest = [&](size_t from)
+    volume += s != Distances::kUnreached;
+  }
+  const double voxelVolume = std::abs(toMillimetres.determinant());
+  const double stepLength = std::cbrt(voxelVolume);
+  const double minimumStep = std::min(
+      {toMillimetres.col(0).norm(), toMillimetres.col(1).norm(), toMillimetres.col(2).norm()});
+  const double length = std::max(1.0, fromA.steps[b] * stepLength);
+  const double radius = std::sqrt(volume * voxelVolume / (M_PI * length));
+
+  std::array<std::array<double, 3>, 2> centres{};
+  for (int e = 0; e < 2; ++e)
   {
-    std::fill(distance.begin(), distance.end(), std::numeric_limits<std::uint32_t>::max());
-    std::vector<size_t> queue = {from};
-    distance[from] = 0;
-    size_t last = from;
-    for (size_t head = 0; head < queue.size(); ++head)
+    // The voxels near the tip (within reach along the mask, so that another part of the tube
+    // passing close by does not count), their principal direction (the tube's direction there),
+    // and the middle of the voxels furthest along it: the centre of the end cap.
+    const std::array<int, 3> tip = coordinatesOf(mask, e == 0 ? a : b);
+    const Distances& fromTip = e == 0 ? fromA : fromB;
+    const Eigen::Vector3d tipPosition = position(tip);
+    const double reach = std::max(4.0 * radius, 3.0 * stepLength);
+    int low[3], high[3];
+    for (int d = 0; d < 3; ++d)
     {
-      const size_t v = queue[head];
-      last = v;
-      const auto [i, j, k] = coordinates(v);
-      const std::array<std::pair<bool, size_t>, 6> neighbours = {
-          std::pair{i > 0, v - 1}, {i + 1 < mask.size[0], v + 1},
-          {j > 0, v - sx},         {j + 1 < mask.size[1], v + sx},
-          {k > 0, v - sxy},        {k + 1 < mask.size[2], v + sxy}};
-      for (const auto& [valid, n] : neighbours)
-      {
-        if (valid && mask.voxels[n] && distance[n] == std::numeric_limits<std::uint32_t>::max())
+      const double extent = reach / std::max(1e-9, toMillimetres.col(d).norm());
+      low[d] = std::max(0, static_cast<int>(std::floor(tip[d] - extent)));
+      high[d] = std::min(mask.size[d] - 1, static_cast<int>(std::ceil(tip[d] + extent)));
+    }
+    std::vector<std::array<int, 3>> region;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int k = low[2]; k <= high[2]; ++k)
+      for (int j = low[1]; j <= high[1]; ++j)
+        for (int i = low[0]; i <= high[0]; ++i)
         {
-          distance[n] = distance[v] + 1;
-          queue.push_back(n);
+          const size_t v = mask.index(i, j, k);
+          if (fromTip.steps[v] != Distances::kUnreached &&
+              (position({i, j, k}) - tipPosition).norm() <= reach &&
+              fromTip.steps[v] * minimumStep <= 1.5 * reach)
+          {
+            region.push_back({i, j, k});
+            mean += position({i, j, k});
+          }
         }
+    mean /= static_cast<double>(region.size());
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    for (const auto& c : region)
+    {
+      const Eigen::Vector3d d = position(c) - mean;
+      covariance += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+    Eigen::Vector3d direction = solver.eigenvectors().col(2);
+    if ((tipPosition - mean).dot(direction) < 0.0)
+    {
+      direction = -direction;
+    }
+    double furthest = -std::numeric_limits<double>::infinity();
+    for (const auto& c : region)
+    {
+      furthest = std::max(furthest, (position(c) - mean).dot(direction));
+    }
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    size_t count = 0;
+    for (const auto& c : region)
+    {
+      if ((position(c) - mean).dot(direction) >= furthest - stepLength)
+      {
+        sum += Eigen::Vector3d(c[0], c[1], c[2]);
+        ++count;
       }
     }
-    return last; // breadth-first order ends at a farthest voxel
-  };
-  const size_t a = farthest(static_cast<size_t>(start - mask.voxels.begin()));
-  const size_t b = farthest(a);
-  return {coordinates(a), coordinates(b)};
+    sum /= static_cast<double>(count);
+    centres[e] = {sum.x(), sum.y(), sum.z()};
+  }
+  return centres;
 }
 
 } // namespace tubular

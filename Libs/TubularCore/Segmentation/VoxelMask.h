@@ -96,4 +96,13 @@ size_t countAmbiguousConfigurations(const VoxelMask& mask);
 /// two ends. Throws InvalidInputError for an empty mask.
 std::array<std::array<int, 3>, 2> farthestVoxelPair(const VoxelMask& mask);
 
+/// The centres of the two end caps of a tube-like mask, in mask voxel coordinates: near each
+/// voxel of the farthest pair, the voxels within about four tube radii (the radius estimated from
+/// the mask's volume and length) give the tube's local direction (their principal axis), and
+/// the middle of those furthest along it is the cap's centre. `axes` is the linear part of the
+/// voxel-to-millimetre placement (column-major 3 x 3), so that lengths are physical. Throws
+/// InvalidInputError for an empty mask.
+std::array<std::array<double, 3>, 2> tubeEndCentres(const VoxelMask& mask,
+                                                    const std::array<double, 9>& axes);
+
 } // namespace tubular

@@ -350,13 +350,17 @@ TEST(CTSegmentation, ColonLumenLiesOnTheAnalyticWall)
     EXPECT_EQ(t.genus, 0);
     EXPECT_TRUE(tubeProblems(t).empty());
     EXPECT_GT(outwardFraction(result.surface, phantom.centreline), 0.999);
-    // The openings are at the two ends of the colon.
+    // The openings are at the poles of the two rounded ends of the colon.
+    const auto& line = phantom.centreline;
+    const Eigen::Vector3d first =
+        line.front() + spec.radius * (line.front() - line[3]).normalized();
+    const Eigen::Vector3d last =
+        line.back() + spec.radius * (line.back() - line[line.size() - 4]).normalized();
     for (const auto& centre : result.openingCentres)
     {
       const Eigen::Vector3d c(centre[0], centre[1], centre[2]);
-      EXPECT_LT(
-          std::min((c - phantom.centreline.front()).norm(), (c - phantom.centreline.back()).norm()),
-          spec.radius + 1.0);
+      EXPECT_LT(std::min((c - first).norm(), (c - last).norm()), 0.3 * spec.radius)
+          << c.transpose();
     }
 
     // Without smoothing or closing, every vertex is halfway between a voxel inside and one

@@ -191,3 +191,44 @@ TEST(TubePreparation, MergesCoincidentVerticesAndDropsTheirZeroAreaFaces)
   EXPECT_EQ(tube.topology.degenerateFaceCount, 0);
   EXPECT_EQ(tube.mesh.vertexCount(), mesh.vertexCount() - 1);
 }
+
+TEST(BoundaryEars, BoundaryFansAreCutOffAlongTheirClosingEdge)
+{
+  // A strip whose bottom boundary dips under an interior vertex w joined only to three bottom
+  // boundary vertices b1, b2, b3 and closed by the interior edge b1-b3.
+  TriangleMesh mesh;
+  mesh.V.resize(10, 3);
+  mesh.V << -1, 0, 0, // 0 b0
+      0, 0, 0,        // 1 b1
+      1, -1, 0,       // 2 b2
+      2, 0, 0,        // 3 b3
+      3, 0, 0,        // 4 b4
+      -1, 1, 0,       // 5 t0
+      0, 1, 0,        // 6 t1
+      2, 1, 0,        // 7 t3
+      3, 1, 0,        // 8 t4
+      1, -0.4, 0;     // 9 w
+  mesh.F.resize(9, 3);
+  mesh.F << 1, 2, 9, 2, 3, 9, 3, 1, 9, // the fan of w
+      0, 1, 6, 0, 6, 5, 1, 3, 7, 1, 7, 6, 3, 4, 8, 3, 8, 7;
+  int trimmed = 0;
+  const DerivedMesh cut = trimBoundaryFans(mesh, trimmed);
+  EXPECT_EQ(trimmed, 1);
+  EXPECT_EQ(cut.mesh.faceCount(), 6);
+  EXPECT_EQ(cut.mesh.vertexCount(), 8); // w and b2 are gone
+  const TopologyReport report = analyzeTopology(cut.mesh);
+  EXPECT_TRUE(report.isCleanManifold());
+  ASSERT_EQ(report.boundaryLoopSizes.size(), 1u);
+  EXPECT_EQ(report.boundaryLoopSizes[0], 8);
+
+  // Joined also to t3 (on the top boundary), the ring of w has two interior edges: cutting it
+  // would pinch the boundary, so it stays.
+  TriangleMesh inner = mesh;
+  inner.V.row(9) << 1, 0.5, 0;
+  inner.F.row(2) << 3, 7, 9;
+  inner.F.row(5) << 1, 9, 7; // w now also sees t3
+  inner.F.row(0) << 1, 2, 9;
+  int none = 0;
+  trimBoundaryFans(inner, none);
+  EXPECT_EQ(none, 0);
+}

@@ -1,11 +1,13 @@
 #include "vtkCylParamLogic.h"
 
 #include "Core/Errors.h"
+#include "IO/AtomicFile.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
 #include "Parameterization/TubeParameterization.h"
 #include "Rendering/ParameterizationDisplay.h"
 #include "Scene/ArrayNames.h"
+#include "Scene/ParameterValues.h"
 #include "Scene/ParameterizedModel.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
@@ -34,40 +36,8 @@ vtkStandardNewMacro(vtkCylParamLogic);
 namespace
 {
 
-std::vector<double> parseNumbers(const char* text, const char* what, size_t expected)
-{
-  std::vector<double> numbers;
-  if (!text || !*text)
-  {
-    return numbers;
-  }
-  std::string list = text;
-  for (char& c : list)
-  {
-    if (c == ',' || c == ';')
-    {
-      c = ' ';
-    }
-  }
-  std::istringstream in(list);
-  double value;
-  while (in >> value)
-  {
-    numbers.push_back(value);
-  }
-  if (!in.eof() || (expected && numbers.size() != expected))
-  {
-    throw tubular::InvalidInputError(std::string("parameter ") + what + " expects " +
-                                     std::to_string(expected) + " numbers, got '" + text + "'");
-  }
-  return numbers;
-}
-
-bool parseBoolean(const char* text)
-{
-  const std::string value = text ? text : "";
-  return value == "true" || value == "1" || value == "yes" || value == "on";
-}
+using tubular::parseBoolean;
+using tubular::parseNumbers;
 
 std::vector<tubular::ParameterPin> parsePins(const char* text)
 {
@@ -150,6 +120,10 @@ std::string describe(const tubular::TubeParameterization& result)
   if (tube.trimmedEarCount > 0)
   {
     out << ", cut off: " << tube.trimmedEarCount;
+  }
+  if (tube.trimmedFanCount > 0)
+  {
+    out << ", boundary fans cut off: " << tube.trimmedFanCount;
   }
   if (!tube.remainingEars.empty())
   {
@@ -289,21 +263,6 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
   return false;
 }
 
-namespace
-{
-
-bool samePath(const std::string& a, const std::string& b)
-{
-  char* ra = realpath(a.c_str(), nullptr);
-  char* rb = realpath(b.c_str(), nullptr);
-  const bool same = ra && rb && std::string(ra) == rb;
-  free(ra);
-  free(rb);
-  return same;
-}
-
-} // namespace
-
 bool vtkCylParamLogic::ParameterizeFile(const std::string& inputPath,
                                         vtkTubularParameterNode* parameters,
                                         const std::string& outputPath,
@@ -323,7 +282,7 @@ bool vtkCylParamLogic::ParameterizeFile(const std::string& inputPath,
                            "': unknown surface file extension (use .vtk .vtp .stl .ply .obj)";
       return false;
     }
-    if (samePath(path, inputPath))
+    if (tubular::isSameFile(path, inputPath))
     {
       this->ErrorMessage = "CylParam: output '" + path + "' is the input file; choose another name";
       return false;

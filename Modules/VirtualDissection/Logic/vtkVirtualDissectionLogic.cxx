@@ -6,6 +6,7 @@
 #include "Rendering/DissectionRenderer.h"
 #include "Scene/ArrayNames.h"
 #include "Scene/FlatModel.h"
+#include "Scene/ParameterValues.h"
 #include "Scene/ParameterizedModel.h"
 #include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularModelNode.h"
@@ -54,11 +55,7 @@ struct vtkVirtualDissectionLogic::QueryResult
 namespace
 {
 
-bool parseBoolean(const char* text)
-{
-  const std::string value = text ? text : "";
-  return value == "true" || value == "1" || value == "yes" || value == "on";
-}
+using tubular::parseBoolean;
 
 tubular::Centreline centrelineFromNode(vtkTubularMarkupsNode* node, double length)
 {

@@ -232,4 +232,59 @@ DerivedMesh trimEarTips(const TriangleMesh& mesh, const std::vector<int>& ears, 
   return extractFaces(mesh, keep);
 }
 
+DerivedMesh trimBoundaryFans(const TriangleMesh& mesh, int& trimmed)
+{
+  const MeshConnectivity c = buildConnectivity(mesh);
+  const std::vector<int> loop = boundaryLoopIds(mesh, c);
+  std::vector<char> keep(mesh.faceCount(), 1), touched(mesh.vertexCount(), 0);
+  trimmed = 0;
+  for (int v = 0; v < mesh.vertexCount(); ++v)
+  {
+    if (loop[v] >= 0 || c.vertexEdgeOffsets[v] == c.vertexEdgeOffsets[v + 1])
+    {
+      continue;
+    }
+    int which = -2;
+    bool fan = true;
+    for (int k = c.vertexEdgeOffsets[v]; k < c.vertexEdgeOffsets[v + 1] && fan; ++k)
+    {
+      const int w = c.otherVertex(c.vertexEdges[k], v);
+      fan = loop[w] >= 0 && (which == -2 || loop[w] == which);
+      which = loop[w];
+    }
+    if (!fan)
+    {
+      continue;
+    }
+    // The ring of v: its edges between neighbours; exactly one may be interior.
+    int interior = 0;
+    bool free = true;
+    for (int k = c.vertexFaceOffsets[v]; k < c.vertexFaceOffsets[v + 1]; ++k)
+    {
+      const int f = c.vertexFaces[k];
+      const int corner = cornerOf(mesh.F, f, v);
+      interior += !c.isBoundaryEdge(c.faceEdges[f][(corner + 1) % 3]);
+      for (int j = 0; j < 3; ++j)
+      {
+        free = free && !touched[mesh.F(f, j)];
+      }
+    }
+    if (interior != 1 || !free)
+    {
+      continue; // a fan spanning two arcs of the boundary would pinch it when cut
+    }
+    for (int k = c.vertexFaceOffsets[v]; k < c.vertexFaceOffsets[v + 1]; ++k)
+    {
+      const int f = c.vertexFaces[k];
+      keep[f] = 0;
+      for (int j = 0; j < 3; ++j)
+      {
+        touched[mesh.F(f, j)] = 1;
+      }
+    }
+    ++trimmed;
+  }
+  return extractFaces(mesh, keep);
+}
+
 } // namespace tubular

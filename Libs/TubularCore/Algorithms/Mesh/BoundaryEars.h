@@ -29,6 +29,14 @@ EarFlipResult flipBoundaryEars(TriangleMesh& mesh);
 /// would pinch the boundary are kept. For ears no flip can remove.
 DerivedMesh trimEarTips(const TriangleMesh& mesh, const std::vector<int>& ears, int& trimmed);
 
+/// Removes boundary fans: an interior vertex whose neighbours all lie on one boundary loop, its
+/// ring closed by a single interior edge between two of them. No sequence of half-edge
+/// collapses that keeps every face off a single boundary can remove such a vertex, so the
+/// progressive mesh of the stretch method could never reach its base. The fan's faces (and the
+/// boundary vertices inside it) are cut off, so the boundary runs along the closing edge.
+/// Returns the surface without them; `trimmed` counts the fans.
+DerivedMesh trimBoundaryFans(const TriangleMesh& mesh, int& trimmed);
+
 /// Faces whose three corners lie on one boundary loop.
 std::vector<int> findBoundaryEars(const TriangleMesh& mesh);
 

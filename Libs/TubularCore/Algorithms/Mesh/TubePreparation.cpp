@@ -101,23 +101,29 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
   tube.reorientedFaceCount = orientOutward(tube.mesh);
   if (options.flipEars)
   {
-    // Flip what can be flipped; cut off ear tips that cannot; trimming may expose new ears.
+    // Flip what can be flipped; cut off ear tips that cannot, then boundary fans; trimming may
+    // expose new ears.
     for (int round = 0; round < 8; ++round)
     {
       const EarFlipResult ears = flipBoundaryEars(tube.mesh);
       tube.flippedEarCount += ears.flippedEdgeCount;
       tube.remainingEars = ears.remainingEars;
       int trimmed = 0;
-      if (ears.remainingEars.empty())
+      DerivedMesh trimmedMesh;
+      if (!ears.remainingEars.empty())
       {
-        break;
+        trimmedMesh = trimEarTips(tube.mesh, ears.remainingEars, trimmed);
+        tube.trimmedEarCount += trimmed;
       }
-      DerivedMesh trimmedMesh = trimEarTips(tube.mesh, ears.remainingEars, trimmed);
+      if (trimmed == 0)
+      {
+        trimmedMesh = trimBoundaryFans(tube.mesh, trimmed);
+        tube.trimmedFanCount += trimmed;
+      }
       if (trimmed == 0)
       {
         break;
       }
-      tube.trimmedEarCount += trimmed;
       for (int& v : trimmedMesh.sourceVertex)
       {
         v = tube.inputVertex[v];
@@ -129,6 +135,11 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
       tube.inputFace = std::move(trimmedMesh.sourceFace);
       tube.mesh = std::move(trimmedMesh.mesh);
       tube.inputVertex = std::move(trimmedMesh.sourceVertex);
+    }
+    const auto left = tubeProblems(analyzeTopology(tube.mesh));
+    if (!left.empty())
+    {
+      throw TopologyError("after cutting off boundary ears and fans: " + joined(left));
     }
   }
   const MeshConnectivity connectivity = buildConnectivity(tube.mesh);

@@ -45,6 +45,9 @@ struct PreparedTube
   int flippedEarCount = 0;
   /// Ears no flip could remove, cut off the boundary instead.
   int trimmedEarCount = 0;
+  /// Interior vertices whose neighbours all lay on one boundary, cut off with their faces (see
+  /// trimBoundaryFans).
+  int trimmedFanCount = 0;
   std::vector<int> remainingEars;
   TopologyReport topology;
 };

@@ -200,6 +200,10 @@ private:
         return false;
       }
     }
+    if (trapsAVertex(v0, v1))
+    {
+      return false;
+    }
     const FaceHandle fl = mesh_.face_handle(h);
     const FaceHandle fr = mesh_.face_handle(mesh_.opposite_halfedge_handle(h));
     const Eigen::Vector3d p1 = toEigen(mesh_.point(v1));
@@ -242,6 +246,67 @@ private:
       }
     }
     return true;
+  }
+
+  // Whether collapsing v0 into v1 would leave an interior vertex whose neighbours all lie on one
+  // boundary. No later collapse can remove such a vertex (each would make a face with its three
+  // corners on that boundary), so the simplification could never reach the base mesh.
+  bool trapsAVertex(VertexHandle v0, VertexHandle v1) const
+  {
+    const auto trapped =
+        [this](VertexHandle w, VertexHandle removed, VertexHandle added, VertexHandle extra)
+    {
+      if (loop_[w.idx()] >= 0)
+      {
+        return false;
+      }
+      int loop = -2;
+      const auto onOneLoop = [&](VertexHandle u)
+      {
+        const int l = loop_[u.idx()];
+        if (l < 0 || (loop != -2 && l != loop))
+        {
+          return false;
+        }
+        loop = l;
+        return true;
+      };
+      for (auto u : mesh_.vv_range(w))
+      {
+        if (u != removed && u != added && !onOneLoop(u))
+        {
+          return false;
+        }
+      }
+      if (added.is_valid() && added != w && !onOneLoop(added))
+      {
+        return false;
+      }
+      if (extra.is_valid())
+      {
+        for (auto u : mesh_.vv_range(extra))
+        {
+          if (u != w && u != removed && !onOneLoop(u))
+          {
+            return false;
+          }
+        }
+      }
+      return true;
+    };
+    // v1 takes over v0's neighbours; each neighbour of v0 has v1 in place of v0.
+    if (trapped(v1, v0, VertexHandle(), v0))
+    {
+      return true;
+    }
+    for (auto w : mesh_.vv_range(v0))
+    {
+      if (w != v1 && trapped(w, v0, v1, VertexHandle()))
+      {
+        return true;
+      }
+    }
+    return false;
   }
 
   void schedule(VertexHandle v)

@@ -213,7 +213,7 @@ CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& p
   const ProgressRange report(progress, 0.0, 1.0);
   const GridFrame grid(spec.size, spec.spacing, spec.direction);
   const Eigen::Vector3d extent = grid.extent();
-  const double ax = 0.45 * extent.x(), ay = 0.34 * extent.y(); // body ellipse semi-axes
+  const double ax = 0.47 * extent.x(), ay = 0.42 * extent.y(); // body ellipse semi-axes
   const double fatLayer = std::min(15.0, 0.1 * std::min(ax, ay));
 
   // The centreline in the frame, centred on the body.

@@ -39,7 +39,7 @@ struct CTColonSpec
   /// frame is allowed). The anatomy is laid out along the grid, as a patient in the scanner.
   Eigen::Matrix3d direction = Eigen::Matrix3d::Identity();
   double colonLength = 1000.0; // mm along the centreline
-  double radius = 20.0;        // mm, lumen radius between folds
+  double radius = 22.0;        // mm, lumen radius between folds
   bool folds = true;
   double foldSpacing = 30.0; // mm between haustral folds
   double foldDepth = 0.25;   // fraction of the radius

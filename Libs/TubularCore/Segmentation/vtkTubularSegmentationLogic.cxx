@@ -1,0 +1,622 @@
+#include "Segmentation/vtkTubularSegmentationLogic.h"
+
+#include "Core/Errors.h"
+#include "IO/AtomicFile.h"
+#include "IO/ImageIO.h"
+#include "IO/MeshIO.h"
+#include "IO/TableIO.h"
+#include "Scene/ParameterValues.h"
+#include "Scene/vtkTubularLabelMapNode.h"
+#include "Scene/vtkTubularModelNode.h"
+#include "Scene/vtkTubularParameterNode.h"
+#include "Scene/vtkTubularScene.h"
+#include "Scene/vtkTubularTableNode.h"
+#include "Scene/vtkTubularVolumeNode.h"
+#include "Segmentation/SegmentationPipeline.h"
+
+#include <vtkCommand.h>
+#include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkMatrix4x4.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+vtkStandardNewMacro(vtkTubularSegmentationLogic);
+
+namespace
+{
+
+using Logic = vtkTubularSegmentationLogic;
+using tubular::SegmentationSettings;
+
+std::string number(double value)
+{
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+SegmentationSettings presetSettings(const std::string& preset)
+{
+  if (preset == "colon")
+  {
+    return tubular::colonLumenSettings();
+  }
+  if (preset == "bone")
+  {
+    return tubular::boneSettings();
+  }
+  if (preset == "labels")
+  {
+    return tubular::labelMapSettings({});
+  }
+  throw tubular::InvalidInputError("unknown preset '" + preset + "' (colon, bone or labels)");
+}
+
+const char* componentName(SegmentationSettings::Component c)
+{
+  switch (c)
+  {
+  case SegmentationSettings::Component::All:
+    return "all";
+  case SegmentationSettings::Component::Largest:
+    return "largest";
+  case SegmentationSettings::Component::LargestInside:
+    return "inside";
+  case SegmentationSettings::Component::Seed:
+    return "seed";
+  }
+  return "largest";
+}
+
+const char* openingName(SegmentationSettings::Opening o)
+{
+  switch (o)
+  {
+  case SegmentationSettings::Opening::None:
+    return "none";
+  case SegmentationSettings::Opening::FarthestEnds:
+    return "ends";
+  case SegmentationSettings::Opening::PrincipalAxis:
+    return "axis";
+  case SegmentationSettings::Opening::Points:
+    return "points";
+  }
+  return "none";
+}
+
+// One value: "" means unbounded.
+double bound(const char* text, const char* what, double unbounded)
+{
+  if (!text || !*text)
+  {
+    return unbounded;
+  }
+  return tubular::parseNumbers(text, what, 1)[0];
+}
+
+SegmentationSettings settingsFrom(vtkTubularParameterNode* parameters, bool labelMap)
+{
+  const auto get = [parameters](const char* name) -> const char*
+  {
+    const char* value = parameters ? parameters->GetParameter(name) : nullptr;
+    return value && *value ? value : nullptr;
+  };
+  const auto has = [&](const char* name) { return get(name) != nullptr; };
+  const char* preset = get(Logic::PresetParameter);
+  SegmentationSettings s = presetSettings(preset ? preset : (labelMap ? "labels" : "colon"));
+
+  if (parameters && parameters->HasParameter(Logic::LowerThresholdParameter))
+  {
+    s.lower = bound(parameters->GetParameter(Logic::LowerThresholdParameter), "LowerThreshold",
+                    -HUGE_VAL);
+  }
+  if (parameters && parameters->HasParameter(Logic::UpperThresholdParameter))
+  {
+    s.upper =
+        bound(parameters->GetParameter(Logic::UpperThresholdParameter), "UpperThreshold", HUGE_VAL);
+  }
+  for (const double label : tubular::parseNumbers(get(Logic::LabelsParameter), "Labels"))
+  {
+    if (label != std::round(label))
+    {
+      throw tubular::InvalidInputError("parameter Labels expects whole numbers, got " +
+                                       number(label));
+    }
+    s.labels.push_back(static_cast<int>(label));
+  }
+  if (preset && std::string(preset) == "labels" && s.labels.empty())
+  {
+    throw tubular::InvalidInputError("the labels preset needs the label values to segment "
+                                     "(parameter Labels, e.g. 20)");
+  }
+  const auto box = tubular::parseNumbers(get(Logic::ClipBoxParameter), "ClipBox", 6);
+  if (!box.empty())
+  {
+    s.clipBox = std::array<double, 6>{box[0], box[1], box[2], box[3], box[4], box[5]};
+  }
+  const auto whole = [&](const char* name, double low, double high) -> std::optional<long long>
+  {
+    const auto values = tubular::parseNumbers(get(name), name, 1);
+    if (values.empty())
+    {
+      return std::nullopt;
+    }
+    if (values[0] != std::round(values[0]) || values[0] < low || values[0] > high)
+    {
+      throw tubular::InvalidInputError(std::string("parameter ") + name +
+                                       " expects a whole number from " + number(low) + " to " +
+                                       number(high) + ", got " + number(values[0]));
+    }
+    return static_cast<long long>(values[0]);
+  };
+  if (const auto minimum = whole(Logic::MinimumComponentSizeParameter, 0, 1e12))
+  {
+    s.minimumComponentVoxels = static_cast<size_t>(*minimum);
+  }
+  if (const auto closing = whole(Logic::ClosingIterationsParameter, 0, 50))
+  {
+    s.closingIterations = static_cast<int>(*closing);
+  }
+  const auto seed = tubular::parseNumbers(get(Logic::SeedPointParameter), "SeedPoint", 3);
+  if (!seed.empty())
+  {
+    s.seedPoint = tubular::RasPoint{seed[0], seed[1], seed[2]};
+    s.component = SegmentationSettings::Component::Seed; // a seed says which component
+  }
+  if (has(Logic::ComponentParameter))
+  {
+    const std::string c = get(Logic::ComponentParameter);
+    if (c == "all")
+      s.component = SegmentationSettings::Component::All;
+    else if (c == "largest")
+      s.component = SegmentationSettings::Component::Largest;
+    else if (c == "inside")
+      s.component = SegmentationSettings::Component::LargestInside;
+    else if (c == "seed")
+      s.component = SegmentationSettings::Component::Seed;
+    else
+      throw tubular::InvalidInputError("parameter Component expects all, largest, inside or seed, "
+                                       "got '" +
+                                       c + "'");
+  }
+  if (has(Logic::FillCavitiesParameter))
+  {
+    s.fillCavities = tubular::parseBoolean(get(Logic::FillCavitiesParameter));
+  }
+  if (has(Logic::ManifoldRepairParameter))
+  {
+    const std::string r = get(Logic::ManifoldRepairParameter);
+    if (r != "fill" && r != "carve")
+    {
+      throw tubular::InvalidInputError("parameter ManifoldRepair expects fill or carve, got '" + r +
+                                       "'");
+    }
+    s.repair = r == "fill" ? tubular::ManifoldRepair::Fill : tubular::ManifoldRepair::Carve;
+  }
+  const auto smoothing = tubular::parseNumbers(get(Logic::SmoothingParameter), "Smoothing", 1);
+  if (!smoothing.empty())
+  {
+    s.smoothing = smoothing[0];
+  }
+  if (const auto target = whole(Logic::TargetTrianglesParameter, 0, 1e12))
+  {
+    s.targetTriangles = *target;
+  }
+  const auto points = tubular::parseNumbers(get(Logic::OpeningPointsParameter), "OpeningPoints", 6);
+  if (!points.empty())
+  {
+    s.openingPoints =
+        std::array<tubular::RasPoint, 2>{tubular::RasPoint{points[0], points[1], points[2]},
+                                         tubular::RasPoint{points[3], points[4], points[5]}};
+    s.opening = SegmentationSettings::Opening::Points;
+  }
+  if (has(Logic::OpeningParameter))
+  {
+    const std::string o = get(Logic::OpeningParameter);
+    if (o == "none")
+      s.opening = SegmentationSettings::Opening::None;
+    else if (o == "ends")
+      s.opening = SegmentationSettings::Opening::FarthestEnds;
+    else if (o == "axis")
+      s.opening = SegmentationSettings::Opening::PrincipalAxis;
+    else if (o == "points")
+      s.opening = SegmentationSettings::Opening::Points;
+    else
+      throw tubular::InvalidInputError(
+          "parameter Opening expects none, ends, axis or points, got '" + o + "'");
+  }
+  const auto radius = tubular::parseNumbers(get(Logic::OpeningRadiusParameter), "OpeningRadius", 1);
+  if (!radius.empty())
+  {
+    s.openingRadius = radius[0];
+  }
+  return s;
+}
+
+std::string nodeName(vtkTubularVolumeNode* node)
+{
+  return node && node->GetName() && *node->GetName() ? node->GetName() : "(unnamed)";
+}
+
+// <stem>-<suffix><extension> next to `path`.
+std::string siblingPath(const std::string& path, const std::string& suffix)
+{
+  const std::string extension = tubular::fileExtension(path);
+  return path.substr(0, path.size() - extension.size()) + "-" + suffix + extension;
+}
+
+std::string thresholdLabel(double lower)
+{
+  std::ostringstream out;
+  out << lower;
+  return out.str();
+}
+
+} // namespace
+
+void vtkTubularSegmentationLogic::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Progress: " << this->Progress << " (" << this->ProgressText << ")\n";
+}
+
+void vtkTubularSegmentationLogic::SetProgress(double fraction, const std::string& text)
+{
+  this->Progress = fraction;
+  this->ProgressText = text;
+  this->InvokeEvent(vtkCommand::ProgressEvent, &fraction);
+}
+
+void vtkTubularSegmentationLogic::SetDefaultParameters(vtkTubularParameterNode* parameters,
+                                                       const char* preset)
+{
+  if (!parameters)
+  {
+    return;
+  }
+  this->ErrorMessage.clear();
+  SegmentationSettings s;
+  try
+  {
+    s = presetSettings(preset ? preset : "colon");
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = error.what();
+    return;
+  }
+  const auto set = [parameters](const char* name, const std::string& value)
+  {
+    if (!parameters->HasParameter(name))
+    {
+      parameters->SetParameter(name, value.c_str());
+    }
+  };
+  set(PresetParameter, preset ? preset : "colon");
+  set(LowerThresholdParameter, std::isinf(s.lower) ? "" : number(s.lower));
+  set(UpperThresholdParameter, std::isinf(s.upper) ? "" : number(s.upper));
+  set(LabelsParameter, "");
+  set(ClipBoxParameter, "");
+  set(MinimumComponentSizeParameter, std::to_string(s.minimumComponentVoxels));
+  set(ClosingIterationsParameter, std::to_string(s.closingIterations));
+  set(ComponentParameter, componentName(s.component));
+  set(SeedPointParameter, "");
+  set(FillCavitiesParameter, s.fillCavities ? "true" : "false");
+  set(ManifoldRepairParameter, s.repair == tubular::ManifoldRepair::Fill ? "fill" : "carve");
+  set(SmoothingParameter, number(s.smoothing));
+  set(TargetTrianglesParameter, std::to_string(s.targetTriangles));
+  set(OpeningParameter, openingName(s.opening));
+  set(OpeningPointsParameter, "");
+  set(OpeningRadiusParameter, number(s.openingRadius));
+}
+
+bool vtkTubularSegmentationLogic::Segment(vtkTubularVolumeNode* input,
+                                          vtkTubularParameterNode* parameters,
+                                          vtkTubularModelNode* output)
+{
+  this->ErrorMessage.clear();
+  const std::string name = nodeName(input);
+  if (!input || !input->GetImageData())
+  {
+    this->ErrorMessage = "Segmentation: volume '" + name + "' holds no image";
+    return false;
+  }
+  if (!output)
+  {
+    this->ErrorMessage = "Segmentation: no output model given";
+    return false;
+  }
+  try
+  {
+    const SegmentationSettings settings =
+        settingsFrom(parameters, input->IsA("vtkTubularLabelMapNode") != 0);
+    vtkNew<vtkMatrix4x4> ijkToRas;
+    input->GetIJKToRASMatrix(ijkToRas);
+    const tubular::SegmentationResult result = tubular::segmentImage(
+        input->GetImageData(), ijkToRas, settings,
+        [this](double fraction, const std::string& stage) { this->SetProgress(fraction, stage); });
+    output->SetAndObservePolyData(result.surface);
+    if (input->GetID() && output->GetScene() && output->GetScene() == input->GetScene())
+    {
+      output->SetNodeReferenceID("source", input->GetID());
+    }
+    this->Report = result.report();
+    this->NumberOfTriangles = result.surface->GetNumberOfPolys();
+    this->NumberOfVoxels = static_cast<long long>(result.voxels);
+    this->NumberOfBoundaries = static_cast<int>(result.topology.boundaryLoopSizes.size());
+    this->NumberOfComponents = result.topology.componentCount;
+    this->NumberOfHandles = static_cast<int>(result.handles.size());
+    this->Genus = result.topology.genus;
+    return true;
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = "Segmentation: volume '" + name + "': " + error.what();
+  }
+  catch (const std::exception& error)
+  {
+    this->ErrorMessage = "Segmentation: volume '" + name + "': unexpected failure: " + error.what();
+  }
+  return false;
+}
+
+bool vtkTubularSegmentationLogic::CompareThresholds(vtkTubularVolumeNode* input,
+                                                    vtkTubularParameterNode* parameters,
+                                                    const char* lowers, vtkTubularScene* scene,
+                                                    vtkTubularTableNode* table)
+{
+  this->ErrorMessage.clear();
+  const std::string name = nodeName(input);
+  if (!input || !input->GetImageData() || !scene || !table)
+  {
+    this->ErrorMessage = "Segmentation: comparing thresholds needs a volume with an image, a "
+                         "scene and a table node";
+    return false;
+  }
+  try
+  {
+    const std::vector<double> thresholds = tubular::parseNumbers(lowers, "candidate thresholds");
+    if (thresholds.empty())
+    {
+      throw tubular::InvalidInputError("no candidate threshold given");
+    }
+    const SegmentationSettings settings =
+        settingsFrom(parameters, input->IsA("vtkTubularLabelMapNode") != 0);
+    vtkNew<vtkMatrix4x4> ijkToRas;
+    input->GetIJKToRASMatrix(ijkToRas);
+    const auto candidates = tubular::compareThresholds(
+        input->GetImageData(), ijkToRas, settings, thresholds,
+        [this](double fraction, const std::string& stage) { this->SetProgress(fraction, stage); });
+
+    vtkNew<vtkTable> rows;
+    vtkNew<vtkDoubleArray> threshold;
+    threshold->SetName("threshold");
+    vtkNew<vtkDoubleArray> selected, kept, triangles;
+    selected->SetName("selected voxels");
+    kept->SetName("surface voxels");
+    triangles->SetName("triangles");
+    vtkNew<vtkIntArray> components, genus, boundaries, valid;
+    components->SetName("components");
+    genus->SetName("genus");
+    boundaries->SetName("boundaries");
+    valid->SetName("valid tube");
+    vtkNew<vtkStringArray> model, problem;
+    model->SetName("model");
+    problem->SetName("problem");
+    std::ostringstream report;
+    report << std::left << std::setw(10) << "threshold" << std::setw(14) << "voxels"
+           << std::setw(12) << "components" << std::setw(11) << "triangles" << std::setw(7)
+           << "genus" << std::setw(11) << "boundaries"
+           << "result\n";
+    for (const auto& c : candidates)
+    {
+      const auto& r = c.result;
+      const bool ok = r.surface != nullptr && c.problem.empty();
+      std::string modelID;
+      if (r.surface)
+      {
+        vtkNew<vtkTubularModelNode> node;
+        node->SetName((name + " " + thresholdLabel(c.lower)).c_str());
+        node->SetAndObservePolyData(r.surface);
+        node->SetAttribute("Threshold", number(c.lower).c_str());
+        scene->AddNode(node);
+        if (input->GetID() && input->GetScene() == scene)
+        {
+          node->SetNodeReferenceID("source", input->GetID());
+        }
+        modelID = node->GetID();
+      }
+      threshold->InsertNextValue(c.lower);
+      selected->InsertNextValue(static_cast<double>(r.selectedVoxels));
+      kept->InsertNextValue(static_cast<double>(r.voxels));
+      triangles->InsertNextValue(r.surface ? static_cast<double>(r.surface->GetNumberOfPolys())
+                                           : 0.0);
+      components->InsertNextValue(static_cast<int>(r.componentCount));
+      genus->InsertNextValue(r.surface ? r.topology.genus : -1);
+      boundaries->InsertNextValue(r.surface ? static_cast<int>(r.topology.boundaryLoopSizes.size())
+                                            : 0);
+      valid->InsertNextValue(ok && tubular::tubeProblems(r.topology).empty() ? 1 : 0);
+      model->InsertNextValue(modelID);
+      problem->InsertNextValue(c.problem);
+      report << std::left << std::setw(10) << thresholdLabel(c.lower) << std::setw(14)
+             << r.selectedVoxels << std::setw(12) << r.componentCount << std::setw(11)
+             << (r.surface ? r.surface->GetNumberOfPolys() : 0) << std::setw(7)
+             << (r.surface ? std::to_string(r.topology.genus) : "-") << std::setw(11)
+             << (r.surface ? r.topology.boundaryLoopSizes.size() : 0)
+             << (ok ? (settings.opening == SegmentationSettings::Opening::None ? "closed surface"
+                                                                               : "valid tube")
+                    : c.problem)
+             << "\n";
+    }
+    for (vtkAbstractArray* column :
+         std::initializer_list<vtkAbstractArray*>{threshold, selected, components, kept, triangles,
+                                                  genus, boundaries, valid, model, problem})
+    {
+      rows->AddColumn(column);
+    }
+    table->SetAndObserveTable(rows);
+    table->SetName((name + " thresholds").c_str());
+    this->Report = report.str();
+    return true;
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = "Segmentation: volume '" + name + "': " + error.what();
+  }
+  return false;
+}
+
+namespace
+{
+
+// Reads the input of a file run into `volume`; checks the outputs first.
+void prepareFileRun(const std::string& inputPath, const std::vector<std::string>& outputs,
+                    vtkTubularVolumeNode* volume)
+{
+  const auto known = tubular::surfaceFileExtensions();
+  for (const std::string& path : outputs)
+  {
+    if (std::find(known.begin(), known.end(), tubular::fileExtension(path)) == known.end())
+    {
+      throw tubular::InvalidInputError(
+          "output '" + path + "': unknown surface file extension (use .vtk .vtp .stl .ply .obj)");
+    }
+    if (tubular::isSameFile(path, inputPath))
+    {
+      throw tubular::InvalidInputError("output '" + path +
+                                       "' is the input file; choose another name");
+    }
+  }
+  vtkNew<vtkMatrix4x4> ijkToRas;
+  volume->SetAndObserveImageData(tubular::readImage(inputPath, ijkToRas));
+  volume->SetIJKToRASMatrix(ijkToRas);
+  volume->SetName(inputPath.c_str());
+}
+
+vtkSmartPointer<vtkTubularVolumeNode> newVolume(bool labelMap)
+{
+  if (labelMap)
+  {
+    return vtkSmartPointer<vtkTubularLabelMapNode>::New();
+  }
+  return vtkSmartPointer<vtkTubularVolumeNode>::New();
+}
+
+} // namespace
+
+bool vtkTubularSegmentationLogic::SegmentFile(const std::string& inputPath,
+                                              vtkTubularParameterNode* parameters,
+                                              const std::string& outputPath, bool asLabelMap)
+{
+  this->ErrorMessage.clear();
+  if (outputPath.empty())
+  {
+    this->ErrorMessage = "Segmentation: no output file given";
+    return false;
+  }
+  vtkSmartPointer<vtkTubularVolumeNode> volume = newVolume(asLabelMap);
+  try
+  {
+    this->SetProgress(0.0, "reading " + inputPath);
+    prepareFileRun(inputPath, {outputPath}, volume);
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = std::string("Segmentation: ") + error.what();
+    return false;
+  }
+  vtkNew<vtkTubularModelNode> output;
+  if (!this->Segment(volume, parameters, output))
+  {
+    return false;
+  }
+  try
+  {
+    tubular::writeSurface(output->GetPolyData(), outputPath);
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = std::string("Segmentation: output ") + error.what();
+    return false;
+  }
+  return true;
+}
+
+bool vtkTubularSegmentationLogic::CompareThresholdsFile(const std::string& inputPath,
+                                                        vtkTubularParameterNode* parameters,
+                                                        const char* lowers,
+                                                        const std::string& outputPath)
+{
+  this->ErrorMessage.clear();
+  std::vector<double> thresholds;
+  std::vector<std::string> outputs;
+  vtkSmartPointer<vtkTubularVolumeNode> volume = newVolume(false);
+  try
+  {
+    thresholds = tubular::parseNumbers(lowers, "candidate thresholds");
+    for (const double t : thresholds)
+    {
+      outputs.push_back(siblingPath(outputPath, thresholdLabel(t)));
+    }
+    this->SetProgress(0.0, "reading " + inputPath);
+    prepareFileRun(inputPath, outputs, volume);
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = std::string("Segmentation: ") + error.what();
+    return false;
+  }
+  vtkNew<vtkTubularScene> scene;
+  scene->AddNode(volume);
+  vtkNew<vtkTubularTableNode> table;
+  if (!this->CompareThresholds(volume, parameters, lowers, scene, table))
+  {
+    return false;
+  }
+  std::string extension = tubular::fileExtension(outputPath);
+  const std::string tablePath =
+      outputPath.substr(0, outputPath.size() - extension.size()) + "-candidates.csv";
+  std::vector<std::string> written;
+  try
+  {
+    vtkTable* rows = table->GetTable();
+    vtkStringArray* models = vtkStringArray::SafeDownCast(rows->GetColumnByName("model"));
+    for (vtkIdType r = 0; r < rows->GetNumberOfRows(); ++r)
+    {
+      const std::string id = models->GetValue(r);
+      if (id.empty())
+      {
+        continue;
+      }
+      auto* model = vtkTubularModelNode::SafeDownCast(scene->GetNodeByID(id.c_str()));
+      tubular::writeSurface(model->GetPolyData(), outputs[static_cast<size_t>(r)]);
+      written.push_back(outputs[static_cast<size_t>(r)]);
+      models->SetValue(r,
+                       std::filesystem::path(outputs[static_cast<size_t>(r)]).filename().string());
+    }
+    tubular::writeCsv(rows, tablePath);
+  }
+  catch (const tubular::Error& error)
+  {
+    for (const auto& path : written)
+    {
+      std::remove(path.c_str());
+    }
+    this->ErrorMessage = std::string("Segmentation: output ") + error.what();
+    return false;
+  }
+  this->Report += "wrote " + tablePath + " and " + std::to_string(written.size()) +
+                  " candidate surface" + (written.size() == 1 ? "" : "s") + "\n";
+  return true;
+}
