@@ -10,7 +10,7 @@ set_tests_properties(DependencyRule PROPERTIES LABELS unit)
 add_test(NAME Python.CliDescription
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Python/test_cli_description.py)
 set_tests_properties(Python.CliDescription PROPERTIES LABELS python
-  ENVIRONMENT "TUBULAR_CYLPARAM=$<TARGET_FILE:CylParam>;TUBULAR_VIRTUALDISSECTION=$<TARGET_FILE:VirtualDissection>;TUBULAR_COMMAND=$<TARGET_FILE:tubular>")
+  ENVIRONMENT "TUBULAR_CYLPARAM=$<TARGET_FILE:CylParam>;TUBULAR_VIRTUALDISSECTION=$<TARGET_FILE:VirtualDissection>;TUBULAR_SEGMENT=$<TARGET_FILE:TubularSegment>;TUBULAR_COMMAND=$<TARGET_FILE:tubular>")
 
 if(TUBULAR_BUILD_BENCHMARKS)
   add_subdirectory(Benchmarks)

@@ -1,4 +1,5 @@
-"""The CylParam executable describes itself correctly to 3D Slicer.
+"""The CLI executables (CylParam, VirtualDissection, TubularSegment) describe themselves
+correctly to 3D Slicer.
 
 Checked with Python's own XML parser, independent of the one the module uses: the --xml output
 is a well-formed Slicer Execution Model description, every flag the binary accepts (its --help)
@@ -15,9 +16,11 @@ import xml.etree.ElementTree as ET
 
 CYLPARAM = os.environ["TUBULAR_CYLPARAM"]
 VIRTUALDISSECTION = os.environ["TUBULAR_VIRTUALDISSECTION"]
+SEGMENT = os.environ["TUBULAR_SEGMENT"]
 TUBULAR = os.environ["TUBULAR_COMMAND"]
 MODULES = {"CylParam": (CYLPARAM, ["inputModel", "outputModel"], "cylinderLength"),
-           "VirtualDissection": (VIRTUALDISSECTION, ["inputModel", "flatModel"], "surfacePointRAS")}
+           "VirtualDissection": (VIRTUALDISSECTION, ["inputModel", "flatModel"], "surfacePointRAS"),
+           "TubularSegment": (SEGMENT, ["inputVolume", "outputModel"], "triangles")}
 
 VALUE_TAGS = {
     "integer", "float", "double", "boolean", "string", "integer-vector", "float-vector",
@@ -133,6 +136,86 @@ class ProgressProtocol(unittest.TestCase):
             pairs = {k.strip(): v.strip() for k, v in pairs.items()}
             # The phantom cylinder has radius 10 and length 60: h = L / r = 6.
             self.assertAlmostEqual(float(pairs["cylinderLength"]), 6.0, delta=0.06)
+
+
+def digest(path):
+    import hashlib
+    with open(path, "rb") as handle:
+        return hashlib.sha256(handle.read()).hexdigest()
+
+
+class SegmentCommand(unittest.TestCase):
+    """TubularSegment on a CT bone phantom: a tube out, clear refusals, nothing written on failure."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = tempfile.TemporaryDirectory()
+        cls.volume = os.path.join(cls.folder.name, "bone.nrrd")
+        made = subprocess.run([TUBULAR, "phantom", "ct-bone", cls.volume], capture_output=True, text=True)
+        assert made.returncode == 0, made.stderr
+        cls.digest = digest(cls.volume)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.folder.cleanup()
+
+    def test_bone_preset_gives_an_opened_tube_with_progress(self):
+        out = os.path.join(self.folder.name, "bone.vtp")
+        returns = os.path.join(self.folder.name, "returns.txt")
+        result = run(self.volume, out, "--preset", "bone", "--returnparameterfile", returns,
+                     executable=SEGMENT)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        values = [float(v) for v in re.findall(r"<filter-progress>([^<]+)</filter-progress>",
+                                               result.stdout)]
+        self.assertGreaterEqual(len(values), 5)
+        self.assertEqual(values, sorted(values))
+        with open(returns) as handle:
+            pairs = {k.strip(): v.strip() for k, v in (line.split("=", 1) for line in handle if "=" in line)}
+        self.assertEqual(pairs["boundaries"], "2")
+        self.assertEqual(pairs["genus"], "0")
+        self.assertGreater(int(pairs["triangles"]), 1000)
+        self.assertTrue(os.path.exists(out))
+        # The shell command runs the same code and prints the report.
+        shell = subprocess.run([TUBULAR, "segment", self.volume, out, "--preset", "bone"],
+                               capture_output=True, text=True)
+        self.assertEqual(shell.returncode, 0, shell.stderr)
+        self.assertIn("closing", shell.stdout)
+        self.assertIn("opened at", shell.stdout)
+
+    def test_candidate_thresholds_write_a_table_and_one_surface_each(self):
+        out = os.path.join(self.folder.name, "clavicle.vtp")
+        result = subprocess.run([TUBULAR, "segment", self.volume, out, "--preset", "bone",
+                                 "--candidates", "700,1000,1300"], capture_output=True, text=True)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(os.path.join(self.folder.name, "clavicle-candidates.csv")) as handle:
+            import csv
+            rows = list(csv.DictReader(handle))
+        self.assertEqual([float(r["threshold"]) for r in rows], [700.0, 1000.0, 1300.0])
+        self.assertEqual([r["valid tube"] for r in rows[:2]], ["1", "1"])
+        self.assertEqual(rows[2]["valid tube"], "0")  # above the cortex: only noise is left
+        self.assertTrue(rows[2]["problem"])
+        for threshold in ("700", "1000"):
+            self.assertTrue(os.path.exists(os.path.join(self.folder.name, "clavicle-%s.vtp" % threshold)))
+        self.assertIn("threshold", result.stdout)
+
+    def test_refusals_name_the_problem_and_write_nothing(self):
+        cases = [
+            ([self.volume, "high.vtp", "--lowerThreshold", "5000", "--preset", "bone"],
+             "no voxel has values >= 5000"),
+            ([os.path.join(self.folder.name, "missing.nrrd"), "missing.vtp"], "no such file"),
+            ([self.volume, "seed.vtp", "--seed", "900,900,900"], "lies outside the image"),
+            ([self.volume, "labels.vtp", "--labels", "9999"], "no voxel has label 9999"),
+            ([self.volume, self.volume + ".png"], "unknown surface file extension"),
+            ([self.volume, "same.vtp", "--preset", "labels"], "needs --labels"),
+        ]
+        for args, message in cases:
+            outputs = [os.path.join(self.folder.name, a) if a.endswith((".vtp", ".png")) and not os.path.isabs(a)
+                       else a for a in args]
+            result = run(*outputs, executable=SEGMENT)
+            self.assertNotEqual(result.returncode, 0, args)
+            self.assertIn(message, result.stderr, args)
+            self.assertFalse(os.path.exists(outputs[1]), args)
+        self.assertEqual(digest(self.volume), self.digest)
 
 
 if __name__ == "__main__":

@@ -46,6 +46,9 @@ void registerImageFormats()
   std::call_once(once,
                  []
                  {
+                   // Problems are reported as errors naming the file; ITK's console warnings
+                   // (e.g. "No Series were found") would only repeat them.
+                   itk::Object::GlobalWarningDisplayOff();
                    itk::NrrdImageIOFactory::RegisterOneFactory();
                    itk::NiftiImageIOFactory::RegisterOneFactory();
                    itk::MetaImageIOFactory::RegisterOneFactory();

@@ -251,8 +251,9 @@ void validateImage(vtkImageData* image, vtkMatrix4x4* ijkToRas)
 }
 
 // Image voxel nearest to the seed, checked against the image and the selection.
-std::array<int, 3> seedVoxel(const ImageGrid& grid, const RasPoint& seed, const VoxelMask& mask,
-                             vtkImageData* image, const SegmentationSettings& settings)
+// The image voxel nearest to the seed; refuses a seed outside the image or the working box.
+std::array<int, 3> seedImageVoxel(const ImageGrid& grid, const RasPoint& seed,
+                                  const std::array<int, 6>& box)
 {
   const auto ijk = grid.index(seed);
   std::array<int, 3> voxel;
@@ -265,15 +266,26 @@ std::array<int, 3> seedVoxel(const ImageGrid& grid, const RasPoint& seed, const 
                               std::to_string(grid.dims[0]) + " x " + std::to_string(grid.dims[1]) +
                               " x " + std::to_string(grid.dims[2]) + " voxels)");
     }
+    if (voxel[d] < box[2 * d] || voxel[d] > box[2 * d + 1])
+    {
+      throw InvalidInputError("the seed point " + point(seed) + " RAS lies outside the clip box");
+    }
   }
+  return voxel;
+}
+
+// The selected mask voxel at (or within two voxels of) the seed.
+std::array<int, 3> seedVoxel(const ImageGrid& grid, const RasPoint& seed, const VoxelMask& mask,
+                             vtkImageData* image, const SegmentationSettings& settings)
+{
+  const std::array<int, 6> box = {mask.offset[0], mask.offset[0] + mask.size[0] - 1,
+                                  mask.offset[1], mask.offset[1] + mask.size[1] - 1,
+                                  mask.offset[2], mask.offset[2] + mask.size[2] - 1};
+  const std::array<int, 3> voxel = seedImageVoxel(grid, seed, box);
   std::array<int, 3> local;
   for (int d = 0; d < 3; ++d)
   {
     local[d] = voxel[d] - mask.offset[d];
-  }
-  if (!mask.inside(local[0], local[1], local[2]))
-  {
-    throw InvalidInputError("the seed point " + point(seed) + " RAS lies outside the clip box");
   }
   // A seed placed a voxel or two off the selection (a click near a wall) still counts.
   int best = std::numeric_limits<int>::max();
@@ -442,6 +454,10 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
   // Select voxels in the working box.
   clock.begin("select voxels", 0.0);
   const std::array<int, 6> box = workingBox(grid, settings);
+  if (settings.component == Component::Seed)
+  {
+    seedImageVoxel(grid, *settings.seedPoint, box); // refuse a misplaced seed before any work
+  }
   VoxelMask mask({box[1] - box[0] + 1, box[3] - box[2] + 1, box[5] - box[4] + 1},
                  {box[0], box[2], box[4]});
   double range[2];

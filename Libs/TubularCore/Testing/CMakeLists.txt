@@ -22,4 +22,5 @@ tubular_add_gtest(NAME TubularBoundaryTests
 tubular_add_gtest(NAME TubularSegmentationTests
   SOURCES
     SegmentationTest.cpp
-  LIBRARIES TubularCore)
+    DicomSeriesTest.cpp
+  LIBRARIES TubularCore ${ITK_LIBRARIES})
