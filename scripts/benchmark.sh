@@ -9,6 +9,6 @@ cd "$root/benchmark-output"
 for benchmark in ConformalBenchmark StretchBenchmark DissectionBenchmark SegmentationBenchmark; do
   echo "== $benchmark"
   # The dissection benchmark renders: give it a virtual display.
-  xvfb-run -a -s "-screen 0 1920x1080x24" "$root/build/bin/$benchmark" || status=1
+  xvfb-run -a -s "-screen 0 1920x1080x24 -noreset" "$root/build/bin/$benchmark" || status=1
 done
 exit $status

@@ -6,4 +6,4 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-dependencies.sh"
 "$root/scripts/build.sh"
 cd "$root/build"
-xvfb-run -a -s "-screen 0 1920x1080x24" ctest --output-on-failure --label-exclude slow -j2
+xvfb-run -a -s "-screen 0 1920x1080x24 -noreset" ctest --output-on-failure --label-exclude slow -j2
