@@ -113,8 +113,9 @@ SegmentationSettings settingsFrom(vtkTubularParameterNode* parameters, bool labe
     return value && *value ? value : nullptr;
   };
   const auto has = [&](const char* name) { return get(name) != nullptr; };
-  const char* preset = get(Logic::PresetParameter);
-  SegmentationSettings s = presetSettings(preset ? preset : (labelMap ? "labels" : "colon"));
+  const std::string preset =
+      get(Logic::PresetParameter) ? get(Logic::PresetParameter) : (labelMap ? "labels" : "colon");
+  SegmentationSettings s = presetSettings(preset);
 
   if (parameters && parameters->HasParameter(Logic::LowerThresholdParameter))
   {
@@ -135,7 +136,7 @@ SegmentationSettings settingsFrom(vtkTubularParameterNode* parameters, bool labe
     }
     s.labels.push_back(static_cast<int>(label));
   }
-  if (preset && std::string(preset) == "labels" && s.labels.empty())
+  if (preset == "labels" && s.labels.empty())
   {
     throw tubular::InvalidInputError("the labels preset needs the label values to segment "
                                      "(parameter Labels, e.g. 20)");

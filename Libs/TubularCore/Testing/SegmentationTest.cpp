@@ -6,15 +6,26 @@
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
 #include "Phantoms/CTPhantoms.h"
+#include "Scene/vtkTubularLabelMapNode.h"
+#include "Scene/vtkTubularModelNode.h"
+#include "Scene/vtkTubularParameterNode.h"
+#include "Scene/vtkTubularScene.h"
+#include "Scene/vtkTubularTableNode.h"
+#include "Scene/vtkTubularVolumeNode.h"
 #include "Segmentation/MaskFilters.h"
 #include "Segmentation/SegmentationPipeline.h"
 #include "Segmentation/SurfaceExtraction.h"
 #include "Segmentation/VoxelMask.h"
+#include "Segmentation/vtkTubularSegmentationLogic.h"
 
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
+#include <vtkTable.h>
+#include <vtkVariant.h>
 
 #include <gtest/gtest.h>
 
@@ -646,4 +657,105 @@ TEST(RealData, DicomSliceReads)
   EXPECT_NE(
       thrownMessage([&] { segmentImage(slice, ijkToRas, labelMapSettings({1})); }).find("2D image"),
       std::string::npos);
+}
+
+TEST(SegmentationLogic, WorksOnSceneNodesAndLeavesTheOutputAloneOnFailure)
+{
+  vtkNew<vtkTubularScene> scene;
+  vtkNew<vtkMatrix4x4> ijkToRas;
+  vtkNew<vtkTubularLabelMapNode> labels;
+  labels->SetName("ball labels");
+  labels->SetAndObserveImageData(labelledBall(ijkToRas, true));
+  labels->SetIJKToRASMatrix(ijkToRas);
+  scene->AddNode(labels);
+  vtkNew<vtkTubularSegmentationLogic> logic;
+  vtkNew<vtkTubularModelNode> output;
+  scene->AddNode(output);
+
+  // A label map without label values is refused (it would otherwise select every voxel).
+  EXPECT_FALSE(logic->Segment(labels, nullptr, output));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("'ball labels'"), std::string::npos);
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("needs the label values"),
+            std::string::npos);
+  EXPECT_EQ(output->GetPolyData(), nullptr);
+
+  vtkNew<vtkTubularParameterNode> parameters;
+  parameters->SetParameter(vtkTubularSegmentationLogic::LabelsParameter, "3");
+  int progressEvents = 0;
+  vtkNew<vtkCallbackCommand> counter;
+  counter->SetClientData(&progressEvents);
+  counter->SetCallback([](vtkObject*, unsigned long, void* client, void*)
+                       { ++*static_cast<int*>(client); });
+  logic->AddObserver(vtkCommand::ProgressEvent, counter);
+  ASSERT_TRUE(logic->Segment(labels, parameters, output)) << logic->GetErrorMessage();
+  EXPECT_GT(progressEvents, 5);
+  EXPECT_EQ(logic->GetGenus(), 0);
+  EXPECT_EQ(logic->GetNumberOfComponents(), 1);
+  EXPECT_EQ(logic->GetNumberOfBoundaries(), 0);
+  EXPECT_EQ(logic->GetNumberOfTriangles(), output->GetPolyData()->GetNumberOfPolys());
+  EXPECT_STREQ(output->GetNodeReferenceID("source"), labels->GetID());
+  EXPECT_NE(std::string(logic->GetReport()).find("keep largest component"), std::string::npos);
+
+  // Bad settings are refused by name, and the previous output stays.
+  vtkPolyData* before = output->GetPolyData();
+  parameters->SetParameter(vtkTubularSegmentationLogic::ComponentParameter, "biggest");
+  EXPECT_FALSE(logic->Segment(labels, parameters, output));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("Component"), std::string::npos);
+  EXPECT_EQ(output->GetPolyData(), before);
+
+  // Every setting has a default; a preset fills them without overwriting what is set.
+  vtkNew<vtkTubularParameterNode> defaults;
+  defaults->SetParameter(vtkTubularSegmentationLogic::SmoothingParameter, "0.5");
+  logic->SetDefaultParameters(defaults, "bone");
+  EXPECT_STREQ(defaults->GetParameter(vtkTubularSegmentationLogic::SmoothingParameter), "0.5");
+  EXPECT_STREQ(defaults->GetParameter(vtkTubularSegmentationLogic::LowerThresholdParameter), "700");
+  EXPECT_STREQ(defaults->GetParameter(vtkTubularSegmentationLogic::ClosingIterationsParameter),
+               "10");
+  EXPECT_STREQ(defaults->GetParameter(vtkTubularSegmentationLogic::OpeningParameter), "axis");
+  EXPECT_EQ(defaults->GetParameterNames().size(), 16u);
+}
+
+TEST(SegmentationLogic, ComparesThresholdsIntoModelsAndATable)
+{
+  phantoms::CTBoneSpec spec;
+  spec.size = {300, 110, 90};
+  spec.length = 120.0;
+  spec.radius = 6.0;
+  const phantoms::CTBonePhantom phantom = phantoms::ctBonePhantom(spec);
+  vtkNew<vtkTubularScene> scene;
+  vtkNew<vtkTubularVolumeNode> ct;
+  ct->SetName("bone");
+  vtkNew<vtkMatrix4x4> ijkToRas;
+  ct->SetAndObserveImageData(toImageData(phantom.image, ijkToRas));
+  ct->SetIJKToRASMatrix(ijkToRas);
+  scene->AddNode(ct);
+  vtkNew<vtkTubularParameterNode> parameters;
+  parameters->SetParameter(vtkTubularSegmentationLogic::PresetParameter, "bone");
+  vtkNew<vtkTubularTableNode> table;
+  vtkNew<vtkTubularSegmentationLogic> logic;
+  const int nodesBefore = scene->GetNumberOfNodes();
+  ASSERT_TRUE(logic->CompareThresholds(ct, parameters, "800,1250,1400", scene, table))
+      << logic->GetErrorMessage();
+  vtkTable* rows = table->GetTable();
+  ASSERT_EQ(rows->GetNumberOfRows(), 3);
+  for (const char* column : {"threshold", "selected voxels", "components", "surface voxels",
+                             "triangles", "genus", "boundaries", "valid tube", "model", "problem"})
+  {
+    EXPECT_NE(rows->GetColumnByName(column), nullptr) << column;
+  }
+  EXPECT_EQ(rows->GetValueByName(0, "valid tube").ToInt(), 1);
+  // 1250 HU lies inside the cortex's noise band, 1400 above every voxel: neither is a tube.
+  EXPECT_EQ(rows->GetValueByName(1, "valid tube").ToInt(), 0);
+  EXPECT_FALSE(rows->GetValueByName(1, "problem").ToString().empty());
+  EXPECT_EQ(rows->GetValueByName(2, "valid tube").ToInt(), 0);
+  EXPECT_NE(rows->GetValueByName(2, "problem").ToString().find("no voxel has values >= 1400"),
+            std::string::npos);
+  // One model per candidate that gave a surface, named after the volume and the threshold.
+  const std::string id = rows->GetValueByName(0, "model").ToString();
+  auto* model = vtkTubularModelNode::SafeDownCast(scene->GetNodeByID(id.c_str()));
+  ASSERT_NE(model, nullptr);
+  EXPECT_STREQ(model->GetName(), "bone 800");
+  EXPECT_STREQ(model->GetNodeReferenceID("source"), ct->GetID());
+  EXPECT_GE(scene->GetNumberOfNodes(), nodesBefore + 1);
+  EXPECT_NE(std::string(logic->GetReport()).find("valid tube"), std::string::npos);
 }
