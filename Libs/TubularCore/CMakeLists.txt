@@ -66,7 +66,7 @@ vtk_module_include(TubularShape::TubularCore PUBLIC
   # The Python wrapper finds superclass headers by their bare names.
   ${CMAKE_CURRENT_SOURCE_DIR}/Scene ${CMAKE_CURRENT_SOURCE_DIR}/Segmentation)
 vtk_module_link(TubularShape::TubularCore PUBLIC
-  Eigen3::Eigen SuiteSparse::CHOLMOD OpenMeshCore Boost::headers nlohmann_json::nlohmann_json)
+  Eigen3::Eigen SuiteSparse::CHOLMOD OpenMeshCore OpenMeshTools Boost::headers nlohmann_json::nlohmann_json)
 # ITK stays private: no public header of TubularCore includes it.
 vtk_module_link(TubularShape::TubularCore PRIVATE ${ITK_LIBRARIES})
 target_compile_options(TubularCore PRIVATE -Wall)

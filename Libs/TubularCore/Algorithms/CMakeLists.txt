@@ -4,6 +4,7 @@
 
 set(TUBULAR_ALGORITHM_SOURCES
   Mesh/BoundaryEars.cpp
+  Mesh/Decimation.cpp
   Mesh/DescentLine.cpp
   Mesh/Handles.cpp
   Mesh/MeshCleaning.cpp
@@ -41,5 +42,5 @@ add_library(TubularAlgorithms OBJECT ${TUBULAR_ALGORITHM_SOURCES})
 target_include_directories(TubularAlgorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(TubularAlgorithms PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
-  OpenMeshCore Boost::headers Threads::Threads)
+  OpenMeshCore OpenMeshTools Boost::headers Threads::Threads)
 target_compile_options(TubularAlgorithms PRIVATE -Wall -Wextra)

@@ -2,6 +2,7 @@
 
 #include "Core/Errors.h"
 #include "IO/MeshConversion.h"
+#include "Mesh/Decimation.h"
 #include "Mesh/MeshConnectivity.h"
 #include "Mesh/SurfaceOpening.h"
 #include "Segmentation/MaskFilters.h"
@@ -588,7 +589,9 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
   if (settings.targetTriangles > 0)
   {
     clock.begin("decimation", 0.8);
-    surface = decimateSurface(surface, settings.targetTriangles);
+    surface = toPolyData(
+        decimateMesh(toTriangleMesh(surface),
+                     static_cast<int>(std::min<long long>(settings.targetTriangles, 1 << 30))));
     clock.end(grouped(static_cast<size_t>(surface->GetNumberOfPolys())) + " triangles");
   }
 

@@ -54,7 +54,8 @@ struct SegmentationSettings
   ManifoldRepair repair = ManifoldRepair::Fill;
   /// Smoothing strength in [0, 1] (0: none), as 3D Slicer's smoothing factor.
   double smoothing = 0.0;
-  /// Decimate towards this many triangles (0: keep all).
+  /// Decimate towards this many triangles (0: keep all), keeping the topology and the triangles
+  /// well shaped (decimateMesh).
   long long targetTriangles = 0;
   enum class Opening
   {

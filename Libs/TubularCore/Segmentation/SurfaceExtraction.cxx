@@ -3,7 +3,6 @@
 #include "Core/Errors.h"
 
 #include <vtkCellArray.h>
-#include <vtkDecimatePro.h>
 #include <vtkFlyingEdges3D.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
@@ -139,24 +138,6 @@ vtkSmartPointer<vtkPolyData> smoothSurface(vtkPolyData* surface, double strength
   smoother->NormalizeCoordinatesOn();
   smoother->Update();
   return plainSurface(smoother->GetOutput());
-}
-
-vtkSmartPointer<vtkPolyData> decimateSurface(vtkPolyData* surface, long long targetTriangles)
-{
-  const vtkIdType triangles = surface->GetNumberOfPolys();
-  if (targetTriangles <= 0 || triangles <= targetTriangles)
-  {
-    return surface;
-  }
-  vtkNew<vtkDecimatePro> decimate;
-  decimate->SetInputData(surface);
-  decimate->SetTargetReduction(1.0 - static_cast<double>(targetTriangles) / triangles);
-  decimate->PreserveTopologyOn();
-  decimate->SplittingOff();
-  decimate->BoundaryVertexDeletionOff();
-  decimate->SetFeatureAngle(180.0);
-  decimate->Update();
-  return plainSurface(decimate->GetOutput());
 }
 
 } // namespace tubular

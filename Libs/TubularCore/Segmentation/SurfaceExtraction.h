@@ -23,8 +23,4 @@ vtkSmartPointer<vtkPolyData> extractMaskSurface(const VoxelMask& mask, vtkMatrix
 /// Slicer's smoothing factor (pass band 10^(-4 strength), 20 + 40 strength iterations).
 vtkSmartPointer<vtkPolyData> smoothSurface(vtkPolyData* surface, double strength);
 
-/// Reduces the surface towards `targetTriangles` triangles without changing its topology (no
-/// splitting, no holes closed or opened). Returns the input when it is already small enough.
-vtkSmartPointer<vtkPolyData> decimateSurface(vtkPolyData* surface, long long targetTriangles);
-
 } // namespace tubular

@@ -1,6 +1,7 @@
 #include "Mesh/TubePreparation.h"
 #include "Core/Errors.h"
 #include "Mesh/BoundaryEars.h"
+#include "Mesh/Decimation.h"
 #include "Mesh/MeshConnectivity.h"
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
@@ -8,6 +9,7 @@
 #include "Phantoms/DefectPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -231,4 +233,45 @@ TEST(BoundaryEars, BoundaryFansAreCutOffAlongTheirClosingEdge)
   int none = 0;
   trimBoundaryFans(inner, none);
   EXPECT_EQ(none, 0);
+}
+
+TEST(Decimation, KeepsTopologyVerticesAndTriangleShape)
+{
+  const TriangleMesh bone = phantoms::boneLikeSurface(150.0, 20000);
+  const TriangleMesh tube = phantoms::openCylinder(10.0, 60.0, 64, 120);
+  for (const TriangleMesh* input : {&bone, &tube})
+  {
+    const TopologyReport before = analyzeTopology(*input);
+    const int target = input->faceCount() / 6;
+    const TriangleMesh coarse = decimateMesh(*input, target);
+    EXPECT_LE(coarse.faceCount(), target + 2);
+    EXPECT_GT(coarse.faceCount(), target / 2);
+    const TopologyReport after = analyzeTopology(coarse);
+    EXPECT_TRUE(after.isCleanManifold());
+    EXPECT_EQ(after.genus, before.genus);
+    EXPECT_EQ(after.boundaryLoopSizes.size(), before.boundaryLoopSizes.size());
+    // Half-edge collapses keep input positions: every vertex is an input vertex.
+    for (int v = 0; v < coarse.vertexCount(); ++v)
+    {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int w = 0; w < input->vertexCount(); ++w)
+      {
+        nearest = std::min(nearest, (coarse.V.row(v) - input->V.row(w)).squaredNorm());
+      }
+      ASSERT_EQ(nearest, 0.0);
+    }
+    // No sliver: longest edge over the height on it stays moderate.
+    double worst = 0.0;
+    for (int f = 0; f < coarse.faceCount(); ++f)
+    {
+      const Eigen::Vector3d a = coarse.V.row(coarse.F(f, 0)), b = coarse.V.row(coarse.F(f, 1)),
+                            c = coarse.V.row(coarse.F(f, 2));
+      const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+      const double height = (b - a).cross(c - a).norm() / longest;
+      worst = std::max(worst, longest / height);
+    }
+    EXPECT_LT(worst, 12.0);
+  }
+  // Already small enough: returned as it is.
+  EXPECT_EQ(decimateMesh(tube, tube.faceCount()).faceCount(), tube.faceCount());
 }
