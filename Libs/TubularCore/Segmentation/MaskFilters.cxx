@@ -130,14 +130,14 @@ size_t removeSmallComponents(VoxelMask& mask, size_t minimumVoxels)
                  });
 }
 
-size_t keepLargestComponent(VoxelMask& mask, bool avoidBorder)
+KeptComponent keepLargestComponent(VoxelMask& mask, bool avoidBorder)
 {
   if (mask.voxels.empty())
   {
-    return 0;
+    return {};
   }
   return guarded("keeping the largest component",
-                 [&]() -> size_t
+                 [&]() -> KeptComponent
                  {
                    Components components = label(mask);
                    std::vector<char> touches(components.sizes.size() + 1, 0);
@@ -151,19 +151,19 @@ size_t keepLargestComponent(VoxelMask& mask, bool avoidBorder)
                      if (!touches[c])
                      {
                        keepLabel(mask, components.labels, c);
-                       return components.sizes[c - 1];
+                       return {components.sizes[c - 1], components.sizes.size()};
                      }
                    }
                    keepLabel(mask, components.labels, 0);
-                   return 0;
+                   return {0, components.sizes.size()};
                  });
 }
 
-size_t keepComponentAt(VoxelMask& mask, const std::array<int, 3>& voxel)
+KeptComponent keepComponentAt(VoxelMask& mask, const std::array<int, 3>& voxel)
 {
   if (!mask.inside(voxel[0], voxel[1], voxel[2]) || !mask.at(voxel[0], voxel[1], voxel[2]))
   {
-    return 0;
+    return {};
   }
   return guarded(
       "keeping the seeded component",
@@ -173,7 +173,7 @@ size_t keepComponentAt(VoxelMask& mask, const std::array<int, 3>& voxel)
         const std::uint32_t c =
             components.labels->GetBufferPointer()[mask.index(voxel[0], voxel[1], voxel[2])];
         keepLabel(mask, components.labels, c);
-        return components.sizes[c - 1];
+        return KeptComponent{components.sizes[c - 1], components.sizes.size()};
       });
 }
 

@@ -18,14 +18,21 @@ std::vector<size_t> componentSizes(const VoxelMask& mask);
 /// Clears the components smaller than `minimumVoxels`; returns how many were removed.
 size_t removeSmallComponents(VoxelMask& mask, size_t minimumVoxels);
 
+/// What keeping one component left: its size, and how many components there were.
+struct KeptComponent
+{
+  size_t voxels = 0;
+  size_t components = 0;
+};
+
 /// Keeps only the largest component; with `avoidBorder`, the largest of those that do not touch
 /// the box's outer layer (air around a body touches the border, a lumen inside does not).
-/// Returns the size kept, 0 when no component qualifies (the mask is then cleared).
-size_t keepLargestComponent(VoxelMask& mask, bool avoidBorder = false);
+/// Labels the mask once. voxels is 0 when no component qualifies (the mask is then cleared).
+KeptComponent keepLargestComponent(VoxelMask& mask, bool avoidBorder = false);
 
-/// Keeps only the component holding mask voxel `voxel`; returns its size, 0 when the voxel is
-/// not set (the mask is then left as it was).
-size_t keepComponentAt(VoxelMask& mask, const std::array<int, 3>& voxel);
+/// Keeps only the component holding mask voxel `voxel`; voxels is 0 when the voxel is not set
+/// (the mask is then left as it was).
+KeptComponent keepComponentAt(VoxelMask& mask, const std::array<int, 3>& voxel);
 
 /// Sets every unset region that does not reach the box's outer layer (holes inside the object);
 /// returns the number of voxels set.

@@ -514,9 +514,7 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
   if (settings.component == Component::LargestInside || settings.component == Component::Seed)
   {
     clock.begin("choose component", 0.2);
-    const std::vector<size_t> sizes = componentSizes(mask);
-    result.componentCount = sizes.size();
-    size_t kept = 0;
+    KeptComponent kept;
     if (settings.component == Component::Seed)
     {
       kept = keepComponentAt(mask, seedVoxel(grid, *settings.seedPoint, mask, image, settings));
@@ -524,14 +522,16 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
     else
     {
       kept = keepLargestComponent(mask, true);
-      if (kept == 0)
+      if (kept.voxels == 0)
       {
         throw InvalidInputError("every component of the selection (" + selectionText(settings) +
                                 ") touches the image border; give a seed point inside the "
                                 "structure");
       }
     }
-    clock.end(grouped(kept) + " voxels kept of " + std::to_string(sizes.size()) + " components");
+    result.componentCount = kept.components;
+    clock.end(grouped(kept.voxels) + " voxels kept of " + std::to_string(kept.components) +
+              " components");
   }
 
   clock.begin("crop and pad", 0.35);
@@ -551,10 +551,10 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
   if (settings.component == Component::Largest)
   {
     clock.begin("keep largest component", 0.45);
-    const std::vector<size_t> sizes = componentSizes(mask);
-    result.componentCount = sizes.size();
-    const size_t kept = keepLargestComponent(mask, false);
-    clock.end(grouped(kept) + " voxels kept of " + std::to_string(sizes.size()) + " components");
+    const KeptComponent kept = keepLargestComponent(mask, false);
+    result.componentCount = kept.components;
+    clock.end(grouped(kept.voxels) + " voxels kept of " + std::to_string(kept.components) +
+              " components");
   }
 
   clock.begin("manifold repair", 0.5);

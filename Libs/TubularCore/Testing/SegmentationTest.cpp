@@ -287,9 +287,9 @@ TEST(MaskFilters, ComponentsCavitiesAndClosing)
   EXPECT_EQ(removeSmallComponents(small, 50), 1u);
   EXPECT_EQ(small.count(), 1728u);
   VoxelMask seeded = mask;
-  EXPECT_EQ(keepComponentAt(seeded, {21, 21, 21}), 27u);
+  EXPECT_EQ(keepComponentAt(seeded, {21, 21, 21}).voxels, 27u);
   EXPECT_EQ(seeded.count(), 27u);
-  EXPECT_EQ(keepComponentAt(seeded, {0, 0, 0}), 0u);
+  EXPECT_EQ(keepComponentAt(seeded, {0, 0, 0}).voxels, 0u);
 
   // A hollow box: the cavity is filled, a box open to the outside is not.
   VoxelMask hollow({16, 16, 16}, {0, 0, 0});
