@@ -63,36 +63,50 @@ SegmentationSettings presetSettings(const std::string& preset)
   throw tubular::InvalidInputError("unknown preset '" + preset + "' (colon, bone or labels)");
 }
 
-const char* componentName(SegmentationSettings::Component c)
+// The names of the enumerated settings on the parameter node, both ways.
+template <typename Value>
+using NameTable = std::vector<std::pair<std::string, Value>>;
+
+const NameTable<SegmentationSettings::Component> kComponents = {
+    {"all", SegmentationSettings::Component::All},
+    {"largest", SegmentationSettings::Component::Largest},
+    {"inside", SegmentationSettings::Component::LargestInside},
+    {"seed", SegmentationSettings::Component::Seed}};
+const NameTable<SegmentationSettings::Opening> kOpenings = {
+    {"none", SegmentationSettings::Opening::None},
+    {"ends", SegmentationSettings::Opening::FarthestEnds},
+    {"axis", SegmentationSettings::Opening::PrincipalAxis},
+    {"points", SegmentationSettings::Opening::Points}};
+const NameTable<tubular::ManifoldRepair> kRepairs = {{"fill", tubular::ManifoldRepair::Fill},
+                                                     {"carve", tubular::ManifoldRepair::Carve}};
+
+template <typename Value>
+std::string nameOf(const NameTable<Value>& table, Value value)
 {
-  switch (c)
+  for (const auto& [name, v] : table)
   {
-  case SegmentationSettings::Component::All:
-    return "all";
-  case SegmentationSettings::Component::Largest:
-    return "largest";
-  case SegmentationSettings::Component::LargestInside:
-    return "inside";
-  case SegmentationSettings::Component::Seed:
-    return "seed";
+    if (v == value)
+    {
+      return name;
+    }
   }
-  return "largest";
+  return table.front().first;
 }
 
-const char* openingName(SegmentationSettings::Opening o)
+template <typename Value>
+Value valueOf(const NameTable<Value>& table, const std::string& name, const char* parameter)
 {
-  switch (o)
+  std::string choices;
+  for (const auto& [n, v] : table)
   {
-  case SegmentationSettings::Opening::None:
-    return "none";
-  case SegmentationSettings::Opening::FarthestEnds:
-    return "ends";
-  case SegmentationSettings::Opening::PrincipalAxis:
-    return "axis";
-  case SegmentationSettings::Opening::Points:
-    return "points";
+    if (n == name)
+    {
+      return v;
+    }
+    choices += (choices.empty() ? "" : ", ") + n;
   }
-  return "none";
+  throw tubular::InvalidInputError(std::string("parameter ") + parameter + " expects one of " +
+                                   choices + ", got '" + name + "'");
 }
 
 // One value: "" means unbounded.
@@ -177,19 +191,7 @@ SegmentationSettings settingsFrom(vtkTubularParameterNode* parameters, bool labe
   }
   if (has(Logic::ComponentParameter))
   {
-    const std::string c = get(Logic::ComponentParameter);
-    if (c == "all")
-      s.component = SegmentationSettings::Component::All;
-    else if (c == "largest")
-      s.component = SegmentationSettings::Component::Largest;
-    else if (c == "inside")
-      s.component = SegmentationSettings::Component::LargestInside;
-    else if (c == "seed")
-      s.component = SegmentationSettings::Component::Seed;
-    else
-      throw tubular::InvalidInputError("parameter Component expects all, largest, inside or seed, "
-                                       "got '" +
-                                       c + "'");
+    s.component = valueOf(kComponents, get(Logic::ComponentParameter), "Component");
   }
   if (has(Logic::FillCavitiesParameter))
   {
@@ -197,13 +199,7 @@ SegmentationSettings settingsFrom(vtkTubularParameterNode* parameters, bool labe
   }
   if (has(Logic::ManifoldRepairParameter))
   {
-    const std::string r = get(Logic::ManifoldRepairParameter);
-    if (r != "fill" && r != "carve")
-    {
-      throw tubular::InvalidInputError("parameter ManifoldRepair expects fill or carve, got '" + r +
-                                       "'");
-    }
-    s.repair = r == "fill" ? tubular::ManifoldRepair::Fill : tubular::ManifoldRepair::Carve;
+    s.repair = valueOf(kRepairs, get(Logic::ManifoldRepairParameter), "ManifoldRepair");
   }
   const auto smoothing = tubular::parseNumbers(get(Logic::SmoothingParameter), "Smoothing", 1);
   if (!smoothing.empty())
@@ -224,18 +220,7 @@ SegmentationSettings settingsFrom(vtkTubularParameterNode* parameters, bool labe
   }
   if (has(Logic::OpeningParameter))
   {
-    const std::string o = get(Logic::OpeningParameter);
-    if (o == "none")
-      s.opening = SegmentationSettings::Opening::None;
-    else if (o == "ends")
-      s.opening = SegmentationSettings::Opening::FarthestEnds;
-    else if (o == "axis")
-      s.opening = SegmentationSettings::Opening::PrincipalAxis;
-    else if (o == "points")
-      s.opening = SegmentationSettings::Opening::Points;
-    else
-      throw tubular::InvalidInputError(
-          "parameter Opening expects none, ends, axis or points, got '" + o + "'");
+    s.opening = valueOf(kOpenings, get(Logic::OpeningParameter), "Opening");
   }
   const auto radius = tubular::parseNumbers(get(Logic::OpeningRadiusParameter), "OpeningRadius", 1);
   if (!radius.empty())
@@ -255,13 +240,6 @@ std::string siblingPath(const std::string& path, const std::string& suffix)
 {
   const std::string extension = tubular::fileExtension(path);
   return path.substr(0, path.size() - extension.size()) + "-" + suffix + extension;
-}
-
-std::string thresholdLabel(double lower)
-{
-  std::ostringstream out;
-  out << lower;
-  return out.str();
 }
 
 } // namespace
@@ -311,13 +289,13 @@ void vtkTubularSegmentationLogic::SetDefaultParameters(vtkTubularParameterNode* 
   set(ClipBoxParameter, "");
   set(MinimumComponentSizeParameter, std::to_string(s.minimumComponentVoxels));
   set(ClosingIterationsParameter, std::to_string(s.closingIterations));
-  set(ComponentParameter, componentName(s.component));
+  set(ComponentParameter, nameOf(kComponents, s.component));
   set(SeedPointParameter, "");
   set(FillCavitiesParameter, s.fillCavities ? "true" : "false");
-  set(ManifoldRepairParameter, s.repair == tubular::ManifoldRepair::Fill ? "fill" : "carve");
+  set(ManifoldRepairParameter, nameOf(kRepairs, s.repair));
   set(SmoothingParameter, number(s.smoothing));
   set(TargetTrianglesParameter, std::to_string(s.targetTriangles));
-  set(OpeningParameter, openingName(s.opening));
+  set(OpeningParameter, nameOf(kOpenings, s.opening));
   set(OpeningPointsParameter, "");
   set(OpeningRadiusParameter, number(s.openingRadius));
 }
@@ -428,7 +406,7 @@ bool vtkTubularSegmentationLogic::CompareThresholds(vtkTubularVolumeNode* input,
       if (r.surface)
       {
         vtkNew<vtkTubularModelNode> node;
-        node->SetName((name + " " + thresholdLabel(c.lower)).c_str());
+        node->SetName((name + " " + number(c.lower)).c_str());
         node->SetAndObservePolyData(r.surface);
         node->SetAttribute("Threshold", number(c.lower).c_str());
         scene->AddNode(node);
@@ -450,8 +428,8 @@ bool vtkTubularSegmentationLogic::CompareThresholds(vtkTubularVolumeNode* input,
       valid->InsertNextValue(ok && tubular::tubeProblems(r.topology).empty() ? 1 : 0);
       model->InsertNextValue(modelID);
       problem->InsertNextValue(c.problem);
-      report << std::left << std::setw(10) << thresholdLabel(c.lower) << std::setw(14)
-             << r.selectedVoxels << std::setw(12) << r.componentCount << std::setw(11)
+      report << std::left << std::setw(10) << number(c.lower) << std::setw(14) << r.selectedVoxels
+             << std::setw(12) << r.componentCount << std::setw(11)
              << (r.surface ? r.surface->GetNumberOfPolys() : 0) << std::setw(7)
              << (r.surface ? std::to_string(r.topology.genus) : "-") << std::setw(11)
              << (r.surface ? r.topology.boundaryLoopSizes.size() : 0)
@@ -568,7 +546,7 @@ bool vtkTubularSegmentationLogic::CompareThresholdsFile(const std::string& input
     thresholds = tubular::parseNumbers(lowers, "candidate thresholds");
     for (const double t : thresholds)
     {
-      outputs.push_back(siblingPath(outputPath, thresholdLabel(t)));
+      outputs.push_back(siblingPath(outputPath, number(t)));
     }
     this->SetProgress(0.0, "reading " + inputPath);
     prepareFileRun(inputPath, outputs, volume);
