@@ -138,7 +138,7 @@ DemoRow runCase(vtkTubularScene* scene, const DemoCase& demo, const std::string&
   row.flipped = logic->GetNumberOfFlippedTriangles();
   row.seconds = seconds;
   row.parameterized = output->GetPolyData();
-  out << "  " << std::left << std::setw(8) << demo.name << std::setw(10) << method << std::right
+  out << "  " << std::left << std::setw(10) << demo.name << std::setw(10) << method << std::right
       << std::setw(8) << row.vertices << std::setw(10) << fixed(row.length, 3) << std::setw(10)
       << fixed(row.dirichlet, 4) << std::setw(10) << fixed(row.stretch, 4) << std::setw(10)
       << fixed(row.area, 4) << std::setw(10) << fixed(row.angle, 4) << std::setw(8) << row.flipped
@@ -395,7 +395,7 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
     vtkNew<vtkTubularScene> scene;
     std::vector<DemoRow> rows;
     std::vector<std::string> figures;
-    out << "\n  shape   method    vertices         h Dirichlet   stretch      area     angle "
+    out << "\n  shape     method    vertices         h Dirichlet   stretch      area     angle "
            "flipped  seconds\n";
     rows.push_back(runCase(scene, cases[0], "stretch", folder, out, figures));
     rows.push_back(runCase(scene, cases[0], "conformal", folder, out, figures));
@@ -408,7 +408,7 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
     out << "\nSegmentation of a CT colonography phantom:" << std::endl;
     const DemoCase ct = {"ct-colon", "colon segmented from CT",
                          segmentCT(scene, folder, out, figures)};
-    out << "\n  shape   method    vertices         h Dirichlet   stretch      area     angle "
+    out << "\n  shape     method    vertices         h Dirichlet   stretch      area     angle "
            "flipped  seconds\n";
     rows.push_back(runCase(scene, ct, "stretch", folder, out, figures));
     writeSummary(rows, figures, folder);
