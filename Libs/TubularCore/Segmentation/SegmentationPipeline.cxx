@@ -621,7 +621,8 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
         problem += "it has " + std::to_string(result.handles.size()) +
                    (result.handles.size() == 1 ? " handle, " : " handles, ") +
                    handleText(result.handles) +
-                   "; change the threshold, close less, or separate parts that touch (carve)";
+                   "; change the threshold, close less, or separate parts that touch (carve); "
+                   "opening \"none\" keeps the closed surface to look at";
       }
       else
       {
