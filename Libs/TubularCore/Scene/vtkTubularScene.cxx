@@ -179,6 +179,22 @@ bool vtkTubularScene::Load(const char* folder)
   }
 }
 
+namespace
+{
+
+// The name a node read from `path` gets: the file's (or folder's) own name.
+std::string fileNodeName(const char* path)
+{
+  std::string name = path ? path : "";
+  while (name.size() > 1 && name.back() == '/')
+  {
+    name.pop_back();
+  }
+  return name.substr(name.find_last_of('/') + 1);
+}
+
+} // namespace
+
 vtkTubularModelNode* vtkTubularScene::AddModelFromFile(const char* path)
 {
   this->ErrorMessage.clear();
@@ -186,8 +202,7 @@ vtkTubularModelNode* vtkTubularScene::AddModelFromFile(const char* path)
   {
     vtkNew<vtkTubularModelNode> node;
     node->SetAndObservePolyData(tubular::readSurface(path ? path : ""));
-    const std::string name = path ? path : "";
-    node->SetName(name.substr(name.find_last_of('/') + 1).c_str());
+    node->SetName(fileNodeName(path).c_str());
     this->AddNode(node);
     return node;
   }
@@ -215,12 +230,7 @@ vtkTubularVolumeNode* vtkTubularScene::AddVolumeFromFile(const char* path, bool 
     vtkNew<vtkMatrix4x4> ijkToRas;
     node->SetAndObserveImageData(tubular::readImage(path ? path : "", ijkToRas));
     node->SetIJKToRASMatrix(ijkToRas);
-    std::string name = path ? path : "";
-    while (name.size() > 1 && name.back() == '/')
-    {
-      name.pop_back();
-    }
-    node->SetName(name.substr(name.find_last_of('/') + 1).c_str());
+    node->SetName(fileNodeName(path).c_str());
     this->AddNode(node);
     return node;
   }

@@ -586,17 +586,17 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
     surface = smoothSurface(surface, settings.smoothing);
     clock.end("strength " + number(settings.smoothing));
   }
+  TriangleMesh mesh = toTriangleMesh(surface);
   if (settings.targetTriangles > 0)
   {
     clock.begin("decimation", 0.8);
-    surface = toPolyData(
-        decimateMesh(toTriangleMesh(surface),
-                     static_cast<int>(std::min<long long>(settings.targetTriangles, 1 << 30))));
-    clock.end(grouped(static_cast<size_t>(surface->GetNumberOfPolys())) + " triangles");
+    mesh = decimateMesh(mesh,
+                        static_cast<int>(std::min<long long>(settings.targetTriangles, 1 << 30)));
+    surface = toPolyData(mesh);
+    clock.end(grouped(static_cast<size_t>(mesh.faceCount())) + " triangles");
   }
 
   clock.begin("topology", 0.85);
-  TriangleMesh mesh = toTriangleMesh(surface);
   result.topology = analyzeTopology(mesh);
   if (result.topology.isCleanManifold() && result.topology.isClosed() && result.topology.genus > 0)
   {
