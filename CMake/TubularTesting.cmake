@@ -15,6 +15,7 @@ function(tubular_add_gtest)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
+  target_include_directories(${ARG_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Support)
   target_compile_definitions(${ARG_NAME} PRIVATE
     TUBULAR_REAL_DATA_DIR="${TUBULAR_REAL_DATA_DIR}"
     TUBULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

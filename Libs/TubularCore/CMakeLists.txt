@@ -24,14 +24,18 @@ set(TUBULAR_BOUNDARY_SOURCES
   CLI/CliModule.cxx
   CLI/CommandProgress.cxx
   IO/AtomicFile.cxx
+  IO/ByteCursor.cxx
   IO/ImageConversion.cxx
   IO/ImageIO.cxx
+  IO/LegacyVtkFormat.cxx
   IO/MarkupsIO.cxx
   IO/MeshConversion.cxx
   IO/MeshIO.cxx
   IO/NrrdIO.cxx
+  IO/PlyFormat.cxx
   IO/SimpleSurfaceFormats.cxx
   IO/TableIO.cxx
+  IO/XmlPolyDataCheck.cxx
   Segmentation/MaskFilters.cxx
   Segmentation/SegmentationPipeline.cxx
   Segmentation/SurfaceExtraction.cxx

@@ -2,23 +2,27 @@
 
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
+#include "IO/ByteCursor.h"
+#include "IO/LegacyVtkFormat.h"
 #include "IO/MeshConversion.h"
+#include "IO/PlyFormat.h"
 #include "IO/SimpleSurfaceFormats.h"
+#include "IO/VtkErrorCollector.h"
+#include "IO/XmlPolyDataCheck.h"
 #include "Mesh/MeshCleaning.h"
 
 #include <vtkAlgorithm.h>
 #include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
-#include <vtkPLYReader.h>
 #include <vtkPLYWriter.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkPolyDataReader.h>
 #include <vtkPolyDataWriter.h>
 #include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
@@ -30,6 +34,7 @@
 #include <cctype>
 #include <fstream>
 #include <sys/stat.h>
+#include <tuple>
 
 namespace tubular
 {
@@ -39,44 +44,7 @@ namespace
 
 const char* kSpaceArrayName = "SPACE";
 
-// Collects the error messages a VTK algorithm reports instead of letting them go to stderr.
-class VtkErrorCollector
-{
-public:
-  explicit VtkErrorCollector(vtkAlgorithm* algorithm)
-  {
-    callback_->SetClientData(this);
-    callback_->SetCallback(
-        [](vtkObject*, unsigned long, void* client, void* data)
-        {
-          auto* self = static_cast<VtkErrorCollector*>(client);
-          if (self->message_.empty() && data)
-          {
-            self->message_ = static_cast<const char*>(data);
-          }
-          self->failed_ = true;
-        });
-    algorithm->AddObserver(vtkCommand::ErrorEvent, callback_);
-    algorithm->AddObserver(vtkCommand::WarningEvent, callback_);
-  }
-  bool failed() const { return failed_; }
-  std::string message() const
-  {
-    // VTK messages start with a source location; keep the part after the last ": ".
-    std::string text = message_;
-    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
-    {
-      text.pop_back();
-    }
-    const auto colon = text.rfind(": ");
-    return colon == std::string::npos ? text : text.substr(colon + 2);
-  }
-
-private:
-  vtkNew<vtkCallbackCommand> callback_;
-  std::string message_;
-  bool failed_ = false;
-};
+using detail::VtkErrorCollector;
 
 bool fileExists(const std::string& path)
 {
@@ -132,78 +100,121 @@ vtkSmartPointer<vtkPolyData> fromRaw(const detail::RawSurface& raw, bool mergeDu
   return toPolyData(raw.mesh);
 }
 
-vtkSmartPointer<vtkPolyData> readWithVtk(const std::string& path, const std::string& extension,
-                                         std::string& header)
+// The cells of a surface read from a file refer to existing points, their offsets are
+// consistent, and every point and cell array has one tuple per point or cell: checked before
+// anything walks the cells.
+void checkConsistency(vtkPolyData* surface)
 {
-  vtkSmartPointer<vtkPolyData> output;
+  const vtkIdType points = surface->GetNumberOfPoints();
+  const std::pair<const char*, vtkCellArray*> sections[] = {
+      {"vertices", surface->GetVerts()},
+      {"lines", surface->GetLines()},
+      {"polygons", surface->GetPolys()},
+      {"triangle strips", surface->GetStrips()}};
+  for (const auto& [name, cells] : sections)
+  {
+    if (!cells)
+    {
+      continue;
+    }
+    vtkDataArray* offsets = cells->GetOffsetsArray();
+    vtkDataArray* connectivity = cells->GetConnectivityArray();
+    const vtkIdType size = connectivity->GetNumberOfValues();
+    double previous = 0.0;
+    for (vtkIdType i = 0; i < offsets->GetNumberOfValues(); ++i)
+    {
+      const double offset = offsets->GetComponent(i, 0);
+      if ((i == 0 && offset != 0.0) || offset < previous || offset > static_cast<double>(size))
+      {
+        throw InvalidInputError(std::string("the ") + name + " have inconsistent offsets");
+      }
+      previous = offset;
+    }
+    if (offsets->GetNumberOfValues() > 0 && previous != static_cast<double>(size))
+    {
+      throw InvalidInputError(std::string("the ") + name + " have inconsistent offsets");
+    }
+    for (vtkIdType i = 0; i < size; ++i)
+    {
+      const double id = connectivity->GetComponent(i, 0);
+      if (!(id >= 0.0 && id < static_cast<double>(points)))
+      {
+        throw InvalidInputError(std::string("the ") + name + " refer to point " +
+                                std::to_string(static_cast<long long>(id)) + " of " +
+                                std::to_string(points));
+      }
+    }
+  }
+  const vtkIdType cells = surface->GetNumberOfCells();
+  for (const auto& [data, count, kind] :
+       {std::tuple<vtkFieldData*, vtkIdType, const char*>{surface->GetPointData(), points, "point"},
+        std::tuple<vtkFieldData*, vtkIdType, const char*>{surface->GetCellData(), cells, "cell"}})
+  {
+    for (int a = 0; a < data->GetNumberOfArrays(); ++a)
+    {
+      vtkAbstractArray* array = data->GetAbstractArray(a);
+      if (array->GetNumberOfTuples() != count)
+      {
+        throw InvalidInputError(std::string("the ") + kind + " array '" +
+                                (array->GetName() ? array->GetName() : "") + "' has " +
+                                std::to_string(array->GetNumberOfTuples()) + " values for " +
+                                std::to_string(count) + " " + kind + "s");
+      }
+    }
+  }
+}
+
+vtkSmartPointer<vtkPolyData> readXmlPolyData(const std::string& path, const std::string& bytes,
+                                             std::string& header)
+{
+  detail::checkXmlPolyData(bytes);
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  VtkErrorCollector errors(reader);
+  reader->Update();
+  if (errors.failed())
+  {
+    throw InvalidInputError("cannot be read as VTK XML polydata: " + errors.message());
+  }
+  vtkPolyData* output = reader->GetOutput();
+  auto* space =
+      vtkStringArray::SafeDownCast(output->GetFieldData()->GetAbstractArray(kSpaceArrayName));
+  if (space && space->GetNumberOfValues() > 0)
+  {
+    header = "SPACE=" + space->GetValue(0);
+  }
+  auto copy = vtkSmartPointer<vtkPolyData>::New();
+  copy->ShallowCopy(output);
+  return copy;
+}
+
+// A surface file read by the project's checked readers (VTK's legacy and PLY readers crash on
+// damaged files) or, for .vtp, by VTK's reader after the file's structure was checked.
+vtkSmartPointer<vtkPolyData> readPolyDataFile(const std::string& path, const std::string& extension,
+                                              std::string& header)
+{
+  const std::string bytes = detail::readFileBytes(path);
+  vtkSmartPointer<vtkPolyData> surface;
   if (extension == ".vtk")
   {
-    vtkNew<vtkPolyDataReader> reader;
-    reader->SetFileName(path.c_str());
-    VtkErrorCollector errors(reader);
-    if (!reader->IsFilePolyData())
-    {
-      throw InvalidInputError("is not a VTK polydata file (or it is damaged)");
-    }
-    reader->ReadAllScalarsOn();
-    reader->ReadAllVectorsOn();
-    reader->ReadAllNormalsOn();
-    reader->ReadAllFieldsOn();
-    reader->Update();
-    if (errors.failed())
-    {
-      throw InvalidInputError("cannot be read as VTK polydata: " + errors.message());
-    }
-    header = reader->GetHeader() ? reader->GetHeader() : "";
-    output = reader->GetOutput();
+    detail::LegacyVtkHeader legacy;
+    surface = detail::parseLegacyVtk(bytes, &legacy);
+    header = legacy.title;
   }
   else if (extension == ".vtp")
   {
-    vtkNew<vtkXMLPolyDataReader> reader;
-    reader->SetFileName(path.c_str());
-    VtkErrorCollector errors(reader);
-    if (!reader->CanReadFile(path.c_str()))
-    {
-      throw InvalidInputError("is not a VTK XML polydata file (or it is damaged)");
-    }
-    reader->Update();
-    if (errors.failed())
-    {
-      throw InvalidInputError("cannot be read as VTK XML polydata: " + errors.message());
-    }
-    output = reader->GetOutput();
-    auto* space =
-        vtkStringArray::SafeDownCast(output->GetFieldData()->GetAbstractArray(kSpaceArrayName));
-    if (space && space->GetNumberOfValues() > 0)
-    {
-      header = "SPACE=" + space->GetValue(0);
-    }
+    surface = readXmlPolyData(path, bytes, header);
   }
   else
   {
-    vtkNew<vtkPLYReader> reader;
-    reader->SetFileName(path.c_str());
-    VtkErrorCollector errors(reader);
-    if (!reader->CanReadFile(path.c_str()))
-    {
-      throw InvalidInputError("is not a PLY file (or it is damaged)");
-    }
-    reader->Update();
-    if (errors.failed())
-    {
-      throw InvalidInputError("cannot be read as PLY: " + errors.message());
-    }
-    vtkStringArray* comments = reader->GetComments();
-    for (vtkIdType i = 0; comments && i < comments->GetNumberOfValues(); ++i)
-    {
-      header += comments->GetValue(i) + "\n";
-    }
-    output = reader->GetOutput();
+    surface = detail::parsePly(bytes, &header);
   }
-  auto copy = vtkSmartPointer<vtkPolyData>::New();
-  copy->DeepCopy(output);
-  copy->GetFieldData()->RemoveArray(kSpaceArrayName);
-  return copy;
+  checkConsistency(surface);
+  auto fields = vtkSmartPointer<vtkFieldData>::New();
+  fields->ShallowCopy(surface->GetFieldData());
+  fields->RemoveArray(kSpaceArrayName);
+  surface->SetFieldData(fields);
+  return surface;
 }
 
 // Keeps only triangles: polygons and strips become triangles; lines and vertices are dropped.
@@ -346,12 +357,16 @@ vtkSmartPointer<vtkPolyData> readSurface(const std::string& path, SurfaceFileInf
     }
     else
     {
-      surface = triangulated(readWithVtk(path, extension, header));
+      surface = triangulated(readPolyDataFile(path, extension, header));
     }
   }
   catch (const InvalidInputError& error)
   {
     throw InvalidInputError("'" + path + "': " + error.what());
+  }
+  catch (const std::bad_alloc&)
+  {
+    throw InvalidInputError("'" + path + "': there is not enough memory to read it");
   }
   if (surface->GetNumberOfPolys() == 0)
   {

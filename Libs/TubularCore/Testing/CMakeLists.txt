@@ -17,7 +17,9 @@ tubular_add_gtest(NAME TubularBoundaryTests
     BoundaryZoneTest.cpp
     SceneStorageTest.cpp
     MarkupsSchemaTest.cpp
-  LIBRARIES TubularCore VTK::IOImage nlohmann_json::nlohmann_json)
+    SurfaceReadersTest.cpp
+  LIBRARIES TubularCore VTK::IOImage VTK::IOLegacy VTK::IOXML VTK::IOPLY VTK::FiltersSources
+    nlohmann_json::nlohmann_json)
 
 tubular_add_gtest(NAME TubularSegmentationTests
   SOURCES

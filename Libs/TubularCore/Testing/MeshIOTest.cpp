@@ -2,6 +2,7 @@
 #include "Core/Errors.h"
 #include "IO/MeshConversion.h"
 #include "Phantoms/TubePhantoms.h"
+#include "ScratchFiles.h"
 
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
@@ -25,33 +26,22 @@ namespace
 
 std::string scratch(const std::string& name)
 {
-  return ::testing::TempDir() + "tubular-io-" + std::to_string(::getpid()) + "-" + name;
+  return test::scratchPath("tubular-io", name);
 }
 
 std::string readText(const std::string& path)
 {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream content;
-  content << in.rdbuf();
-  return content.str();
+  return test::fileBytes(path);
 }
 
 void writeText(const std::string& path, const std::string& text)
 {
-  std::ofstream(path, std::ios::binary) << text;
+  test::writeFileBytes(path, text);
 }
 
 std::string refusal(const std::string& path)
 {
-  try
-  {
-    readSurface(path);
-  }
-  catch (const InvalidInputError& error)
-  {
-    return error.what();
-  }
-  return "";
+  return test::refusalOf([&] { readSurface(path); });
 }
 
 } // namespace

@@ -1,6 +1,5 @@
 tubular_add_gtest(NAME CylParamTests
   SOURCES CylParamLogicTest.cpp CylParamCliTest.cpp
   LIBRARIES CylParamLogic)
-target_include_directories(CylParamTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Support)
 target_compile_definitions(CylParamTests PRIVATE CYLPARAM_EXECUTABLE="$<TARGET_FILE:CylParam>")
 add_dependencies(CylParamTests CylParam)
