@@ -54,6 +54,9 @@ find_package(SuiteSparse REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Checking for a display before rendering (Debian's VTK renders only through X and GLX).
+find_package(X11 REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS GLX)
 # ITK reads images and does the voxel work of Segmentation/. Only the IO modules listed here are
 # registered. ITK bundles its own Eigen: no translation unit may see both (see Segmentation/).
 find_package(ITK 5.2 REQUIRED COMPONENTS

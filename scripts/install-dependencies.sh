@@ -6,9 +6,9 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libsuitesparse-dev libopenblas0-pthread libtbb-dev libboost-dev
-  libopenmesh-dev nlohmann-json3-dev
+  libopenmesh-dev nlohmann-json3-dev zlib1g-dev libx11-dev libgl-dev
   libvtk9-dev libvtk9-qt-dev python3-vtk9 python3-dev python3-numpy
-  libinsighttoolkit5-dev libgdcm-tools
+  libinsighttoolkit5-dev libgdcm-dev libgdcm-tools
   qtbase5-dev
   libgtest-dev libgmock-dev
   xvfb xauth mesa-utils libgl1-mesa-dri

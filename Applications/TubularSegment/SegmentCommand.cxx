@@ -1,11 +1,20 @@
 #include "SegmentCommand.h"
 
-#include "CLI/CliModule.h"
+#include "CLI/CliCommand.h"
+#include "IO/MeshIO.h"
+#include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
+#include "Scene/vtkTubularScene.h"
+#include "Scene/vtkTubularTableNode.h"
+#include "Scene/vtkTubularVolumeNode.h"
 #include "TubularSegmentXml.h"
 #include "vtkTubularSegmentationLogic.h"
 
 #include <vtkNew.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
+
+#include <filesystem>
 
 #include <ostream>
 #include <sstream>
@@ -103,13 +112,13 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
   {
     p->SetParameter(Logic::ManifoldRepairParameter, cli.text("manifoldRepair").c_str());
   }
+  if (cli.number("smoothing") < 0.0 && cli.number("smoothing") != -1.0)
+  {
+    return "--smoothing must be from 0 to 1, or -1 for the preset's";
+  }
   if (cli.number("smoothing") >= 0.0)
   {
     p->SetParameter(Logic::SmoothingParameter, number(cli.number("smoothing")).c_str());
-  }
-  if (cli.integer("targetTriangles") < 0)
-  {
-    return "--targetTriangles must not be negative";
   }
   p->SetParameter(Logic::TargetTrianglesParameter,
                   std::to_string(cli.integer("targetTriangles")).c_str());
@@ -131,65 +140,115 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
   return "";
 }
 
+// "<stem>-<suffix><extension>" beside `path`.
+std::string siblingPath(const std::string& path, const std::string& suffix)
+{
+  const std::string extension = tubular::fileExtension(path);
+  return path.substr(0, path.size() - extension.size()) + "-" + suffix + extension;
+}
+
+std::string candidatesTablePath(const std::string& output)
+{
+  const std::string extension = tubular::fileExtension(output);
+  return output.substr(0, output.size() - extension.size()) + "-candidates.csv";
+}
+
+// With --candidates: one surface per threshold and the table.
+std::vector<std::string> candidateOutputs(const tubular::cli::CliModule& cli)
+{
+  std::vector<std::string> paths;
+  const std::string output = cli.text("outputModel");
+  for (const double threshold : cli.numbers("candidates"))
+  {
+    paths.push_back(siblingPath(output, number(threshold)));
+  }
+  if (!paths.empty())
+  {
+    paths.push_back(candidatesTablePath(output));
+  }
+  return paths;
+}
+
+void addResults(tubular::cli::CommandRun& run, Logic* logic)
+{
+  run.report(logic->GetReport());
+  run.result("triangles", std::to_string(logic->GetNumberOfTriangles()));
+  run.result("boundaries", std::to_string(logic->GetNumberOfBoundaries()));
+  run.result("genus", std::to_string(logic->GetGenus()));
+}
+
+std::string compareCandidates(tubular::cli::CommandRun& run, Logic* logic,
+                              vtkTubularVolumeNode* volume)
+{
+  const auto candidates = run.cli().numbers("candidates");
+  std::string list;
+  for (size_t i = 0; i < candidates.size(); ++i)
+  {
+    list += (i ? "," : "") + number(candidates[i]);
+  }
+  vtkNew<vtkTubularTableNode> table;
+  run.scene()->AddNode(table);
+  if (!logic->CompareThresholds(volume, run.parameters(), list.c_str(), run.scene(), table))
+  {
+    return logic->GetErrorMessage();
+  }
+  const std::vector<std::string> paths = candidateOutputs(run.cli());
+  vtkTable* rows = table->GetTable();
+  vtkStringArray* models = vtkStringArray::SafeDownCast(rows->GetColumnByName("model"));
+  int written = 0;
+  for (vtkIdType r = 0; r < rows->GetNumberOfRows(); ++r)
+  {
+    const std::string id = models->GetValue(r);
+    if (id.empty())
+    {
+      continue;
+    }
+    const std::string& path = paths[static_cast<size_t>(r)];
+    run.writeTo(run.scene()->GetNodeByID(id.c_str()), path);
+    models->SetValue(r, std::filesystem::path(path).filename().string());
+    ++written;
+  }
+  run.writeTo(table, paths.back());
+  addResults(run, logic);
+  run.report("wrote " + paths.back() + " and " + std::to_string(written) + " candidate surface" +
+             (written == 1 ? "" : "s") + "\n");
+  return "";
+}
+
+std::string execute(tubular::cli::CommandRun& run)
+{
+  vtkNew<Logic> logic;
+  run.observe(logic, [&logic]() { return std::string(logic->GetProgressText()); });
+  const bool labels =
+      std::string(run.parameters()->GetParameter(Logic::PresetParameter)) == "labels";
+  vtkTubularVolumeNode* volume = run.readVolume("inputVolume", labels);
+  if (!run.cli().numbers("candidates").empty())
+  {
+    return compareCandidates(run, logic, volume);
+  }
+  vtkNew<vtkTubularModelNode> output;
+  run.scene()->AddNode(output);
+  if (!logic->Segment(volume, run.parameters(), output))
+  {
+    return logic->GetErrorMessage();
+  }
+  run.write(output, "outputModel");
+  addResults(run, logic);
+  return "";
+}
+
 } // namespace
 
 int runSegmentCommand(int argc, const char* const* argv, tubular::cli::OutputStyle style,
                       std::ostream& out, std::ostream& err)
 {
-  tubular::cli::CliModule cli(kTubularSegmentXml);
-  int exitCode = 0;
-  if (!cli.parse(argc, argv, out, err, exitCode))
-  {
-    return exitCode;
-  }
-  vtkNew<Logic> logic;
-  vtkNew<vtkTubularParameterNode> parameters;
-  const std::string problem = fillParameters(cli, parameters);
-  if (!problem.empty())
-  {
-    err << (argc > 0 ? argv[0] : "TubularSegment") << ": " << problem << "\n";
-    return 2;
-  }
-  const std::string input = cli.text("inputVolume"), output = cli.text("outputModel");
-  const auto candidates = cli.numbers("candidates");
-  tubular::cli::CommandProgress progress(style, out, err, "TubularSegment", "Segmenting " + input);
-  progress.observe(logic, [&logic]() { return std::string(logic->GetProgressText()); });
-  bool ok;
-  if (candidates.empty())
-  {
-    ok = logic->SegmentFile(input, parameters, output,
-                            std::string(parameters->GetParameter(Logic::PresetParameter)) ==
-                                "labels");
-  }
-  else
-  {
-    std::string list;
-    for (size_t i = 0; i < candidates.size(); ++i)
-    {
-      list += (i ? "," : "") + number(candidates[i]);
-    }
-    ok = logic->CompareThresholdsFile(input, parameters, list.c_str(), output);
-  }
-  progress.finish();
-  if (!ok)
-  {
-    err << logic->GetErrorMessage() << std::endl;
-    return 1;
-  }
-  if (style == tubular::cli::OutputStyle::Shell)
-  {
-    out << logic->GetReport();
-  }
-  try
-  {
-    cli.writeReturnParameters({{"triangles", std::to_string(logic->GetNumberOfTriangles())},
-                               {"boundaries", std::to_string(logic->GetNumberOfBoundaries())},
-                               {"genus", std::to_string(logic->GetGenus())}});
-  }
-  catch (const std::exception& error)
-  {
-    err << "TubularSegment: " << error.what() << std::endl;
-    return 1;
-  }
-  return 0;
+  tubular::cli::CommandDefinition command;
+  command.name = "TubularSegment";
+  command.xml = kTubularSegmentXml;
+  command.action = "Segmenting";
+  command.mainInput = "inputVolume";
+  command.fillParameters = fillParameters;
+  command.extraOutputs = candidateOutputs;
+  command.execute = execute;
+  return tubular::cli::runCommand(command, argc, argv, style, out, err);
 }

@@ -87,6 +87,7 @@
       <label>Minimum component size</label>
       <description>Remove components smaller than this many voxels (-1: the preset's)</description>
       <default>-1</default>
+      <constraints><minimum>-1</minimum><step>1</step></constraints>
     </integer>
     <integer>
       <name>closingIterations</name>
@@ -94,6 +95,7 @@
       <label>Closing iterations</label>
       <description>Dilations followed by as many erosions (-1: the preset's)</description>
       <default>-1</default>
+      <constraints><minimum>-1</minimum><maximum>100</maximum><step>1</step></constraints>
     </integer>
     <string-enumeration>
       <name>component</name>
@@ -133,6 +135,7 @@
       <label>Smoothing</label>
       <description>Smoothing factor from 0 (none) to 1, as 3D Slicer's (-1: the preset's)</description>
       <default>-1</default>
+      <constraints><minimum>-1</minimum><maximum>1</maximum><step>0.1</step></constraints>
     </double>
     <integer>
       <name>targetTriangles</name>
@@ -140,6 +143,7 @@
       <label>Target triangles</label>
       <description>Decimate towards this many triangles, keeping the topology (0: no decimation)</description>
       <default>0</default>
+      <constraints><minimum>0</minimum><step>1</step></constraints>
     </integer>
     <string-enumeration>
       <name>opening</name>
@@ -165,6 +169,7 @@
       <label>Opening radius</label>
       <description>Geodesic radius of each opening in mm (0: from the surface's size)</description>
       <default>0</default>
+      <constraints><minimum>0</minimum><maximum>1000</maximum><step>0.5</step></constraints>
     </double>
   </parameters>
   <parameters>

@@ -21,6 +21,7 @@ set(TUBULAR_WRAPPED_HEADERS
 )
 
 set(TUBULAR_BOUNDARY_SOURCES
+  CLI/CliCommand.cxx
   CLI/CliModule.cxx
   CLI/CommandProgress.cxx
   IO/AtomicFile.cxx
@@ -41,6 +42,7 @@ set(TUBULAR_BOUNDARY_SOURCES
   Segmentation/SurfaceExtraction.cxx
   Segmentation/VoxelMask.cxx
   Segmentation/vtkTubularSegmentationLogic.cxx
+  Rendering/DisplayCheck.cxx
   Rendering/DissectionRenderer.cxx
   Rendering/ParameterizationDisplay.cxx
   Rendering/RenderingSupport.cxx
@@ -72,7 +74,7 @@ vtk_module_include(TubularShape::TubularCore PUBLIC
 vtk_module_link(TubularShape::TubularCore PUBLIC
   Eigen3::Eigen SuiteSparse::CHOLMOD OpenMeshCore OpenMeshTools Boost::headers nlohmann_json::nlohmann_json)
 # ITK stays private: no public header of TubularCore includes it.
-vtk_module_link(TubularShape::TubularCore PRIVATE ${ITK_LIBRARIES})
+vtk_module_link(TubularShape::TubularCore PRIVATE ${ITK_LIBRARIES} X11::X11 OpenGL::GLX)
 target_compile_options(TubularCore PRIVATE -Wall)
 vtk_module_autoinit(TARGETS TubularCore MODULES
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)

@@ -1,15 +1,17 @@
 #include "CLI/CliModule.h"
 
 #include "Core/Errors.h"
-#include "IO/AtomicFile.h"
 
 #include <vtkSmartPointer.h>
 #include <vtkXMLDataElement.h>
 #include <vtkXMLUtilities.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <climits>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <ostream>
@@ -83,6 +85,7 @@ bool parseNumber(const std::string& text, double& value)
   return end && *end == '\0' && std::isfinite(value);
 }
 
+// A whole decimal integer that fits in an int.
 bool parseInteger(const std::string& text, long& value)
 {
   if (text.empty())
@@ -90,50 +93,68 @@ bool parseInteger(const std::string& text, long& value)
     return false;
   }
   char* end = nullptr;
+  errno = 0;
   value = std::strtol(text.c_str(), &end, 10);
-  return end && *end == '\0';
+  return end && *end == '\0' && errno != ERANGE && value >= INT_MIN && value <= INT_MAX;
 }
 
-// Checks a value against its parameter's tag; returns an error phrase or "".
+std::string formatBound(double value)
+{
+  std::ostringstream out;
+  out.precision(12);
+  out << value;
+  return out.str();
+}
+
+// Checks a value against its parameter's tag and constraints; returns an error phrase or "".
 std::string checkValue(const CliParameter& p, const std::string& value)
 {
-  const auto numbersOk = [&](size_t count, bool integers)
+  const bool integers = p.tag == "integer" || p.tag == "integer-vector";
+  const bool numeric = integers || p.tag == "double" || p.tag == "float" ||
+                       p.tag == "double-vector" || p.tag == "float-vector" || p.tag == "point";
+  if (numeric)
   {
     const auto parts = split(value, ',');
-    if (count && parts.size() != count)
+    const size_t count = p.tag == "point" ? 3 : p.tag.find("-vector") == std::string::npos ? 1 : 0;
+    const std::string expected = p.tag == "point" ? "a point x,y,z"
+                                 : integers
+                                     ? (count == 1 ? "an integer" : "comma-separated integers")
+                                     : (count == 1 ? "a number" : "comma-separated numbers");
+    if (parts.empty() || (count && parts.size() != count))
     {
-      return false;
+      return "expects " + expected;
     }
     for (const auto& part : parts)
     {
-      double d;
-      long l;
-      if (integers ? !parseInteger(part, l) : !parseNumber(part, d))
+      double number = 0.0;
+      long integer = 0;
+      const bool parsed = integers ? parseInteger(part, integer) : parseNumber(part, number);
+      if (integers)
       {
-        return false;
+        number = static_cast<double>(integer);
+      }
+      if (!parsed || (p.minimum && number < *p.minimum) || (p.maximum && number > *p.maximum))
+      {
+        // The range in the message: the constraints, and for integers what an int holds.
+        const std::optional<double> low = p.minimum  ? p.minimum
+                                          : integers ? std::optional<double>(INT_MIN)
+                                                     : std::nullopt;
+        const std::optional<double> high = p.maximum  ? p.maximum
+                                           : integers ? std::optional<double>(INT_MAX)
+                                                      : std::nullopt;
+        double asNumber = 0.0;
+        const bool outOfRange =
+            parsed || (integers && parseNumber(part, asNumber) && asNumber == std::floor(asNumber));
+        if (!outOfRange || (!low && !high))
+        {
+          return "expects " + expected;
+        }
+        return "expects " + expected +
+               (low && high ? " from " + formatBound(*low) + " to " + formatBound(*high)
+                : low       ? " of at least " + formatBound(*low)
+                            : " of at most " + formatBound(*high));
       }
     }
-    return !parts.empty();
-  };
-  if (p.tag == "integer" && !numbersOk(1, true))
-  {
-    return "expects an integer";
-  }
-  if ((p.tag == "double" || p.tag == "float") && !numbersOk(1, false))
-  {
-    return "expects a number";
-  }
-  if (p.tag == "integer-vector" && !numbersOk(0, true))
-  {
-    return "expects comma-separated integers";
-  }
-  if ((p.tag == "double-vector" || p.tag == "float-vector") && !numbersOk(0, false))
-  {
-    return "expects comma-separated numbers";
-  }
-  if (p.tag == "point" && !numbersOk(3, false))
-  {
-    return "expects a point x,y,z";
   }
   if (p.tag.find("-enumeration") != std::string::npos &&
       std::find(p.elements.begin(), p.elements.end(), value) == p.elements.end())
@@ -144,6 +165,10 @@ std::string checkValue(const CliParameter& p, const std::string& value)
       choices += (choices.empty() ? "" : ", ") + e;
     }
     return "expects one of " + choices;
+  }
+  if (p.isPath() && value.empty())
+  {
+    return "expects a file name";
   }
   return "";
 }
@@ -192,13 +217,34 @@ CliModule::CliModule(std::string xml) : xml_(std::move(xml))
       p.defaultValue = childText(element, "default");
       p.channel = childText(element, "channel");
       const std::string index = childText(element, "index");
-      p.index = index.empty() ? -1 : std::stoi(index);
+      long position = -1;
+      if (!index.empty() && !parseInteger(index, position))
+      {
+        throw std::logic_error("CLI parameter index '" + index + "' is not a number");
+      }
+      p.index = static_cast<int>(position);
       p.type = element->GetAttribute("type") ? element->GetAttribute("type") : "";
       p.coordinateSystem = element->GetAttribute("coordinateSystem")
                                ? element->GetAttribute("coordinateSystem")
                                : "";
       p.multiple = element->GetAttribute("multiple") &&
                    std::string(element->GetAttribute("multiple")) == "true";
+      if (const char* extensions = element->GetAttribute("fileExtensions"))
+      {
+        p.fileExtensions = split(extensions, ',');
+      }
+      if (vtkXMLDataElement* constraints = element->FindNestedElementWithName("constraints"))
+      {
+        double bound = 0.0;
+        if (parseNumber(childText(constraints, "minimum"), bound))
+        {
+          p.minimum = bound;
+        }
+        if (parseNumber(childText(constraints, "maximum"), bound))
+        {
+          p.maximum = bound;
+        }
+      }
       for (int k = 0; k < element->GetNumberOfNestedElements(); ++k)
       {
         vtkXMLDataElement* child = element->GetNestedElement(k);
@@ -235,6 +281,12 @@ std::vector<const CliParameter*> CliModule::indexedParameters() const
   return indexed;
 }
 
+bool CliParameter::isPath() const
+{
+  return tag == "geometry" || tag == "image" || tag == "file" || tag == "directory" ||
+         tag == "pointfile" || tag == "table" || tag == "transform";
+}
+
 const CliParameter& CliModule::parameter(const std::string& name) const
 {
   for (const auto& p : parameters_)
@@ -257,7 +309,7 @@ bool CliModule::parse(int argc, const char* const* argv, std::ostream& out, std:
   std::vector<std::string> positional;
   const auto fail = [&](const std::string& message)
   {
-    err << program << ": " << message << "\n\n" << usage(program);
+    err << program << ": " << message << " (see '" << program << " --help')" << std::endl;
     exitCode = 2;
     return false;
   };
@@ -491,25 +543,19 @@ std::string CliModule::usage(const std::string& program) const
 }
 
 void CliModule::writeReturnParameters(
-    const std::vector<std::pair<std::string, std::string>>& values) const
+    const std::vector<std::pair<std::string, std::string>>& values, const std::string& path)
 {
-  if (returnParameterFile_.empty())
+  std::ofstream out(path);
+  for (const auto& [name, value] : values)
   {
-    return;
+    out << name << " = " << value << "\n";
   }
-  AtomicFile file(returnParameterFile_);
+  out.flush();
+  if (!out)
   {
-    std::ofstream out(file.temporaryPath());
-    for (const auto& [name, value] : values)
-    {
-      out << name << " = " << value << "\n";
-    }
-    if (!out)
-    {
-      throw InvalidInputError("'" + returnParameterFile_ + "': cannot write the return parameters");
-    }
+    throw InvalidInputError("'" + path + "': the return parameters could not be written (" +
+                            std::strerror(errno) + ")");
   }
-  file.commit();
 }
 
 SlicerProgress::SlicerProgress(std::ostream& out, std::string filterName,

@@ -3,6 +3,7 @@
 #include <array>
 #include <iosfwd>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,7 +26,13 @@ struct CliParameter
   std::string coordinateSystem;
   int index = -1; // positional index, -1 for flagged parameters
   bool multiple = false;
-  std::vector<std::string> elements; // choices of an enumeration
+  std::vector<std::string> elements;       // choices of an enumeration
+  std::vector<std::string> fileExtensions; // the tag's fileExtensions attribute (".png", ...)
+  std::optional<double> minimum, maximum;  // <constraints> of a number (each value of a vector)
+
+  /// Whether the value names a file or folder (geometry, image, file, directory, pointfile,
+  /// table, transform).
+  bool isPath() const;
 
   /// Output parameters without flag or index are returned through --returnparameterfile.
   bool isReturnParameter() const
@@ -68,9 +75,11 @@ public:
   const std::string& version() const { return version_; }
   std::string usage(const std::string& program) const;
 
-  /// Writes "name = value" lines to the file given with --returnparameterfile (nothing when it
-  /// was not given). Throws InvalidInputError when the file cannot be written.
-  void writeReturnParameters(const std::vector<std::pair<std::string, std::string>>& values) const;
+  /// The file given with --returnparameterfile ("" when none).
+  const std::string& returnParameterFile() const { return returnParameterFile_; }
+  /// Writes "name = value" lines to `path`. Throws InvalidInputError when it cannot be written.
+  static void writeReturnParameters(const std::vector<std::pair<std::string, std::string>>& values,
+                                    const std::string& path);
 
 private:
   /// The positional parameters in index order.

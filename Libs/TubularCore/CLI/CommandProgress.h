@@ -6,6 +6,8 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 class vtkObject;
 
@@ -37,12 +39,20 @@ public:
   void report(double fraction, const std::string& stage);
   void finish();
 
+  /// The last fraction reported.
+  double fraction() const { return fraction_; }
+  /// Each stage with the seconds it took, in order (a stage seen again adds to its time).
+  std::vector<std::pair<std::string, double>> stageTimes() const;
+
 private:
   OutputStyle style_;
   std::ostream& err_;
   std::unique_ptr<SlicerProgress> slicer_;
   std::function<std::string()> stage_;
   std::string lastStage_;
+  double fraction_ = 0.0;
+  double stageStart_ = 0.0;
+  std::vector<std::pair<std::string, double>> times_;
 };
 
 } // namespace tubular::cli

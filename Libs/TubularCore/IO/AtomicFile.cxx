@@ -2,12 +2,74 @@
 
 #include "Core/Errors.h"
 
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <map>
 #include <unistd.h>
 
 namespace tubular
 {
+
+namespace
+{
+
+// The temporary files being written, for the interruption handler: fixed slots of plain
+// characters, since a signal handler may only read memory and call unlink().
+constexpr int kSlots = 256;
+constexpr size_t kPathLength = 4096;
+std::array<std::atomic<bool>, kSlots> slotClaimed{}; // taken by a writer
+std::array<std::atomic<bool>, kSlots> slotReady{};   // its path is complete
+char slotPath[kSlots][kPathLength];
+char interruptMessage[512] = "interrupted; no output was written\n";
+
+int registerTemporary(const std::string& path)
+{
+  if (path.size() >= kPathLength)
+  {
+    return -1;
+  }
+  for (int k = 0; k < kSlots; ++k)
+  {
+    bool expected = false;
+    if (slotClaimed[k].compare_exchange_strong(expected, true))
+    {
+      std::memcpy(slotPath[k], path.c_str(), path.size() + 1);
+      slotReady[k] = true;
+      return k;
+    }
+  }
+  return -1;
+}
+
+void unregisterTemporary(int slot)
+{
+  if (slot >= 0)
+  {
+    slotReady[slot] = false;
+    slotClaimed[slot] = false;
+  }
+}
+
+extern "C" void removePartialFilesAndExit(int signal)
+{
+  for (int k = 0; k < kSlots; ++k)
+  {
+    if (slotReady[k].load())
+    {
+      ::unlink(slotPath[k]);
+    }
+  }
+  const ssize_t ignored = ::write(2, interruptMessage, std::strlen(interruptMessage));
+  (void)ignored;
+  ::_exit(128 + signal);
+}
+
+} // namespace
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path))
 {
@@ -16,6 +78,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path))
   const std::string name = slash == std::string::npos ? path_ : path_.substr(slash + 1);
   // Keep the name at the end: some writers insist on their extension.
   temporary_ = directory + ".partial-" + std::to_string(::getpid()) + "-" + name;
+  slot_ = registerTemporary(temporary_);
 }
 
 AtomicFile::~AtomicFile()
@@ -24,15 +87,93 @@ AtomicFile::~AtomicFile()
   {
     std::remove(temporary_.c_str());
   }
+  unregisterTemporary(slot_);
 }
 
 void AtomicFile::commit()
 {
   if (std::rename(temporary_.c_str(), path_.c_str()) != 0)
   {
-    throw InvalidInputError("'" + path_ + "': could not be written (rename failed)");
+    throw InvalidInputError("'" + path_ + "': could not be written (" + std::strerror(errno) + ")");
   }
   committed_ = true;
+  unregisterTemporary(slot_);
+  slot_ = -1;
+}
+
+struct OutputFileSet::Files
+{
+  std::map<std::string, std::unique_ptr<AtomicFile>> byPath;
+};
+
+OutputFileSet::OutputFileSet() : files_(std::make_unique<Files>()) {}
+
+OutputFileSet::~OutputFileSet() = default;
+
+std::string OutputFileSet::stage(const std::string& path)
+{
+  auto& file = files_->byPath[path];
+  if (!file)
+  {
+    file = std::make_unique<AtomicFile>(path);
+  }
+  return file->temporaryPath();
+}
+
+void OutputFileSet::commit()
+{
+  for (auto& [path, file] : files_->byPath)
+  {
+    if (!std::filesystem::exists(file->temporaryPath()))
+    {
+      throw InvalidInputError("'" + path + "': the output was not written");
+    }
+  }
+  for (auto& [path, file] : files_->byPath)
+  {
+    file->commit();
+  }
+}
+
+std::string OutputFileSet::withFinalNames(std::string message) const
+{
+  for (const auto& [path, file] : files_->byPath)
+  {
+    const std::string& temporary = file->temporaryPath();
+    for (auto at = message.find(temporary); at != std::string::npos;
+         at = message.find(temporary, at + path.size()))
+    {
+      message.replace(at, temporary.size(), path);
+    }
+  }
+  return message;
+}
+
+bool namesSameFile(const std::string& a, const std::string& b)
+{
+  if (isSameFile(a, b))
+  {
+    return true;
+  }
+  std::error_code error;
+  const auto resolved = [&error](const std::string& path)
+  { return std::filesystem::weakly_canonical(std::filesystem::absolute(path, error), error); };
+  const std::filesystem::path first = resolved(a), second = resolved(b);
+  return !error && first == second;
+}
+
+void removePartialFilesOnInterrupt(const std::string& program)
+{
+  const std::string message = program + ": interrupted; no output was written\n";
+  std::strncpy(interruptMessage, message.c_str(), sizeof(interruptMessage) - 1);
+  struct sigaction action;
+  std::memset(&action, 0, sizeof(action));
+  action.sa_handler = removePartialFilesAndExit;
+  sigemptyset(&action.sa_mask);
+  for (int signal : {SIGINT, SIGTERM, SIGHUP})
+  {
+    ::sigaction(signal, &action, nullptr);
+  }
 }
 
 bool isSameFile(const std::string& a, const std::string& b)

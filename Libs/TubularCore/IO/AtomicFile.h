@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <string>
 
 namespace tubular
@@ -27,9 +28,41 @@ private:
   std::string path_;
   std::string temporary_;
   bool committed_ = false;
+  int slot_ = -1; // where the interruption handler finds the temporary name
+};
+
+/// Files written together: each under a temporary name, all renamed into place by commit();
+/// the destructor removes the temporary files that were not committed.
+class OutputFileSet
+{
+public:
+  OutputFileSet();
+  ~OutputFileSet();
+  OutputFileSet(const OutputFileSet&) = delete;
+  OutputFileSet& operator=(const OutputFileSet&) = delete;
+
+  /// The temporary name to write `path` under (the same one when asked again).
+  std::string stage(const std::string& path);
+  /// Renames every staged file into place; throws InvalidInputError on failure.
+  void commit();
+  /// `message` with every temporary name replaced by the final one, for the user.
+  std::string withFinalNames(std::string message) const;
+
+private:
+  struct Files;
+  std::unique_ptr<Files> files_;
 };
 
 /// True when both paths name the same existing file (after resolving links and relative parts).
 bool isSameFile(const std::string& a, const std::string& b);
+
+/// True when both paths name the same file, existing or not: the same existing file, or the
+/// same name once made absolute with links and "." and ".." resolved.
+bool namesSameFile(const std::string& a, const std::string& b);
+
+/// From now on an interruption (SIGINT, SIGTERM, SIGHUP) removes the temporary files of every
+/// unfinished AtomicFile, prints "<program>: interrupted; no output was written" on stderr and
+/// exits with 128 + the signal's number, so that a cancelled run leaves nothing half-written.
+void removePartialFilesOnInterrupt(const std::string& program);
 
 } // namespace tubular

@@ -58,9 +58,8 @@ void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int p
     throw InvalidInputError("a flat view needs at least one panel of 8 x 8 pixels or more");
   }
   const int count = static_cast<int>(panels.size());
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(panelWidth * count, panelHeight);
+  vtkSmartPointer<vtkRenderWindow> window =
+      detail::newOffscreenWindow(panelWidth * count, panelHeight);
   window->SetMultiSamples(0); // exact pixels: the navigation maps pixels to the surface
   for (int i = 0; i < count; ++i)
   {
@@ -170,9 +169,7 @@ void renderCameraView(vtkPolyData* surface, const CameraPose& pose, int width, i
   renderer->ResetCameraClippingRange();
   const double distance = (pose.focalPoint - pose.position).norm();
   camera->SetClippingRange(std::max(1e-3, 0.01 * distance), 50.0 * std::max(distance, 1.0));
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(width, height);
+  vtkSmartPointer<vtkRenderWindow> window = detail::newOffscreenWindow(width, height);
   window->AddRenderer(renderer);
   detail::writeWindowPng(window, path);
 }

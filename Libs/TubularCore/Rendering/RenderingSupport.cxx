@@ -2,6 +2,7 @@
 
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
+#include "Rendering/DisplayCheck.h"
 
 #include <vtkCoordinate.h>
 #include <vtkDataArray.h>
@@ -92,6 +93,24 @@ ColourMapping makeColourMapping(vtkDataArray* values, std::array<double, 2> rang
   bar->GetTitleTextProperty()->SetFontSize(16);
   bar->GetLabelTextProperty()->SetFontSize(14);
   return mapping;
+}
+
+vtkSmartPointer<vtkRenderWindow> newOffscreenWindow(int width, int height)
+{
+  constexpr long long kMaximumSide = 16384, kMaximumPixels = 64ll << 20;
+  if (width < 1 || height < 1 || width > kMaximumSide || height > kMaximumSide ||
+      static_cast<long long>(width) * height > kMaximumPixels)
+  {
+    throw InvalidInputError("an image of " + std::to_string(width) + " x " +
+                            std::to_string(height) +
+                            " pixels cannot be rendered (1 to 16384 pixels a side, at most 64 "
+                            "megapixels)");
+  }
+  requireRendering();
+  auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  window->SetOffScreenRendering(1);
+  window->SetSize(width, height);
+  return window;
 }
 
 void writeWindowPng(vtkRenderWindow* window, const std::string& path)

@@ -30,6 +30,11 @@ ColourMapping makeColourMapping(vtkDataArray* values, std::array<double, 2> rang
 /// tall; dark for light backgrounds, or light.
 void addPanelTitle(vtkRenderer* renderer, const std::string& text, int height, bool light = false);
 
+/// An offscreen render window of width x height pixels. Throws InvalidInputError when this
+/// process cannot render (no display: see DisplayCheck.h) or the size is not one it can
+/// render (1 to 16384 pixels a side, at most 64 megapixels).
+vtkSmartPointer<vtkRenderWindow> newOffscreenWindow(int width, int height);
+
 /// Renders `window` and writes it as a PNG (atomically). Throws InvalidInputError on failure.
 void writeWindowPng(vtkRenderWindow* window, const std::string& path);
 

@@ -57,9 +57,7 @@ void renderSlicePanels(const std::vector<SlicePanel>& panels, int width, int hei
   {
     throw InvalidInputError("a figure needs at least one panel and a size of 16 pixels or more");
   }
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(width, height);
+  vtkSmartPointer<vtkRenderWindow> window = detail::newOffscreenWindow(width, height);
   const double panelWidth = 1.0 / static_cast<double>(panels.size());
   for (size_t p = 0; p < panels.size(); ++p)
   {

@@ -90,9 +90,7 @@ void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int
   {
     throw InvalidInputError("a figure needs at least one panel and a size of 16 pixels or more");
   }
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(width, height);
+  vtkSmartPointer<vtkRenderWindow> window = detail::newOffscreenWindow(width, height);
   window->SetMultiSamples(4);
 
   double bounds[6] = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};

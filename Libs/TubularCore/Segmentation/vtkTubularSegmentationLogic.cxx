@@ -1,10 +1,6 @@
 #include "Segmentation/vtkTubularSegmentationLogic.h"
 
 #include "Core/Errors.h"
-#include "IO/AtomicFile.h"
-#include "IO/ImageIO.h"
-#include "IO/MeshIO.h"
-#include "IO/TableIO.h"
 #include "Scene/ParameterValues.h"
 #include "Scene/vtkTubularLabelMapNode.h"
 #include "Scene/vtkTubularModelNode.h"
@@ -26,7 +22,6 @@
 #include <vtkTable.h>
 
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -233,13 +228,6 @@ SegmentationSettings settingsFrom(vtkTubularParameterNode* parameters, bool labe
 std::string nodeName(vtkTubularVolumeNode* node)
 {
   return node && node->GetName() && *node->GetName() ? node->GetName() : "(unnamed)";
-}
-
-// <stem>-<suffix><extension> next to `path`.
-std::string siblingPath(const std::string& path, const std::string& suffix)
-{
-  const std::string extension = tubular::fileExtension(path);
-  return path.substr(0, path.size() - extension.size()) + "-" + suffix + extension;
 }
 
 } // namespace
@@ -454,148 +442,4 @@ bool vtkTubularSegmentationLogic::CompareThresholds(vtkTubularVolumeNode* input,
     this->ErrorMessage = "Segmentation: volume '" + name + "': " + error.what();
   }
   return false;
-}
-
-namespace
-{
-
-// Reads the input of a file run into `volume`; checks the outputs first.
-void prepareFileRun(const std::string& inputPath, const std::vector<std::string>& outputs,
-                    vtkTubularVolumeNode* volume)
-{
-  const auto known = tubular::surfaceFileExtensions();
-  for (const std::string& path : outputs)
-  {
-    if (std::find(known.begin(), known.end(), tubular::fileExtension(path)) == known.end())
-    {
-      throw tubular::InvalidInputError(
-          "output '" + path + "': unknown surface file extension (use .vtk .vtp .stl .ply .obj)");
-    }
-    if (tubular::isSameFile(path, inputPath))
-    {
-      throw tubular::InvalidInputError("output '" + path +
-                                       "' is the input file; choose another name");
-    }
-  }
-  vtkNew<vtkMatrix4x4> ijkToRas;
-  volume->SetAndObserveImageData(tubular::readImage(inputPath, ijkToRas));
-  volume->SetIJKToRASMatrix(ijkToRas);
-  volume->SetName(inputPath.c_str());
-}
-
-vtkSmartPointer<vtkTubularVolumeNode> newVolume(bool labelMap)
-{
-  if (labelMap)
-  {
-    return vtkSmartPointer<vtkTubularLabelMapNode>::New();
-  }
-  return vtkSmartPointer<vtkTubularVolumeNode>::New();
-}
-
-} // namespace
-
-bool vtkTubularSegmentationLogic::SegmentFile(const std::string& inputPath,
-                                              vtkTubularParameterNode* parameters,
-                                              const std::string& outputPath, bool asLabelMap)
-{
-  this->ErrorMessage.clear();
-  if (outputPath.empty())
-  {
-    this->ErrorMessage = "Segmentation: no output file given";
-    return false;
-  }
-  vtkSmartPointer<vtkTubularVolumeNode> volume = newVolume(asLabelMap);
-  try
-  {
-    this->SetProgress(0.0, "reading " + inputPath);
-    prepareFileRun(inputPath, {outputPath}, volume);
-  }
-  catch (const tubular::Error& error)
-  {
-    this->ErrorMessage = std::string("Segmentation: ") + error.what();
-    return false;
-  }
-  vtkNew<vtkTubularModelNode> output;
-  if (!this->Segment(volume, parameters, output))
-  {
-    return false;
-  }
-  try
-  {
-    tubular::writeSurface(output->GetPolyData(), outputPath);
-  }
-  catch (const tubular::Error& error)
-  {
-    this->ErrorMessage = std::string("Segmentation: output ") + error.what();
-    return false;
-  }
-  return true;
-}
-
-bool vtkTubularSegmentationLogic::CompareThresholdsFile(const std::string& inputPath,
-                                                        vtkTubularParameterNode* parameters,
-                                                        const char* lowers,
-                                                        const std::string& outputPath)
-{
-  this->ErrorMessage.clear();
-  std::vector<double> thresholds;
-  std::vector<std::string> outputs;
-  vtkSmartPointer<vtkTubularVolumeNode> volume = newVolume(false);
-  try
-  {
-    thresholds = tubular::parseNumbers(lowers, "candidate thresholds");
-    for (const double t : thresholds)
-    {
-      outputs.push_back(siblingPath(outputPath, number(t)));
-    }
-    this->SetProgress(0.0, "reading " + inputPath);
-    prepareFileRun(inputPath, outputs, volume);
-  }
-  catch (const tubular::Error& error)
-  {
-    this->ErrorMessage = std::string("Segmentation: ") + error.what();
-    return false;
-  }
-  vtkNew<vtkTubularScene> scene;
-  scene->AddNode(volume);
-  vtkNew<vtkTubularTableNode> table;
-  if (!this->CompareThresholds(volume, parameters, lowers, scene, table))
-  {
-    return false;
-  }
-  std::string extension = tubular::fileExtension(outputPath);
-  const std::string tablePath =
-      outputPath.substr(0, outputPath.size() - extension.size()) + "-candidates.csv";
-  std::vector<std::string> written;
-  try
-  {
-    vtkTable* rows = table->GetTable();
-    vtkStringArray* models = vtkStringArray::SafeDownCast(rows->GetColumnByName("model"));
-    for (vtkIdType r = 0; r < rows->GetNumberOfRows(); ++r)
-    {
-      const std::string id = models->GetValue(r);
-      if (id.empty())
-      {
-        continue;
-      }
-      auto* model = vtkTubularModelNode::SafeDownCast(scene->GetNodeByID(id.c_str()));
-      tubular::writeSurface(model->GetPolyData(), outputs[static_cast<size_t>(r)]);
-      written.push_back(outputs[static_cast<size_t>(r)]);
-      models->SetValue(r,
-                       std::filesystem::path(outputs[static_cast<size_t>(r)]).filename().string());
-    }
-    tubular::writeCsv(rows, tablePath);
-  }
-  catch (const tubular::Error& error)
-  {
-    for (const auto& path : written)
-    {
-      std::remove(path.c_str());
-    }
-    this->ErrorMessage = std::string("Segmentation: output ") + error.what();
-    return false;
-  }
-  this->Report += "wrote " + tablePath + " and " + std::to_string(written.size()) +
-                  " candidate surface" + (written.size() == 1 ? "" : "s") + "\n";
-  return true;
 }

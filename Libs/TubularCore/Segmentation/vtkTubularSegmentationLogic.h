@@ -64,17 +64,6 @@ public:
   bool CompareThresholds(vtkTubularVolumeNode* input, vtkTubularParameterNode* parameters,
                          const char* lowers, vtkTubularScene* scene, vtkTubularTableNode* table);
 
-  /// Reads an image file or DICOM folder, segments it and writes the surface (LPS, SPACE tag).
-  /// Checks the output name before any work and never writes over the input; on failure
-  /// writes nothing. `asLabelMap` selects the labels preset when none is set.
-  bool SegmentFile(const std::string& inputPath, vtkTubularParameterNode* parameters,
-                   const std::string& outputPath, bool asLabelMap = false);
-
-  /// CompareThresholds on a file: writes <output stem>-<threshold>.<ext> per successful candidate
-  /// and <output stem>-candidates.csv with the table; GetReport() lists the files.
-  bool CompareThresholdsFile(const std::string& inputPath, vtkTubularParameterNode* parameters,
-                             const char* lowers, const std::string& outputPath);
-
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
   /// The last run: time per step, topology, handles and openings (or the candidate table).
   const char* GetReport() const { return this->Report.c_str(); }

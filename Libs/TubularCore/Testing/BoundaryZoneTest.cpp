@@ -105,7 +105,8 @@ TEST(CliModule, PrintsItsXmlAndWritesReturnParameters)
   EXPECT_EQ(out, kXml);
   const std::string file = ::testing::TempDir() + "tubular-return-" + std::to_string(::getpid());
   ASSERT_TRUE(parse(module, {"in.vtp", "--returnparameterfile", file.c_str()}, out, err, code));
-  module.writeReturnParameters({{"result", "3.25"}});
+  EXPECT_EQ(module.returnParameterFile(), file);
+  cli::CliModule::writeReturnParameters({{"result", "3.25"}}, module.returnParameterFile());
   std::ifstream in(file);
   std::string line;
   std::getline(in, line);

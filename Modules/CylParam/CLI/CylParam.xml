@@ -58,6 +58,7 @@
       <longflag>pinVertices</longflag>
       <label>Pinned vertices</label>
       <description>Vertex ids of the input held at given positions (conformal method)</description>
+      <constraints><minimum>0</minimum><step>1</step></constraints>
     </integer-vector>
     <double-vector>
       <name>pinPositions</name>

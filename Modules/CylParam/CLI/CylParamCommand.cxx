@@ -1,8 +1,10 @@
 #include "CylParamCommand.h"
 
-#include "CLI/CliModule.h"
+#include "CLI/CliCommand.h"
 #include "CylParamXml.h"
+#include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
+#include "Scene/vtkTubularScene.h"
 #include "vtkCylParamLogic.h"
 
 #include <vtkNew.h>
@@ -72,59 +74,56 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
   return "";
 }
 
+// Reads the input, parameterizes it on scene nodes and writes the outputs.
+std::string execute(tubular::cli::CommandRun& run)
+{
+  vtkNew<vtkCylParamLogic> logic;
+  run.observe(logic, [&logic]() { return std::string(logic->GetProgressText()); });
+  vtkTubularModelNode* input = run.readModel("inputModel");
+  vtkNew<vtkTubularModelNode> output, display;
+  output->SetName(run.cli().text("outputModel").c_str());
+  run.scene()->AddNode(output);
+  const bool wantsDisplay = run.cli().has("displayModel");
+  if (wantsDisplay)
+  {
+    run.scene()->AddNode(display);
+  }
+  if (!logic->Parameterize(input, run.parameters(), output, wantsDisplay ? display.Get() : nullptr))
+  {
+    return logic->GetErrorMessage();
+  }
+  run.write(output, "outputModel");
+  if (wantsDisplay)
+  {
+    run.write(display, "displayModel");
+  }
+  run.report(logic->GetReport());
+  run.result("cylinderLength", number(logic->GetCylinderLength()));
+  run.result("distortionDirichlet", number(logic->GetDistortionDirichlet()));
+  run.result("distortionStretch", number(logic->GetDistortionStretch()));
+  run.result("distortionArea", number(logic->GetDistortionArea()));
+  run.result("distortionAngle", number(logic->GetDistortionAngle()));
+  run.result("flippedTriangles", std::to_string(logic->GetNumberOfFlippedTriangles()));
+  run.result("flippedEars", std::to_string(logic->GetNumberOfFlippedEars()));
+  return "";
+}
+
 } // namespace
 
 int runCylParamCommand(int argc, const char* const* argv, tubular::cli::OutputStyle style,
                        std::ostream& out, std::ostream& err)
 {
-  tubular::cli::CliModule cli(kCylParamXml);
-  int exitCode = 0;
-  if (!cli.parse(argc, argv, out, err, exitCode))
+  tubular::cli::CommandDefinition command;
+  command.name = "CylParam";
+  command.xml = kCylParamXml;
+  command.action = "Parameterizing";
+  command.mainInput = "inputModel";
+  command.fillParameters = [](const tubular::cli::CliModule& cli, vtkTubularParameterNode* p)
   {
-    return exitCode;
-  }
-  vtkNew<vtkCylParamLogic> logic;
-  vtkNew<vtkTubularParameterNode> parameters;
-  logic->SetDefaultParameters(parameters);
-  const std::string problem = fillParameters(cli, parameters);
-  if (!problem.empty())
-  {
-    err << (argc > 0 ? argv[0] : "CylParam") << ": " << problem << "\n";
-    return 2;
-  }
-
-  tubular::cli::CommandProgress progress(style, out, err, "CylParam",
-                                         "Parameterizing " + cli.text("inputModel"));
-  progress.observe(logic, [&logic]() { return std::string(logic->GetProgressText()); });
-
-  const bool ok =
-      logic->ParameterizeFile(cli.text("inputModel"), parameters, cli.text("outputModel"),
-                              cli.has("displayModel") ? cli.text("displayModel") : "");
-  progress.finish();
-  if (!ok)
-  {
-    err << logic->GetErrorMessage() << std::endl;
-    return 1;
-  }
-  if (style == tubular::cli::OutputStyle::Shell)
-  {
-    out << logic->GetReport();
-  }
-  try
-  {
-    cli.writeReturnParameters(
-        {{"cylinderLength", number(logic->GetCylinderLength())},
-         {"distortionDirichlet", number(logic->GetDistortionDirichlet())},
-         {"distortionStretch", number(logic->GetDistortionStretch())},
-         {"distortionArea", number(logic->GetDistortionArea())},
-         {"distortionAngle", number(logic->GetDistortionAngle())},
-         {"flippedTriangles", std::to_string(logic->GetNumberOfFlippedTriangles())},
-         {"flippedEars", std::to_string(logic->GetNumberOfFlippedEars())}});
-  }
-  catch (const std::exception& error)
-  {
-    err << "CylParam: " << error.what() << std::endl;
-    return 1;
-  }
-  return 0;
+    vtkNew<vtkCylParamLogic> defaults;
+    defaults->SetDefaultParameters(p);
+    return fillParameters(cli, p);
+  };
+  command.execute = execute;
+  return tubular::cli::runCommand(command, argc, argv, style, out, err);
 }

@@ -1,9 +1,7 @@
 #include "vtkCylParamLogic.h"
 
 #include "Core/Errors.h"
-#include "IO/AtomicFile.h"
 #include "IO/MeshConversion.h"
-#include "IO/MeshIO.h"
 #include "Parameterization/TubeParameterization.h"
 #include "Rendering/ParameterizationDisplay.h"
 #include "Scene/ArrayNames.h"
@@ -11,7 +9,6 @@
 #include "Scene/ParameterizedModel.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
-#include "Scene/vtkTubularScene.h"
 
 #include <vtkCellData.h>
 #include <vtkCommand.h>
@@ -247,7 +244,8 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
   catch (const tubular::TopologyError& error)
   {
     this->ErrorMessage = "CylParam: input '" + inputName + "': " + error.what();
-    if (std::string(error.what()).rfind("closed surface", 0) == 0)
+    if (std::string(error.what()).rfind("closed surface", 0) == 0 &&
+        !parseBoolean(parameters ? parameters->GetParameter(OpenEndsParameter) : nullptr))
     {
       this->ErrorMessage += " (set OpenEnds: --openEnds)";
     }
@@ -261,74 +259,4 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
     this->ErrorMessage = "CylParam: input '" + inputName + "': unexpected failure: " + error.what();
   }
   return false;
-}
-
-bool vtkCylParamLogic::ParameterizeFile(const std::string& inputPath,
-                                        vtkTubularParameterNode* parameters,
-                                        const std::string& outputPath,
-                                        const std::string& displayPath)
-{
-  this->ErrorMessage.clear();
-  const auto known = tubular::surfaceFileExtensions();
-  for (const std::string& path : {outputPath, displayPath})
-  {
-    if (path.empty())
-    {
-      continue;
-    }
-    if (std::find(known.begin(), known.end(), tubular::fileExtension(path)) == known.end())
-    {
-      this->ErrorMessage = "CylParam: output '" + path +
-                           "': unknown surface file extension (use .vtk .vtp .stl .ply .obj)";
-      return false;
-    }
-    if (tubular::isSameFile(path, inputPath))
-    {
-      this->ErrorMessage = "CylParam: output '" + path + "' is the input file; choose another name";
-      return false;
-    }
-  }
-  if (outputPath.empty())
-  {
-    this->ErrorMessage = "CylParam: no output file given";
-    return false;
-  }
-  vtkNew<vtkTubularScene> scene;
-  vtkNew<vtkTubularModelNode> input;
-  input->SetName(inputPath.c_str());
-  scene->AddNode(input);
-  try
-  {
-    this->SetProgress(0.0, "reading " + inputPath);
-    input->SetAndObservePolyData(tubular::readSurface(inputPath));
-  }
-  catch (const tubular::Error& error)
-  {
-    this->ErrorMessage = std::string("CylParam: input ") + error.what();
-    return false;
-  }
-  vtkNew<vtkTubularModelNode> output;
-  output->SetName(outputPath.c_str());
-  scene->AddNode(output);
-  vtkNew<vtkTubularModelNode> display;
-  display->SetName(displayPath.c_str());
-  scene->AddNode(display);
-  if (!this->Parameterize(input, parameters, output, displayPath.empty() ? nullptr : display.Get()))
-  {
-    return false;
-  }
-  try
-  {
-    tubular::writeSurface(output->GetPolyData(), outputPath);
-    if (!displayPath.empty())
-    {
-      tubular::writeSurface(display->GetPolyData(), displayPath);
-    }
-  }
-  catch (const tubular::Error& error)
-  {
-    this->ErrorMessage = std::string("CylParam: output ") + error.what();
-    return false;
-  }
-  return true;
 }

@@ -47,13 +47,6 @@ public:
   bool Parameterize(vtkTubularModelNode* input, vtkTubularParameterNode* parameters,
                     vtkTubularModelNode* output, vtkTubularModelNode* display = nullptr);
 
-  /// Reads the surface file `inputPath` into a scene, parameterizes it and writes the result to
-  /// `outputPath` (and the display copy to `displayPath` unless it is empty), in LPS with the
-  /// SPACE tag. Checks the output names before any work; never writes over the input; on
-  /// failure writes nothing. Returns true on success, else see GetErrorMessage().
-  bool ParameterizeFile(const std::string& inputPath, vtkTubularParameterNode* parameters,
-                        const std::string& outputPath, const std::string& displayPath = "");
-
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
   /// A readable summary of the last successful run (topology, preparation, h, distortions).
   const char* GetReport() const { return this->Report.c_str(); }

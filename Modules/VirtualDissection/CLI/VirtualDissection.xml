@@ -75,7 +75,9 @@
       <label>Image width</label>
       <description>Width of the flat view in pixels (0: from the height and the aspect)</description>
       <default>512</default>
-      <constraints><minimum>0</minimum><maximum>32768</maximum><step>1</step></constraints>
+      
+      <constraints><minimum>0</minimum><maximum>16384</maximum><step>1</step></constraints>
+      
     </integer>
     <integer>
       <name>imageHeight</name>
@@ -83,7 +85,9 @@
       <label>Image height</label>
       <description>Height of the flat view in pixels (0: from the width and the aspect)</description>
       <default>0</default>
-      <constraints><minimum>0</minimum><maximum>32768</maximum><step>1</step></constraints>
+      
+      <constraints><minimum>0</minimum><maximum>16384</maximum><step>1</step></constraints>
+      
     </integer>
     <string>
       <name>overlay</name>
@@ -101,6 +105,7 @@
       <longflag>query-pixel</longflag>
       <label>Query pixel</label>
       <description>Pixel X,Y of the flat view (from its top-left corner) to locate in 3D</description>
+      <constraints><minimum>0</minimum><step>1</step></constraints>
     </integer-vector>
     <point coordinateSystem="lps">
       <name>queryPoint</name>
