@@ -56,6 +56,7 @@ find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # Checking for a display before rendering (Debian's VTK renders only through X and GLX).
 find_package(X11 REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS GLX)
 # ITK reads images and does the voxel work of Segmentation/. Only the IO modules listed here are
 # registered. ITK bundles its own Eigen: no translation unit may see both (see Segmentation/).
@@ -63,6 +64,9 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKIOGDCM
   ITKThresholding ITKConnectedComponents ITKBinaryMathematicalMorphology ITKLabelMap
   ITKImageGrid ITKImageIntensity ITKMathematicalMorphology)
+
+# GDCM (which ITK reads DICOM with) checks DICOM headers before ITK reads the pixels.
+find_package(GDCM REQUIRED)
 
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMisc

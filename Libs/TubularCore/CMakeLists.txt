@@ -27,6 +27,7 @@ set(TUBULAR_BOUNDARY_SOURCES
   IO/AtomicFile.cxx
   IO/ByteCursor.cxx
   IO/ImageConversion.cxx
+  IO/ImageFileCheck.cxx
   IO/ImageIO.cxx
   IO/LegacyVtkFormat.cxx
   IO/MarkupsIO.cxx
@@ -74,7 +75,7 @@ vtk_module_include(TubularShape::TubularCore PUBLIC
 vtk_module_link(TubularShape::TubularCore PUBLIC
   Eigen3::Eigen SuiteSparse::CHOLMOD OpenMeshCore OpenMeshTools Boost::headers nlohmann_json::nlohmann_json)
 # ITK stays private: no public header of TubularCore includes it.
-vtk_module_link(TubularShape::TubularCore PRIVATE ${ITK_LIBRARIES} X11::X11 OpenGL::GLX)
+vtk_module_link(TubularShape::TubularCore PRIVATE ${ITK_LIBRARIES} gdcmMSFF ZLIB::ZLIB X11::X11 OpenGL::GLX)
 target_compile_options(TubularCore PRIVATE -Wall)
 vtk_module_autoinit(TARGETS TubularCore MODULES
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)

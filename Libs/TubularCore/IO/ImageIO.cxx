@@ -4,6 +4,11 @@
 
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
+#include "IO/ImageFileCheck.h"
+
+#include <gdcmAttribute.h>
+#include <gdcmDataSet.h>
+#include <gdcmReader.h>
 
 #include <itkGDCMImageIO.h>
 #include <itkGDCMImageIOFactory.h>
@@ -26,6 +31,7 @@
 #include <vtkType.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -165,6 +171,203 @@ std::vector<std::string> dicomSeries(const std::string& folder, int* seriesCount
   return best;
 }
 
+// What a DICOM file says about its slice, for the checks of a series.
+struct DicomSlice
+{
+  std::string file;
+  unsigned rows = 0, columns = 0;
+  std::array<double, 3> position{};
+  std::array<double, 6> orientation{1, 0, 0, 0, 1, 0};
+  bool hasPosition = false;
+};
+
+template <std::uint16_t Group, std::uint16_t Element>
+bool hasElement(const gdcm::DataSet& data)
+{
+  return data.FindDataElement(gdcm::Tag(Group, Element)) &&
+         !data.GetDataElement(gdcm::Tag(Group, Element)).IsEmpty();
+}
+
+// Reads one DICOM file's header and checks that its pixel data hold its rows x columns x
+// frames; throws InvalidInputError naming the file.
+DicomSlice readDicomSlice(const std::string& file)
+{
+  gdcm::Reader reader;
+  reader.SetFileName(file.c_str());
+  if (!reader.Read())
+  {
+    throw InvalidInputError("'" + file + "': not a DICOM file, or it is damaged");
+  }
+  const gdcm::DataSet& data = reader.GetFile().GetDataSet();
+  DicomSlice slice;
+  slice.file = file;
+  if (!hasElement<0x0028, 0x0010>(data) || !hasElement<0x0028, 0x0011>(data) ||
+      !hasElement<0x7fe0, 0x0010>(data))
+  {
+    throw InvalidInputError("'" + file +
+                            "': a DICOM file without an image (no rows, columns or "
+                            "pixel data)");
+  }
+  gdcm::Attribute<0x0028, 0x0010> rows;
+  gdcm::Attribute<0x0028, 0x0011> columns;
+  rows.SetFromDataSet(data);
+  columns.SetFromDataSet(data);
+  slice.rows = rows.GetValue();
+  slice.columns = columns.GetValue();
+  unsigned bits = 16, samples = 1, frames = 1;
+  if (hasElement<0x0028, 0x0100>(data))
+  {
+    gdcm::Attribute<0x0028, 0x0100> allocated;
+    allocated.SetFromDataSet(data);
+    bits = allocated.GetValue();
+  }
+  if (hasElement<0x0028, 0x0002>(data))
+  {
+    gdcm::Attribute<0x0028, 0x0002> perPixel;
+    perPixel.SetFromDataSet(data);
+    samples = perPixel.GetValue();
+  }
+  if (hasElement<0x0028, 0x0008>(data))
+  {
+    gdcm::Attribute<0x0028, 0x0008> count;
+    count.SetFromDataSet(data);
+    frames = static_cast<unsigned>(std::max(1, count.GetValue()));
+  }
+  if (slice.rows == 0 || slice.columns == 0 || bits == 0 || bits > 64 || samples == 0)
+  {
+    throw InvalidInputError("'" + file + "': the DICOM image is " + std::to_string(slice.rows) +
+                            " x " + std::to_string(slice.columns) + " pixels of " +
+                            std::to_string(bits) + " bits; nothing to read");
+  }
+  const gdcm::DataElement& pixels = data.GetDataElement(gdcm::Tag(0x7fe0, 0x0010));
+  if (const gdcm::ByteValue* raw = pixels.GetByteValue())
+  {
+    const std::uint64_t needed = static_cast<std::uint64_t>(slice.rows) * slice.columns * frames *
+                                 samples * ((bits + 7) / 8);
+    if (raw->GetLength() < needed)
+    {
+      throw InvalidInputError(
+          "'" + file + "': the DICOM pixel data are truncated: " + std::to_string(slice.rows) +
+          " x " + std::to_string(slice.columns) + " pixels need " + std::to_string(needed) +
+          " bytes but " + std::to_string(raw->GetLength()) + " are there");
+    }
+  }
+  if (hasElement<0x0020, 0x0032>(data))
+  {
+    gdcm::Attribute<0x0020, 0x0032> position;
+    position.SetFromDataSet(data);
+    for (int k = 0; k < 3; ++k)
+    {
+      slice.position[k] = position[k];
+    }
+    slice.hasPosition = true;
+  }
+  if (hasElement<0x0020, 0x0037>(data))
+  {
+    gdcm::Attribute<0x0020, 0x0037> orientation;
+    orientation.SetFromDataSet(data);
+    for (int k = 0; k < 6; ++k)
+    {
+      slice.orientation[k] = orientation[k];
+    }
+  }
+  if (hasElement<0x0028, 0x0030>(data))
+  {
+    gdcm::Attribute<0x0028, 0x0030> spacing;
+    spacing.SetFromDataSet(data);
+    for (int k = 0; k < 2; ++k)
+    {
+      if (!std::isfinite(spacing[k]) || spacing[k] <= 0.0)
+      {
+        throw InvalidInputError("'" + file + "': the DICOM pixel spacing is not a positive number");
+      }
+    }
+  }
+  for (double value : slice.position)
+  {
+    if (!std::isfinite(value))
+    {
+      throw InvalidInputError("'" + file + "': the DICOM image position is not a number");
+    }
+  }
+  return slice;
+}
+
+// The slices of a series agree in size and lie at distinct, evenly spaced positions, so that
+// the volume ITK assembles has the spacing it reports.
+void checkDicomSeries(const std::string& folder, const std::vector<std::string>& files,
+                      int seriesCount)
+{
+  std::vector<DicomSlice> slices;
+  for (const std::string& file : files)
+  {
+    slices.push_back(readDicomSlice(file));
+  }
+  if (slices.size() < 2)
+  {
+    return;
+  }
+  for (const DicomSlice& slice : slices)
+  {
+    if (slice.rows != slices.front().rows || slice.columns != slices.front().columns)
+    {
+      throw InvalidInputError("'" + folder + "': the DICOM slice '" + slice.file + "' is " +
+                              std::to_string(slice.rows) + " x " + std::to_string(slice.columns) +
+                              " pixels where '" + slices.front().file + "' is " +
+                              std::to_string(slices.front().rows) + " x " +
+                              std::to_string(slices.front().columns));
+    }
+    if (!slice.hasPosition)
+    {
+      throw InvalidInputError("'" + folder + "': the DICOM slice '" + slice.file +
+                              "' has no image position, so the slices cannot be placed");
+    }
+  }
+  const auto& o = slices.front().orientation;
+  const std::array<double, 3> normal = {o[1] * o[5] - o[2] * o[4], o[2] * o[3] - o[0] * o[5],
+                                        o[0] * o[4] - o[1] * o[3]};
+  std::vector<std::pair<double, const DicomSlice*>> along;
+  for (const DicomSlice& slice : slices)
+  {
+    along.emplace_back(normal[0] * slice.position[0] + normal[1] * slice.position[1] +
+                           normal[2] * slice.position[2],
+                       &slice);
+  }
+  std::sort(along.begin(), along.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<double> steps;
+  for (size_t k = 1; k < along.size(); ++k)
+  {
+    steps.push_back(along[k].first - along[k - 1].first);
+  }
+  std::vector<double> sorted = steps;
+  std::sort(sorted.begin(), sorted.end());
+  const double typical = sorted[sorted.size() / 2];
+  for (size_t k = 0; k < steps.size(); ++k)
+  {
+    const std::string pair =
+        "'" + along[k].second->file + "' and '" + along[k + 1].second->file + "'";
+    if (steps[k] < 1e-3)
+    {
+      throw InvalidInputError("'" + folder + "': the DICOM slices " + pair +
+                              " lie at the same position");
+    }
+    if (std::abs(steps[k] - typical) > 0.05 * typical + 1e-3)
+    {
+      std::ostringstream text;
+      text << "'" << folder << "': the DICOM slices " << pair << " are " << steps[k]
+           << " mm apart where the others are " << typical
+           << " mm (a missing slice or an uneven series";
+      if (seriesCount > 1)
+      {
+        text << "; the folder holds " << seriesCount << " series and this is the largest";
+      }
+      text << ")";
+      throw InvalidInputError(text.str());
+    }
+  }
+}
+
 template <typename T>
 void writeTyped(vtkImageData* image, vtkMatrix4x4* ijkToRas, const std::string& path, bool compress)
 {
@@ -255,10 +458,23 @@ vtkSmartPointer<vtkImageData> readImage(const std::string& path, vtkMatrix4x4* i
       {
         throw InvalidInputError("'" + path + "': the folder holds no DICOM series");
       }
+      checkDicomSeries(path, files, seriesCount);
       io = itk::GDCMImageIO::New();
     }
     else
     {
+      try
+      {
+        detail::checkImageFile(path);
+      }
+      catch (const InvalidInputError& problem)
+      {
+        throw InvalidInputError("'" + path + "': " + problem.what());
+      }
+      if (endsWith(lower(path), ".dcm"))
+      {
+        readDicomSlice(path);
+      }
       files = {path};
       io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
       if (!io)
@@ -352,8 +568,14 @@ vtkSmartPointer<vtkImageData> readImage(const std::string& path, vtkMatrix4x4* i
   }
   catch (const itk::ExceptionObject& exception)
   {
-    throw InvalidInputError("'" + path + "': could not be read (" +
-                            std::string(exception.GetDescription()) + ")");
+    std::string reason = exception.GetDescription() ? exception.GetDescription() : "";
+    while (!reason.empty() && std::isspace(static_cast<unsigned char>(reason.back())))
+    {
+      reason.pop_back();
+    }
+    throw InvalidInputError(
+        "'" + path + "': could not be read (" +
+        (reason.empty() ? std::string("the file is damaged or not an image") : reason) + ")");
   }
 }
 

@@ -25,4 +25,5 @@ tubular_add_gtest(NAME TubularSegmentationTests
   SOURCES
     SegmentationTest.cpp
     DicomSeriesTest.cpp
-  LIBRARIES TubularCore ${ITK_LIBRARIES})
+    ImageFilesTest.cpp
+  LIBRARIES TubularCore ${ITK_LIBRARIES} ZLIB::ZLIB)
