@@ -7,9 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
-#include <sstream>
 #include <regex>
+#include <sstream>
 
 namespace tubular
 {
@@ -120,7 +121,8 @@ vtkSmartPointer<vtkTubularMarkupsNode> readFcsv(const std::string& path)
     {
       cells.push_back(cell);
     }
-    const auto column = [&](const char* name) -> int {
+    const auto column = [&](const char* name) -> int
+    {
       const auto found = std::find(columns.begin(), columns.end(), name);
       return found == columns.end() ? -1 : static_cast<int>(found - columns.begin());
     };
@@ -143,7 +145,8 @@ vtkSmartPointer<vtkTubularMarkupsNode> readFcsv(const std::string& path)
                               " has a coordinate that is not a number");
     }
     const double flip = lps ? -1.0 : 1.0;
-    const std::string name = label >= 0 && label < static_cast<int>(cells.size()) ? cells[label] : "";
+    const std::string name =
+        label >= 0 && label < static_cast<int>(cells.size()) ? cells[label] : "";
     node->AddControlPoint(flip * p[0], flip * p[1], p[2], name.empty() ? nullptr : name.c_str());
   }
   return node;
@@ -184,33 +187,62 @@ vtkSmartPointer<vtkTubularMarkupsNode> readMarkups(const std::string& path)
     throw InvalidInputError("'" + path + "': the file holds no markup");
   }
   const json& markup = document["markups"][0];
-  if (!markup.contains("type") || !markup["type"].is_string())
+  const auto fail = [&](const std::string& problem)
+  { return InvalidInputError("'" + path + "': " + problem); };
+  if (!markup.is_object() || !markup.contains("type") || !markup["type"].is_string())
   {
-    throw InvalidInputError("'" + path + "': the markup has no type");
+    throw fail("the markup has no type");
   }
   auto node = vtkSmartPointer<vtkTubularMarkupsNode>::New();
   node->SetMarkupType(markup["type"].get<std::string>().c_str());
-  if (markup.contains("name") && markup["name"].is_string())
+  const auto text = [&](const json& object, const char* key, const std::string& fallback)
   {
-    node->SetName(markup["name"].get<std::string>().c_str());
-  }
-  const std::string space = markup.value("coordinateSystem", std::string("LPS"));
+    if (!object.contains(key) || object[key].is_null())
+    {
+      return fallback;
+    }
+    if (!object[key].is_string())
+    {
+      throw fail(std::string("the markup's '") + key + "' is a " + object[key].type_name() +
+                 " where text belongs");
+    }
+    return object[key].get<std::string>();
+  };
+  node->SetName(text(markup, "name", "").c_str());
+  const std::string space = text(markup, "coordinateSystem", "LPS");
   if (space != "LPS" && space != "RAS")
   {
-    throw InvalidInputError("'" + path + "': unknown coordinate system '" + space + "'");
+    throw fail("unknown coordinate system '" + space + "'");
   }
   const double flip = space == "LPS" ? -1.0 : 1.0;
+  if (markup.contains("controlPoints") && !markup["controlPoints"].is_array())
+  {
+    throw fail("the markup's controlPoints are not a list");
+  }
+  int index = 0;
   for (const json& point : markup.value("controlPoints", json::array()))
   {
-    if (!point.contains("position") || !point["position"].is_array() ||
-        point["position"].size() != 3)
+    const std::string where = "control point " + std::to_string(index++);
+    if (!point.is_object())
+    {
+      throw fail(where + " is not an object");
+    }
+    if (!point.contains("position"))
     {
       continue; // a control point without a position is undefined; Slicer allows it
     }
-    const auto& p = point["position"];
-    const std::string label = point.value("label", std::string());
-    node->AddControlPoint(flip * p[0].get<double>(), flip * p[1].get<double>(), p[2].get<double>(),
-                          label.c_str());
+    const json& p = point["position"];
+    if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+        !p[2].is_number())
+    {
+      throw fail(where + " has a position that is not three numbers");
+    }
+    const double x = p[0].get<double>(), y = p[1].get<double>(), z = p[2].get<double>();
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+    {
+      throw fail(where + " has a position that is not finite");
+    }
+    node->AddControlPoint(flip * x, flip * y, z, text(point, "label", "").c_str());
   }
   return node;
 }

@@ -32,6 +32,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <sys/stat.h>
 #include <tuple>
@@ -371,6 +372,16 @@ vtkSmartPointer<vtkPolyData> readSurface(const std::string& path, SurfaceFileInf
   if (surface->GetNumberOfPolys() == 0)
   {
     throw InvalidInputError("'" + path + "': the file holds no triangles");
+  }
+  for (vtkIdType i = 0; i < surface->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    surface->GetPoint(i, x);
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+    {
+      throw InvalidInputError("'" + path + "': vertex " + std::to_string(i) +
+                              " has a NaN or infinite coordinate (the file is damaged)");
+    }
   }
   found.spaceTagFound = findSpaceTag(header, found.space);
   if (found.space == CoordinateSystem::LPS)

@@ -2,6 +2,7 @@
 
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
+#include "IO/ImageFileCheck.h"
 
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
@@ -10,6 +11,8 @@
 #include <vtkType.h>
 
 #include <array>
+#include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -23,19 +26,29 @@ namespace
 {
 
 const std::map<int, std::string> kTypeNames = {
-    {VTK_CHAR, "int8"},     {VTK_SIGNED_CHAR, "int8"}, {VTK_UNSIGNED_CHAR, "uint8"},
-    {VTK_SHORT, "int16"},   {VTK_UNSIGNED_SHORT, "uint16"}, {VTK_INT, "int32"},
-    {VTK_UNSIGNED_INT, "uint32"}, {VTK_FLOAT, "float"}, {VTK_DOUBLE, "double"}};
+    {VTK_CHAR, "int8"},           {VTK_SIGNED_CHAR, "int8"},      {VTK_UNSIGNED_CHAR, "uint8"},
+    {VTK_SHORT, "int16"},         {VTK_UNSIGNED_SHORT, "uint16"}, {VTK_INT, "int32"},
+    {VTK_UNSIGNED_INT, "uint32"}, {VTK_FLOAT, "float"},           {VTK_DOUBLE, "double"}};
 
 int typeFromName(const std::string& name)
 {
-  static const std::map<std::string, int> types = {
-      {"int8", VTK_SIGNED_CHAR},   {"signed char", VTK_SIGNED_CHAR}, {"uint8", VTK_UNSIGNED_CHAR},
-      {"uchar", VTK_UNSIGNED_CHAR}, {"unsigned char", VTK_UNSIGNED_CHAR}, {"int16", VTK_SHORT},
-      {"short", VTK_SHORT},        {"uint16", VTK_UNSIGNED_SHORT}, {"ushort", VTK_UNSIGNED_SHORT},
-      {"unsigned short", VTK_UNSIGNED_SHORT}, {"int32", VTK_INT}, {"int", VTK_INT},
-      {"uint32", VTK_UNSIGNED_INT}, {"uint", VTK_UNSIGNED_INT}, {"unsigned int", VTK_UNSIGNED_INT},
-      {"float", VTK_FLOAT},        {"double", VTK_DOUBLE}};
+  static const std::map<std::string, int> types = {{"int8", VTK_SIGNED_CHAR},
+                                                   {"signed char", VTK_SIGNED_CHAR},
+                                                   {"uint8", VTK_UNSIGNED_CHAR},
+                                                   {"uchar", VTK_UNSIGNED_CHAR},
+                                                   {"unsigned char", VTK_UNSIGNED_CHAR},
+                                                   {"int16", VTK_SHORT},
+                                                   {"short", VTK_SHORT},
+                                                   {"uint16", VTK_UNSIGNED_SHORT},
+                                                   {"ushort", VTK_UNSIGNED_SHORT},
+                                                   {"unsigned short", VTK_UNSIGNED_SHORT},
+                                                   {"int32", VTK_INT},
+                                                   {"int", VTK_INT},
+                                                   {"uint32", VTK_UNSIGNED_INT},
+                                                   {"uint", VTK_UNSIGNED_INT},
+                                                   {"unsigned int", VTK_UNSIGNED_INT},
+                                                   {"float", VTK_FLOAT},
+                                                   {"double", VTK_DOUBLE}};
   const auto found = types.find(name);
   return found == types.end() ? -1 : found->second;
 }
@@ -47,7 +60,8 @@ std::string trimmed(const std::string& text)
   return first == std::string::npos ? "" : text.substr(first, last - first + 1);
 }
 
-// "(a,b,c) (d,e,f) (g,h,i)" -> vectors.
+// "(a,b,c) (d,e,f) (g,h,i)" -> vectors; a vector that is not three finite numbers is dropped,
+// so that the caller's count check fails.
 std::vector<std::array<double, 3>> parseVectors(const std::string& text)
 {
   std::vector<std::array<double, 3>> vectors;
@@ -69,8 +83,12 @@ std::vector<std::array<double, 3>> parseVectors(const std::string& text)
     }
     std::istringstream in(inside);
     std::array<double, 3> v{};
-    in >> v[0] >> v[1] >> v[2];
-    vectors.push_back(v);
+    std::string rest;
+    if (in >> v[0] >> v[1] >> v[2] && !(in >> rest) && std::isfinite(v[0]) && std::isfinite(v[1]) &&
+        std::isfinite(v[2]))
+    {
+      vectors.push_back(v);
+    }
     position = end + 1;
   }
   return vectors;
@@ -105,6 +123,10 @@ void writeNrrd(vtkImageData* image, vtkMatrix4x4* ijkToRas, const std::string& p
   AtomicFile file(path);
   {
     std::ofstream out(file.temporaryPath(), std::ios::binary);
+    if (!out)
+    {
+      throw InvalidInputError("'" + path + "': cannot be created (" + std::strerror(errno) + ")");
+    }
     out.precision(17);
     out << "NRRD0004\n# Complete NRRD file format specification at:\n"
         << "# http://teem.sourceforge.net/nrrd/format.html\n"
@@ -116,11 +138,13 @@ void writeNrrd(vtkImageData* image, vtkMatrix4x4* ijkToRas, const std::string& p
     }
     out << "\nkinds: domain domain domain\nendian: little\nencoding: raw\n"
         << "space origin: (" << m[0][3] << "," << m[1][3] << "," << m[2][3] << ")\n\n";
-    out.write(static_cast<const char*>(scalars->GetVoidPointer(0)),
-              static_cast<std::streamsize>(scalars->GetNumberOfTuples() * scalars->GetDataTypeSize()));
+    out.write(
+        static_cast<const char*>(scalars->GetVoidPointer(0)),
+        static_cast<std::streamsize>(scalars->GetNumberOfTuples() * scalars->GetDataTypeSize()));
     if (!out)
     {
-      throw InvalidInputError("'" + path + "': could not be written");
+      throw InvalidInputError("'" + path + "': could not be written (" + std::strerror(errno) +
+                              ")");
     }
   }
   file.commit();
@@ -131,14 +155,19 @@ vtkSmartPointer<vtkImageData> readNrrd(const std::string& path, vtkMatrix4x4* ij
   std::ifstream in(path, std::ios::binary);
   if (!in)
   {
-    throw InvalidInputError("'" + path + "': no such file");
+    throw InvalidInputError("'" + path + "': cannot be opened (" + std::strerror(errno) + ")");
+  }
+  try
+  {
+    // Sizes, directions, origin and the data's length, before anything is allocated.
+    detail::checkImageFile(path);
+  }
+  catch (const InvalidInputError& problem)
+  {
+    throw InvalidInputError("'" + path + "': " + problem.what());
   }
   std::string line;
   std::getline(in, line);
-  if (line.rfind("NRRD", 0) != 0)
-  {
-    throw InvalidInputError("'" + path + "': not a NRRD file");
-  }
   std::map<std::string, std::string> fields;
   while (std::getline(in, line))
   {
@@ -152,12 +181,13 @@ vtkSmartPointer<vtkImageData> readNrrd(const std::string& path, vtkMatrix4x4* ij
       continue;
     }
     const auto colon = line.find(':');
-    if (colon != std::string::npos)
+    if (colon != std::string::npos && line.find(":=") == std::string::npos)
     {
-      fields[trimmed(line.substr(0, colon))] = trimmed(line.substr(colon + 1 + (line[colon + 1] == '=' ? 1 : 0)));
+      fields[trimmed(line.substr(0, colon))] = trimmed(line.substr(colon + 1));
     }
   }
-  const auto field = [&](const char* name) {
+  const auto field = [&](const char* name)
+  {
     const auto found = fields.find(name);
     if (found == fields.end())
     {
@@ -171,20 +201,27 @@ vtkSmartPointer<vtkImageData> readNrrd(const std::string& path, vtkMatrix4x4* ij
   }
   if (field("encoding") != "raw")
   {
-    throw InvalidInputError("'" + path + "': NRRD encoding '" + field("encoding") + "' is not read here");
+    throw InvalidInputError("'" + path + "': NRRD encoding '" + field("encoding") +
+                            "' is not read here");
+  }
+  if (fields.count("endian") && fields["endian"] == "big")
+  {
+    throw InvalidInputError("'" + path + "': big-endian NRRD data are not read here");
   }
   const int type = typeFromName(field("type"));
   if (type < 0)
   {
     throw InvalidInputError("'" + path + "': NRRD type '" + field("type") + "' is not supported");
   }
-  int dims[3];
-  std::istringstream(field("sizes")) >> dims[0] >> dims[1] >> dims[2];
+  int dims[3] = {0, 0, 0};
+  std::istringstream sizes(field("sizes"));
+  sizes >> dims[0] >> dims[1] >> dims[2];
   const auto directions = parseVectors(field("space directions"));
-  const auto origin = parseVectors("(" + trimmed(field("space origin")).substr(1));
-  if (directions.size() != 3 || origin.size() != 1)
+  const auto origin = parseVectors(field("space origin"));
+  if (!sizes || dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || directions.size() != 3 ||
+      origin.size() != 1)
   {
-    throw InvalidInputError("'" + path + "': NRRD space directions or origin are malformed");
+    throw InvalidInputError("'" + path + "': NRRD sizes, space directions or origin are malformed");
   }
   const std::string space = fields.count("space") ? fields["space"] : "left-posterior-superior";
   const bool lps = space == "left-posterior-superior" || space == "LPS";
@@ -206,15 +243,12 @@ vtkSmartPointer<vtkImageData> readNrrd(const std::string& path, vtkMatrix4x4* ij
   image->SetDimensions(dims);
   image->AllocateScalars(type, 1);
   vtkDataArray* scalars = image->GetPointData()->GetScalars();
-  const auto bytes = static_cast<std::streamsize>(scalars->GetNumberOfTuples() * scalars->GetDataTypeSize());
+  const auto bytes =
+      static_cast<std::streamsize>(scalars->GetNumberOfTuples() * scalars->GetDataTypeSize());
   in.read(static_cast<char*>(scalars->GetVoidPointer(0)), bytes);
   if (in.gcount() != bytes)
   {
-    throw InvalidInputError("'" + path + "': the NRRD data is truncated");
-  }
-  if (fields.count("endian") && fields["endian"] == "big" && scalars->GetDataTypeSize() > 1)
-  {
-    throw InvalidInputError("'" + path + "': big-endian NRRD data is not read here");
+    throw InvalidInputError("'" + path + "': the NRRD data are truncated");
   }
   return image;
 }

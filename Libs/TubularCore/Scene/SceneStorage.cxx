@@ -23,6 +23,9 @@
 #include <vtkXMLDataElement.h>
 #include <vtkXMLUtilities.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -41,7 +44,8 @@ namespace
 
 bool endsWith(const std::string& text, const std::string& suffix)
 {
-  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // A storage name must be a plain file name inside the scene folder.
@@ -124,13 +128,69 @@ std::string columnTypesOf(vtkTubularNode* node)
   return joined;
 }
 
+namespace
+{
+
+// A node's data go to a file of its kind: refuse a volume under a surface name, say.
+void checkDataFileName(vtkTubularNode* node, const std::string& path)
+{
+  const std::string name = node->GetName() ? node->GetName() : "";
+  const std::string kind = node->GetNodeTagName();
+  std::vector<std::string> accepted;
+  if (vtkTubularModelNode::SafeDownCast(node))
+  {
+    accepted = surfaceFileExtensions();
+  }
+  else if (vtkTubularVolumeNode::SafeDownCast(node))
+  {
+    accepted = {".nrrd"};
+  }
+  else if (vtkTubularMarkupsNode::SafeDownCast(node))
+  {
+    accepted = {".mrk.json"};
+  }
+  else if (vtkTubularTableNode::SafeDownCast(node))
+  {
+    accepted = {".csv"};
+  }
+  else
+  {
+    throw InvalidInputError(kind + " node '" + name +
+                            "' has no data of its own to write; save the scene to keep it");
+  }
+  std::string lowered = path;
+  std::transform(lowered.begin(), lowered.end(), lowered.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (const std::string& extension : accepted)
+  {
+    if (endsWith(lowered, extension))
+    {
+      return;
+    }
+  }
+  std::string list;
+  for (const std::string& extension : accepted)
+  {
+    list += (list.empty() ? "" : " ") + extension;
+  }
+  throw InvalidInputError("'" + path + "': a " + kind + " node is written as " + list);
+}
+
+} // namespace
+
 void writeNodeData(vtkTubularNode* node, const std::string& path)
 {
+  if (!node)
+  {
+    throw InvalidInputError("no node to write");
+  }
+  checkDataFileName(node, path);
   if (auto* model = vtkTubularModelNode::SafeDownCast(node))
   {
     if (!model->GetPolyData())
     {
-      throw InvalidInputError(std::string("model '") + node->GetName() + "' has no surface to save");
+      throw InvalidInputError(std::string("model '") + node->GetName() +
+                              "' has no surface to save");
     }
     writeSurface(model->GetPolyData(), path);
   }
@@ -176,8 +236,181 @@ void readNodeData(vtkTubularNode* node, const std::string& path, const std::stri
   }
   else if (auto* table = vtkTubularTableNode::SafeDownCast(node))
   {
-    table->SetAndObserveTable(readCsv(path, columnTypes.empty() ? std::vector<std::string>() : split(columnTypes, ';')));
+    table->SetAndObserveTable(
+        readCsv(path, columnTypes.empty() ? std::vector<std::string>() : split(columnTypes, ';')));
   }
+}
+
+namespace
+{
+
+std::function<void()>& afterFirstRenameHook()
+{
+  static std::function<void()> hook;
+  return hook;
+}
+
+// Whether `folder` holds a scene file written by this project.
+bool isSceneFolder(const fs::path& folder)
+{
+  std::error_code error;
+  if (!fs::is_regular_file(folder / kSceneFileName, error))
+  {
+    return false;
+  }
+  vtkSmartPointer<vtkXMLDataElement> root;
+  root.TakeReference(vtkXMLUtilities::ReadElementFromFile((folder / kSceneFileName).c_str()));
+  return root && root->GetName() && std::string(root->GetName()) == "TubularScene";
+}
+
+// The siblings of `target` named "<target name><tag><pid>", newest first.
+std::vector<fs::path> siblingsTagged(const fs::path& target, const std::string& tag)
+{
+  std::vector<std::pair<fs::file_time_type, fs::path>> found;
+  std::error_code error;
+  const std::string prefix = target.filename().string() + tag;
+  for (const auto& entry : fs::directory_iterator(target.parent_path(), error))
+  {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() &&
+        name.find_first_not_of("0123456789", prefix.size()) == std::string::npos)
+    {
+      found.emplace_back(fs::last_write_time(entry.path(), error), entry.path());
+    }
+  }
+  std::sort(found.begin(), found.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<fs::path> paths;
+  for (const auto& item : found)
+  {
+    paths.push_back(item.second);
+  }
+  return paths;
+}
+
+constexpr const char* kPreviousTag = ".previous-";
+constexpr const char* kPartialTag = ".partial-";
+constexpr const char* kPartialMarker = ".tubularshape-partial-scene";
+
+// A save interrupted between its two renames leaves the old scene as "<target>.previous-<pid>"
+// and nothing at the target: put it back. Leftovers of finished or abandoned saves go.
+void recoverInterruptedSave(const fs::path& target)
+{
+  std::error_code error;
+  const std::vector<fs::path> previous = siblingsTagged(target, kPreviousTag);
+  const bool targetExists = fs::exists(target, error);
+  for (size_t k = 0; k < previous.size(); ++k)
+  {
+    if (!isSceneFolder(previous[k]))
+    {
+      continue;
+    }
+    if (k == 0 && !targetExists)
+    {
+      fs::rename(previous[k], target, error);
+    }
+    else
+    {
+      fs::remove_all(previous[k], error);
+    }
+  }
+  for (const fs::path& partial : siblingsTagged(target, kPartialTag))
+  {
+    if (fs::exists(partial / kPartialMarker, error))
+    {
+      fs::remove_all(partial, error);
+    }
+  }
+}
+
+// A save may replace an empty folder or a scene folder; anything else is the user's.
+void checkSaveTarget(const fs::path& target)
+{
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(target, error);
+  if (!fs::exists(status))
+  {
+    return;
+  }
+  if (!fs::is_directory(status))
+  {
+    throw InvalidInputError("it exists and is not a folder; choose another name");
+  }
+  if (fs::is_empty(target, error) || isSceneFolder(target))
+  {
+    return;
+  }
+  throw InvalidInputError("it exists and is not a scene folder (no " + std::string(kSceneFileName) +
+                          " written by TubularShape in it), so it is left as it is; choose "
+                          "another folder");
+}
+
+void writeSceneFile(vtkTubularScene* scene, const fs::path& staging)
+{
+  auto root = child("TubularScene");
+  root->SetIntAttribute("version", kSceneFormatVersion);
+  root->SetAttribute("application", "TubularShape");
+  for (int i = 0; i < scene->GetNumberOfNodes(); ++i)
+  {
+    vtkTubularNode* node = scene->GetNthNode(i);
+    auto element = child(node->GetNodeTagName());
+    element->SetAttribute("id", node->GetID());
+    element->SetAttribute("name", node->GetName());
+    const std::string extension = storageExtension(node);
+    if (!extension.empty())
+    {
+      const std::string file = std::string(node->GetID()) + extension;
+      element->SetAttribute("file", file.c_str());
+      writeNodeData(node, (staging / file).string());
+      const std::string columns = columnTypesOf(node);
+      if (!columns.empty())
+      {
+        element->SetAttribute("columnTypes", columns.c_str());
+      }
+    }
+    for (const std::string& name : node->GetAttributeNames())
+    {
+      auto attribute = child("Attribute");
+      attribute->SetAttribute("name", name.c_str());
+      attribute->SetAttribute("value", node->GetAttribute(name.c_str()));
+      element->AddNestedElement(attribute);
+    }
+    for (const std::string& role : node->GetNodeReferenceRoles())
+    {
+      auto reference = child("Reference");
+      reference->SetAttribute("role", role.c_str());
+      reference->SetAttribute("node", node->GetNodeReferenceID(role.c_str()));
+      element->AddNestedElement(reference);
+    }
+    if (auto* parameters = vtkTubularParameterNode::SafeDownCast(node))
+    {
+      for (const std::string& name : parameters->GetParameterNames())
+      {
+        auto setting = child("Setting");
+        setting->SetAttribute("name", name.c_str());
+        setting->SetAttribute("value", parameters->GetParameter(name.c_str()));
+        element->AddNestedElement(setting);
+      }
+    }
+    root->AddNestedElement(element);
+  }
+  std::ofstream out(staging / kSceneFileName);
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  vtkIndent indent;
+  vtkXMLUtilities::FlattenElement(root, out, &indent);
+  out.flush();
+  if (!out)
+  {
+    throw InvalidInputError(std::string("the scene file could not be written (") +
+                            std::strerror(errno) + ")");
+  }
+}
+
+} // namespace
+
+void detail::setAfterFirstSceneRenameHook(std::function<void()> hook)
+{
+  afterFirstRenameHook() = std::move(hook);
 }
 
 void saveScene(vtkTubularScene* scene, const std::string& folder)
@@ -186,76 +419,33 @@ void saveScene(vtkTubularScene* scene, const std::string& folder)
   {
     throw InvalidInputError("no scene folder given");
   }
-  const fs::path target = fs::absolute(folder);
-  const fs::path staging = target.string() + ".partial-" + std::to_string(::getpid());
-  std::error_code ignored;
-  fs::remove_all(staging, ignored);
+  std::error_code error;
+  const fs::path target = fs::absolute(folder, error).lexically_normal();
+  const fs::path staging = target.string() + kPartialTag + std::to_string(::getpid());
   try
   {
+    if (target.filename().empty())
+    {
+      throw InvalidInputError("not a folder name");
+    }
+    recoverInterruptedSave(target);
+    checkSaveTarget(target);
+    fs::remove_all(staging, error);
     fs::create_directories(staging);
-    auto root = child("TubularScene");
-    root->SetIntAttribute("version", kSceneFormatVersion);
-    root->SetAttribute("application", "TubularShape");
-    for (int i = 0; i < scene->GetNumberOfNodes(); ++i)
-    {
-      vtkTubularNode* node = scene->GetNthNode(i);
-      auto element = child(node->GetNodeTagName());
-      element->SetAttribute("id", node->GetID());
-      element->SetAttribute("name", node->GetName());
-      const std::string extension = storageExtension(node);
-      if (!extension.empty())
-      {
-        const std::string file = std::string(node->GetID()) + extension;
-        element->SetAttribute("file", file.c_str());
-        writeNodeData(node, (staging / file).string());
-        const std::string columns = columnTypesOf(node);
-        if (!columns.empty())
-        {
-          element->SetAttribute("columnTypes", columns.c_str());
-        }
-      }
-      for (const std::string& name : node->GetAttributeNames())
-      {
-        auto attribute = child("Attribute");
-        attribute->SetAttribute("name", name.c_str());
-        attribute->SetAttribute("value", node->GetAttribute(name.c_str()));
-        element->AddNestedElement(attribute);
-      }
-      for (const std::string& role : node->GetNodeReferenceRoles())
-      {
-        auto reference = child("Reference");
-        reference->SetAttribute("role", role.c_str());
-        reference->SetAttribute("node", node->GetNodeReferenceID(role.c_str()));
-        element->AddNestedElement(reference);
-      }
-      if (auto* parameters = vtkTubularParameterNode::SafeDownCast(node))
-      {
-        for (const std::string& name : parameters->GetParameterNames())
-        {
-          auto setting = child("Setting");
-          setting->SetAttribute("name", name.c_str());
-          setting->SetAttribute("value", parameters->GetParameter(name.c_str()));
-          element->AddNestedElement(setting);
-        }
-      }
-      root->AddNestedElement(element);
-    }
-    {
-      std::ofstream out(staging / kSceneFileName);
-      out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-      vtkIndent indent;
-      vtkXMLUtilities::FlattenElement(root, out, &indent);
-      if (!out)
-      {
-        throw InvalidInputError("the scene file could not be written");
-      }
-    }
-    // Swap the new folder in; the old one goes only once the new one is in place.
-    const fs::path previous = target.string() + ".previous-" + std::to_string(::getpid());
+    std::ofstream(staging / kPartialMarker) << "a scene being saved\n";
+    writeSceneFile(scene, staging);
+    fs::remove(staging / kPartialMarker);
+    // Swap the new folder in; the old one goes only once the new one is in place. An
+    // interruption between the renames is repaired by the next save or load.
+    const fs::path previous = target.string() + kPreviousTag + std::to_string(::getpid());
     const bool existed = fs::exists(target);
     if (existed)
     {
       fs::rename(target, previous);
+      if (afterFirstRenameHook())
+      {
+        afterFirstRenameHook()();
+      }
     }
     try
     {
@@ -269,34 +459,47 @@ void saveScene(vtkTubularScene* scene, const std::string& folder)
       }
       throw;
     }
-    fs::remove_all(previous, ignored);
+    fs::remove_all(previous, error);
   }
-  catch (const InvalidInputError& error)
+  catch (const InvalidInputError& problem)
   {
-    fs::remove_all(staging, ignored);
-    throw InvalidInputError("scene folder '" + folder + "': " + error.what());
+    fs::remove_all(staging, error);
+    throw InvalidInputError("scene folder '" + folder + "': " + problem.what());
   }
-  catch (const fs::filesystem_error& error)
+  catch (const fs::filesystem_error& problem)
   {
-    fs::remove_all(staging, ignored);
-    throw InvalidInputError("scene folder '" + folder + "': " + error.code().message());
+    fs::remove_all(staging, error);
+    throw InvalidInputError("scene folder '" + folder + "': " + problem.code().message());
   }
 }
 
 void loadScene(vtkTubularScene* scene, const std::string& folder)
 {
   const std::string where = "scene folder '" + folder + "': ";
-  const fs::path base = fs::path(folder);
-  const fs::path sceneFile = base / kSceneFileName;
-  if (!fs::is_regular_file(sceneFile))
+  if (folder.empty())
   {
-    throw InvalidInputError(where + "no " + kSceneFileName + " in it");
+    throw InvalidInputError("no scene folder given");
   }
+  std::error_code error;
+  const fs::path base = fs::absolute(folder, error).lexically_normal();
+  if (error)
+  {
+    throw InvalidInputError(where + error.message());
+  }
+  recoverInterruptedSave(base);
+  const fs::path sceneFile = base / kSceneFileName;
+  if (!fs::is_regular_file(sceneFile, error))
+  {
+    throw InvalidInputError(
+        where + (error ? error.message() : "no " + std::string(kSceneFileName) + " in it"));
+  }
+  const fs::path realBase = fs::canonical(base, error);
   vtkSmartPointer<vtkXMLDataElement> root;
   root.TakeReference(vtkXMLUtilities::ReadElementFromFile(sceneFile.string().c_str()));
   if (!root || std::string(root->GetName() ? root->GetName() : "") != "TubularScene")
   {
-    throw InvalidInputError(where + kSceneFileName + " is not a TubularShape scene file (or it is damaged)");
+    throw InvalidInputError(where + kSceneFileName +
+                            " is not a TubularShape scene file (or it is damaged)");
   }
   int version = 0;
   if (!root->GetScalarAttribute("version", version) || version < 1)
@@ -305,8 +508,9 @@ void loadScene(vtkTubularScene* scene, const std::string& folder)
   }
   if (version > kSceneFormatVersion)
   {
-    throw InvalidInputError(where + "saved by a newer TubularShape (scene format " + std::to_string(version) +
-                            "); this build reads formats up to " + std::to_string(kSceneFormatVersion));
+    throw InvalidInputError(where + "saved by a newer TubularShape (scene format " +
+                            std::to_string(version) + "); this build reads formats up to " +
+                            std::to_string(kSceneFormatVersion));
   }
   std::vector<std::pair<std::string, vtkSmartPointer<vtkTubularNode>>> loaded;
   std::set<std::string> ids;
@@ -356,12 +560,27 @@ void loadScene(vtkTubularScene* scene, const std::string& folder)
                                 "', which is not inside the scene folder; refused");
       }
       const fs::path data = base / file;
-      if (!fs::is_regular_file(data))
+      if (!fs::is_regular_file(data, error))
       {
-        throw InvalidInputError(where + "the data file '" + std::string(file) + "' of node '" + id + "' is missing");
+        throw InvalidInputError(where + "the data file '" + std::string(file) + "' of node '" + id +
+                                "' is missing");
+      }
+      // A link may point anywhere: the data must stay inside the folder.
+      const fs::path realData = fs::canonical(data, error);
+      if (error || realData.parent_path() != realBase)
+      {
+        throw InvalidInputError(where + "the data file '" + std::string(file) + "' of node '" + id +
+                                "' is a link to a file outside the scene folder; refused");
       }
       const char* columns = element->GetAttribute("columnTypes");
-      readNodeData(node, data.string(), columns ? columns : "");
+      try
+      {
+        readNodeData(node, data.string(), columns ? columns : "");
+      }
+      catch (const Error& problem)
+      {
+        throw InvalidInputError(where + "node '" + id + "': " + problem.what());
+      }
     }
     else if (!storageExtension(node).empty())
     {

@@ -2,6 +2,7 @@
 
 #include <vtkSmartPointer.h>
 
+#include <functional>
 #include <string>
 
 class vtkTubularNode;
@@ -27,13 +28,17 @@ std::string storageExtension(vtkTubularNode* node);
 /// SPACE tag, images as NRRD in LPS, markups as .mrk.json or .fcsv, tables as CSV; for tables,
 /// `columnTypes` carries the column types separated by ';'). Throw InvalidInputError.
 void writeNodeData(vtkTubularNode* node, const std::string& path);
-void readNodeData(vtkTubularNode* node, const std::string& path, const std::string& columnTypes = "");
+void readNodeData(vtkTubularNode* node, const std::string& path,
+                  const std::string& columnTypes = "");
 /// The column types of a table node, separated by ';' ("" for other nodes).
 std::string columnTypesOf(vtkTubularNode* node);
 
-/// Saves the scene into `folder`: the scene file plus one data file per node. The new folder is
-/// assembled beside the old one and swapped in, so a failed save leaves the previous scene
-/// intact. Throws InvalidInputError.
+/// Saves the scene into `folder`: the scene file plus one data file per node. `folder` may be
+/// new, empty, or a scene folder written before; anything else (a file, a folder of other
+/// files) is refused and left as it is. The new folder is assembled beside the old one and
+/// swapped in, so a failed save leaves the previous scene intact, and a save interrupted
+/// between the two renames of the swap is repaired by the next save or load of the folder.
+/// Throws InvalidInputError.
 void saveScene(vtkTubularScene* scene, const std::string& folder);
 
 /// Loads a scene folder into `scene`, replacing what it holds (node IDs are kept). Validates the
@@ -41,5 +46,11 @@ void saveScene(vtkTubularScene* scene, const std::string& folder);
 /// is missing or lies outside the folder, or a reference to a missing node leaves the scene as
 /// it was. Throws InvalidInputError.
 void loadScene(vtkTubularScene* scene, const std::string& folder);
+
+namespace detail
+{
+/// For tests of interrupted saves: called between the two renames of the swap.
+void setAfterFirstSceneRenameHook(std::function<void()> hook);
+} // namespace detail
 
 } // namespace tubular

@@ -136,7 +136,8 @@ void vtkTubularScene::ReplaceNodes(
     if (id.rfind(className, 0) == 0)
     {
       const std::string suffix = id.substr(className.size());
-      if (!suffix.empty() && suffix.find_first_not_of("0123456789") == std::string::npos)
+      if (!suffix.empty() && suffix.size() < 10 &&
+          suffix.find_first_not_of("0123456789") == std::string::npos)
       {
         this->NextIndex[className] = std::max(this->NextIndex[className], std::stoi(suffix));
       }
@@ -162,6 +163,16 @@ bool vtkTubularScene::Save(const char* folder)
     this->ErrorMessage = error.what();
     return false;
   }
+  catch (const std::bad_alloc&)
+  {
+    this->ErrorMessage = "there is not enough memory";
+    return false;
+  }
+  catch (const std::exception& error)
+  {
+    this->ErrorMessage = std::string("unexpected failure: ") + error.what();
+    return false;
+  }
 }
 
 bool vtkTubularScene::Load(const char* folder)
@@ -175,6 +186,16 @@ bool vtkTubularScene::Load(const char* folder)
   catch (const tubular::Error& error)
   {
     this->ErrorMessage = error.what();
+    return false;
+  }
+  catch (const std::bad_alloc&)
+  {
+    this->ErrorMessage = "there is not enough memory";
+    return false;
+  }
+  catch (const std::exception& error)
+  {
+    this->ErrorMessage = std::string("unexpected failure: ") + error.what();
     return false;
   }
 }
@@ -211,6 +232,17 @@ vtkTubularModelNode* vtkTubularScene::AddModelFromFile(const char* path)
     this->ErrorMessage = error.what();
     return nullptr;
   }
+  catch (const std::bad_alloc&)
+  {
+    this->ErrorMessage = std::string("'") + (path ? path : "") + "': there is not enough memory";
+    return nullptr;
+  }
+  catch (const std::exception& error)
+  {
+    this->ErrorMessage =
+        std::string("'") + (path ? path : "") + "': unexpected failure: " + error.what();
+    return nullptr;
+  }
 }
 
 vtkTubularVolumeNode* vtkTubularScene::AddVolumeFromFile(const char* path, bool labelMap)
@@ -239,6 +271,17 @@ vtkTubularVolumeNode* vtkTubularScene::AddVolumeFromFile(const char* path, bool 
     this->ErrorMessage = error.what();
     return nullptr;
   }
+  catch (const std::bad_alloc&)
+  {
+    this->ErrorMessage = std::string("'") + (path ? path : "") + "': there is not enough memory";
+    return nullptr;
+  }
+  catch (const std::exception& error)
+  {
+    this->ErrorMessage =
+        std::string("'") + (path ? path : "") + "': unexpected failure: " + error.what();
+    return nullptr;
+  }
 }
 
 bool vtkTubularScene::WriteNodeData(vtkTubularNode* node, const char* path)
@@ -256,6 +299,16 @@ bool vtkTubularScene::WriteNodeData(vtkTubularNode* node, const char* path)
   catch (const tubular::Error& error)
   {
     this->ErrorMessage = error.what();
+    return false;
+  }
+  catch (const std::bad_alloc&)
+  {
+    this->ErrorMessage = "there is not enough memory";
+    return false;
+  }
+  catch (const std::exception& error)
+  {
+    this->ErrorMessage = std::string("unexpected failure: ") + error.what();
     return false;
   }
 }

@@ -13,4 +13,7 @@ void vtkTubularTableNode::SetAndObserveTable(vtkTable* table)
   this->Modified();
 }
 
-vtkTable* vtkTubularTableNode::GetTable() const { return this->Table; }
+vtkTable* vtkTubularTableNode::GetTable() const
+{
+  return this->Table;
+}

@@ -46,15 +46,17 @@ void vtkTubularVolumeNode::SetAndObserveImageData(vtkImageData* image)
   {
     vtkNew<vtkCallbackCommand> forward;
     forward->SetClientData(this);
-    forward->SetCallback([](vtkObject*, unsigned long, void* client, void*) {
-      static_cast<vtkTubularVolumeNode*>(client)->Modified();
-    });
+    forward->SetCallback([](vtkObject*, unsigned long, void* client, void*)
+                         { static_cast<vtkTubularVolumeNode*>(client)->Modified(); });
     this->ImageObserver = image->AddObserver(vtkCommand::ModifiedEvent, forward);
   }
   this->Modified();
 }
 
-vtkImageData* vtkTubularVolumeNode::GetImageData() const { return this->ImageData; }
+vtkImageData* vtkTubularVolumeNode::GetImageData() const
+{
+  return this->ImageData;
+}
 
 void vtkTubularVolumeNode::SetIJKToRASMatrix(vtkMatrix4x4* matrix)
 {
