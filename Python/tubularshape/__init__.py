@@ -42,9 +42,43 @@ def _check(ok, owner):
         raise TubularShapeError(owner.GetErrorMessage())
 
 
+def _path(path, what):
+    """A file or folder name given as str or os.PathLike; anything else is refused."""
+    import os
+
+    if path is None or not isinstance(path, (str, bytes, os.PathLike)):
+        raise TubularShapeError("%s needs a file or folder name, not %r" % (what, path))
+    text = os.fsdecode(path)
+    if not text:
+        raise TubularShapeError("%s needs a file or folder name, not an empty one" % what)
+    return text
+
+
+def _apply_settings(parameters, logic_class, settings, module):
+    """Puts keyword settings on a parameter node; a name the module does not know is refused,
+    so that a misspelled setting does not silently fall back to its default."""
+    known = logic_class.GetParameterNames().split(",")
+    for name, value in settings.items():
+        if name not in known:
+            raise TubularShapeError("%s has no setting %r; its settings are: %s"
+                                    % (module, name, ", ".join(known)))
+        if isinstance(value, bool):
+            value = "true" if value else "false"
+        parameters.SetParameter(name, str(value))
+
+
+def _run(scene, new_nodes, ok, logic):
+    """On failure, takes the nodes a helper added back out of the scene and raises."""
+    if not ok:
+        for node in new_nodes:
+            if node is not None:
+                scene.RemoveNode(node)
+        _check(ok, logic)
+
+
 def load_model(scene, path):
     """Reads a surface file (.vtk .vtp .stl .ply .obj; LPS unless tagged RAS) into a new model node."""
-    node = scene.AddModelFromFile(str(path))
+    node = scene.AddModelFromFile(_path(path, "load_model"))
     if node is None:
         raise TubularShapeError(scene.GetErrorMessage())
     return node
@@ -53,7 +87,7 @@ def load_model(scene, path):
 def load_volume(scene, path, label_map=False):
     """Reads an image (.nrrd .nii .nii.gz .mha .mhd .dcm, or a DICOM series folder) into a new
     volume node (a label map node with label_map=True)."""
-    node = scene.AddVolumeFromFile(str(path), bool(label_map))
+    node = scene.AddVolumeFromFile(_path(path, "load_volume"), bool(label_map))
     if node is None:
         raise TubularShapeError(scene.GetErrorMessage())
     return node
@@ -67,32 +101,30 @@ def segment(scene, volume, preset=None, **settings):
     parameters = vtkTubularParameterNode()
     if preset is not None:
         parameters.SetParameter("Preset", preset)
-    for name, value in settings.items():
-        parameters.SetParameter(name, str(value))
+    _apply_settings(parameters, vtkTubularSegmentationLogic, settings, "Segmentation")
     output = vtkTubularModelNode()
     output.SetName(volume.GetName() + " surface")
     scene.AddNode(parameters)
     scene.AddNode(output)
-    ok = logic.Segment(volume, parameters, output)
-    if not ok:
-        scene.RemoveNode(output)
-        _check(ok, logic)
+    _run(scene, (parameters, output), logic.Segment(volume, parameters, output), logic)
     return output
 
 
 def save_model(scene, node, path):
-    """Writes a node's data to `path` (surfaces in LPS with the SPACE tag, like Slicer)."""
-    _check(scene.WriteNodeData(node, str(path)), scene)
+    """Writes a node's data to `path` (surfaces in LPS with the SPACE tag, like Slicer; volumes
+    as .nrrd, markups as .mrk.json, tables as .csv)."""
+    _check(scene.WriteNodeData(node, _path(path, "save_model")), scene)
 
 
 def save_scene(scene, folder):
-    """Saves the scene to a folder; the previous content stays intact if this fails."""
-    _check(scene.Save(str(folder)), scene)
+    """Saves the scene to a folder (new, empty, or a scene saved before; any other folder is
+    refused); the previous content stays intact if this fails."""
+    _check(scene.Save(_path(folder, "save_scene")), scene)
 
 
 def load_scene(scene, folder):
     """Replaces the scene's nodes by those saved in `folder`."""
-    _check(scene.Load(str(folder)), scene)
+    _check(scene.Load(_path(folder, "load_scene")), scene)
 
 
 def parameterize(scene, model, method="stretch", display=False, **settings):
@@ -103,8 +135,7 @@ def parameterize(scene, model, method="stretch", display=False, **settings):
     parameters = vtkTubularParameterNode()
     logic.SetDefaultParameters(parameters)
     parameters.SetParameter("Method", method)
-    for name, value in settings.items():
-        parameters.SetParameter(name, str(value))
+    _apply_settings(parameters, vtkCylParamLogic, settings, "CylParam")
     output = vtkTubularModelNode()
     output.SetName(model.GetName() + " (" + method + ")")
     scene.AddNode(parameters)
@@ -114,11 +145,7 @@ def parameterize(scene, model, method="stretch", display=False, **settings):
         display_node = vtkTubularModelNode()
         scene.AddNode(display_node)
     ok = logic.Parameterize(model, parameters, output, display_node)
-    if not ok:
-        scene.RemoveNode(output)
-        if display_node is not None:
-            scene.RemoveNode(display_node)
-        _check(ok, logic)
+    _run(scene, (parameters, output, display_node), ok, logic)
     return (output, display_node) if display else output
 
 
@@ -134,7 +161,7 @@ def unfold(scene, model, method="stretch", millimetres=False):
     centreline = vtkTubularMarkupsNode()
     for node in (parameters, flat, centreline):
         scene.AddNode(node)
-    _check(logic.Unfold(model, parameters, flat, centreline), logic)
+    _run(scene, (parameters, flat, centreline), logic.Unfold(model, parameters, flat, centreline), logic)
     return flat, centreline, logic
 
 

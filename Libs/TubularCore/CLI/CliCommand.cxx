@@ -264,7 +264,7 @@ void CommandRun::finish()
   {
     CliModule::writeReturnParameters(results_, outputs_->stage(cli_.returnParameterFile()));
   }
-  progress_->report(1.0, "done");
+  progress_->report(1.0, "");
   outputs_->commit();
   progress_->finish();
 }
@@ -276,10 +276,6 @@ std::string CommandRun::stageTimes() const
   double total = 0.0;
   for (const auto& [stage, seconds] : progress_->stageTimes())
   {
-    if (stage == "done")
-    {
-      continue;
-    }
     out << (total > 0.0 || out.tellp() > 0 ? ", " : "") << stage << " " << seconds << " s";
     total += seconds;
   }

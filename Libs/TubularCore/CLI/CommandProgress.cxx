@@ -6,6 +6,7 @@
 #include <vtkObject.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -54,19 +55,46 @@ double secondsNow()
 
 } // namespace
 
-void CommandProgress::report(double fraction, const std::string& stage)
+// Stages that differ only in their numbers ("embedding level of 70 vertices") are one stage
+// for the times and the shell's progress lines: numbers become '#'.
+std::string stageKey(const std::string& stage)
+{
+  std::string key;
+  for (size_t i = 0; i < stage.size(); ++i)
+  {
+    if (std::isdigit(static_cast<unsigned char>(stage[i])))
+    {
+      key += '#';
+      while (i + 1 < stage.size() && (std::isdigit(static_cast<unsigned char>(stage[i + 1])) ||
+                                      stage[i + 1] == '.' || stage[i + 1] == ','))
+      {
+        ++i;
+      }
+    }
+    else
+    {
+      key += stage[i];
+    }
+  }
+  return key;
+}
+
+void CommandProgress::report(double fraction, const std::string& text)
 {
   fraction_ = std::max(fraction_, fraction);
-  if (stage != lastStage_)
+  // A logic's own "done" ends its part; the command goes on (writing), so it starts no stage.
+  const std::string stage = text == "done" ? lastStage_ : text;
+  const std::string key = stageKey(stage);
+  if (key != lastKey_)
   {
     const double now = secondsNow();
-    if (!lastStage_.empty())
+    if (!lastKey_.empty())
     {
       const auto found = std::find_if(times_.begin(), times_.end(),
-                                      [&](const auto& entry) { return entry.first == lastStage_; });
+                                      [&](const auto& entry) { return entry.first == lastKey_; });
       if (found == times_.end())
       {
-        times_.emplace_back(lastStage_, now - stageStart_);
+        times_.emplace_back(lastKey_, now - stageStart_);
       }
       else
       {
@@ -74,13 +102,18 @@ void CommandProgress::report(double fraction, const std::string& stage)
       }
     }
     stageStart_ = now;
-    lastStage_ = stage;
-    if (!slicer_ && !stage.empty())
-    {
-      err_ << "[" << std::setw(3) << static_cast<int>(std::round(100.0 * fraction_)) << "%] "
-           << stage << std::endl;
-    }
+    lastKey_ = key;
   }
+  // At a shell: a line per stage, and within a long stage one per tenth of the work.
+  if (!slicer_ && !stage.empty() && stage != lastStage_ &&
+      (key != lastPrintedKey_ || fraction_ >= lastPrinted_ + 0.1))
+  {
+    err_ << "[" << std::setw(3) << static_cast<int>(std::round(100.0 * fraction_)) << "%] " << stage
+         << std::endl;
+    lastPrintedKey_ = key;
+    lastPrinted_ = fraction_;
+  }
+  lastStage_ = stage;
   if (slicer_)
   {
     slicer_->report(fraction_, stage);

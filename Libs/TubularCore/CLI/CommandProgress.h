@@ -41,7 +41,8 @@ public:
 
   /// The last fraction reported.
   double fraction() const { return fraction_; }
-  /// Each stage with the seconds it took, in order (a stage seen again adds to its time).
+  /// Each stage with the seconds it took, in order (a stage seen again adds to its time;
+  /// stages that differ only in their numbers are one, named with '#' for the numbers).
   std::vector<std::pair<std::string, double>> stageTimes() const;
 
 private:
@@ -50,6 +51,9 @@ private:
   std::unique_ptr<SlicerProgress> slicer_;
   std::function<std::string()> stage_;
   std::string lastStage_;
+  std::string lastKey_;        // the stage without its numbers
+  std::string lastPrintedKey_; // of the last line printed at a shell
+  double lastPrinted_ = -1.0;
   double fraction_ = 0.0;
   double stageStart_ = 0.0;
   std::vector<std::pair<std::string, double>> times_;

@@ -13,6 +13,7 @@
 #include <vtkPolyData.h>
 
 #include <algorithm>
+#include <functional>
 #include <string>
 
 vtkStandardNewMacro(vtkTubularScene);
@@ -150,58 +151,34 @@ void vtkTubularScene::ReplaceNodes(
   this->Modified();
 }
 
-bool vtkTubularScene::Save(const char* folder)
-{
-  this->ErrorMessage.clear();
-  try
-  {
-    tubular::saveScene(this, folder ? folder : "");
-    return true;
-  }
-  catch (const tubular::Error& error)
-  {
-    this->ErrorMessage = error.what();
-    return false;
-  }
-  catch (const std::bad_alloc&)
-  {
-    this->ErrorMessage = "there is not enough memory";
-    return false;
-  }
-  catch (const std::exception& error)
-  {
-    this->ErrorMessage = std::string("unexpected failure: ") + error.what();
-    return false;
-  }
-}
-
-bool vtkTubularScene::Load(const char* folder)
-{
-  this->ErrorMessage.clear();
-  try
-  {
-    tubular::loadScene(this, folder ? folder : "");
-    return true;
-  }
-  catch (const tubular::Error& error)
-  {
-    this->ErrorMessage = error.what();
-    return false;
-  }
-  catch (const std::bad_alloc&)
-  {
-    this->ErrorMessage = "there is not enough memory";
-    return false;
-  }
-  catch (const std::exception& error)
-  {
-    this->ErrorMessage = std::string("unexpected failure: ") + error.what();
-    return false;
-  }
-}
-
 namespace
 {
+
+// Runs `work`, turning every exception into a message that starts with `subject` (the file or
+// folder concerned): what the Python wrapping and the CLIs report instead of aborting.
+bool guarded(std::string& message, const std::string& subject, const std::function<void()>& work)
+{
+  message.clear();
+  const std::string prefix = subject.empty() ? "" : "'" + subject + "': ";
+  try
+  {
+    work();
+    return true;
+  }
+  catch (const tubular::Error& error)
+  {
+    message = error.what();
+  }
+  catch (const std::bad_alloc&)
+  {
+    message = prefix + "there is not enough memory";
+  }
+  catch (const std::exception& error)
+  {
+    message = prefix + "unexpected failure: " + error.what();
+  }
+  return false;
+}
 
 // The name a node read from `path` gets: the file's (or folder's) own name.
 std::string fileNodeName(const char* path)
@@ -216,99 +193,67 @@ std::string fileNodeName(const char* path)
 
 } // namespace
 
+bool vtkTubularScene::Save(const char* folder)
+{
+  return guarded(this->ErrorMessage, folder ? folder : "",
+                 [&] { tubular::saveScene(this, folder ? folder : ""); });
+}
+
+bool vtkTubularScene::Load(const char* folder)
+{
+  return guarded(this->ErrorMessage, folder ? folder : "",
+                 [&] { tubular::loadScene(this, folder ? folder : ""); });
+}
+
 vtkTubularModelNode* vtkTubularScene::AddModelFromFile(const char* path)
 {
-  this->ErrorMessage.clear();
-  try
+  vtkNew<vtkTubularModelNode> node;
+  const bool read =
+      guarded(this->ErrorMessage, path ? path : "",
+              [&] { node->SetAndObservePolyData(tubular::readSurface(path ? path : "")); });
+  if (!read)
   {
-    vtkNew<vtkTubularModelNode> node;
-    node->SetAndObservePolyData(tubular::readSurface(path ? path : ""));
-    node->SetName(fileNodeName(path).c_str());
-    this->AddNode(node);
-    return node;
-  }
-  catch (const tubular::Error& error)
-  {
-    this->ErrorMessage = error.what();
     return nullptr;
   }
-  catch (const std::bad_alloc&)
-  {
-    this->ErrorMessage = std::string("'") + (path ? path : "") + "': there is not enough memory";
-    return nullptr;
-  }
-  catch (const std::exception& error)
-  {
-    this->ErrorMessage =
-        std::string("'") + (path ? path : "") + "': unexpected failure: " + error.what();
-    return nullptr;
-  }
+  node->SetName(fileNodeName(path).c_str());
+  this->AddNode(node);
+  return node;
 }
 
 vtkTubularVolumeNode* vtkTubularScene::AddVolumeFromFile(const char* path, bool labelMap)
 {
-  this->ErrorMessage.clear();
-  try
+  vtkSmartPointer<vtkTubularVolumeNode> node;
+  if (labelMap)
   {
-    vtkSmartPointer<vtkTubularVolumeNode> node;
-    if (labelMap)
-    {
-      node = vtkSmartPointer<vtkTubularLabelMapNode>::New();
-    }
-    else
-    {
-      node = vtkSmartPointer<vtkTubularVolumeNode>::New();
-    }
-    vtkNew<vtkMatrix4x4> ijkToRas;
-    node->SetAndObserveImageData(tubular::readImage(path ? path : "", ijkToRas));
-    node->SetIJKToRASMatrix(ijkToRas);
-    node->SetName(fileNodeName(path).c_str());
-    this->AddNode(node);
-    return node;
+    node = vtkSmartPointer<vtkTubularLabelMapNode>::New();
   }
-  catch (const tubular::Error& error)
+  else
   {
-    this->ErrorMessage = error.what();
+    node = vtkSmartPointer<vtkTubularVolumeNode>::New();
+  }
+  vtkNew<vtkMatrix4x4> ijkToRas;
+  const bool read = guarded(
+      this->ErrorMessage, path ? path : "",
+      [&] { node->SetAndObserveImageData(tubular::readImage(path ? path : "", ijkToRas)); });
+  if (!read)
+  {
     return nullptr;
   }
-  catch (const std::bad_alloc&)
-  {
-    this->ErrorMessage = std::string("'") + (path ? path : "") + "': there is not enough memory";
-    return nullptr;
-  }
-  catch (const std::exception& error)
-  {
-    this->ErrorMessage =
-        std::string("'") + (path ? path : "") + "': unexpected failure: " + error.what();
-    return nullptr;
-  }
+  node->SetIJKToRASMatrix(ijkToRas);
+  node->SetName(fileNodeName(path).c_str());
+  this->AddNode(node);
+  return node;
 }
 
 bool vtkTubularScene::WriteNodeData(vtkTubularNode* node, const char* path)
 {
-  this->ErrorMessage.clear();
-  try
-  {
-    if (!node || !path)
-    {
-      throw tubular::InvalidInputError("no node or no file name");
-    }
-    tubular::writeNodeData(node, path);
-    return true;
-  }
-  catch (const tubular::Error& error)
-  {
-    this->ErrorMessage = error.what();
-    return false;
-  }
-  catch (const std::bad_alloc&)
-  {
-    this->ErrorMessage = "there is not enough memory";
-    return false;
-  }
-  catch (const std::exception& error)
-  {
-    this->ErrorMessage = std::string("unexpected failure: ") + error.what();
-    return false;
-  }
+  return guarded(this->ErrorMessage, path ? path : "",
+                 [&]
+                 {
+                   if (!node || !path)
+                   {
+                     throw tubular::InvalidInputError("no node or no file name");
+                   }
+                   tubular::writeNodeData(node, path);
+                 });
 }

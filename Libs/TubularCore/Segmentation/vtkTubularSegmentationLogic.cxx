@@ -232,6 +232,25 @@ std::string nodeName(vtkTubularVolumeNode* node)
 
 } // namespace
 
+const char* vtkTubularSegmentationLogic::GetParameterNames()
+{
+  static const std::string names = []
+  {
+    std::string joined;
+    for (const char* name :
+         {PresetParameter, LowerThresholdParameter, UpperThresholdParameter, LabelsParameter,
+          ClipBoxParameter, MinimumComponentSizeParameter, ClosingIterationsParameter,
+          ComponentParameter, SeedPointParameter, FillCavitiesParameter, ManifoldRepairParameter,
+          SmoothingParameter, TargetTrianglesParameter, OpeningParameter, OpeningPointsParameter,
+          OpeningRadiusParameter})
+    {
+      joined += (joined.empty() ? "" : ",") + std::string(name);
+    }
+    return joined;
+  }();
+  return names.c_str();
+}
+
 void vtkTubularSegmentationLogic::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

@@ -64,6 +64,9 @@ public:
   bool CompareThresholds(vtkTubularVolumeNode* input, vtkTubularParameterNode* parameters,
                          const char* lowers, vtkTubularScene* scene, vtkTubularTableNode* table);
 
+  /// The names of every setting above, separated by commas (for checking scripts' settings).
+  static const char* GetParameterNames();
+
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
   /// The last run: time per step, topology, handles and openings (or the candidate table).
   const char* GetReport() const { return this->Report.c_str(); }

@@ -53,6 +53,13 @@
       <label>Point near the first end</label>
       <description>The boundary nearest this point gets axial coordinate 0 (default: the inferior end)</description>
     </point>
+    <boolean>
+      <name>allowFlippedTriangles</name>
+      <longflag>allowFlippedTriangles</longflag>
+      <label>Allow flipped triangles</label>
+      <description>Keep a map that reverses triangles (not one-to-one there); without this such a map is a failure</description>
+      <default>false</default>
+    </boolean>
     <integer-vector>
       <name>pinVertices</name>
       <longflag>pinVertices</longflag>

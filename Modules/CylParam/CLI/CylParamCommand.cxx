@@ -41,6 +41,8 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
                            cli.boolean("openEnds") ? "true" : "false");
   parameters->SetParameter(vtkCylParamLogic::OpeningRadiusParameter,
                            cli.text("openingRadius").c_str());
+  parameters->SetParameter(vtkCylParamLogic::AllowFlippedTrianglesParameter,
+                           cli.boolean("allowFlippedTriangles") ? "true" : "false");
   const auto openingPoints = cli.points("openingPoints");
   if (!openingPoints.empty())
   {

@@ -86,6 +86,8 @@ tubular::TubeParameterizationOptions optionsFrom(vtkTubularParameterNode* parame
     options.preparation.firstEndPoint = Eigen::Vector3d(first[0], first[1], first[2]);
   }
   options.pins = parsePins(get(vtkCylParamLogic::PinsParameter));
+  options.allowFlippedTriangles =
+      parseBoolean(get(vtkCylParamLogic::AllowFlippedTrianglesParameter));
   const auto seam =
       parseNumbers(get(vtkCylParamLogic::SeamStartVertexParameter), "SeamStartVertex", 1);
   if (!seam.empty())
@@ -145,6 +147,22 @@ std::string describe(const tubular::TubeParameterization& result)
 
 } // namespace
 
+const char* vtkCylParamLogic::GetParameterNames()
+{
+  static const std::string names = []
+  {
+    std::string joined;
+    for (const char* name : {MethodParameter, OpenEndsParameter, OpeningRadiusParameter,
+                             OpeningPointsParameter, FirstEndPointParameter, PinsParameter,
+                             SeamStartVertexParameter, AllowFlippedTrianglesParameter})
+    {
+      joined += (joined.empty() ? "" : ",") + std::string(name);
+    }
+    return joined;
+  }();
+  return names.c_str();
+}
+
 void vtkCylParamLogic::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -162,6 +180,7 @@ void vtkCylParamLogic::SetDefaultParameters(vtkTubularParameterNode* parameters)
   const std::pair<const char*, const char*> defaults[] = {{MethodParameter, DefaultMethod},
                                                           {OpenEndsParameter, "false"},
                                                           {OpeningRadiusParameter, "0"},
+                                                          {AllowFlippedTrianglesParameter, "false"},
                                                           {SeamStartVertexParameter, "-1"}};
   for (const auto& [name, value] : defaults)
   {

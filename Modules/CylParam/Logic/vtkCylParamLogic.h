@@ -26,13 +26,15 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Names of the settings on the parameter node (values are strings).
-  static constexpr const char* MethodParameter = "Method"; // stretch | conformal | haker
-  static constexpr const char* OpenEndsParameter = "OpenEnds";           // true | false
+  static constexpr const char* MethodParameter = "Method";     // stretch | conformal | haker
+  static constexpr const char* OpenEndsParameter = "OpenEnds"; // true | false
   static constexpr const char* OpeningRadiusParameter = "OpeningRadius"; // mm, 0 = automatic
   static constexpr const char* OpeningPointsParameter = "OpeningPoints"; // 6 numbers, RAS
   static constexpr const char* FirstEndPointParameter = "FirstEndPoint"; // 3 numbers, RAS
   static constexpr const char* PinsParameter = "Pins"; // "vertex,angle,axial;..." (input ids)
   static constexpr const char* SeamStartVertexParameter = "SeamStartVertex"; // input id, -1
+  /// true: keep a map that reverses triangles (otherwise it is a failure).
+  static constexpr const char* AllowFlippedTrianglesParameter = "AllowFlippedTriangles";
 
   /// The method used when the parameter node does not name one.
   static constexpr const char* DefaultMethod = "stretch";
@@ -46,6 +48,9 @@ public:
   /// input.
   bool Parameterize(vtkTubularModelNode* input, vtkTubularParameterNode* parameters,
                     vtkTubularModelNode* output, vtkTubularModelNode* display = nullptr);
+
+  /// The names of every setting above, separated by commas (for checking scripts' settings).
+  static const char* GetParameterNames();
 
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
   /// A readable summary of the last successful run (topology, preparation, h, distortions).

@@ -137,6 +137,9 @@ TEST(CylParamLogic, PinsFromTheParameterNodeLandWhereAsked)
   Fixture f(phantoms::curvedVessel(3.0, 30.0, 32, 80));
   f.parameters->SetParameter(vtkCylParamLogic::MethodParameter, "conformal");
   f.parameters->SetParameter(vtkCylParamLogic::PinsParameter, "1000,1.5,4.0;1500,4.0,6.5");
+  // Pins held far from where the free map puts them fold the map around them (15 triangles
+  // here); this test is about where the pins land, so the folds are allowed.
+  f.parameters->SetParameter(vtkCylParamLogic::AllowFlippedTrianglesParameter, "true");
   ASSERT_TRUE(f.logic->Parameterize(f.input, f.parameters, f.output)) << f.logic->GetErrorMessage();
   vtkPolyData* out = f.output->GetPolyData();
   vtkDataArray* uv = out->GetPointData()->GetArray(arrays::CylindricalCoordinates);
@@ -153,6 +156,21 @@ TEST(CylParamLogic, PinsFromTheParameterNodeLandWhereAsked)
     }
   }
   EXPECT_EQ(found, 2);
+}
+
+TEST(CylParamLogic, AMapThatReversesTrianglesIsAFailureUnlessAllowed)
+{
+  Fixture f(phantoms::curvedVessel(3.0, 30.0, 32, 80));
+  f.parameters->SetParameter(vtkCylParamLogic::MethodParameter, "conformal");
+  f.parameters->SetParameter(vtkCylParamLogic::PinsParameter, "1000,1.5,4.0;1500,4.0,6.5");
+  EXPECT_FALSE(f.logic->Parameterize(f.input, f.parameters, f.output));
+  EXPECT_NE(std::string(f.logic->GetErrorMessage()).find("the conformal map reverses 15 triangles"),
+            std::string::npos)
+      << f.logic->GetErrorMessage();
+  EXPECT_EQ(f.output->GetPolyData(), nullptr);
+  f.parameters->SetParameter(vtkCylParamLogic::AllowFlippedTrianglesParameter, "true");
+  ASSERT_TRUE(f.logic->Parameterize(f.input, f.parameters, f.output));
+  EXPECT_EQ(f.logic->GetNumberOfFlippedTriangles(), 15);
 }
 
 TEST(CylParamLogic, PinsNeedTheConformalMethod)

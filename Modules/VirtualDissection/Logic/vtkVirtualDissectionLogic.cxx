@@ -102,6 +102,20 @@ vtkVirtualDissectionLogic::vtkVirtualDissectionLogic() : Query(std::make_unique<
 
 vtkVirtualDissectionLogic::~vtkVirtualDissectionLogic() = default;
 
+const char* vtkVirtualDissectionLogic::GetParameterNames()
+{
+  static const std::string names = []
+  {
+    std::string joined;
+    for (const char* name : {MethodParameter, MillimetresParameter})
+    {
+      joined += (joined.empty() ? "" : ",") + std::string(name);
+    }
+    return joined;
+  }();
+  return names.c_str();
+}
+
 void vtkVirtualDissectionLogic::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

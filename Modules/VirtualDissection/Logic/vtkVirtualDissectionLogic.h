@@ -68,6 +68,9 @@ public:
 
   /// Results of the last Unfold.
   vtkGetMacro(CylinderLength, double);
+  /// The names of every setting above, separated by commas (for checking scripts' settings).
+  static const char* GetParameterNames();
+
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
   const char* GetReport() const { return this->Report.c_str(); }
   const char* GetProgressText() const { return this->ProgressText.c_str(); }

@@ -119,6 +119,21 @@ TubeParameterization parameterizeTube(const TriangleMesh& input,
   }
   progress.report(0.9, "measuring the distortion");
   result.distortion = measureDistortion(result.tube.mesh, result.map);
+  const auto& flipped = result.distortion.flippedFaces;
+  if (!flipped.empty() && !options.allowFlippedTriangles)
+  {
+    std::string ids;
+    for (size_t i = 0; i < flipped.size() && i < 5; ++i)
+    {
+      ids += (i ? ", " : "") + std::to_string(flipped[i]);
+    }
+    throw SolverError("the " + result.map.method + " map reverses " +
+                      std::to_string(flipped.size()) + " triangle" +
+                      (flipped.size() == 1 ? "" : "s") + " (" + ids +
+                      (flipped.size() > 5 ? ", ..." : "") +
+                      "), so it is not one-to-one there; try another method, or allow flipped "
+                      "triangles to keep the map as it is");
+  }
   progress.report(1.0, "done");
   return result;
 }

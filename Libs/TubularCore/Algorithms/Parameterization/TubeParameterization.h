@@ -38,6 +38,8 @@ struct TubeParameterizationOptions
   int seamStartVertex = -1;
   /// Settings of the stretch method (its progress callback is ignored; use `progress`).
   StretchOptions stretch;
+  /// A map that reverses triangles is not one-to-one: refused (SolverError) unless allowed.
+  bool allowFlippedTriangles = false;
   ProgressCallback progress;
 };
 
@@ -51,7 +53,8 @@ struct TubeParameterization
 };
 
 /// Prepares the tube (see prepareTube), maps it with the chosen method and measures the
-/// distortion. Throws the errors of the steps it runs.
+/// distortion. Throws the errors of the steps it runs, and SolverError when the map reverses
+/// triangles (unless options.allowFlippedTriangles).
 TubeParameterization parameterizeTube(const TriangleMesh& input,
                                       const TubeParameterizationOptions& options = {});
 
