@@ -3,6 +3,14 @@
 tubular_add_gtest(NAME RealDataTests SOURCES RealData/RealDataTest.cpp
   LIBRARIES TubularCore LABELS realdata)
 
+tubular_add_gtest(NAME CommandSafetyTests SOURCES Commands/CommandSafetyTest.cpp
+  LIBRARIES TubularCore)
+target_compile_definitions(CommandSafetyTests PRIVATE
+  TUBULAR_COMMAND="$<TARGET_FILE:tubular>" CYLPARAM_EXECUTABLE="$<TARGET_FILE:CylParam>"
+  VIRTUALDISSECTION_EXECUTABLE="$<TARGET_FILE:VirtualDissection>"
+  SEGMENT_EXECUTABLE="$<TARGET_FILE:TubularSegment>")
+add_dependencies(CommandSafetyTests tubular CylParam VirtualDissection TubularSegment)
+
 add_test(NAME DependencyRule
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_dependency_rule.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(DependencyRule PROPERTIES LABELS unit)

@@ -7,6 +7,7 @@
 #include "IO/MeshIO.h"
 #include "Phantoms/CTPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
+#include "Rendering/DisplayCheck.h"
 #include "Rendering/DissectionRenderer.h"
 #include "Rendering/SliceRenderer.h"
 #include "Rendering/SurfaceRenderer.h"
@@ -364,6 +365,14 @@ void writeSummary(const std::vector<DemoRow>& rows, const std::vector<std::strin
 
 int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
 {
+  // The demo's pictures need a display: say so before any work, and write nothing.
+  const std::string reason = tubular::renderingUnavailableReason();
+  if (!reason.empty())
+  {
+    err << "tubular demo: " << tubular::renderingHint(reason, tubular::currentCommandLine())
+        << std::endl;
+    return 1;
+  }
   if (!makeFolder(folder))
   {
     err << "tubular demo: cannot create the folder '" << folder << "'" << std::endl;

@@ -21,7 +21,9 @@
 #include <vtkSmartPointer.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <iostream>
@@ -118,14 +120,22 @@ int phantom(const std::vector<std::string>& args)
       return 1;
     }
   }
-  const int vertices = args.size() == 3 ? std::atoi(args[2].c_str()) : 20000;
-  if (vertices < 100)
+  long vertices = 20000;
+  if (args.size() == 3)
   {
-    std::cerr << "tubular phantom: the vertex count must be at least 100\n";
-    return 2;
+    char* end = nullptr;
+    errno = 0;
+    vertices = std::strtol(args[2].c_str(), &end, 10);
+    if (args[2].empty() || *end || errno == ERANGE || vertices < 100 || vertices > 20000000)
+    {
+      std::cerr << "tubular phantom: the vertex count must be a whole number from 100 to "
+                   "20000000, not '"
+                << args[2] << "'\n";
+      return 2;
+    }
   }
   const int around = std::max(12, static_cast<int>(std::sqrt(vertices / 4.0)));
-  const int along = std::max(4, vertices / around);
+  const int along = std::max(4, static_cast<int>(vertices / around));
   const std::map<std::string, std::function<tubular::TriangleMesh()>> makers = {
       {"cylinder", [&] { return ph::openCylinder(10.0, 60.0, around, along); }},
       {"annulus", [&] { return ph::planarAnnulus(10.0, 30.0, around, std::max(4, along / 4)); }},
@@ -135,10 +145,10 @@ int phantom(const std::vector<std::string>& args)
        [&]
        {
          ph::ColonSpec spec;
-         spec.vertexCount = vertices;
+         spec.vertexCount = static_cast<int>(vertices);
          return ph::colonPhantom(spec).mesh;
        }},
-      {"bone", [&] { return ph::boneLikeSurface(150.0, vertices); }},
+      {"bone", [&] { return ph::boneLikeSurface(150.0, static_cast<int>(vertices)); }},
   };
   const auto found = makers.find(args[0]);
   if (found == makers.end())

@@ -113,6 +113,11 @@ std::string checkFileNames(const CliModule& cli, const std::vector<std::string>&
     const std::string path = cli.text(p.name);
     if (p.channel == "input")
     {
+      std::error_code error;
+      if (!fs::exists(path, error))
+      {
+        return "input file '" + path + "' does not exist";
+      }
       inputs.push_back({"input file '" + path + "'", path});
       continue;
     }
