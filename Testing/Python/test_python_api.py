@@ -170,5 +170,113 @@ class PythonApi(unittest.TestCase):
                 self.assertEqual(row["flipped"], "0")
 
 
+class PythonRefusals(unittest.TestCase):
+    """What the sweep of bad inputs found the Python helpers doing wrong, each as it was found."""
+
+    def setUp(self):
+        self.scene = ts.vtkTubularScene()
+        self.model = ts.vtkTubularModelNode()
+        self.model.SetName("python cylinder")
+        self.model.SetAndObservePolyData(cylinder_made_in_python())
+        self.scene.AddNode(self.model)
+
+    def test_a_misspelled_setting_is_refused_and_leaves_no_nodes(self):
+        before = self.scene.GetNumberOfNodes()
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.parameterize(self.scene, self.model, method="conformal", OpenEnd="true")
+        self.assertIn("CylParam has no setting 'OpenEnd'", str(caught.exception))
+        self.assertIn("OpenEnds", str(caught.exception))
+        self.assertEqual(self.scene.GetNumberOfNodes(), before)
+
+    def test_a_failed_unfold_leaves_the_scene_as_it_was(self):
+        before = self.scene.GetNumberOfNodes()
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.unfold(self.scene, self.model, method="none")
+        self.assertIn("no cylindrical coordinates", str(caught.exception))
+        self.assertEqual(self.scene.GetNumberOfNodes(), before)
+
+    def test_save_model_writes_or_refuses_never_pretends(self):
+        with tempfile.TemporaryDirectory() as folder:
+            parameters = ts.vtkTubularParameterNode()
+            parameters.SetName("settings")
+            self.scene.AddNode(parameters)
+            target = os.path.join(folder, "settings.vtp")
+            with self.assertRaises(ts.TubularShapeError) as caught:
+                ts.save_model(self.scene, parameters, target)
+            self.assertIn("has no data of its own", str(caught.exception))
+            self.assertFalse(os.path.exists(target))
+            volume = ts.vtkTubularVolumeNode()
+            image = vtk.vtkImageData()
+            image.SetDimensions(4, 4, 4)
+            image.AllocateScalars(vtk.VTK_SHORT, 1)
+            volume.SetAndObserveImageData(image)
+            self.scene.AddNode(volume)
+            with self.assertRaises(ts.TubularShapeError) as caught:
+                ts.save_model(self.scene, volume, os.path.join(folder, "volume.vtp"))
+            self.assertIn("is written as .nrrd", str(caught.exception))
+            self.assertEqual(os.listdir(folder), [])
+            ts.save_model(self.scene, volume, os.path.join(folder, "volume.nrrd"))
+            self.assertEqual(os.listdir(folder), ["volume.nrrd"])
+
+    def test_save_scene_keeps_the_users_files(self):
+        with tempfile.TemporaryDirectory() as folder:
+            work = os.path.join(folder, "mydata")
+            os.makedirs(os.path.join(work, "sub"))
+            with open(os.path.join(work, "thesis.tex"), "w") as handle:
+                handle.write("work")
+            with self.assertRaises(ts.TubularShapeError) as caught:
+                ts.save_scene(self.scene, work)
+            self.assertIn("is not a scene folder", str(caught.exception))
+            self.assertEqual(sorted(os.listdir(work)), ["sub", "thesis.tex"])
+            for bad in (None, "", 3):
+                with self.assertRaises(ts.TubularShapeError):
+                    ts.save_scene(self.scene, bad)
+            self.assertFalse(os.path.exists("None"))
+            ts.save_scene(self.scene, pathlib.Path(folder) / "scene")
+            self.assertTrue(os.path.exists(os.path.join(folder, "scene", "scene.xml")))
+
+    def test_load_scene_refuses_damaged_scenes_without_aborting(self):
+        with tempfile.TemporaryDirectory() as folder:
+            scene_folder = os.path.join(folder, "scene")
+            centreline = ts.vtkTubularMarkupsNode()
+            centreline.SetName("points")
+            centreline.AddControlPoint(1.0, 2.0, 3.0, "P-1")
+            self.scene.AddNode(centreline)
+            ts.save_scene(self.scene, scene_folder)
+            markups = os.path.join(scene_folder, centreline.GetID() + ".mrk.json")
+            with open(markups) as handle:
+                text = handle.read()
+            with open(markups, "w") as handle:
+                handle.write(text.replace('"label": "P-1"', '"label": 7'))
+            again = ts.vtkTubularScene()
+            with self.assertRaises(ts.TubularShapeError) as caught:
+                ts.load_scene(again, scene_folder)
+            self.assertIn("'label' is a number where text belongs", str(caught.exception))
+            self.assertEqual(again.GetNumberOfNodes(), 0)
+            with self.assertRaises(ts.TubularShapeError):
+                ts.load_scene(again, os.path.join(folder, "x" * 300))
+
+    def test_rendering_without_a_display_is_an_error_not_an_abort(self):
+        script = ("import tubularshape as ts, sys\n"
+                  "from test_python_api import cylinder_made_in_python\n"
+                  "s = ts.vtkTubularScene(); m = ts.vtkTubularModelNode(); m.SetName('c')\n"
+                  "m.SetAndObservePolyData(cylinder_made_in_python()); s.AddNode(m)\n"
+                  "flat, line, logic = ts.unfold(s, m)\n"
+                  "ok = logic.RenderFlatView(flat, 64, 0, '', sys.argv[1])\n"
+                  "print(ok); print(logic.GetErrorMessage())\n")
+        with tempfile.TemporaryDirectory() as folder:
+            environment = dict(os.environ)
+            environment.pop("DISPLAY", None)
+            environment["PYTHONPATH"] = os.pathsep.join(
+                [environment.get("PYTHONPATH", ""), str(pathlib.Path(__file__).parent)])
+            image = os.path.join(folder, "flat.png")
+            result = subprocess.run([sys.executable, "-c", script, image], capture_output=True,
+                                    text=True, env=environment, timeout=120)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            self.assertIn("False", result.stdout)
+            self.assertIn("xvfb-run -a", result.stdout)
+            self.assertFalse(os.path.exists(image))
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)

@@ -25,6 +25,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -288,6 +290,15 @@ std::vector<fs::path> siblingsTagged(const fs::path& target, const std::string& 
   return paths;
 }
 
+// Whether the process that named a folder "<name><tag><pid>" has ended (so the folder is a
+// leftover, not the work of a save still running elsewhere).
+bool writerHasEnded(const fs::path& folder, const std::string& tag)
+{
+  const std::string name = folder.filename().string();
+  const long pid = std::strtol(name.substr(name.rfind(tag) + tag.size()).c_str(), nullptr, 10);
+  return pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH);
+}
+
 constexpr const char* kPreviousTag = ".previous-";
 constexpr const char* kPartialTag = ".partial-";
 constexpr const char* kPartialMarker = ".tubularshape-partial-scene";
@@ -301,7 +312,7 @@ void recoverInterruptedSave(const fs::path& target)
   const bool targetExists = fs::exists(target, error);
   for (size_t k = 0; k < previous.size(); ++k)
   {
-    if (!isSceneFolder(previous[k]))
+    if (!isSceneFolder(previous[k]) || !writerHasEnded(previous[k], kPreviousTag))
     {
       continue;
     }
@@ -316,7 +327,9 @@ void recoverInterruptedSave(const fs::path& target)
   }
   for (const fs::path& partial : siblingsTagged(target, kPartialTag))
   {
-    if (fs::exists(partial / kPartialMarker, error))
+    // Ours: still marked as being written, or a whole scene that never reached its name.
+    if ((fs::exists(partial / kPartialMarker, error) || isSceneFolder(partial)) &&
+        writerHasEnded(partial, kPartialTag))
     {
       fs::remove_all(partial, error);
     }

@@ -1,8 +1,8 @@
+#include "Scene/SceneStorage.h"
 #include "Core/Errors.h"
 #include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "Phantoms/TubePhantoms.h"
-#include "Scene/SceneStorage.h"
 #include "Scene/vtkTubularLabelMapNode.h"
 #include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularModelNode.h"
@@ -28,9 +28,11 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/wait.h>
 #include <unistd.h>
 
 using namespace tubular;
@@ -203,14 +205,18 @@ void expectSameNode(vtkTubularNode* a, vtkTubularNode* b)
     vtkPolyData* pb = vtkTubularModelNode::SafeDownCast(b)->GetPolyData();
     expectSameArray(pa->GetPoints()->GetData(), pb->GetPoints()->GetData(), id + " points");
     EXPECT_EQ(pa->GetNumberOfPolys(), pb->GetNumberOfPolys());
-    expectSameArray(pa->GetPointData()->GetArray("Values"), pb->GetPointData()->GetArray("Values"), id);
-    expectSameArray(pa->GetCellData()->GetArray("Labels"), pb->GetCellData()->GetArray("Labels"), id);
-    expectSameArray(pa->GetFieldData()->GetArray("Length"), pb->GetFieldData()->GetArray("Length"), id);
+    expectSameArray(pa->GetPointData()->GetArray("Values"), pb->GetPointData()->GetArray("Values"),
+                    id);
+    expectSameArray(pa->GetCellData()->GetArray("Labels"), pb->GetCellData()->GetArray("Labels"),
+                    id);
+    expectSameArray(pa->GetFieldData()->GetArray("Length"), pb->GetFieldData()->GetArray("Length"),
+                    id);
   }
   if (auto* va = vtkTubularVolumeNode::SafeDownCast(a))
   {
     auto* vb = vtkTubularVolumeNode::SafeDownCast(b);
-    expectSameArray(va->GetImageData()->GetPointData()->GetScalars(), vb->GetImageData()->GetPointData()->GetScalars(), id);
+    expectSameArray(va->GetImageData()->GetPointData()->GetScalars(),
+                    vb->GetImageData()->GetPointData()->GetScalars(), id);
     vtkNew<vtkMatrix4x4> ma, mb;
     va->GetIJKToRASMatrix(ma);
     vb->GetIJKToRASMatrix(mb);
@@ -338,7 +344,8 @@ TEST(SceneStorage, RefusesBrokenScenesAndLeavesTheSceneAsItWas)
 
   std::ofstream(sceneFile) << good;
   replaceInFile(sceneFile, "version=\"1\"", "version=\"7\"");
-  EXPECT_NE(refusal(folder).find("saved by a newer TubularShape (scene format 7)"), std::string::npos);
+  EXPECT_NE(refusal(folder).find("saved by a newer TubularShape (scene format 7)"),
+            std::string::npos);
 
   std::ofstream(sceneFile) << good;
   const std::string modelFile = std::string(scene->GetNthNode(0)->GetID()) + ".vtp";
@@ -347,14 +354,17 @@ TEST(SceneStorage, RefusesBrokenScenesAndLeavesTheSceneAsItWas)
   fs::rename(fs::path(folder) / "moved.vtp", fs::path(folder) / modelFile);
 
   std::ofstream(sceneFile) << good;
-  replaceInFile(sceneFile, std::string("node=\"") + scene->GetNthNode(0)->GetID() + "\"", "node=\"vtkTubularModelNode99\"");
-  EXPECT_NE(refusal(folder).find("refers to a missing node 'vtkTubularModelNode99'"), std::string::npos);
+  replaceInFile(sceneFile, std::string("node=\"") + scene->GetNthNode(0)->GetID() + "\"",
+                "node=\"vtkTubularModelNode99\"");
+  EXPECT_NE(refusal(folder).find("refers to a missing node 'vtkTubularModelNode99'"),
+            std::string::npos);
 
   for (const std::string& outside : {"../outside.vtp", "/etc/passwd", "sub/inner.vtp"})
   {
     std::ofstream(sceneFile) << good;
     replaceInFile(sceneFile, "file=\"" + modelFile + "\"", "file=\"" + outside + "\"");
-    EXPECT_NE(refusal(folder).find("not inside the scene folder; refused"), std::string::npos) << outside;
+    EXPECT_NE(refusal(folder).find("not inside the scene folder; refused"), std::string::npos)
+        << outside;
   }
   // Loading never writes: the folder's data files are as saved.
   std::ofstream(sceneFile) << good;
@@ -374,13 +384,119 @@ TEST(SceneStorage, AFailedSaveLeavesThePreviousSceneIntact)
   empty->SetName("empty");
   scene->AddNode(empty);
   EXPECT_FALSE(scene->Save(folder.c_str()));
-  EXPECT_NE(std::string(scene->GetErrorMessage()).find("has no surface to save"), std::string::npos);
+  EXPECT_NE(std::string(scene->GetErrorMessage()).find("has no surface to save"),
+            std::string::npos);
   EXPECT_EQ(slurp(fs::path(folder) / kSceneFileName), before);
   for (const auto& entry : fs::directory_iterator(fs::path(folder).parent_path()))
   {
     EXPECT_EQ(entry.path().string().find(folder + ".partial"), std::string::npos) << entry.path();
   }
   fs::remove_all(folder);
+}
+
+TEST(SceneStorage, ASaveNeverReplacesAFolderOrFileOfTheUsers)
+{
+  vtkNew<vtkTubularScene> scene;
+  fillScene(scene);
+  const fs::path work = scratch("mydata");
+  fs::remove_all(work);
+  fs::create_directories(work / "sub");
+  std::ofstream(work / "thesis.tex") << "work";
+  EXPECT_FALSE(scene->Save(work.c_str()));
+  EXPECT_NE(std::string(scene->GetErrorMessage()).find("is not a scene folder"), std::string::npos)
+      << scene->GetErrorMessage();
+  EXPECT_EQ(slurp(work / "thesis.tex"), "work");
+  EXPECT_TRUE(fs::is_directory(work / "sub"));
+  EXPECT_FALSE(fs::exists(work / kSceneFileName));
+
+  const fs::path file = scratch("notes.txt");
+  std::ofstream(file) << "notes";
+  EXPECT_FALSE(scene->Save(file.c_str()));
+  EXPECT_NE(std::string(scene->GetErrorMessage()).find("is not a folder"), std::string::npos)
+      << scene->GetErrorMessage();
+  EXPECT_EQ(slurp(file), "notes");
+
+  // An empty folder and a scene folder are fair game.
+  const fs::path empty = scratch("empty-folder");
+  fs::remove_all(empty);
+  fs::create_directories(empty);
+  EXPECT_TRUE(scene->Save(empty.c_str())) << scene->GetErrorMessage();
+  EXPECT_TRUE(scene->Save(empty.c_str())) << scene->GetErrorMessage();
+  fs::remove_all(work);
+  fs::remove_all(empty);
+  fs::remove(file);
+}
+
+TEST(SceneStorage, ASaveKilledBetweenItsRenamesIsRepairedByTheNextLoadOrSave)
+{
+  for (const bool repairByLoading : {true, false})
+  {
+    vtkNew<vtkTubularScene> scene;
+    fillScene(scene);
+    const fs::path folder = scratch(repairByLoading ? "killed-load" : "killed-save");
+    fs::remove_all(folder);
+    ASSERT_TRUE(scene->Save(folder.c_str()));
+    const std::string saved = slurp(folder / kSceneFileName);
+    // A second save, killed where the old folder has been moved aside and the new one is not
+    // yet in place.
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0)
+    {
+      tubular::detail::setAfterFirstSceneRenameHook([] { ::raise(SIGKILL); });
+      scene->Save(folder.c_str());
+      _exit(0);
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+    ASSERT_FALSE(fs::exists(folder)) << "the kill did not come between the renames";
+    vtkNew<vtkTubularScene> again;
+    if (repairByLoading)
+    {
+      EXPECT_TRUE(again->Load(folder.c_str())) << again->GetErrorMessage();
+      EXPECT_EQ(again->GetNumberOfNodes(), scene->GetNumberOfNodes());
+    }
+    else
+    {
+      EXPECT_TRUE(scene->Save(folder.c_str())) << scene->GetErrorMessage();
+    }
+    EXPECT_EQ(slurp(folder / kSceneFileName), saved);
+    for (const auto& entry : fs::directory_iterator(folder.parent_path()))
+    {
+      const std::string name = entry.path().filename().string();
+      EXPECT_NE(name.rfind(folder.filename().string() + ".", 0), 0u) << "left behind: " << name;
+    }
+    fs::remove_all(folder);
+  }
+}
+
+TEST(SceneStorage, LoadingRefusesALinkOutOfTheFolderAndMalformedDataWithoutAborting)
+{
+  vtkNew<vtkTubularScene> scene;
+  fillScene(scene);
+  const std::string folder = scratch("hostile");
+  fs::remove_all(folder);
+  ASSERT_TRUE(scene->Save(folder.c_str()));
+  const std::string modelFile = std::string(scene->GetNthNode(0)->GetID()) + ".vtp";
+  const fs::path outside = scratch("outside.vtp");
+  fs::copy_file(fs::path(folder) / modelFile, outside, fs::copy_options::overwrite_existing);
+  fs::remove(fs::path(folder) / modelFile);
+  fs::create_symlink(outside, fs::path(folder) / modelFile);
+  EXPECT_NE(refusal(folder).find("a link to a file outside the scene folder"), std::string::npos)
+      << refusal(folder);
+  fs::remove(fs::path(folder) / modelFile);
+  fs::copy_file(outside, fs::path(folder) / modelFile);
+
+  const fs::path sceneFile = fs::path(folder) / kSceneFileName;
+  const std::string good = slurp(sceneFile);
+  const std::string longName(300, 'm');
+  replaceInFile(sceneFile, "file=\"" + modelFile + "\"", "file=\"" + longName + ".vtp\"");
+  EXPECT_NE(refusal(folder).find("is missing"), std::string::npos) << refusal(folder);
+  std::ofstream(sceneFile) << good;
+  EXPECT_FALSE(refusal(std::string(300, 'x')).empty());
+  fs::remove_all(folder);
+  fs::remove(outside);
 }
 
 TEST(Markups, ReadsSlicerStyleFilesInBothCoordinateSystems)
@@ -406,7 +522,8 @@ TEST(Markups, ReadsSlicerStyleFilesInBothCoordinateSystems)
   EXPECT_STREQ(lps->GetNthControlPointLabel(1), "F-2");
 
   const std::string ras = scratch("ras.mrk.json");
-  std::ofstream(ras) << R"({"@schema": "https://raw.githubusercontent.com/slicer/slicer/master/Modules/Loadable/Markups/Resources/Schema/markups-schema-v1.0.0.json#",
+  std::ofstream(ras)
+      << R"({"@schema": "https://raw.githubusercontent.com/slicer/slicer/master/Modules/Loadable/Markups/Resources/Schema/markups-schema-v1.0.0.json#",
     "markups": [{"type": "Curve", "coordinateSystem": "RAS", "controlPoints": [{"position": [1, 2, 3]}]}]})";
   vtkSmartPointer<vtkTubularMarkupsNode> curve = readMarkups(ras);
   curve->GetNthControlPointPosition(0, p);
@@ -415,9 +532,10 @@ TEST(Markups, ReadsSlicerStyleFilesInBothCoordinateSystems)
   EXPECT_DOUBLE_EQ(p[1], 2.0);
 
   const std::string fcsv = scratch("legacy.fcsv");
-  std::ofstream(fcsv) << "# Markups fiducial file version = 4.13\n# CoordinateSystem = LPS\n"
-                         "# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID\n"
-                         "0,1.5,-2,30,0,0,0,1,1,1,0,F-1,,\n1,-3,4,5,0,0,0,1,1,1,0,F-2,,\n";
+  std::ofstream(fcsv)
+      << "# Markups fiducial file version = 4.13\n# CoordinateSystem = LPS\n"
+         "# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID\n"
+         "0,1.5,-2,30,0,0,0,1,1,1,0,F-1,,\n1,-3,4,5,0,0,0,1,1,1,0,F-2,,\n";
   vtkSmartPointer<vtkTubularMarkupsNode> legacy = readMarkups(fcsv);
   ASSERT_EQ(legacy->GetNumberOfControlPoints(), 2);
   legacy->GetNthControlPointPosition(0, p);
@@ -426,7 +544,8 @@ TEST(Markups, ReadsSlicerStyleFilesInBothCoordinateSystems)
   EXPECT_DOUBLE_EQ(p[2], 30.0);
   EXPECT_STREQ(legacy->GetNthControlPointLabel(1), "F-2");
   const std::string oldRas = scratch("old.fcsv");
-  std::ofstream(oldRas) << "# Markups fiducial file version = 4.6\n# CoordinateSystem = 0\n0,1.5,-2,30,0,0,0,1,1,1,0,F-1,,\n";
+  std::ofstream(oldRas) << "# Markups fiducial file version = 4.6\n# CoordinateSystem = "
+                           "0\n0,1.5,-2,30,0,0,0,1,1,1,0,F-1,,\n";
   readMarkups(oldRas)->GetNthControlPointPosition(0, p);
   EXPECT_DOUBLE_EQ(p[0], 1.5);
 
