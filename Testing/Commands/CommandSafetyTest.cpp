@@ -177,7 +177,7 @@ TEST_F(CommandSafety, RenderingWithoutADisplayIsRefusedBeforeAnyWork)
 TEST_F(CommandSafety, AMissingInputIsNamedBeforeAnyWork)
 {
   expectRefused(test::runProcess(kCylParam, {path("nothing.vtp"), path("out.vtp")}), 2,
-                "input file '" + path("nothing.vtp") + "' does not exist");
+                "input '" + path("nothing.vtp") + "': no such file or folder");
 }
 
 TEST_F(CommandSafety, NumbersOutOfRangeAreRefusedInsteadOfWrapping)

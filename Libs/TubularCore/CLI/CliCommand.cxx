@@ -116,7 +116,7 @@ std::string checkFileNames(const CliModule& cli, const std::vector<std::string>&
       std::error_code error;
       if (!fs::exists(path, error))
       {
-        return "input file '" + path + "' does not exist";
+        return "input '" + path + "': no such file or folder";
       }
       inputs.push_back({"input file '" + path + "'", path});
       continue;
@@ -169,11 +169,12 @@ std::string checkFileNames(const CliModule& cli, const std::vector<std::string>&
 
 CommandRun::CommandRun(const CliModule& cli, const std::string& program, OutputStyle style,
                        std::ostream& out, std::ostream& err, const std::string& name,
-                       const std::string& comment)
+                       const std::string& comment, vtkTubularParameterNode* parameters)
     : cli_(cli), program_(program), style_(style),
       progress_(std::make_unique<CommandProgress>(style, out, err, name, comment)),
       scene_(vtkSmartPointer<vtkTubularScene>::New()),
-      parameters_(vtkSmartPointer<vtkTubularParameterNode>::New()),
+      parameters_(parameters ? vtkSmartPointer<vtkTubularParameterNode>(parameters)
+                             : vtkSmartPointer<vtkTubularParameterNode>::New()),
       outputs_(std::make_unique<OutputFileSet>())
 {
   scene_->AddNode(parameters_);
@@ -303,6 +304,25 @@ int runCommand(const CommandDefinition& command, int argc, const char* const* ar
     err << program << ": " << message << std::endl;
     return code;
   };
+  // What the command line says, then the files it names, then the display: all before any
+  // work.
+  vtkNew<vtkTubularParameterNode> parameters;
+  if (command.fillParameters)
+  {
+    std::string problem;
+    try
+    {
+      problem = command.fillParameters(cli, parameters);
+    }
+    catch (const Error& error)
+    {
+      problem = error.what();
+    }
+    if (!problem.empty())
+    {
+      return refuse(problem, 2);
+    }
+  }
   const std::vector<std::string> extras =
       command.extraOutputs ? command.extraOutputs(cli) : std::vector<std::string>();
   const std::string names = checkFileNames(cli, extras);
@@ -320,23 +340,8 @@ int runCommand(const CommandDefinition& command, int argc, const char* const* ar
   }
   removePartialFilesOnInterrupt(program);
   const std::string input = command.mainInput.empty() ? "" : cli.text(command.mainInput);
-  CommandRun run(cli, program, style, out, err, command.name, command.action + " " + input);
-  if (command.fillParameters)
-  {
-    std::string problem;
-    try
-    {
-      problem = command.fillParameters(cli, run.parameters());
-    }
-    catch (const Error& error)
-    {
-      problem = error.what();
-    }
-    if (!problem.empty())
-    {
-      return refuse(problem, 2);
-    }
-  }
+  CommandRun run(cli, program, style, out, err, command.name, command.action + " " + input,
+                 parameters);
   std::string failure;
   try
   {

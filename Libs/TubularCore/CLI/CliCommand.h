@@ -39,9 +39,11 @@ namespace tubular::cli
 class CommandRun
 {
 public:
-  /// `name` and `comment` start the progress ("CylParam", "Parameterizing colon.vtk").
+  /// `name` and `comment` start the progress ("CylParam", "Parameterizing colon.vtk");
+  /// `parameters` is the module's filled parameter node (a new one when null).
   CommandRun(const CliModule& cli, const std::string& program, OutputStyle style, std::ostream& out,
-             std::ostream& err, const std::string& name, const std::string& comment);
+             std::ostream& err, const std::string& name, const std::string& comment,
+             vtkTubularParameterNode* parameters = nullptr);
   ~CommandRun();
   CommandRun(const CommandRun&) = delete;
   CommandRun& operator=(const CommandRun&) = delete;

@@ -3,11 +3,15 @@
 #include "Phantoms/DefectPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 #include "RunProcess.h"
+#include "Scene/ArrayNames.h"
 
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
 #include <vtkPolyData.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -145,13 +149,29 @@ TEST(CylParamCli, SpeaksSlicersProgressProtocolAndReturnsTheLength)
     EXPECT_NE(values.find(std::string(name) + " = "), std::string::npos) << name;
   }
 
-  // The output is written in LPS with its tag and reads back onto the input's RAS positions.
+  // The output is written in LPS with its tag and reads back onto the input's RAS positions,
+  // vertex by vertex (a point flipped to (-x, -y) lands on another vertex of the cylinder, so
+  // only the vertex's own input position tells). Input ids count the vertices as the input
+  // file is read (an STL file numbers them by first appearance).
+  const TriangleMesh read = toTriangleMesh(readSurface(input));
   SurfaceFileInfo info;
-  const TriangleMesh back = toTriangleMesh(readSurface(output, &info));
+  vtkSmartPointer<vtkPolyData> written = readSurface(output, &info);
   EXPECT_TRUE(info.spaceTagFound);
   EXPECT_EQ(info.space, CoordinateSystem::LPS);
-  ASSERT_EQ(back.vertexCount(), cylinder.vertexCount());
-  EXPECT_NEAR(back.V.col(0).maxCoeff(), radius, 1e-5);
+  ASSERT_EQ(written->GetNumberOfPoints(), cylinder.vertexCount());
+  vtkDataArray* inputIds = written->GetPointData()->GetArray(arrays::InputVertexId);
+  ASSERT_NE(inputIds, nullptr);
+  double worst = 0.0;
+  for (vtkIdType v = 0; v < written->GetNumberOfPoints(); ++v)
+  {
+    const auto id = static_cast<int>(inputIds->GetComponent(v, 0));
+    ASSERT_GE(id, 0);
+    ASSERT_LT(id, read.vertexCount());
+    double x[3];
+    written->GetPoint(v, x);
+    worst = std::max(worst, (Eigen::Vector3d(x[0], x[1], x[2]) - read.V.row(id).transpose()).norm());
+  }
+  EXPECT_LT(worst, 1e-6);
   for (const auto& path : {input, output, returns})
   {
     std::remove(path.c_str());
