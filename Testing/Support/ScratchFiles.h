@@ -7,10 +7,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 namespace tubular::test
 {
@@ -48,6 +54,60 @@ std::string refusalOf(Work&& work)
     return error.what();
   }
   return "";
+}
+
+/// How a write run under a file size limit ended (see writeUnderSizeLimit).
+enum class LimitedWrite
+{
+  Succeeded,       // the write did not notice the limit
+  FailedWithCause, // it threw an Error whose message gives the cause
+  FailedWithoutCause,
+  Crashed,
+};
+
+/// Runs `write` in a child process whose files may not grow beyond `bytes` (a write beyond
+/// fails with EFBIG, as on a full disk), and says how it ended.
+template <typename Write>
+LimitedWrite writeUnderSizeLimit(rlim_t bytes, Write&& write)
+{
+  const pid_t child = fork();
+  if (child == 0)
+  {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{bytes, bytes};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    const std::string message = refusalOf(write);
+    _exit(message.empty() ? 0 : message.find("File too large") != std::string::npos ? 3 : 4);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  if (!WIFEXITED(status))
+  {
+    return LimitedWrite::Crashed;
+  }
+  switch (WEXITSTATUS(status))
+  {
+  case 0:
+    return LimitedWrite::Succeeded;
+  case 3:
+    return LimitedWrite::FailedWithCause;
+  case 4:
+    return LimitedWrite::FailedWithoutCause;
+  default:
+    return LimitedWrite::Crashed;
+  }
+}
+
+/// The names of the entries of a folder, sorted.
+inline std::vector<std::string> folderEntries(const std::string& folder)
+{
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+  {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 } // namespace tubular::test

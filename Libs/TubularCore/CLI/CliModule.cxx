@@ -1,6 +1,7 @@
 #include "CLI/CliModule.h"
 
 #include "Core/Errors.h"
+#include "IO/AtomicFile.h"
 
 #include <vtkSmartPointer.h>
 #include <vtkXMLDataElement.h>
@@ -545,17 +546,12 @@ std::string CliModule::usage(const std::string& program) const
 void CliModule::writeReturnParameters(
     const std::vector<std::pair<std::string, std::string>>& values, const std::string& path)
 {
-  std::ofstream out(path);
+  std::string text;
   for (const auto& [name, value] : values)
   {
-    out << name << " = " << value << "\n";
+    text += name + " = " + value + "\n";
   }
-  out.flush();
-  if (!out)
-  {
-    throw InvalidInputError("'" + path + "': the return parameters could not be written (" +
-                            std::strerror(errno) + ")");
-  }
+  writeBytes(path, {text});
 }
 
 SlicerProgress::SlicerProgress(std::ostream& out, std::string filterName,

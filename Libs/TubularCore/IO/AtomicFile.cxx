@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <map>
 #include <unistd.h>
@@ -147,6 +148,51 @@ std::string OutputFileSet::withFinalNames(std::string message) const
     }
   }
   return message;
+}
+
+void writeBytes(const std::string& path, std::initializer_list<std::string_view> parts,
+                const std::string& shownAs)
+{
+  const std::string name = shownAs.empty() ? path : shownAs;
+  const auto fail = [&name](int error)
+  {
+    return InvalidInputError("'" + name + "': could not be written (" + std::strerror(error) + ")");
+  };
+  const int file = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (file < 0)
+  {
+    throw fail(errno);
+  }
+  for (const std::string_view part : parts)
+  {
+    size_t written = 0;
+    while (written < part.size())
+    {
+      const ssize_t count = ::write(file, part.data() + written, part.size() - written);
+      if (count < 0 && errno == EINTR)
+      {
+        continue;
+      }
+      if (count <= 0)
+      {
+        const int error = count < 0 ? errno : ENOSPC;
+        ::close(file);
+        throw fail(error);
+      }
+      written += static_cast<size_t>(count);
+    }
+  }
+  if (::close(file) != 0)
+  {
+    throw fail(errno);
+  }
+}
+
+void writeFileAtomically(const std::string& path, std::initializer_list<std::string_view> parts)
+{
+  AtomicFile file(path);
+  writeBytes(file.temporaryPath(), parts, path);
+  file.commit();
 }
 
 bool namesSameFile(const std::string& a, const std::string& b)

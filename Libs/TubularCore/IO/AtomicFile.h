@@ -1,7 +1,9 @@
 #pragma once
 
+#include <initializer_list>
 #include <memory>
 #include <string>
+#include <string_view>
 
 namespace tubular
 {
@@ -52,6 +54,15 @@ private:
   struct Files;
   std::unique_ptr<Files> files_;
 };
+
+/// Writes the `parts`, one after the other, to the file `path` (created or truncated), checking
+/// every write and the close, so that a full disk or a file size limit is an error, not a short
+/// file. Throws InvalidInputError naming `path` (or `shownAs`) and the cause.
+void writeBytes(const std::string& path, std::initializer_list<std::string_view> parts,
+                const std::string& shownAs = "");
+
+/// writeBytes() to a temporary name, then renamed to `path`: a failure leaves `path` as it was.
+void writeFileAtomically(const std::string& path, std::initializer_list<std::string_view> parts);
 
 /// True when both paths name the same existing file (after resolving links and relative parts).
 bool isSameFile(const std::string& a, const std::string& b);

@@ -418,6 +418,17 @@ void writeTyped(vtkImageData* image, vtkMatrix4x4* ijkToRas, const std::string& 
   writer->SetFileName(file.temporaryPath());
   writer->SetUseCompression(compress);
   writer->Update();
+  // ITK's writers do not all notice a full disk or a file size limit: the file must hold the
+  // voxels its header announces before it takes the final name.
+  try
+  {
+    detail::checkImageFile(file.temporaryPath());
+  }
+  catch (const InvalidInputError& problem)
+  {
+    throw InvalidInputError("'" + path + "': could not be written completely (" + problem.what() +
+                            ")");
+  }
   file.commit();
 }
 

@@ -46,16 +46,7 @@ void writeMarkups(vtkTubularMarkupsNode* node, const std::string& path, Coordina
                        {"controlPoints", points},
                        {"measurements", json::array()}};
   const json document = {{"@schema", kMarkupsSchema}, {"markups", json::array({markup})}};
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.temporaryPath());
-    out << document.dump(4) << "\n";
-    if (!out)
-    {
-      throw InvalidInputError("'" + path + "': could not be written");
-    }
-  }
-  file.commit();
+  writeFileAtomically(path, {document.dump(4), "\n"});
 }
 
 namespace

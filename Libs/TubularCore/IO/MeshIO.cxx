@@ -19,7 +19,6 @@
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
-#include <vtkPLYWriter.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -231,35 +230,29 @@ vtkSmartPointer<vtkPolyData> triangulated(vtkPolyData* input)
   return output;
 }
 
-void writeFormat(vtkPolyData* fileData, const std::string& path, const std::string& extension,
-                 CoordinateSystem space)
+// The bytes of a surface file in the format of `extension`, tagged with its coordinate system.
+std::string encodeSurface(vtkPolyData* fileData, const std::string& extension,
+                          CoordinateSystem space)
 {
   const std::string tag = std::string("3D Slicer output. SPACE=") + coordinateSystemName(space);
   if (extension == ".stl" || extension == ".obj")
   {
-    vtkSmartPointer<vtkPolyData> triangles = triangulated(fileData);
-    const TriangleMesh mesh = toTriangleMesh(triangles);
-    if (extension == ".stl")
-    {
-      detail::writeStl(mesh, path, tag);
-    }
-    else
-    {
-      detail::writeObj(mesh, path, tag);
-    }
-    return;
+    const TriangleMesh mesh = toTriangleMesh(triangulated(fileData));
+    return extension == ".stl" ? detail::encodeStl(mesh, tag) : detail::encodeObj(mesh, tag);
   }
-  int ok = 0;
+  std::string bytes;
+  bool ok = false;
   if (extension == ".vtk")
   {
     vtkNew<vtkPolyDataWriter> writer;
-    writer->SetFileName(path.c_str());
+    writer->WriteToOutputStringOn();
     writer->SetInputData(fileData);
     writer->SetHeader(tag.c_str());
     writer->SetFileVersion(vtkDataWriter::VTK_LEGACY_READER_VERSION_4_2);
     writer->SetFileTypeToBinary();
     VtkErrorCollector errors(writer);
     ok = writer->Write() && !errors.failed();
+    bytes.assign(writer->GetOutputString(), static_cast<size_t>(writer->GetOutputStringLength()));
   }
   else if (extension == ".vtp")
   {
@@ -273,27 +266,24 @@ void writeFormat(vtkPolyData* fileData, const std::string& path, const std::stri
     fields->AddArray(spaceArray);
     tagged->SetFieldData(fields);
     vtkNew<vtkXMLPolyDataWriter> writer;
-    writer->SetFileName(path.c_str());
+    writer->WriteToOutputStringOn();
     writer->SetInputData(tagged);
     writer->SetDataModeToAppended();
     writer->SetCompressorTypeToZLib();
     VtkErrorCollector errors(writer);
     ok = writer->Write() && !errors.failed();
+    bytes = writer->GetOutputString();
   }
   else
   {
-    vtkNew<vtkPLYWriter> writer;
-    writer->SetFileName(path.c_str());
-    writer->SetInputData(triangulated(fileData));
-    writer->AddComment(tag);
-    writer->SetFileTypeToBinary();
-    VtkErrorCollector errors(writer);
-    ok = writer->Write() && !errors.failed();
+    bytes = detail::encodePly(triangulated(fileData), tag);
+    ok = true;
   }
-  if (!ok)
+  if (!ok || bytes.empty())
   {
-    throw InvalidInputError("could not be written");
+    throw InvalidInputError("could not be encoded as " + extension);
   }
+  return bytes;
 }
 
 void checkExtension(const std::string& path, const std::string& extension)
@@ -405,16 +395,16 @@ void writeSurface(vtkPolyData* surface, const std::string& path, CoordinateSyste
   {
     flipLeftRight(fileData);
   }
-  AtomicFile file(path);
+  std::string bytes;
   try
   {
-    writeFormat(fileData, file.temporaryPath(), extension, space);
+    bytes = encodeSurface(fileData, extension, space);
   }
   catch (const InvalidInputError& error)
   {
     throw InvalidInputError("'" + path + "': " + error.what());
   }
-  file.commit();
+  writeFileAtomically(path, {bytes});
 }
 
 } // namespace tubular

@@ -120,34 +120,22 @@ void writeNrrd(vtkImageData* image, vtkMatrix4x4* ijkToRas, const std::string& p
       m[r][c] = (r < 2 ? -1.0 : 1.0) * ijkToRas->GetElement(r, c);
     }
   }
-  AtomicFile file(path);
+  std::ostringstream header;
+  header.precision(17);
+  header << "NRRD0004\n# Complete NRRD file format specification at:\n"
+         << "# http://teem.sourceforge.net/nrrd/format.html\n"
+         << "type: " << type->second << "\ndimension: 3\nspace: left-posterior-superior\n"
+         << "sizes: " << dims[0] << " " << dims[1] << " " << dims[2] << "\nspace directions:";
+  for (int c = 0; c < 3; ++c)
   {
-    std::ofstream out(file.temporaryPath(), std::ios::binary);
-    if (!out)
-    {
-      throw InvalidInputError("'" + path + "': cannot be created (" + std::strerror(errno) + ")");
-    }
-    out.precision(17);
-    out << "NRRD0004\n# Complete NRRD file format specification at:\n"
-        << "# http://teem.sourceforge.net/nrrd/format.html\n"
-        << "type: " << type->second << "\ndimension: 3\nspace: left-posterior-superior\n"
-        << "sizes: " << dims[0] << " " << dims[1] << " " << dims[2] << "\nspace directions:";
-    for (int c = 0; c < 3; ++c)
-    {
-      out << " (" << m[0][c] << "," << m[1][c] << "," << m[2][c] << ")";
-    }
-    out << "\nkinds: domain domain domain\nendian: little\nencoding: raw\n"
-        << "space origin: (" << m[0][3] << "," << m[1][3] << "," << m[2][3] << ")\n\n";
-    out.write(
-        static_cast<const char*>(scalars->GetVoidPointer(0)),
-        static_cast<std::streamsize>(scalars->GetNumberOfTuples() * scalars->GetDataTypeSize()));
-    if (!out)
-    {
-      throw InvalidInputError("'" + path + "': could not be written (" + std::strerror(errno) +
-                              ")");
-    }
+    header << " (" << m[0][c] << "," << m[1][c] << "," << m[2][c] << ")";
   }
-  file.commit();
+  header << "\nkinds: domain domain domain\nendian: little\nencoding: raw\n"
+         << "space origin: (" << m[0][3] << "," << m[1][3] << "," << m[2][3] << ")\n\n";
+  const std::string_view data(
+      static_cast<const char*>(scalars->GetVoidPointer(0)),
+      static_cast<size_t>(scalars->GetNumberOfTuples() * scalars->GetDataTypeSize()));
+  writeFileAtomically(path, {header.str(), data});
 }
 
 vtkSmartPointer<vtkImageData> readNrrd(const std::string& path, vtkMatrix4x4* ijkToRas)

@@ -4,7 +4,9 @@
 #include "IO/ByteCursor.h"
 
 #include <vtkCellArray.h>
+#include <vtkDataArray.h>
 #include <vtkFloatArray.h>
+#include <vtkIdList.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -497,7 +499,70 @@ private:
   std::vector<Element> elements_;
 };
 
+template <typename T>
+void append(std::string& bytes, T value)
+{
+  bytes.append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
 } // namespace
+
+std::string encodePly(vtkPolyData* surface, const std::string& comment)
+{
+  vtkDataArray* normals = surface->GetPointData()->GetNormals();
+  vtkDataArray* texture = surface->GetPointData()->GetTCoords();
+  const bool withNormals = normals && normals->GetNumberOfComponents() == 3;
+  const bool withTexture = texture && texture->GetNumberOfComponents() >= 2;
+  vtkCellArray* polygons = surface->GetPolys();
+  std::ostringstream header;
+  header << "ply\nformat binary_little_endian 1.0\ncomment " << comment << "\nelement vertex "
+         << surface->GetNumberOfPoints()
+         << "\nproperty double x\nproperty double y\nproperty double z\n";
+  if (withNormals)
+  {
+    header << "property float nx\nproperty float ny\nproperty float nz\n";
+  }
+  if (withTexture)
+  {
+    header << "property float u\nproperty float v\n";
+  }
+  header << "element face " << polygons->GetNumberOfCells()
+         << "\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string bytes = header.str();
+  bytes.reserve(bytes.size() + 40 * static_cast<size_t>(surface->GetNumberOfPoints()) +
+                13 * static_cast<size_t>(polygons->GetNumberOfCells()));
+  for (vtkIdType i = 0; i < surface->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    surface->GetPoint(i, x);
+    append(bytes, x[0]);
+    append(bytes, x[1]);
+    append(bytes, x[2]);
+    for (int k = 0; withNormals && k < 3; ++k)
+    {
+      append(bytes, static_cast<float>(normals->GetComponent(i, k)));
+    }
+    for (int k = 0; withTexture && k < 2; ++k)
+    {
+      append(bytes, static_cast<float>(texture->GetComponent(i, k)));
+    }
+  }
+  vtkNew<vtkIdList> cell;
+  for (vtkIdType c = 0; c < polygons->GetNumberOfCells(); ++c)
+  {
+    polygons->GetCellAtId(c, cell);
+    if (cell->GetNumberOfIds() > 255)
+    {
+      throw InvalidInputError("a polygon has more than 255 corners, more than PLY lists hold");
+    }
+    append(bytes, static_cast<unsigned char>(cell->GetNumberOfIds()));
+    for (vtkIdType k = 0; k < cell->GetNumberOfIds(); ++k)
+    {
+      append(bytes, static_cast<std::int32_t>(cell->GetId(k)));
+    }
+  }
+  return bytes;
+}
 
 vtkSmartPointer<vtkPolyData> parsePly(const std::string& bytes, std::string* header)
 {

@@ -21,4 +21,9 @@ namespace tubular::detail
 /// (without the file name).
 vtkSmartPointer<vtkPolyData> parsePly(const std::string& bytes, std::string* header);
 
+/// The bytes of a binary little-endian PLY file of the surface's points (double precision),
+/// their normals and texture coordinates when it has them, and its polygons; `comment` goes
+/// into the header.
+std::string encodePly(vtkPolyData* surface, const std::string& comment);
+
 } // namespace tubular::detail

@@ -181,18 +181,12 @@ RawSurface readStl(const std::string& path)
   return readBinaryStl(bytes);
 }
 
-void writeStl(const TriangleMesh& mesh, const std::string& path, const std::string& header)
+std::string encodeStl(const TriangleMesh& mesh, const std::string& header)
 {
-  std::ofstream out(path, std::ios::binary);
-  if (!out)
-  {
-    throw InvalidInputError("cannot be opened for writing");
-  }
-  char head[80] = {};
-  std::memcpy(head, header.data(), std::min<size_t>(header.size(), 80));
-  out.write(head, 80);
+  std::string bytes(84 + 50 * static_cast<size_t>(mesh.faceCount()), '\0');
+  std::memcpy(bytes.data(), header.data(), std::min<size_t>(header.size(), 80));
   const auto count = static_cast<std::uint32_t>(mesh.faceCount());
-  out.write(reinterpret_cast<const char*>(&count), 4);
+  std::memcpy(bytes.data() + 80, &count, 4);
   for (int f = 0; f < mesh.faceCount(); ++f)
   {
     const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
@@ -210,14 +204,9 @@ void writeStl(const TriangleMesh& mesh, const std::string& path, const std::stri
       record[6 + k] = static_cast<float>(b[k]);
       record[9 + k] = static_cast<float>(c[k]);
     }
-    out.write(reinterpret_cast<const char*>(record), sizeof(record));
-    const std::uint16_t attribute = 0;
-    out.write(reinterpret_cast<const char*>(&attribute), 2);
+    std::memcpy(bytes.data() + 84 + 50 * static_cast<size_t>(f), record, sizeof(record));
   }
-  if (!out)
-  {
-    throw InvalidInputError("writing failed (disk full?)");
-  }
+  return bytes;
 }
 
 RawSurface readObj(const std::string& path)
@@ -304,13 +293,9 @@ RawSurface readObj(const std::string& path)
   return raw;
 }
 
-void writeObj(const TriangleMesh& mesh, const std::string& path, const std::string& comment)
+std::string encodeObj(const TriangleMesh& mesh, const std::string& comment)
 {
-  std::ofstream out(path);
-  if (!out)
-  {
-    throw InvalidInputError("cannot be opened for writing");
-  }
+  std::ostringstream out;
   out << "# " << comment << "\n";
   out.precision(17);
   for (int v = 0; v < mesh.vertexCount(); ++v)
@@ -321,10 +306,7 @@ void writeObj(const TriangleMesh& mesh, const std::string& path, const std::stri
   {
     out << "f " << mesh.F(f, 0) + 1 << " " << mesh.F(f, 1) + 1 << " " << mesh.F(f, 2) + 1 << "\n";
   }
-  if (!out)
-  {
-    throw InvalidInputError("writing failed (disk full?)");
-  }
+  return out.str();
 }
 
 } // namespace tubular::detail

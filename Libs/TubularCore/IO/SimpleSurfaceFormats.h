@@ -20,11 +20,12 @@ struct RawSurface
 
 /// Binary or ASCII STL. Throws InvalidInputError(message without the file name).
 RawSurface readStl(const std::string& path);
-/// Binary STL with `header` in its 80-byte header.
-void writeStl(const TriangleMesh& mesh, const std::string& path, const std::string& header);
+/// The bytes of a binary STL file with `header` in its 80-byte header.
+std::string encodeStl(const TriangleMesh& mesh, const std::string& header);
 
 /// Wavefront OBJ: v and f records (polygons fan-triangulated), '#' comments as header.
 RawSurface readObj(const std::string& path);
-void writeObj(const TriangleMesh& mesh, const std::string& path, const std::string& comment);
+/// The text of an OBJ file with `comment` on its first line.
+std::string encodeObj(const TriangleMesh& mesh, const std::string& comment);
 
 } // namespace tubular::detail

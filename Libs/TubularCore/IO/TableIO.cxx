@@ -118,9 +118,8 @@ std::vector<std::string> tableColumnTypes(vtkTable* table)
 
 void writeCsv(vtkTable* table, const std::string& path)
 {
-  AtomicFile file(path);
+  std::ostringstream out;
   {
-    std::ofstream out(file.temporaryPath());
     out.precision(17);
     const vtkIdType columns = table->GetNumberOfColumns();
     for (vtkIdType c = 0; c < columns; ++c)
@@ -145,15 +144,12 @@ void writeCsv(vtkTable* table, const std::string& path)
       }
       out << "\n";
     }
-    if (!out)
-    {
-      throw InvalidInputError("'" + path + "': could not be written");
-    }
   }
-  file.commit();
+  writeFileAtomically(path, {out.str()});
 }
 
-vtkSmartPointer<vtkTable> readCsv(const std::string& path, const std::vector<std::string>& columnTypes)
+vtkSmartPointer<vtkTable> readCsv(const std::string& path,
+                                  const std::vector<std::string>& columnTypes)
 {
   std::ifstream in(path);
   if (!in)

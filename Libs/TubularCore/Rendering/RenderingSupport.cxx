@@ -14,6 +14,7 @@
 #include <vtkScalarBarActor.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
@@ -120,16 +121,17 @@ void writeWindowPng(vtkRenderWindow* window, const std::string& path)
   capture->SetInput(window);
   capture->ReadFrontBufferOff();
   capture->Update();
-  AtomicFile file(path);
   vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(file.temporaryPath().c_str());
+  writer->WriteToMemoryOn();
   writer->SetInputConnection(capture->GetOutputPort());
   writer->Write();
-  if (writer->GetErrorCode() != 0)
+  vtkUnsignedCharArray* png = writer->GetResult();
+  if (writer->GetErrorCode() != 0 || !png || png->GetNumberOfValues() == 0)
   {
-    throw InvalidInputError("'" + path + "': the figure could not be written");
+    throw InvalidInputError("'" + path + "': the figure could not be encoded");
   }
-  file.commit();
+  writeFileAtomically(path, {std::string_view(reinterpret_cast<const char*>(png->GetPointer(0)),
+                                              static_cast<size_t>(png->GetNumberOfValues()))});
 }
 
 void addPanelTitle(vtkRenderer* renderer, const std::string& text, int height, bool light)

@@ -237,3 +237,18 @@ TEST(ImageFiles, AMetaImageHeaderWithoutItsDataSaysSo)
   std::remove(data.c_str());
   expectRefused(header, "its data file '" + data + "' (ElementDataFile) is missing");
 }
+
+TEST(ImageFiles, AnImageWriterThatFailsHalfWayKeepsThePreviousFile)
+{
+  for (const std::string name : {"halfway.nii.gz", "halfway.nii", "halfway.mha", "halfway.nrrd"})
+  {
+    const std::string path = writtenImage(name);
+    const std::string before = test::fileBytes(path);
+    // ITK's writers may not say why they fail; the file's check after writing catches them.
+    const test::LimitedWrite outcome = test::writeUnderSizeLimit(512, [&] { writtenImage(name); });
+    EXPECT_TRUE(outcome == test::LimitedWrite::FailedWithCause ||
+                outcome == test::LimitedWrite::FailedWithoutCause)
+        << name << " was written or crashed under the size limit";
+    EXPECT_TRUE(test::fileBytes(path) == before) << name << ": the previous file was replaced";
+  }
+}

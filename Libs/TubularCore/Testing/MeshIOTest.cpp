@@ -15,11 +15,13 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
 
 using namespace tubular;
+namespace fs = std::filesystem;
 
 namespace
 {
@@ -195,6 +197,30 @@ TEST(MeshIO, FailedWriteLeavesNoFile)
   EXPECT_THROW(writeSurface(toPolyData(mesh), scratch("out.unknown")), InvalidInputError);
   std::ifstream probe(scratch("out.unknown"));
   EXPECT_FALSE(probe.good());
+}
+
+// A write that fails half-way, once its temporary file exists (the file size limit cuts it
+// short): for every format the previous file survives, nothing is left beside it, and the
+// message gives the cause.
+TEST(MeshIO, AWriteThatFailsHalfWayKeepsThePreviousFileAndLeavesNothingElse)
+{
+  const TriangleMesh big = phantoms::openCylinder(1.0, 2.0, 400, 400);
+  for (const std::string extension : {".vtp", ".vtk", ".stl", ".ply", ".obj"})
+  {
+    const std::string folder = scratch("halfway" + extension.substr(1));
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    const std::string path = folder + "/surface" + extension;
+    writeSurface(toPolyData(phantoms::openCylinder(1.0, 2.0, 8, 3)), path);
+    const std::string before = readText(path);
+    EXPECT_EQ(test::writeUnderSizeLimit(16384, [&] { writeSurface(toPolyData(big), path); }),
+              test::LimitedWrite::FailedWithCause)
+        << extension;
+    EXPECT_TRUE(readText(path) == before) << extension << ": the previous file was replaced";
+    EXPECT_EQ(test::folderEntries(folder), std::vector<std::string>{"surface" + extension})
+        << "a temporary file was left";
+    fs::remove_all(folder);
+  }
 }
 
 TEST(MeshIO, KeepsPointAndFieldArraysInVtp)

@@ -12,6 +12,7 @@
 #include "Scene/vtkTubularShapeModelNode.h"
 #include "Scene/vtkTubularTableNode.h"
 #include "Scene/vtkTubularVolumeNode.h"
+#include "ScratchFiles.h"
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
@@ -497,6 +498,41 @@ TEST(SceneStorage, LoadingRefusesALinkOutOfTheFolderAndMalformedDataWithoutAbort
   EXPECT_FALSE(refusal(std::string(300, 'x')).empty());
   fs::remove_all(folder);
   fs::remove(outside);
+}
+
+TEST(SceneStorage, EveryNodeWriterThatFailsHalfWayKeepsThePreviousFile)
+{
+  vtkNew<vtkTubularScene> scene;
+  fillScene(scene);
+  const fs::path folder = scratch("halfway-writers");
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  // Grown so that a 64-byte size limit cuts each of them short.
+  auto* curve = vtkTubularMarkupsNode::SafeDownCast(scene->GetNodeByID("vtkTubularMarkupsNode1"));
+  ASSERT_NE(curve, nullptr);
+  for (int i = 0; i < 50; ++i)
+  {
+    curve->AddControlPoint(i, 2.0 * i, 3.0 * i);
+  }
+  size_t files = 0;
+  for (int n = 0; n < scene->GetNumberOfNodes(); ++n)
+  {
+    vtkTubularNode* node = scene->GetNthNode(n);
+    const std::string extension = storageExtension(node);
+    if (extension.empty())
+    {
+      continue;
+    }
+    ++files;
+    const std::string path = (folder / (std::string(node->GetID()) + extension)).string();
+    test::writeFileBytes(path, "the previous content");
+    EXPECT_EQ(test::writeUnderSizeLimit(64, [&] { writeNodeData(node, path); }),
+              test::LimitedWrite::FailedWithCause)
+        << node->GetID();
+    EXPECT_EQ(slurp(path), "the previous content") << node->GetID();
+  }
+  EXPECT_EQ(test::folderEntries(folder.string()).size(), files) << "a temporary file was left";
+  fs::remove_all(folder);
 }
 
 TEST(Markups, ReadsSlicerStyleFilesInBothCoordinateSystems)

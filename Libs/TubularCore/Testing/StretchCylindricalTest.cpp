@@ -142,15 +142,21 @@ TEST(ProgressiveMesh, BaseMeshOfEveryPhantomHasThreeVerticesOnEachEnd)
   }
 }
 
-TEST(StretchCylindrical, RefusesBadInputWithTheSameMessagesAsTheConformalMethod)
+TEST(StretchCylindrical, RefusesEachKindOfBadInputNamingItsDefect)
 {
-  for (const TriangleMesh& bad : {phantoms::cylinderWithSideHole(), phantoms::torusWithTwoHoles(),
-                                  phantoms::cylinderWithFin(), phantoms::twoCylinders(),
-                                  phantoms::boneLikeSurface(100.0, 2000)})
+  // The defects as the phantoms build them, not as another method words them.
+  const std::pair<TriangleMesh, std::string> cases[] = {
+      {phantoms::cylinderWithSideHole(),
+       "3 boundary loops (16, 16, 6 edges); a tube has exactly 2"},
+      {phantoms::torusWithTwoHoles(), "genus 1"},
+      {phantoms::cylinderWithFin(), "non-manifold edge"},
+      {phantoms::twoCylinders(), "2 separate components"},
+      {phantoms::boneLikeSurface(100.0, 2000), "closed surface without boundary"},
+  };
+  for (const auto& [bad, phrase] : cases)
   {
-    const std::string stretch = refusal(bad, ParameterizationMethod::Stretch);
-    EXPECT_FALSE(stretch.empty());
-    EXPECT_EQ(stretch, refusal(bad, ParameterizationMethod::Conformal));
+    const std::string message = refusal(bad, ParameterizationMethod::Stretch);
+    EXPECT_NE(message.find(phrase), std::string::npos) << message;
   }
 }
 
