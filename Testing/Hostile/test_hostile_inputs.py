@@ -458,4 +458,7 @@ class HostileInputs(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main(testRunner=unittest.TextTestRunner(resultclass=CompactResult))
+    sys.path.insert(0, str(HERE.parent / "Python"))
+    import skip_aware  # noqa: E402
+
+    skip_aware.main(testRunner=unittest.TextTestRunner(resultclass=CompactResult))

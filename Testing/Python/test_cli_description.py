@@ -12,6 +12,8 @@ import subprocess
 import sys
 import tempfile
 import unittest
+
+import skip_aware
 import xml.etree.ElementTree as ET
 
 CYLPARAM = os.environ["TUBULAR_CYLPARAM"]
@@ -219,4 +221,4 @@ class SegmentCommand(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main(verbosity=2)
+    skip_aware.main(verbosity=2)

@@ -7,6 +7,8 @@ import sys
 import tempfile
 import unittest
 
+import skip_aware
+
 TUBULAR = os.environ["TUBULAR_COMMAND"]
 
 
@@ -66,4 +68,4 @@ class Demo(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main(verbosity=2)
+    skip_aware.main(verbosity=2)

@@ -8,6 +8,8 @@ import sys
 import tempfile
 import unittest
 
+import skip_aware
+
 import numpy
 import vtk
 from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
@@ -279,4 +281,4 @@ class PythonRefusals(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main(verbosity=2)
+    skip_aware.main(verbosity=2)

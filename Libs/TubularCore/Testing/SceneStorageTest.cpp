@@ -1,5 +1,6 @@
 #include "Scene/SceneStorage.h"
 #include "Core/Errors.h"
+#include "IO/ImageIO.h"
 #include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "Phantoms/TubePhantoms.h"
@@ -18,6 +19,7 @@
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkMatrix4x4.h>
@@ -205,7 +207,18 @@ void expectSameNode(vtkTubularNode* a, vtkTubularNode* b)
     vtkPolyData* pa = ma->GetPolyData();
     vtkPolyData* pb = vtkTubularModelNode::SafeDownCast(b)->GetPolyData();
     expectSameArray(pa->GetPoints()->GetData(), pb->GetPoints()->GetData(), id + " points");
-    EXPECT_EQ(pa->GetNumberOfPolys(), pb->GetNumberOfPolys());
+    ASSERT_EQ(pa->GetNumberOfPolys(), pb->GetNumberOfPolys());
+    vtkNew<vtkIdList> ca, cb;
+    for (vtkIdType c = 0; c < pa->GetNumberOfPolys(); ++c)
+    {
+      pa->GetPolys()->GetCellAtId(c, ca);
+      pb->GetPolys()->GetCellAtId(c, cb);
+      ASSERT_EQ(ca->GetNumberOfIds(), cb->GetNumberOfIds()) << id << " cell " << c;
+      for (vtkIdType k = 0; k < ca->GetNumberOfIds(); ++k)
+      {
+        ASSERT_EQ(ca->GetId(k), cb->GetId(k)) << id << " cell " << c;
+      }
+    }
     expectSameArray(pa->GetPointData()->GetArray("Values"), pb->GetPointData()->GetArray("Values"),
                     id);
     expectSameArray(pa->GetCellData()->GetArray("Labels"), pb->GetCellData()->GetArray("Labels"),
@@ -216,6 +229,13 @@ void expectSameNode(vtkTubularNode* a, vtkTubularNode* b)
   if (auto* va = vtkTubularVolumeNode::SafeDownCast(a))
   {
     auto* vb = vtkTubularVolumeNode::SafeDownCast(b);
+    int da[3], db[3];
+    va->GetImageData()->GetDimensions(da);
+    vb->GetImageData()->GetDimensions(db);
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_EQ(da[k], db[k]) << id << " dimension " << k;
+    }
     expectSameArray(va->GetImageData()->GetPointData()->GetScalars(),
                     vb->GetImageData()->GetPointData()->GetScalars(), id);
     vtkNew<vtkMatrix4x4> ma, mb;
@@ -328,6 +348,49 @@ TEST(SceneStorage, EveryNodeTypeRoundTripsBitForBit)
     same += std::string(loaded->GetNthNode(i)->GetID()) == extra->GetID();
   }
   EXPECT_EQ(same, 1);
+  fs::remove_all(folder);
+}
+
+TEST(SceneStorage, ASavedVolumeReadsTheSameThroughItk)
+{
+  // The scene's own NRRD writer and reader against ITK's reader: dimensions, values and
+  // placement agree, so the files are what other NRRD readers (Slicer's) see too.
+  vtkNew<vtkTubularScene> scene;
+  fillScene(scene);
+  const std::string folder = scratch("itk");
+  fs::remove_all(folder);
+  ASSERT_TRUE(scene->Save(folder.c_str())) << scene->GetErrorMessage();
+  int volumes = 0;
+  for (int n = 0; n < scene->GetNumberOfNodes(); ++n)
+  {
+    auto* volume = vtkTubularVolumeNode::SafeDownCast(scene->GetNthNode(n));
+    if (!volume)
+    {
+      continue;
+    }
+    ++volumes;
+    vtkNew<vtkMatrix4x4> saved, read;
+    volume->GetIJKToRASMatrix(saved);
+    vtkSmartPointer<vtkImageData> image =
+        readImage((fs::path(folder) / (std::string(volume->GetID()) + ".nrrd")).string(), read);
+    int a[3], b[3];
+    volume->GetImageData()->GetDimensions(a);
+    image->GetDimensions(b);
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_EQ(a[k], b[k]) << volume->GetID();
+    }
+    expectSameArray(volume->GetImageData()->GetPointData()->GetScalars(),
+                    image->GetPointData()->GetScalars(), volume->GetID());
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        EXPECT_NEAR(saved->GetElement(r, c), read->GetElement(r, c), 1e-9) << volume->GetID();
+      }
+    }
+  }
+  EXPECT_EQ(volumes, 2);
   fs::remove_all(folder);
 }
 

@@ -157,15 +157,61 @@ TEST(Centreline, OfACylinderIsItsAxis)
 
 TEST(Centreline, FollowsACurvedVessel)
 {
-  const TriangleMesh vessel = phantoms::curvedVessel(3.0, 40.0, 48, 160);
+  const double length = 40.0;
+  const TriangleMesh vessel = phantoms::curvedVessel(3.0, length, 48, 160);
   const TubeParameterization result = parameterizeTube(vessel);
   const Centreline line = computeCentreline(result.tube.mesh, result.map);
-  // The vessel's wall is 2-4 mm from its axis: every centreline point lies well inside.
-  const TriangleTree tree(result.tube.mesh.V, result.tube.mesh.F);
-  for (Eigen::Index j = 1; j + 1 < line.points.rows(); ++j)
+  ASSERT_GE(line.points.rows(), 10);
+  // The axis the phantom sweeps its (elliptic, centred) sections along: an arc of 120 degrees
+  // in the x-z plane climbing in y.
+  const double bend = 2.0 * M_PI / 3.0, arcRadius = length / bend;
+  const auto axis = [&](double s)
   {
-    EXPECT_GT(tree.closestPoint(line.points.row(j).transpose()).distance, 1.5);
+    return Eigen::Vector3d(arcRadius * (1.0 - std::cos(bend * s)), 0.15 * length * s * s,
+                           arcRadius * std::sin(bend * s));
+  };
+  std::vector<Eigen::Vector3d> axisPoints;
+  double axisLength = 0.0;
+  for (int k = 0; k <= 4000; ++k)
+  {
+    axisPoints.push_back(axis(k / 4000.0));
+    if (k > 0)
+    {
+      axisLength += (axisPoints[k] - axisPoints[k - 1]).norm();
+    }
   }
+  double worst = 0.0, lineLength = 0.0;
+  for (Eigen::Index j = 0; j < line.points.rows(); ++j)
+  {
+    const Eigen::Vector3d p = line.points.row(j).transpose();
+    double nearest = 1e300;
+    for (const Eigen::Vector3d& q : axisPoints)
+    {
+      nearest = std::min(nearest, (p - q).norm());
+    }
+    worst = std::max(worst, nearest);
+    if (j > 0)
+    {
+      lineLength += (line.points.row(j) - line.points.row(j - 1)).norm();
+    }
+  }
+  EXPECT_LT(worst, 0.5) << "a centreline point is that far (mm) from the axis";
+  // It runs the whole length, from one end's centre to the other's.
+  EXPECT_NEAR(lineLength, axisLength, 0.05 * axisLength);
+  const auto loopCentroid = [&](const std::vector<int>& loop)
+  {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int v : loop)
+    {
+      sum += result.tube.mesh.V.row(v).transpose();
+    }
+    return Eigen::Vector3d(sum / static_cast<double>(loop.size()));
+  };
+  EXPECT_LT((line.points.row(0).transpose() - loopCentroid(result.tube.ends.first)).norm(), 0.3);
+  EXPECT_LT(
+      (line.points.row(line.points.rows() - 1).transpose() - loopCentroid(result.tube.ends.second))
+          .norm(),
+      0.3);
 }
 
 TEST(ShadingNormals, FaceTheViewerWhereTheWallFacesTheCentreline)

@@ -169,7 +169,8 @@ TEST(CylParamCli, SpeaksSlicersProgressProtocolAndReturnsTheLength)
     ASSERT_LT(id, read.vertexCount());
     double x[3];
     written->GetPoint(v, x);
-    worst = std::max(worst, (Eigen::Vector3d(x[0], x[1], x[2]) - read.V.row(id).transpose()).norm());
+    worst =
+        std::max(worst, (Eigen::Vector3d(x[0], x[1], x[2]) - read.V.row(id).transpose()).norm());
   }
   EXPECT_LT(worst, 1e-6);
   for (const auto& path : {input, output, returns})

@@ -110,8 +110,21 @@ TEST(CylParamLogic, ReportsProgressFromZeroToOneWithoutGoingBack)
 TEST(CylParamLogic, RefusesBadInputAndLeavesTheOutputUntouched)
 {
   Fixture f(phantoms::cylinderWithSideHole());
-  EXPECT_FALSE(f.logic->Parameterize(f.input, f.parameters, f.output));
-  EXPECT_EQ(f.output->GetPolyData(), nullptr);
+  // The outputs hold an earlier result, which the refused run must leave as it is.
+  vtkSmartPointer<vtkPolyData> earlier = toPolyData(phantoms::openCylinder(1.0, 1.0, 8, 3));
+  vtkSmartPointer<vtkPolyData> earlierDisplay = toPolyData(phantoms::openCylinder(2.0, 1.0, 8, 3));
+  f.output->SetAndObservePolyData(earlier);
+  f.output->SetAttribute("CylParam.Method", "conformal");
+  f.display->SetAndObservePolyData(earlierDisplay);
+  const vtkMTimeType outputTime = f.output->GetMTime(), dataTime = earlier->GetMTime(),
+                     displayTime = earlierDisplay->GetMTime();
+  EXPECT_FALSE(f.logic->Parameterize(f.input, f.parameters, f.output, f.display));
+  EXPECT_EQ(f.output->GetPolyData(), earlier.Get());
+  EXPECT_EQ(f.display->GetPolyData(), earlierDisplay.Get());
+  EXPECT_EQ(f.output->GetMTime(), outputTime);
+  EXPECT_EQ(earlier->GetMTime(), dataTime);
+  EXPECT_EQ(earlierDisplay->GetMTime(), displayTime);
+  EXPECT_STREQ(f.output->GetAttribute("CylParam.Method"), "conformal");
   EXPECT_STREQ(
       f.logic->GetErrorMessage(),
       "CylParam: input 'phantom': 3 boundary loops (16, 16, 6 edges); a tube has exactly 2");

@@ -1,6 +1,8 @@
 #include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "Mesh/TriangleTree.h"
+#include "Parameterization/CylindricalMap.h"
 #include "Phantoms/DefectPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 #include "RunProcess.h"
@@ -14,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkPNGReader.h>
@@ -67,7 +70,7 @@ vtkSmartPointer<vtkPolyData> colonModel()
 struct Dissection
 {
   vtkNew<vtkVirtualDissectionLogic> logic;
-  vtkNew<vtkTubularModelNode> input, flat;
+  vtkNew<vtkTubularModelNode> input, flat, centrelineModel;
   vtkNew<vtkTubularMarkupsNode> centreline;
   vtkNew<vtkTubularParameterNode> parameters;
 
@@ -76,6 +79,37 @@ struct Dissection
     input->SetName("colon");
     input->SetAndObservePolyData(model);
     logic->SetDefaultParameters(parameters);
+  }
+
+  // The outputs hold the results of an earlier run, which a refused run must leave alone.
+  struct Earlier
+  {
+    vtkSmartPointer<vtkPolyData> flat, line;
+    vtkMTimeType flatTime = 0, lineTime = 0, centrelineTime = 0;
+  };
+  Earlier fillOutputs()
+  {
+    Earlier earlier;
+    earlier.flat = toPolyData(phantoms::openCylinder(1.0, 1.0, 8, 3));
+    earlier.line = toPolyData(phantoms::openCylinder(2.0, 1.0, 8, 3));
+    flat->SetAndObservePolyData(earlier.flat);
+    centrelineModel->SetAndObservePolyData(earlier.line);
+    centreline->SetMarkupType("Curve");
+    centreline->AddControlPoint(1.0, 2.0, 3.0, "earlier");
+    earlier.flatTime = earlier.flat->GetMTime();
+    earlier.lineTime = earlier.line->GetMTime();
+    earlier.centrelineTime = centreline->GetMTime();
+    return earlier;
+  }
+  void expectOutputsUntouched(const Earlier& earlier) const
+  {
+    EXPECT_EQ(flat->GetPolyData(), earlier.flat.Get());
+    EXPECT_EQ(earlier.flat->GetMTime(), earlier.flatTime);
+    EXPECT_EQ(centrelineModel->GetPolyData(), earlier.line.Get());
+    EXPECT_EQ(earlier.line->GetMTime(), earlier.lineTime);
+    EXPECT_EQ(centreline->GetMTime(), earlier.centrelineTime);
+    ASSERT_EQ(centreline->GetNumberOfControlPoints(), 1);
+    EXPECT_STREQ(centreline->GetNthControlPointLabel(0), "earlier");
   }
 };
 
@@ -95,21 +129,23 @@ double brightness(vtkImageData* image, const Eigen::Vector2i& pixel)
 TEST(VirtualDissectionLogic, RefusesAModelWithoutCoordinatesWhenNoMethodIsChosen)
 {
   Dissection d(toPolyData(phantoms::openCylinder(2.0, 10.0, 24, 20)));
+  const auto earlier = d.fillOutputs();
   d.parameters->SetParameter(vtkVirtualDissectionLogic::MethodParameter, "none");
-  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline));
+  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel));
   EXPECT_EQ(std::string(d.logic->GetErrorMessage()),
             "VirtualDissection: input 'colon': the model has no cylindrical coordinates (point "
             "array CylindricalCoordinates), and no parameterization method was chosen");
-  EXPECT_EQ(d.flat->GetPolyData(), nullptr);
+  d.expectOutputsUntouched(earlier);
 }
 
 TEST(VirtualDissectionLogic, RefusesASurfaceWithThreeBoundaries)
 {
   Dissection d(toPolyData(phantoms::cylinderWithSideHole()));
-  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline));
+  const auto earlier = d.fillOutputs();
+  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel));
   EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("3 boundary loops (16, 16, 6 edges)"),
             std::string::npos);
-  EXPECT_EQ(d.flat->GetPolyData(), nullptr);
+  d.expectOutputsUntouched(earlier);
 }
 
 TEST(VirtualDissectionLogic, FlatModelCarriesSurfacePositionsAndTheInputsCellArrays)
@@ -118,12 +154,55 @@ TEST(VirtualDissectionLogic, FlatModelCarriesSurfacePositionsAndTheInputsCellArr
   ASSERT_TRUE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline))
       << d.logic->GetErrorMessage();
   vtkPolyData* flat = d.flat->GetPolyData();
-  ASSERT_NE(flat->GetPointData()->GetArray(arrays::SurfacePosition), nullptr);
-  ASSERT_NE(flat->GetPointData()->GetNormals(), nullptr);
+  vtkDataArray* positions = flat->GetPointData()->GetArray(arrays::SurfacePosition);
+  vtkDataArray* coordinates = flat->GetPointData()->GetArray(arrays::CylindricalCoordinates);
   vtkDataArray* labels = flat->GetCellData()->GetArray("PolypLabel");
+  ASSERT_NE(positions, nullptr);
+  ASSERT_NE(coordinates, nullptr);
+  ASSERT_NE(flat->GetPointData()->GetNormals(), nullptr);
   ASSERT_NE(labels, nullptr);
-  EXPECT_EQ(labels->GetNumberOfTuples(), flat->GetNumberOfPolys());
-  EXPECT_NE(flat->GetCellData()->GetArray(arrays::DistortionArea), nullptr);
+  ASSERT_EQ(labels->GetNumberOfTuples(), flat->GetNumberOfPolys());
+  ASSERT_NE(flat->GetCellData()->GetArray(arrays::DistortionArea), nullptr);
+  const TriangleMesh& input = colon().mesh;
+  const TriangleTree tree(input.V, input.F);
+  // Every flat vertex sits at its (angle, axial) in the plane, and its surface position on the
+  // input surface.
+  double worstPlane = 0.0, worstSurface = 0.0;
+  for (vtkIdType v = 0; v < flat->GetNumberOfPoints(); ++v)
+  {
+    double x[3];
+    flat->GetPoint(v, x);
+    worstPlane = std::max({worstPlane,
+                           std::abs(std::remainder(x[0] - coordinates->GetComponent(v, 0), kTwoPi)),
+                           std::abs(x[1] - coordinates->GetComponent(v, 1))});
+    const Eigen::Vector3d p(positions->GetComponent(v, 0), positions->GetComponent(v, 1),
+                            positions->GetComponent(v, 2));
+    worstSurface = std::max(worstSurface, tree.closestPoint(p).distance);
+  }
+  EXPECT_LT(worstPlane, 1e-9);
+  EXPECT_LT(worstSurface, 1e-9);
+  // Each flat face carries the label of the input face it was cut from: the one under the
+  // centre of its surface triangle.
+  int mismatches = 0, polypFaces = 0;
+  vtkNew<vtkIdList> corners;
+  for (vtkIdType c = 0; c < flat->GetNumberOfPolys(); ++c)
+  {
+    flat->GetPolys()->GetCellAtId(c, corners);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (vtkIdType k = 0; k < corners->GetNumberOfIds(); ++k)
+    {
+      const vtkIdType v = corners->GetId(k);
+      centre += Eigen::Vector3d(positions->GetComponent(v, 0), positions->GetComponent(v, 1),
+                                positions->GetComponent(v, 2));
+    }
+    centre /= static_cast<double>(corners->GetNumberOfIds());
+    const int face = tree.closestPoint(centre).face;
+    const int label = static_cast<int>(labels->GetComponent(c, 0));
+    mismatches += label != colon().polypLabel[static_cast<size_t>(face)];
+    polypFaces += label > 0;
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(polypFaces, 0);
   EXPECT_EQ(std::string(d.centreline->GetMarkupType()), "Curve");
   EXPECT_GT(d.centreline->GetNumberOfControlPoints(), 100);
   EXPECT_GT(d.logic->GetCylinderLength(), 0.0);
