@@ -10,3 +10,9 @@ target_link_libraries(DissectionBenchmark PRIVATE VirtualDissectionLogic)
 
 add_executable(SegmentationBenchmark SegmentationBenchmark.cpp)
 target_link_libraries(SegmentationBenchmark PRIVATE TubularCore VTK::FiltersCore)
+
+add_executable(CommandBenchmark CommandBenchmark.cpp)
+target_link_libraries(CommandBenchmark PRIVATE TubularCore)
+target_include_directories(CommandBenchmark PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Support)
+target_compile_definitions(CommandBenchmark PRIVATE TUBULAR_COMMAND="$<TARGET_FILE:tubular>")
+add_dependencies(CommandBenchmark tubular)
