@@ -44,7 +44,10 @@ std::map<std::string, double> stageTimes(const std::string& out)
   {
     std::string name = (*it)[1];
     name.erase(0, name.find_first_not_of(' '));
-    times[name] += std::stod((*it)[2]);
+    if (name != "total")
+    {
+      times[name] += std::stod((*it)[2]);
+    }
   }
   return times;
 }
@@ -132,7 +135,8 @@ int main(int argc, char** argv)
     }
     ConstrainedLaplacianSolver solver(L);
     solver.factorize(fixed);
-    const Eigen::VectorXd phi = solver.solve(Eigen::VectorXd::Zero(tube.mesh.vertexCount()), values);
+    const Eigen::VectorXd phi =
+        solver.solve(Eigen::VectorXd::Zero(tube.mesh.vertexCount()), values);
     floorSolve = solving.seconds();
     std::printf("floor check: phi in [%.3f, %.3f]\n", phi.minCoeff(), phi.maxCoeff());
   }
@@ -145,7 +149,8 @@ int main(int argc, char** argv)
   const CommandRun conformal = runParam(input, output, "conformal");
   std::printf("\ntubular param --method conformal: %.2f s wall\n", conformal.wall);
   printStages(conformal);
-  const double checking = conformal.stages.count("checking the tube") ? conformal.stages.at("checking the tube") : -1.0;
+  const double checking =
+      conformal.stages.count("checking the tube") ? conformal.stages.at("checking the tube") : -1.0;
   const double writing = sumMatching(conformal.stages, "writing");
   const double ratio = conformal.wall / floor;
   std::printf("ratio to the floor: %.2f (target <= 2.0)\n", ratio);

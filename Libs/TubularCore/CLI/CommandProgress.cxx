@@ -55,26 +55,31 @@ double secondsNow()
 
 } // namespace
 
-// Stages that differ only in their numbers ("embedding level of 70 vertices") are one stage
-// for the times and the shell's progress lines: numbers become '#'.
+// Stages that differ only in their counts ("embedding level of 70 vertices") are one stage for
+// the times and the shell's progress lines: a number standing as a word becomes '#' (numbers
+// inside names, such as file names, stay).
 std::string stageKey(const std::string& stage)
 {
   std::string key;
   for (size_t i = 0; i < stage.size(); ++i)
   {
-    if (std::isdigit(static_cast<unsigned char>(stage[i])))
+    const bool startsWord = i == 0 || stage[i - 1] == ' ';
+    if (startsWord && std::isdigit(static_cast<unsigned char>(stage[i])))
     {
-      key += '#';
-      while (i + 1 < stage.size() && (std::isdigit(static_cast<unsigned char>(stage[i + 1])) ||
-                                      stage[i + 1] == '.' || stage[i + 1] == ','))
+      size_t end = i;
+      while (end < stage.size() &&
+             (std::isdigit(static_cast<unsigned char>(stage[end])) || stage[end] == '.'))
       {
-        ++i;
+        ++end;
+      }
+      if (end == stage.size() || stage[end] == ' ' || stage[end] == ',' || stage[end] == ')')
+      {
+        key += '#';
+        i = end - 1;
+        continue;
       }
     }
-    else
-    {
-      key += stage[i];
-    }
+    key += stage[i];
   }
   return key;
 }

@@ -2,6 +2,7 @@
 
 #include "Core/Errors.h"
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -193,6 +194,126 @@ void writeFileAtomically(const std::string& path, std::initializer_list<std::str
   AtomicFile file(path);
   writeBytes(file.temporaryPath(), parts, path);
   file.commit();
+}
+
+CheckedFileBuffer::CheckedFileBuffer(const std::string& path) : buffer_(1 << 20)
+{
+  file_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (file_ < 0)
+  {
+    error_ = errno;
+  }
+  setp(buffer_.data(), buffer_.data() + buffer_.size());
+}
+
+CheckedFileBuffer::~CheckedFileBuffer()
+{
+  close();
+}
+
+bool CheckedFileBuffer::drain()
+{
+  const char* data = pbase();
+  size_t left = static_cast<size_t>(pptr() - pbase());
+  while (left > 0 && error_ == 0)
+  {
+    const ssize_t count = ::write(file_, data, left);
+    if (count < 0 && errno == EINTR)
+    {
+      continue;
+    }
+    if (count <= 0)
+    {
+      error_ = count < 0 ? errno : ENOSPC;
+      break;
+    }
+    data += count;
+    left -= static_cast<size_t>(count);
+  }
+  setp(buffer_.data(), buffer_.data() + buffer_.size());
+  return error_ == 0;
+}
+
+CheckedFileBuffer::int_type CheckedFileBuffer::overflow(int_type c)
+{
+  if (!drain())
+  {
+    return traits_type::eof();
+  }
+  if (!traits_type::eq_int_type(c, traits_type::eof()))
+  {
+    *pptr() = traits_type::to_char_type(c);
+    pbump(1);
+  }
+  return traits_type::not_eof(c);
+}
+
+std::streamsize CheckedFileBuffer::xsputn(const char* data, std::streamsize count)
+{
+  std::streamsize done = 0;
+  while (done < count && error_ == 0)
+  {
+    const std::streamsize room = epptr() - pptr();
+    if (room == 0)
+    {
+      if (!drain())
+      {
+        break;
+      }
+      continue;
+    }
+    const std::streamsize chunk = std::min(room, count - done);
+    std::memcpy(pptr(), data + done, static_cast<size_t>(chunk));
+    pbump(static_cast<int>(chunk));
+    done += chunk;
+  }
+  return done;
+}
+
+int CheckedFileBuffer::sync()
+{
+  return drain() ? 0 : -1;
+}
+
+CheckedFileBuffer::pos_type CheckedFileBuffer::seekoff(off_type offset,
+                                                       std::ios_base::seekdir direction,
+                                                       std::ios_base::openmode)
+{
+  if (!drain())
+  {
+    return pos_type(off_type(-1));
+  }
+  const int whence = direction == std::ios_base::beg   ? SEEK_SET
+                     : direction == std::ios_base::cur ? SEEK_CUR
+                                                       : SEEK_END;
+  const off_t position = ::lseek(file_, static_cast<off_t>(offset), whence);
+  if (position < 0)
+  {
+    error_ = errno;
+    return pos_type(off_type(-1));
+  }
+  return pos_type(off_type(position));
+}
+
+CheckedFileBuffer::pos_type CheckedFileBuffer::seekpos(pos_type position,
+                                                       std::ios_base::openmode which)
+{
+  return seekoff(off_type(position), std::ios_base::beg, which);
+}
+
+bool CheckedFileBuffer::close()
+{
+  if (file_ < 0)
+  {
+    return error_ == 0;
+  }
+  drain();
+  if (::close(file_) != 0 && error_ == 0)
+  {
+    error_ = errno;
+  }
+  file_ = -1;
+  return error_ == 0;
 }
 
 bool namesSameFile(const std::string& a, const std::string& b)

@@ -2,8 +2,10 @@
 
 #include <initializer_list>
 #include <memory>
+#include <streambuf>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace tubular
 {
@@ -63,6 +65,37 @@ void writeBytes(const std::string& path, std::initializer_list<std::string_view>
 
 /// writeBytes() to a temporary name, then renamed to `path`: a failure leaves `path` as it was.
 void writeFileAtomically(const std::string& path, std::initializer_list<std::string_view> parts);
+
+/// An output stream buffer on a file that checks every system call: a full disk or a file size
+/// limit stops the writes and is kept as error() (an errno value), so a writer that only sees
+/// a failed stream can still say why. Seekable, for writers that go back to fill in offsets.
+class CheckedFileBuffer : public std::streambuf
+{
+public:
+  /// Creates or truncates `path`; error() is set when that fails.
+  explicit CheckedFileBuffer(const std::string& path);
+  ~CheckedFileBuffer() override;
+  CheckedFileBuffer(const CheckedFileBuffer&) = delete;
+  CheckedFileBuffer& operator=(const CheckedFileBuffer&) = delete;
+
+  /// Writes what is buffered and closes the file; false (with error()) when anything failed.
+  bool close();
+  int error() const { return error_; }
+
+protected:
+  int_type overflow(int_type c) override;
+  std::streamsize xsputn(const char* data, std::streamsize count) override;
+  int sync() override;
+  pos_type seekoff(off_type offset, std::ios_base::seekdir direction,
+                   std::ios_base::openmode which) override;
+  pos_type seekpos(pos_type position, std::ios_base::openmode which) override;
+
+private:
+  bool drain();
+  int file_ = -1;
+  int error_ = 0;
+  std::vector<char> buffer_;
+};
 
 /// True when both paths name the same existing file (after resolving links and relative parts).
 bool isSameFile(const std::string& a, const std::string& b);

@@ -5,8 +5,10 @@
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkIdTypeArray.h>
+#include <vtkNew.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkTriangleFilter.h>
 
 namespace tubular
 {
@@ -42,6 +44,30 @@ TriangleMesh toTriangleMesh(vtkPolyData* polyData)
     mesh.F.row(f) << static_cast<int>(ids[0]), static_cast<int>(ids[1]), static_cast<int>(ids[2]);
   }
   return mesh;
+}
+
+bool isTriangleSurface(vtkPolyData* polyData)
+{
+  const auto empty = [](vtkCellArray* cells) { return !cells || cells->GetNumberOfCells() == 0; };
+  vtkCellArray* polys = polyData->GetPolys();
+  return empty(polyData->GetVerts()) && empty(polyData->GetLines()) &&
+         empty(polyData->GetStrips()) && (empty(polys) || polys->IsHomogeneous() == 3);
+}
+
+vtkSmartPointer<vtkPolyData> trianglesOnly(vtkPolyData* polyData)
+{
+  if (isTriangleSurface(polyData))
+  {
+    return polyData;
+  }
+  vtkNew<vtkTriangleFilter> filter;
+  filter->SetInputData(polyData);
+  filter->PassVertsOff();
+  filter->PassLinesOff();
+  filter->Update();
+  auto output = vtkSmartPointer<vtkPolyData>::New();
+  output->ShallowCopy(filter->GetOutput());
+  return output;
 }
 
 vtkSmartPointer<vtkPolyData> toPolyData(const TriangleMesh& mesh)

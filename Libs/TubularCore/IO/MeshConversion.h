@@ -13,6 +13,14 @@ namespace tubular
 /// have been triangulated). Throws InvalidInputError when it has non-triangle polygons.
 TriangleMesh toTriangleMesh(vtkPolyData* polyData);
 
+/// Whether the polydata holds triangles only (no vertices, lines, strips or other polygons), so
+/// that it needs no triangulation.
+bool isTriangleSurface(vtkPolyData* polyData);
+
+/// The polydata itself when isTriangleSurface(), else a copy with polygons and strips cut into
+/// triangles and lines and vertices dropped (point, cell and field data follow).
+vtkSmartPointer<vtkPolyData> trianglesOnly(vtkPolyData* polyData);
+
 /// A polydata with the mesh's points and triangles.
 vtkSmartPointer<vtkPolyData> toPolyData(const TriangleMesh& mesh);
 

@@ -17,21 +17,24 @@
 #include <vtkCellData.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
+#include <vtkExecutive.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
+#include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataWriter.h>
 #include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
-#include <vtkTriangleFilter.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sys/stat.h>
 #include <tuple>
@@ -45,6 +48,17 @@ namespace
 const char* kSpaceArrayName = "SPACE";
 
 using detail::VtkErrorCollector;
+
+// VTK's XML writer into a stream of ours: much faster than its output string for large
+// surfaces, and the stream's state tells whether every write reached the file.
+class XmlPolyDataStreamWriter : public vtkXMLPolyDataWriter
+{
+public:
+  static XmlPolyDataStreamWriter* New();
+  vtkTypeMacro(XmlPolyDataStreamWriter, vtkXMLPolyDataWriter);
+  void SetOutputStream(std::ostream* stream) { this->Stream = stream; }
+};
+vtkStandardNewMacro(XmlPolyDataStreamWriter);
 
 bool fileExists(const std::string& path)
 {
@@ -217,17 +231,39 @@ vtkSmartPointer<vtkPolyData> readPolyDataFile(const std::string& path, const std
   return surface;
 }
 
-// Keeps only triangles: polygons and strips become triangles; lines and vertices are dropped.
-vtkSmartPointer<vtkPolyData> triangulated(vtkPolyData* input)
+// Writes a .vtp file (appended, LZ4-compressed data) to `path` with the SPACE tag in its field
+// data; every write is checked. Throws InvalidInputError naming `shownAs`.
+void writeXmlPolyData(vtkPolyData* fileData, const std::string& path, CoordinateSystem space,
+                      const std::string& shownAs)
 {
-  vtkNew<vtkTriangleFilter> filter;
-  filter->SetInputData(input);
-  filter->PassVertsOff();
-  filter->PassLinesOff();
-  filter->Update();
-  auto output = vtkSmartPointer<vtkPolyData>::New();
-  output->DeepCopy(filter->GetOutput());
-  return output;
+  auto tagged = vtkSmartPointer<vtkPolyData>::New();
+  tagged->ShallowCopy(fileData);
+  auto fields = vtkSmartPointer<vtkFieldData>::New();
+  fields->DeepCopy(fileData->GetFieldData());
+  vtkNew<vtkStringArray> spaceArray;
+  spaceArray->SetName(kSpaceArrayName);
+  spaceArray->InsertNextValue(coordinateSystemName(space));
+  fields->AddArray(spaceArray);
+  tagged->SetFieldData(fields);
+  CheckedFileBuffer file(path);
+  std::ostream out(&file);
+  vtkNew<XmlPolyDataStreamWriter> writer;
+  writer->SetOutputStream(&out);
+  writer->SetInputData(tagged);
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff(); // raw bytes, as Slicer writes them: no base64 to encode
+  writer->SetCompressorTypeToLZ4();
+  VtkErrorCollector errors(writer);
+  VtkErrorCollector pipelineErrors(writer->GetExecutive());
+  const bool written = writer->Write() && !errors.failed() && !pipelineErrors.failed();
+  writer->SetOutputStream(nullptr);
+  out.flush();
+  const bool closed = file.close();
+  if (!written || !closed || !out)
+  {
+    throw InvalidInputError("'" + shownAs + "': could not be written (" +
+                            (file.error() ? std::strerror(file.error()) : errors.message()) + ")");
+  }
 }
 
 // The bytes of a surface file in the format of `extension`, tagged with its coordinate system.
@@ -237,7 +273,7 @@ std::string encodeSurface(vtkPolyData* fileData, const std::string& extension,
   const std::string tag = std::string("3D Slicer output. SPACE=") + coordinateSystemName(space);
   if (extension == ".stl" || extension == ".obj")
   {
-    const TriangleMesh mesh = toTriangleMesh(triangulated(fileData));
+    const TriangleMesh mesh = toTriangleMesh(trianglesOnly(fileData));
     return extension == ".stl" ? detail::encodeStl(mesh, tag) : detail::encodeObj(mesh, tag);
   }
   std::string bytes;
@@ -254,29 +290,9 @@ std::string encodeSurface(vtkPolyData* fileData, const std::string& extension,
     ok = writer->Write() && !errors.failed();
     bytes.assign(writer->GetOutputString(), static_cast<size_t>(writer->GetOutputStringLength()));
   }
-  else if (extension == ".vtp")
-  {
-    auto tagged = vtkSmartPointer<vtkPolyData>::New();
-    tagged->ShallowCopy(fileData);
-    auto fields = vtkSmartPointer<vtkFieldData>::New();
-    fields->DeepCopy(fileData->GetFieldData());
-    vtkNew<vtkStringArray> spaceArray;
-    spaceArray->SetName(kSpaceArrayName);
-    spaceArray->InsertNextValue(coordinateSystemName(space));
-    fields->AddArray(spaceArray);
-    tagged->SetFieldData(fields);
-    vtkNew<vtkXMLPolyDataWriter> writer;
-    writer->WriteToOutputStringOn();
-    writer->SetInputData(tagged);
-    writer->SetDataModeToAppended();
-    writer->SetCompressorTypeToZLib();
-    VtkErrorCollector errors(writer);
-    ok = writer->Write() && !errors.failed();
-    bytes = writer->GetOutputString();
-  }
   else
   {
-    bytes = detail::encodePly(triangulated(fileData), tag);
+    bytes = detail::encodePly(trianglesOnly(fileData), tag);
     ok = true;
   }
   if (!ok || bytes.empty())
@@ -348,7 +364,7 @@ vtkSmartPointer<vtkPolyData> readSurface(const std::string& path, SurfaceFileInf
     }
     else
     {
-      surface = triangulated(readPolyDataFile(path, extension, header));
+      surface = trianglesOnly(readPolyDataFile(path, extension, header));
     }
   }
   catch (const InvalidInputError& error)
@@ -394,6 +410,13 @@ void writeSurface(vtkPolyData* surface, const std::string& path, CoordinateSyste
   if (space == CoordinateSystem::LPS)
   {
     flipLeftRight(fileData);
+  }
+  if (extension == ".vtp")
+  {
+    AtomicFile file(path);
+    writeXmlPolyData(fileData, file.temporaryPath(), space, path);
+    file.commit();
+    return;
   }
   std::string bytes;
   try

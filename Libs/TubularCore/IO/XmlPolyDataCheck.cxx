@@ -9,9 +9,10 @@
 #include <vtkXMLDataParser.h>
 
 #include <cstring>
+#include <istream>
 #include <map>
 #include <optional>
-#include <sstream>
+#include <streambuf>
 #include <vector>
 
 namespace tubular::detail
@@ -105,11 +106,13 @@ public:
     return true;
   }
 
-  // The number of bytes the base64 characters left up to `stop` (or the end) can hold.
-  std::uint64_t decodableBytes(char stop) const
+  // The number of bytes the base64 characters left up to `stop` (or the end) can hold, counted
+  // only as far as `enough` of them.
+  std::uint64_t decodableBytes(char stop, std::uint64_t enough) const
   {
     std::uint64_t characters = 0;
-    for (size_t k = position_; k < bytes_.size() && bytes_[k] != stop; ++k)
+    const std::uint64_t wanted = enough / 3 * 4 + 8;
+    for (size_t k = position_; k < bytes_.size() && bytes_[k] != stop && characters < wanted; ++k)
     {
       characters += base64Value(bytes_[k]) >= 0 ? 1 : 0;
     }
@@ -121,6 +124,41 @@ public:
 private:
   const std::string& bytes_;
   size_t position_;
+};
+
+// The bytes of a file as a read-only stream, without copying them.
+class MemoryBuffer : public std::streambuf
+{
+public:
+  explicit MemoryBuffer(const std::string& bytes)
+  {
+    char* begin = const_cast<char*>(bytes.data());
+    setg(begin, begin, begin + bytes.size());
+  }
+
+protected:
+  pos_type seekoff(off_type offset, std::ios_base::seekdir direction,
+                   std::ios_base::openmode which) override
+  {
+    if (!(which & std::ios_base::in))
+    {
+      return pos_type(off_type(-1));
+    }
+    const off_type base = direction == std::ios_base::beg   ? 0
+                          : direction == std::ios_base::cur ? gptr() - eback()
+                                                            : egptr() - eback();
+    const off_type target = base + offset;
+    if (target < 0 || target > egptr() - eback())
+    {
+      return pos_type(off_type(-1));
+    }
+    setg(eback(), eback() + target, egptr());
+    return pos_type(target);
+  }
+  pos_type seekpos(pos_type position, std::ios_base::openmode which) override
+  {
+    return seekoff(off_type(position), std::ios_base::beg, which);
+  }
 };
 
 struct FileLayout
@@ -297,7 +335,7 @@ private:
       if (!raw)
       {
         // Uncompressed inline or base64 data are encoded together with their header.
-        room = Base64Reader(bytes_, start).decodableBytes('<');
+        room = Base64Reader(bytes_, start).decodableBytes('<', stored + hs);
         room = room >= static_cast<std::uint64_t>(hs) ? room - hs : 0;
       }
     }
@@ -335,7 +373,7 @@ private:
       }
       if (!raw)
       {
-        room = text.decodableBytes('<');
+        room = text.decodableBytes('<', stored);
       }
       if (static_cast<double>(declared) > layout_.maximumRatio * static_cast<double>(stored) + 64)
       {
@@ -478,7 +516,8 @@ void checkPiece(vtkXMLDataElement* piece, Checker& checker, int index)
 
 void checkXmlPolyData(const std::string& bytes)
 {
-  std::istringstream stream(bytes);
+  MemoryBuffer buffer(bytes);
+  std::istream stream(&buffer);
   vtkNew<vtkXMLDataParser> parser;
   parser->SetStream(&stream);
   VtkErrorCollector errors(parser);

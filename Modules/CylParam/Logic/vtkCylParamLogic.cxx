@@ -21,7 +21,6 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkStringArray.h>
-#include <vtkTriangleFilter.h>
 
 #include <algorithm>
 #include <climits>
@@ -219,16 +218,11 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
     tubular::TubeParameterizationOptions options = optionsFrom(parameters);
     options.progress = [this](double fraction, const std::string& stage)
     { this->SetProgress(fraction, stage); };
-    vtkNew<vtkTriangleFilter> triangles;
-    triangles->SetInputData(input->GetPolyData());
-    triangles->PassLinesOff();
-    triangles->PassVertsOff();
-    triangles->Update();
-    const tubular::TriangleMesh mesh = tubular::toTriangleMesh(triangles->GetOutput());
+    vtkSmartPointer<vtkPolyData> triangles = tubular::trianglesOnly(input->GetPolyData());
+    const tubular::TriangleMesh mesh = tubular::toTriangleMesh(triangles);
     const tubular::TubeParameterization result = tubular::parameterizeTube(mesh, options);
 
-    vtkSmartPointer<vtkPolyData> parameterized =
-        tubular::parameterizedPolyData(result, triangles->GetOutput());
+    vtkSmartPointer<vtkPolyData> parameterized = tubular::parameterizedPolyData(result, triangles);
     vtkSmartPointer<vtkPolyData> textured;
     if (display)
     {

@@ -43,17 +43,15 @@ Eigen::Vector3d faceNormal(const TriangleMesh& mesh, int a, int b, int c)
 class BoundaryFaceIndex
 {
 public:
-  BoundaryFaceIndex(const TriangleMesh& mesh, const std::vector<int>& loopId) : mesh_(mesh)
+  BoundaryFaceIndex(const TriangleMesh& mesh, const MeshConnectivity& c,
+                    const std::vector<int>& boundaryVertices)
+      : mesh_(mesh)
   {
-    for (int f = 0; f < mesh.faceCount(); ++f)
+    for (int v : boundaryVertices)
     {
-      for (int k = 0; k < 3; ++k)
-      {
-        if (loopId[mesh.F(f, k)] >= 0)
-        {
-          faces_[mesh.F(f, k)].push_back(f);
-        }
-      }
+      auto& faces = faces_[v];
+      faces.assign(c.vertexFaces.begin() + c.vertexFaceOffsets[v],
+                   c.vertexFaces.begin() + c.vertexFaceOffsets[v + 1]);
     }
   }
 
@@ -119,34 +117,69 @@ private:
   std::unordered_map<int, std::vector<int>> faces_;
 };
 
+// The vertices of the boundary loops.
+std::vector<int> boundaryVerticesOf(const std::vector<int>& loopId)
+{
+  std::vector<int> vertices;
+  for (int v = 0; v < static_cast<int>(loopId.size()); ++v)
+  {
+    if (loopId[v] >= 0)
+    {
+      vertices.push_back(v);
+    }
+  }
+  return vertices;
+}
+
+std::vector<int> earsAmong(const TriangleMesh& mesh, const MeshConnectivity& c,
+                           const std::vector<int>& loopId, const std::vector<int>& boundary)
+{
+  std::vector<int> ears;
+  for (int v : boundary)
+  {
+    for (int k = c.vertexFaceOffsets[v]; k < c.vertexFaceOffsets[v + 1]; ++k)
+    {
+      const int f = c.vertexFaces[k];
+      // Counted once: at its first corner.
+      if (mesh.F(f, 0) == v && isEar(loopId, mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)))
+      {
+        ears.push_back(f);
+      }
+    }
+  }
+  std::sort(ears.begin(), ears.end());
+  return ears;
+}
+
 } // namespace
+
+std::vector<int> findBoundaryEars(const TriangleMesh& mesh, const MeshConnectivity& c)
+{
+  const std::vector<int> loopId = boundaryLoopIds(mesh, c);
+  return earsAmong(mesh, c, loopId, boundaryVerticesOf(loopId));
+}
 
 std::vector<int> findBoundaryEars(const TriangleMesh& mesh)
 {
-  const MeshConnectivity c = buildConnectivity(mesh);
-  const std::vector<int> loopId = boundaryLoopIds(mesh, c);
-  std::vector<int> ears;
-  for (int f = 0; f < mesh.faceCount(); ++f)
-  {
-    if (isEar(loopId, mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)))
-    {
-      ears.push_back(f);
-    }
-  }
-  return ears;
+  return findBoundaryEars(mesh, buildConnectivity(mesh));
 }
 
 EarFlipResult flipBoundaryEars(TriangleMesh& mesh)
 {
+  return flipBoundaryEars(mesh, buildConnectivity(mesh));
+}
+
+EarFlipResult flipBoundaryEars(TriangleMesh& mesh, const MeshConnectivity& c)
+{
   EarFlipResult result;
-  std::vector<int> ears = findBoundaryEars(mesh);
+  const std::vector<int> loopId = boundaryLoopIds(mesh, c);
+  const std::vector<int> boundary = boundaryVerticesOf(loopId);
+  std::vector<int> ears = earsAmong(mesh, c, loopId, boundary);
   if (ears.empty())
   {
     return result;
   }
-  const MeshConnectivity c = buildConnectivity(mesh);
-  const std::vector<int> loopId = boundaryLoopIds(mesh, c);
-  BoundaryFaceIndex index(mesh, loopId);
+  BoundaryFaceIndex index(mesh, c, boundary);
 
   const auto tryFlip = [&](int f)
   {
@@ -232,57 +265,74 @@ DerivedMesh trimEarTips(const TriangleMesh& mesh, const std::vector<int>& ears, 
   return extractFaces(mesh, keep);
 }
 
+std::vector<int> boundaryFanFaces(const TriangleMesh& mesh, const MeshConnectivity& c, int& fans)
+{
+  const std::vector<int> loop = boundaryLoopIds(mesh, c);
+  std::vector<int> faces;
+  std::vector<char> touched(mesh.vertexCount(), 0), tried(mesh.vertexCount(), 0);
+  fans = 0;
+  // A fan's centre is an interior vertex next to the boundary.
+  for (int b : boundaryVerticesOf(loop))
+  {
+    for (int j = c.vertexEdgeOffsets[b]; j < c.vertexEdgeOffsets[b + 1]; ++j)
+    {
+      const int v = c.otherVertex(c.vertexEdges[j], b);
+      if (loop[v] >= 0 || tried[v])
+      {
+        continue;
+      }
+      tried[v] = 1;
+      int which = -2;
+      bool fan = true;
+      for (int k = c.vertexEdgeOffsets[v]; k < c.vertexEdgeOffsets[v + 1] && fan; ++k)
+      {
+        const int w = c.otherVertex(c.vertexEdges[k], v);
+        fan = loop[w] >= 0 && (which == -2 || loop[w] == which);
+        which = loop[w];
+      }
+      if (!fan)
+      {
+        continue;
+      }
+      // The ring of v: its edges between neighbours; exactly one may be interior.
+      int interior = 0;
+      bool free = true;
+      for (int k = c.vertexFaceOffsets[v]; k < c.vertexFaceOffsets[v + 1]; ++k)
+      {
+        const int f = c.vertexFaces[k];
+        const int corner = cornerOf(mesh.F, f, v);
+        interior += !c.isBoundaryEdge(c.faceEdges[f][(corner + 1) % 3]);
+        for (int i = 0; i < 3; ++i)
+        {
+          free = free && !touched[mesh.F(f, i)];
+        }
+      }
+      if (interior != 1 || !free)
+      {
+        continue; // a fan spanning two arcs of the boundary would pinch it when cut
+      }
+      for (int k = c.vertexFaceOffsets[v]; k < c.vertexFaceOffsets[v + 1]; ++k)
+      {
+        const int f = c.vertexFaces[k];
+        faces.push_back(f);
+        for (int i = 0; i < 3; ++i)
+        {
+          touched[mesh.F(f, i)] = 1;
+        }
+      }
+      ++fans;
+    }
+  }
+  return faces;
+}
+
 DerivedMesh trimBoundaryFans(const TriangleMesh& mesh, int& trimmed)
 {
-  const MeshConnectivity c = buildConnectivity(mesh);
-  const std::vector<int> loop = boundaryLoopIds(mesh, c);
-  std::vector<char> keep(mesh.faceCount(), 1), touched(mesh.vertexCount(), 0);
-  trimmed = 0;
-  for (int v = 0; v < mesh.vertexCount(); ++v)
+  const std::vector<int> faces = boundaryFanFaces(mesh, buildConnectivity(mesh), trimmed);
+  std::vector<char> keep(mesh.faceCount(), 1);
+  for (int f : faces)
   {
-    if (loop[v] >= 0 || c.vertexEdgeOffsets[v] == c.vertexEdgeOffsets[v + 1])
-    {
-      continue;
-    }
-    int which = -2;
-    bool fan = true;
-    for (int k = c.vertexEdgeOffsets[v]; k < c.vertexEdgeOffsets[v + 1] && fan; ++k)
-    {
-      const int w = c.otherVertex(c.vertexEdges[k], v);
-      fan = loop[w] >= 0 && (which == -2 || loop[w] == which);
-      which = loop[w];
-    }
-    if (!fan)
-    {
-      continue;
-    }
-    // The ring of v: its edges between neighbours; exactly one may be interior.
-    int interior = 0;
-    bool free = true;
-    for (int k = c.vertexFaceOffsets[v]; k < c.vertexFaceOffsets[v + 1]; ++k)
-    {
-      const int f = c.vertexFaces[k];
-      const int corner = cornerOf(mesh.F, f, v);
-      interior += !c.isBoundaryEdge(c.faceEdges[f][(corner + 1) % 3]);
-      for (int j = 0; j < 3; ++j)
-      {
-        free = free && !touched[mesh.F(f, j)];
-      }
-    }
-    if (interior != 1 || !free)
-    {
-      continue; // a fan spanning two arcs of the boundary would pinch it when cut
-    }
-    for (int k = c.vertexFaceOffsets[v]; k < c.vertexFaceOffsets[v + 1]; ++k)
-    {
-      const int f = c.vertexFaces[k];
-      keep[f] = 0;
-      for (int j = 0; j < 3; ++j)
-      {
-        touched[mesh.F(f, j)] = 1;
-      }
-    }
-    ++trimmed;
+    keep[f] = 0;
   }
   return extractFaces(mesh, keep);
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "Mesh/MeshCleaning.h"
+#include "Mesh/MeshConnectivity.h"
 #include "Mesh/TriangleMesh.h"
 
 #include <vector>
@@ -23,6 +24,9 @@ struct EarFlipResult
 /// side as before, and are not ears. Requires a consistently oriented manifold; edits `mesh`
 /// in place (vertices unchanged, face count unchanged).
 EarFlipResult flipBoundaryEars(TriangleMesh& mesh);
+/// The same with the mesh's connectivity at hand (it describes the mesh before the flips; after
+/// a flip it is out of date).
+EarFlipResult flipBoundaryEars(TriangleMesh& mesh, const MeshConnectivity& connectivity);
 
 /// Removes the ears among `ears` that have two boundary edges (their tip vertex belongs to no
 /// other face), so the boundary runs along their interior edge instead. Ears whose removal
@@ -39,5 +43,11 @@ DerivedMesh trimBoundaryFans(const TriangleMesh& mesh, int& trimmed);
 
 /// Faces whose three corners lie on one boundary loop.
 std::vector<int> findBoundaryEars(const TriangleMesh& mesh);
+std::vector<int> findBoundaryEars(const TriangleMesh& mesh, const MeshConnectivity& connectivity);
+
+/// The faces of the boundary fans trimBoundaryFans() cuts off (`fans` counts the fans); only
+/// the faces near the boundary are looked at.
+std::vector<int> boundaryFanFaces(const TriangleMesh& mesh, const MeshConnectivity& connectivity,
+                                  int& fans);
 
 } // namespace tubular

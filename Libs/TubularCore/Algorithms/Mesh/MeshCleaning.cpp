@@ -9,26 +9,41 @@ namespace tubular
 DerivedMesh mergeDuplicateVertices(const TriangleMesh& mesh)
 {
   const int n = mesh.vertexCount();
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  const auto less = [&](int a, int b)
+  // Sort copies of the points (contiguous, so the sort runs in cache), ties by index.
+  struct Point
   {
-    for (int k = 0; k < 3; ++k)
-    {
-      if (mesh.V(a, k) != mesh.V(b, k))
-      {
-        return mesh.V(a, k) < mesh.V(b, k);
-      }
-    }
-    return a < b;
+    double x, y, z;
+    int vertex;
   };
-  std::sort(order.begin(), order.end(), less);
+  std::vector<Point> points(n);
+  for (int v = 0; v < n; ++v)
+  {
+    points[v] = {mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2), v};
+  }
+  std::sort(points.begin(), points.end(),
+            [](const Point& a, const Point& b)
+            {
+              if (a.x != b.x)
+              {
+                return a.x < b.x;
+              }
+              if (a.y != b.y)
+              {
+                return a.y < b.y;
+              }
+              if (a.z != b.z)
+              {
+                return a.z < b.z;
+              }
+              return a.vertex < b.vertex;
+            });
   std::vector<int> representative(n);
   for (int i = 0; i < n; ++i)
   {
-    const int v = order[i];
-    const bool sameAsPrevious = i > 0 && (mesh.V.row(v) == mesh.V.row(order[i - 1]));
-    representative[v] = sameAsPrevious ? representative[order[i - 1]] : v;
+    const Point& p = points[i];
+    const bool sameAsPrevious =
+        i > 0 && p.x == points[i - 1].x && p.y == points[i - 1].y && p.z == points[i - 1].z;
+    representative[p.vertex] = sameAsPrevious ? representative[points[i - 1].vertex] : p.vertex;
   }
   TriangleMesh merged;
   merged.V = mesh.V;

@@ -3,7 +3,6 @@
 #include "Core/Errors.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <numeric>
 
 namespace tubular
@@ -40,9 +39,9 @@ MeshConnectivity buildConnectivity(const TriangleMesh& mesh)
   const int m = mesh.faceCount();
   MeshConnectivity c;
 
-  // Sort the 3m half-edges by their undirected key; equal keys form one edge.
-  std::vector<std::pair<std::uint64_t, int>> halfEdges;
-  halfEdges.reserve(static_cast<size_t>(3) * m);
+  // Group the 3m half-edges by their undirected key (lo, hi): a counting sort by lo, then each
+  // vertex's few entries by hi. Equal keys form one edge; edges come out ordered by (lo, hi).
+  std::vector<int> lowCounts(static_cast<size_t>(n) + 1, 0);
   for (int f = 0; f < m; ++f)
   {
     for (int k = 0; k < 3; ++k)
@@ -55,39 +54,73 @@ MeshConnectivity buildConnectivity(const TriangleMesh& mesh)
                                 std::to_string(a < 0 || a >= n ? a : b) + " but the mesh has " +
                                 std::to_string(n) + " vertices");
       }
-      const auto lo = static_cast<std::uint64_t>(std::min(a, b));
-      const auto hi = static_cast<std::uint64_t>(std::max(a, b));
-      halfEdges.emplace_back((lo << 32) | hi, 3 * f + k);
+      ++lowCounts[static_cast<size_t>(std::min(a, b)) + 1];
     }
   }
-  std::sort(halfEdges.begin(), halfEdges.end());
-
-  c.faceEdges.assign(m, {-1, -1, -1});
-  for (size_t i = 0; i < halfEdges.size();)
+  std::partial_sum(lowCounts.begin(), lowCounts.end(), lowCounts.begin());
+  struct HalfEdge
   {
-    size_t j = i;
-    while (j < halfEdges.size() && halfEdges[j].first == halfEdges[i].first)
+    int high;
+    int corner; // 3 f + k
+  };
+  std::vector<HalfEdge> halfEdges(static_cast<size_t>(3) * m);
+  {
+    std::vector<int> fill(lowCounts.begin(), lowCounts.end() - 1);
+    for (int f = 0; f < m; ++f)
     {
-      ++j;
-    }
-    const int e = static_cast<int>(c.edges.size());
-    const std::uint64_t key = halfEdges[i].first;
-    c.edges.push_back({static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffu)});
-    std::array<int, 2> faces = {-1, -1};
-    int count = 0;
-    for (size_t k = i; k < j; ++k)
-    {
-      const int f = halfEdges[k].second / 3;
-      if (count < 2)
+      for (int k = 0; k < 3; ++k)
       {
-        faces[count] = f;
+        const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
+        halfEdges[fill[std::min(a, b)]++] = {std::max(a, b), 3 * f + k};
       }
-      ++count;
-      c.faceEdges[f][halfEdges[k].second % 3] = e;
     }
-    c.edgeFaces.push_back(faces);
-    c.edgeFaceCount.push_back(count);
-    i = j;
+  }
+  c.faceEdges.assign(m, {-1, -1, -1});
+  c.edges.reserve(static_cast<size_t>(3) * m / 2 + 16);
+  c.edgeFaces.reserve(c.edges.capacity());
+  c.edgeFaceCount.reserve(c.edges.capacity());
+  for (int low = 0; low < n; ++low)
+  {
+    HalfEdge* begin = halfEdges.data() + lowCounts[low];
+    HalfEdge* end = halfEdges.data() + lowCounts[low + 1];
+    // A vertex has a handful of edges: insertion sort by (high, corner) keeps the order stable.
+    for (HalfEdge* i = begin + 1; i < end; ++i)
+    {
+      const HalfEdge value = *i;
+      HalfEdge* j = i;
+      while (j > begin &&
+             (j[-1].high > value.high || (j[-1].high == value.high && j[-1].corner > value.corner)))
+      {
+        *j = j[-1];
+        --j;
+      }
+      *j = value;
+    }
+    for (HalfEdge* i = begin; i < end;)
+    {
+      HalfEdge* j = i;
+      while (j < end && j->high == i->high)
+      {
+        ++j;
+      }
+      const int e = static_cast<int>(c.edges.size());
+      c.edges.push_back({low, i->high});
+      std::array<int, 2> faces = {-1, -1};
+      int count = 0;
+      for (HalfEdge* k = i; k < j; ++k)
+      {
+        const int f = k->corner / 3;
+        if (count < 2)
+        {
+          faces[count] = f;
+        }
+        ++count;
+        c.faceEdges[f][k->corner % 3] = e;
+      }
+      c.edgeFaces.push_back(faces);
+      c.edgeFaceCount.push_back(count);
+      i = j;
+    }
   }
 
   std::vector<int> counts(n, 0);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <numeric>
 #include <sstream>
+#include <unordered_map>
 
 namespace tubular
 {
@@ -156,6 +157,17 @@ TopologyReport analyzeTopology(const TriangleMesh& mesh, const MeshConnectivity&
   }
 
   // A vertex is manifold when its faces form one fan, joined through manifold edges at it.
+  // (A union-find over the vertex's faces, in one scratch buffer reused for every vertex.)
+  std::vector<int> fan;
+  const auto root = [&fan](int x)
+  {
+    while (fan[x] != x)
+    {
+      fan[x] = fan[fan[x]];
+      x = fan[x];
+    }
+    return x;
+  };
   for (int v = 0; v < n; ++v)
   {
     const int begin = c.vertexFaceOffsets[v];
@@ -164,10 +176,8 @@ TopologyReport analyzeTopology(const TriangleMesh& mesh, const MeshConnectivity&
     {
       continue;
     }
-    std::vector<int> fan(count);
+    fan.resize(static_cast<size_t>(count));
     std::iota(fan.begin(), fan.end(), 0);
-    const std::function<int(int)> root = [&](int x)
-    { return fan[x] == x ? x : fan[x] = root(fan[x]); };
     bool nonManifold = false;
     for (int k = c.vertexEdgeOffsets[v]; k < c.vertexEdgeOffsets[v + 1]; ++k)
     {
@@ -276,8 +286,6 @@ TopologyReport analyzeTopology(const TriangleMesh& mesh, const MeshConnectivity&
 std::vector<std::vector<int>> boundaryLoops(const TriangleMesh& mesh, const MeshConnectivity& c)
 {
   // Boundary edges as directed in their faces; walk them vertex to vertex.
-  const int n = mesh.vertexCount();
-  std::vector<std::vector<int>> outgoing(n);
   std::vector<int> boundaryEdges;
   for (int e = 0; e < c.edgeCount(); ++e)
   {
@@ -287,8 +295,10 @@ std::vector<std::vector<int>> boundaryLoops(const TriangleMesh& mesh, const Mesh
     }
   }
   std::vector<char> usedEdge(c.edgeCount(), 0);
-  // Undirected adjacency at each boundary vertex, with the direction the face gives.
-  std::vector<std::vector<std::pair<int, int>>> incident(n); // (edge, other vertex)
+  // The boundary edges at each vertex (an index over boundary vertices only: a tube of a
+  // million vertices has a few thousand on its boundary).
+  std::unordered_map<int, std::vector<std::pair<int, int>>> incident; // (edge, other vertex)
+  incident.reserve(2 * boundaryEdges.size());
   for (int e : boundaryEdges)
   {
     incident[c.edges[e][0]].push_back({e, c.edges[e][1]});

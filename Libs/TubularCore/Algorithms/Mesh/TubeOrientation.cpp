@@ -13,8 +13,9 @@ namespace tubular
 namespace
 {
 
-// Makes every face agree with its neighbours, starting from face 0 of each component.
-int orientConsistently(TriangleMesh& mesh, const MeshConnectivity& c)
+// Makes every face agree with its neighbours, starting from face 0 of each component; keeps
+// the corner-to-edge table of `c` in step with the faces it turns.
+int orientConsistently(TriangleMesh& mesh, MeshConnectivity& c)
 {
   const int m = mesh.faceCount();
   std::vector<signed char> visited(m, 0);
@@ -45,7 +46,9 @@ int orientConsistently(TriangleMesh& mesh, const MeshConnectivity& c)
         const bool forwardInG = mesh.F(g, (cornerOf(mesh.F, g, a) + 1) % 3) == b;
         if (forwardInF == forwardInG)
         {
+          // (a, b, c) -> (a, c, b): the edges from corners 0, 1, 2 become the old 2, 1, 0.
           std::swap(mesh.F(g, 1), mesh.F(g, 2));
+          std::swap(c.faceEdges[g][0], c.faceEdges[g][2]);
           ++flipped;
         }
         visited[g] = 1;
@@ -60,15 +63,23 @@ int orientConsistently(TriangleMesh& mesh, const MeshConnectivity& c)
 
 int orientOutward(TriangleMesh& mesh)
 {
-  const MeshConnectivity c = buildConnectivity(mesh);
+  MeshConnectivity c = buildConnectivity(mesh);
+  return orientOutward(mesh, c);
+}
+
+int orientOutward(TriangleMesh& mesh, MeshConnectivity& c)
+{
   int flipped = orientConsistently(mesh, c);
-  const MeshConnectivity oriented = buildConnectivity(mesh);
-  const double volume = cappedSignedVolume(mesh, boundaryLoops(mesh, oriented));
+  const double volume = cappedSignedVolume(mesh, boundaryLoops(mesh, c));
   const double scale = boundingBoxDiagonal(mesh);
   // A flat surface has no inside; keep the orientation it has.
   if (volume < -1e-12 * scale * scale * scale)
   {
     mesh.F.col(1).swap(mesh.F.col(2));
+    for (auto& edges : c.faceEdges)
+    {
+      std::swap(edges[0], edges[2]);
+    }
     flipped = mesh.faceCount() - flipped;
   }
   return flipped;

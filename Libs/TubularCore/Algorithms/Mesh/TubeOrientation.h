@@ -25,6 +25,8 @@ struct TubeEnds
 /// (zero volume) keeps the orientation of its first face. Returns the number of faces whose
 /// winding was reversed. Requires an orientable manifold (see analyzeTopology).
 int orientOutward(TriangleMesh& mesh);
+/// The same with the mesh's connectivity at hand, kept up to date.
+int orientOutward(TriangleMesh& mesh, MeshConnectivity& connectivity);
 
 /// Chooses which boundary is the first end: the one whose centroid is nearest `nearFirstEnd`
 /// when given, else the one with the smaller superior (z) coordinate, ties broken by the smaller

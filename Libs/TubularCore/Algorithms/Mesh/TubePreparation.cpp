@@ -4,6 +4,7 @@
 #include "Mesh/BoundaryEars.h"
 #include "Mesh/MeshCleaning.h"
 #include "Mesh/MeshConnectivity.h"
+#include "Mesh/TubeOrientation.h"
 
 namespace tubular
 {
@@ -49,6 +50,22 @@ void checkWellFormed(const TriangleMesh& input)
   }
 }
 
+// Takes a mesh derived from the tube's (faces cut off), keeping the map to the input.
+void adopt(PreparedTube& tube, DerivedMesh derived)
+{
+  for (int& v : derived.sourceVertex)
+  {
+    v = tube.inputVertex[v];
+  }
+  for (int& f : derived.sourceFace)
+  {
+    f = tube.inputFace[f];
+  }
+  tube.inputFace = std::move(derived.sourceFace);
+  tube.mesh = std::move(derived.mesh);
+  tube.inputVertex = std::move(derived.sourceVertex);
+}
+
 } // namespace
 
 PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions& options)
@@ -68,7 +85,9 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
     tube.inputVertex[v] = used.sourceVertex[merged.sourceVertex[v]];
   }
 
-  TopologyReport report = analyzeTopology(tube.mesh);
+  // One connectivity for the mesh as it is, rebuilt only when the mesh changes.
+  MeshConnectivity connectivity = buildConnectivity(tube.mesh);
+  TopologyReport report = analyzeTopology(tube.mesh, connectivity);
   if (report.isClosed() && report.isCleanManifold() && report.genus == 0)
   {
     if (!options.openClosedSurface)
@@ -90,7 +109,8 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
     tube.inputVertex = std::move(opened.surface.sourceVertex);
     tube.opened = true;
     tube.opening = std::move(opened);
-    report = analyzeTopology(tube.mesh);
+    connectivity = buildConnectivity(tube.mesh);
+    report = analyzeTopology(tube.mesh, connectivity);
   }
   const auto problems = tubeProblems(report);
   if (!problems.empty())
@@ -98,53 +118,64 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
     throw TopologyError(joined(problems));
   }
 
-  tube.reorientedFaceCount = orientOutward(tube.mesh);
+  tube.reorientedFaceCount = orientOutward(tube.mesh, connectivity);
+  bool changed = tube.reorientedFaceCount > 0;
   if (options.flipEars)
   {
     // Flip what can be flipped; cut off ear tips that cannot, then boundary fans; trimming may
-    // expose new ears.
+    // expose new ears. All of it happens at the boundary.
     for (int round = 0; round < 8; ++round)
     {
-      const EarFlipResult ears = flipBoundaryEars(tube.mesh);
+      const EarFlipResult ears = flipBoundaryEars(tube.mesh, connectivity);
       tube.flippedEarCount += ears.flippedEdgeCount;
       tube.remainingEars = ears.remainingEars;
+      if (ears.flippedEdgeCount > 0)
+      {
+        connectivity = buildConnectivity(tube.mesh);
+        changed = true;
+      }
       int trimmed = 0;
-      DerivedMesh trimmedMesh;
       if (!ears.remainingEars.empty())
       {
-        trimmedMesh = trimEarTips(tube.mesh, ears.remainingEars, trimmed);
+        DerivedMesh trimmedMesh = trimEarTips(tube.mesh, ears.remainingEars, trimmed);
         tube.trimmedEarCount += trimmed;
+        if (trimmed > 0)
+        {
+          adopt(tube, std::move(trimmedMesh));
+        }
       }
       if (trimmed == 0)
       {
-        trimmedMesh = trimBoundaryFans(tube.mesh, trimmed);
+        const std::vector<int> fanFaces = boundaryFanFaces(tube.mesh, connectivity, trimmed);
         tube.trimmedFanCount += trimmed;
+        if (trimmed > 0)
+        {
+          std::vector<char> kept(tube.mesh.faceCount(), 1);
+          for (int f : fanFaces)
+          {
+            kept[f] = 0;
+          }
+          adopt(tube, extractFaces(tube.mesh, kept));
+        }
       }
       if (trimmed == 0)
       {
         break;
       }
-      for (int& v : trimmedMesh.sourceVertex)
-      {
-        v = tube.inputVertex[v];
-      }
-      for (int& f : trimmedMesh.sourceFace)
-      {
-        f = tube.inputFace[f];
-      }
-      tube.inputFace = std::move(trimmedMesh.sourceFace);
-      tube.mesh = std::move(trimmedMesh.mesh);
-      tube.inputVertex = std::move(trimmedMesh.sourceVertex);
+      connectivity = buildConnectivity(tube.mesh);
+      changed = true;
     }
-    const auto left = tubeProblems(analyzeTopology(tube.mesh));
-    if (!left.empty())
+    if (changed)
     {
-      throw TopologyError("after cutting off boundary ears and fans: " + joined(left));
+      const auto left = tubeProblems(analyzeTopology(tube.mesh, connectivity));
+      if (!left.empty())
+      {
+        throw TopologyError("after cutting off boundary ears and fans: " + joined(left));
+      }
     }
   }
-  const MeshConnectivity connectivity = buildConnectivity(tube.mesh);
   tube.ends = identifyTubeEnds(tube.mesh, connectivity, options.firstEndPoint);
-  tube.topology = analyzeTopology(tube.mesh, connectivity);
+  tube.topology = changed ? analyzeTopology(tube.mesh, connectivity) : report;
   return tube;
 }
 

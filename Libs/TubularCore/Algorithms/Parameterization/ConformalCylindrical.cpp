@@ -6,6 +6,7 @@
 #include "Parameterization/SeamPath.h"
 
 #include <cmath>
+#include <future>
 
 namespace tubular
 {
@@ -51,44 +52,74 @@ CylindricalMap conformalCylindricalMap(const TriangleMesh& mesh, const TubeEnds&
   const MeshConnectivity c = buildConnectivity(mesh);
   const CornerWeights weights = halfCotangents(mesh);
   const Eigen::SparseMatrix<double> L = cotangentStiffness(mesh, c, weights);
-  progress.report(0.1, "analysing the sparse pattern");
-  ConstrainedLaplacianSolver solver(L);
 
   // Axial coordinate: u1 = h * phi + w, phi = 0 / 1 on the ends and 0 at pins, w = 0 on the
   // ends and the pinned values at pins. Minimizing E_D(u1) - 2*pi*h over h gives
   // h * phi^T L phi + phi^T L w = 2*pi.
-  progress.report(0.35, "solving for the axial coordinate");
-  std::vector<char> fixed(n, 0);
+  std::vector<char> axialFixed(n, 0);
   Eigen::VectorXd phiValues = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd pinValues = Eigen::VectorXd::Zero(n);
   for (int v : ends.first)
   {
-    fixed[v] = 1;
+    axialFixed[v] = 1;
   }
   for (int v : ends.second)
   {
-    fixed[v] = 1;
+    axialFixed[v] = 1;
     phiValues[v] = 1.0;
   }
   for (const ParameterPin& pin : options.pins)
   {
-    if (fixed[pin.vertex])
+    if (axialFixed[pin.vertex])
     {
       throw InvalidInputError("pinned vertex " + std::to_string(pin.vertex) +
                               " lies on an end of the tube, whose axial coordinate is fixed");
     }
-    fixed[pin.vertex] = 1;
+    axialFixed[pin.vertex] = 1;
     pinValues[pin.vertex] = pin.axial;
   }
-  solver.factorize(fixed);
+  // Angle: harmonic with the 2*pi jump across the seam and natural conditions at both ends.
+  const Seam seam = shortestSeam(mesh, c, ends, options.seamStartVertex);
+  const Eigen::VectorXd b = periodicRightHandSide(mesh, weights, seam.periods, kTwoPi);
+  std::vector<char> angleFixed(n, 0);
+  angleFixed[seam.path.front()] = 1;
+
+  // The two systems differ in their prescribed entries, so each needs its own factorization:
+  // they run at once, one per core (each with a single-threaded BLAS, which on two cores is
+  // faster than running them one after the other with two threads each).
+  progress.report(0.1, "solving for the axial coordinate and the angle");
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
-  const Eigen::VectorXd phi = solver.solve(zero, phiValues);
+  ConstrainedLaplacianSolver axialSolver(L), angleSolver(L);
+  Eigen::VectorXd phi, w, angle;
+  {
+    const SingleThreadedBlas oneThreadEach;
+    auto angleWork = std::async(std::launch::async,
+                                [&]
+                                {
+                                  angleSolver.factorize(angleFixed);
+                                  angle = angleSolver.solve(b, zero);
+                                });
+    try
+    {
+      axialSolver.factorize(axialFixed);
+      phi = axialSolver.solve(zero, phiValues);
+      if (!options.pins.empty())
+      {
+        w = axialSolver.solve(zero, pinValues);
+      }
+    }
+    catch (...)
+    {
+      angleWork.wait();
+      throw;
+    }
+    angleWork.get();
+  }
   const double flux = symmetricProduct(L, phi, phi);
   Eigen::VectorXd axial = phi;
   double h = kTwoPi / flux;
   if (!options.pins.empty())
   {
-    const Eigen::VectorXd w = solver.solve(zero, pinValues);
     h = (kTwoPi - symmetricProduct(L, phi, w)) / flux;
     axial = h * phi + w;
   }
@@ -101,20 +132,11 @@ CylindricalMap conformalCylindricalMap(const TriangleMesh& mesh, const TubeEnds&
     throw SolverError("the optimal cylinder length came out as " + std::to_string(h) +
                       "; check the pinned axial positions");
   }
-
-  // Angle: harmonic with the 2*pi jump across the seam and natural conditions at both ends.
-  progress.report(0.6, "solving for the angle");
-  const Seam seam = shortestSeam(mesh, c, ends, options.seamStartVertex);
-  const Eigen::VectorXd b = periodicRightHandSide(mesh, weights, seam.periods, kTwoPi);
-  std::fill(fixed.begin(), fixed.end(), 0);
-  fixed[seam.path.front()] = 1;
-  solver.factorize(fixed);
-  Eigen::VectorXd angle = solver.solve(b, zero);
   if (!options.pins.empty())
   {
     // Pinned angles take the branch nearest the unpinned map, relative to the first pin.
     progress.report(0.8, "solving for the pinned angle");
-    std::fill(fixed.begin(), fixed.end(), 0);
+    std::vector<char> fixed(n, 0);
     Eigen::VectorXd values = Eigen::VectorXd::Zero(n);
     const ParameterPin& reference = options.pins.front();
     for (const ParameterPin& pin : options.pins)
@@ -125,8 +147,8 @@ CylindricalMap conformalCylindricalMap(const TriangleMesh& mesh, const TubeEnds&
       fixed[pin.vertex] = 1;
       values[pin.vertex] = pin.angle + kTwoPi * branch;
     }
-    solver.factorize(fixed);
-    angle = solver.solve(b, values);
+    angleSolver.factorize(fixed);
+    angle = angleSolver.solve(b, values);
   }
 
   CylindricalMap map;

@@ -4,6 +4,8 @@
 
 #include <Eigen/CholmodSupport>
 
+#include <dlfcn.h>
+
 namespace tubular
 {
 
@@ -100,6 +102,45 @@ Eigen::VectorXd ConstrainedLaplacianSolver::solve(const Eigen::VectorXd& b,
     }
   }
   return x;
+}
+
+namespace
+{
+
+// OpenBLAS's thread controls, when OpenBLAS is the BLAS in the process.
+using SetThreads = void (*)(int);
+using GetThreads = int (*)();
+
+SetThreads openBlasSetThreads()
+{
+  return reinterpret_cast<SetThreads>(::dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+}
+
+GetThreads openBlasGetThreads()
+{
+  return reinterpret_cast<GetThreads>(::dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+}
+
+} // namespace
+
+SingleThreadedBlas::SingleThreadedBlas()
+{
+  const SetThreads set = openBlasSetThreads();
+  const GetThreads get = openBlasGetThreads();
+  if (set && get)
+  {
+    previous_ = get();
+    set(1);
+  }
+}
+
+SingleThreadedBlas::~SingleThreadedBlas()
+{
+  const SetThreads set = openBlasSetThreads();
+  if (set && previous_ > 0)
+  {
+    set(previous_);
+  }
 }
 
 } // namespace tubular

@@ -37,4 +37,19 @@ private:
   std::unique_ptr<Factorization> factorization_;
 };
 
+/// While it lives, the BLAS under the sparse factorizations runs on the calling thread only
+/// (OpenBLAS: its thread count is set to 1 and restored after), so that factorizations on
+/// several threads do not compete for the cores. Without OpenBLAS it does nothing.
+class SingleThreadedBlas
+{
+public:
+  SingleThreadedBlas();
+  ~SingleThreadedBlas();
+  SingleThreadedBlas(const SingleThreadedBlas&) = delete;
+  SingleThreadedBlas& operator=(const SingleThreadedBlas&) = delete;
+
+private:
+  int previous_ = 0;
+};
+
 } // namespace tubular

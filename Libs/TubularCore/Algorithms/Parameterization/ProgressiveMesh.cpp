@@ -93,6 +93,7 @@ public:
   ProgressiveMesh run(const ProgressCallback& progress)
   {
     const ProgressRange report(progress, 0.0, 1.0);
+    report.report(0.0, "simplifying the surface");
     const int total = aliveVertices_ - 6;
     for (int v = 0; v < input_.vertexCount(); ++v)
     {
@@ -309,28 +310,37 @@ private:
     return false;
   }
 
+  // Puts v's cheapest legal collapse on the heap. The errors are cheap and the legality checks
+  // are not: the candidates are tried in order of error (ties in the order of the half-edges
+  // around v), so only as many are checked as it takes to find a legal one.
   void schedule(VertexHandle v)
   {
     ++version_[v.idx()];
-    double best = std::numeric_limits<double>::infinity();
-    int bestHalfedge = -1;
+    candidates_.clear();
     for (auto h : mesh_.voh_range(v))
     {
-      if (legal(h))
+      candidates_.push_back({error(h), static_cast<int>(candidates_.size()), h.idx()});
+    }
+    std::sort(candidates_.begin(), candidates_.end(),
+              [](const Candidate& a, const Candidate& b)
+              { return a.error < b.error || (a.error == b.error && a.order < b.order); });
+    for (const Candidate& candidate : candidates_)
+    {
+      if (legal(mesh_.halfedge_handle(candidate.halfedge)))
       {
-        const double e = error(h);
-        if (e < best)
-        {
-          best = e;
-          bestHalfedge = h.idx();
-        }
+        heap_.push({candidate.error, v.idx(), candidate.halfedge, version_[v.idx()]});
+        return;
       }
     }
-    if (bestHalfedge >= 0)
-    {
-      heap_.push({best, v.idx(), bestHalfedge, version_[v.idx()]});
-    }
   }
+
+  struct Candidate
+  {
+    double error;
+    int order;
+    int halfedge;
+  };
+  std::vector<Candidate> candidates_;
 
   void collapse(HalfedgeHandle h)
   {
@@ -432,6 +442,10 @@ private:
 ProgressiveMesh buildProgressiveMesh(const TriangleMesh& mesh, const TubeEnds& ends,
                                      const ProgressCallback& progress)
 {
+  if (progress)
+  {
+    progress(0.0, "building the half-edge mesh");
+  }
   Simplifier simplifier(mesh, ends);
   return simplifier.run(progress);
 }

@@ -71,10 +71,14 @@ TubeParameterization parameterizeTube(const TriangleMesh& input,
   TubeParameterization result;
   result.tube = prepareTube(input, options.preparation);
 
+  // Input vertex ids -> prepared ones, for the pins and the seam (only when they are given).
   std::unordered_map<int, int> fromInput;
-  for (size_t v = 0; v < result.tube.inputVertex.size(); ++v)
+  if (!options.pins.empty() || options.seamStartVertex >= 0)
   {
-    fromInput[result.tube.inputVertex[v]] = static_cast<int>(v);
+    for (size_t v = 0; v < result.tube.inputVertex.size(); ++v)
+    {
+      fromInput[result.tube.inputVertex[v]] = static_cast<int>(v);
+    }
   }
   if (options.method != ParameterizationMethod::Conformal &&
       (!options.pins.empty() || options.seamStartVertex >= 0))
