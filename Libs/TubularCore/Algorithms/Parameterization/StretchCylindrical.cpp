@@ -11,6 +11,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <numeric>
 
@@ -84,6 +85,30 @@ struct LocalFace
   double rest[2][2]; // sum of q_j b_j over the two fixed corners
   double b[2];       // b_k of the moving corner
 };
+
+// The sum of term(0) .. term(count - 1), the two halves on two cores when it is long enough to
+// pay for a thread; the halves are always the same, so the sum does not depend on timing.
+template <typename Term>
+double sumInTwoHalves(size_t count, const Term& term)
+{
+  const auto range = [&term](size_t begin, size_t end)
+  {
+    double total = 0.0;
+    for (size_t i = begin; i < end; ++i)
+    {
+      total += term(i);
+    }
+    return total;
+  };
+  constexpr size_t kParallelFrom = 50000;
+  if (count < kParallelFrom)
+  {
+    return range(0, count);
+  }
+  auto first = std::async(std::launch::async, range, size_t(0), count / 2);
+  const double second = range(count / 2, count);
+  return first.get() + second;
+}
 
 class Embedding
 {
@@ -918,15 +943,15 @@ private:
 
   double totalStretch() const
   {
-    double total = 0.0;
     const double s = scale();
-    for (int f : aliveFaces_)
-    {
-      double J[2][2];
-      jacobian(f, J);
-      total += faceStretch(frames_[f].area, J, s);
-    }
-    return total;
+    return sumInTwoHalves(aliveFaces_.size(),
+                          [&](size_t i)
+                          {
+                            const int f = aliveFaces_[i];
+                            double J[2][2];
+                            jacobian(f, J);
+                            return faceStretch(frames_[f].area, J, s);
+                          });
   }
 
   void jacobian(int f, double J[2][2]) const
@@ -992,13 +1017,13 @@ private:
     const auto energy = [&](double sigma)
     {
       const double s = std::sqrt(kTwoPi * h_ * sigma / surfaceArea_);
-      double total = 0.0;
-      for (const auto& t : stored)
-      {
-        const double J[2][2] = {{t[1], t[2]}, {sigma * t[3], sigma * t[4]}};
-        total += faceStretch(t[0], J, s);
-      }
-      return total;
+      return sumInTwoHalves(stored.size(),
+                            [&](size_t i)
+                            {
+                              const auto& t = stored[i];
+                              const double J[2][2] = {{t[1], t[2]}, {sigma * t[3], sigma * t[4]}};
+                              return faceStretch(t[0], J, s);
+                            });
     };
     const auto best = boost::math::tools::brent_find_minima(energy, 0.25, 4.0, 40);
     if (best.second < energy(1.0))
