@@ -1,5 +1,6 @@
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "Mesh/MeshTopology.h"
 #include "Phantoms/DefectPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 #include "RunProcess.h"
@@ -98,8 +99,24 @@ TEST(CylParamCli, OpensAClosedSurfaceWhenAsked)
   const std::string output = scratch("bone-out.vtp");
   writeSurface(toPolyData(phantoms::boneLikeSurface(100.0, 3000)), input);
   const auto result = runProcess(CYLPARAM_EXECUTABLE, {input, output, "--openEnds"});
-  EXPECT_EQ(result.exitCode, 0) << result.err;
-  EXPECT_TRUE(fileExists(output));
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  // The output is the bone opened into a tube: one component, genus 0, two boundary loops,
+  // a disc's worth of vertices fewer than the input, every one mapped onto the cylinder.
+  const TriangleMesh closed = toTriangleMesh(readSurface(input));
+  vtkSmartPointer<vtkPolyData> mapped = readSurface(output);
+  const TriangleMesh opened = toTriangleMesh(mapped);
+  const TopologyReport topology = analyzeTopology(opened);
+  EXPECT_EQ(topology.componentCount, 1);
+  EXPECT_EQ(topology.genus, 0);
+  EXPECT_EQ(topology.boundaryLoopSizes.size(), 2u);
+  EXPECT_LT(opened.vertexCount(), closed.vertexCount());
+  EXPECT_GT(opened.vertexCount(), 0.9 * closed.vertexCount());
+  vtkDataArray* uv = mapped->GetPointData()->GetArray(arrays::CylindricalCoordinates);
+  ASSERT_NE(uv, nullptr);
+  double axial[2];
+  uv->GetRange(axial, 1);
+  EXPECT_NEAR(axial[0], 0.0, 1e-9);
+  EXPECT_GT(axial[1], 1.0); // an elongated bone maps onto a cylinder longer than it is wide
   std::remove(input.c_str());
   std::remove(output.c_str());
 }
