@@ -54,6 +54,11 @@ find_package(SuiteSparse REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# LBFGS++ (header-only, Debian's liblbfgspp-dev) minimizes the correspondence objectives.
+find_path(LBFGSPP_INCLUDE_DIR LBFGS.h PATH_SUFFIXES include)
+if(NOT LBFGSPP_INCLUDE_DIR OR NOT EXISTS ${LBFGSPP_INCLUDE_DIR}/LBFGSpp/LineSearchBacktracking.h)
+  message(FATAL_ERROR "LBFGS++ was not found: install Debian's liblbfgspp-dev (scripts/install-dependencies.sh)")
+endif()
 # Checking for a display before rendering (Debian's VTK renders only through X and GLX).
 find_package(X11 REQUIRED)
 find_package(ZLIB REQUIRED)

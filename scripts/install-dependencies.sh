@@ -6,8 +6,8 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libsuitesparse-dev libopenblas0-pthread libtbb-dev libboost-dev
-  libopenmesh-dev nlohmann-json3-dev zlib1g-dev libx11-dev libgl-dev
-  libvtk9-dev libvtk9-qt-dev python3-vtk9 python3-dev python3-numpy
+  libopenmesh-dev nlohmann-json3-dev zlib1g-dev libx11-dev libgl-dev liblbfgspp-dev
+  libvtk9-dev libvtk9-qt-dev python3-vtk9 python3-dev python3-numpy python3-distributed
   libinsighttoolkit5-dev libgdcm-dev libgdcm-tools
   qtbase5-dev
   libgtest-dev libgmock-dev

@@ -1,4 +1,4 @@
-# The algorithms of TubularCore: Eigen, CHOLMOD, OpenMesh and Boost only. No VTK, ITK or Qt:
+# The algorithms of TubularCore: Eigen, CHOLMOD, OpenMesh, Boost and LBFGS++ (header-only) only. No VTK, ITK or Qt:
 # this target gets no include path to them (the design's dependency rule), and its objects are
 # linked into the TubularCore library.
 
@@ -27,6 +27,14 @@ set(TUBULAR_ALGORITHM_SOURCES
   Parameterization/SeamPath.cpp
   Parameterization/StretchCylindrical.cpp
   Parameterization/TubeParameterization.cpp
+  Shape/Correspondence.cpp
+  Shape/CorrespondenceObjective.cpp
+  Shape/Minimizer.cpp
+  Shape/ParameterLocator.cpp
+  Shape/ShapeModel.cpp
+  Spline/CubicBSpline.cpp
+  Spline/CylindricalSurface.cpp
+  Spline/Reparameterization.cpp
   Phantoms/ColonPhantom.cpp
   Phantoms/CTPhantoms.cpp
   Phantoms/DefectPhantoms.cpp
@@ -40,6 +48,7 @@ set(TUBULAR_ALGORITHM_SOURCES
 
 add_library(TubularAlgorithms OBJECT ${TUBULAR_ALGORITHM_SOURCES})
 target_include_directories(TubularAlgorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(TubularAlgorithms SYSTEM PRIVATE ${LBFGSPP_INCLUDE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(TubularAlgorithms PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
   OpenMeshCore OpenMeshTools Boost::headers Threads::Threads)

@@ -11,6 +11,13 @@ tubular_add_gtest(NAME TubularAlgorithmsTests
     UnfoldingTest.cpp
   LIBRARIES TubularCore VTK::IOImage nlohmann_json::nlohmann_json)
 
+tubular_add_gtest(NAME TubularShapeAlgorithmsTests
+  SOURCES
+    SplineTest.cpp
+    ShapeModelTest.cpp
+    CorrespondenceObjectiveTest.cpp
+  LIBRARIES TubularCore)
+
 tubular_add_gtest(NAME TubularBoundaryTests
   SOURCES
     MeshIOTest.cpp

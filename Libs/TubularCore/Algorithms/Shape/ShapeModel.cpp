@@ -1,0 +1,132 @@
+#include "Shape/ShapeModel.h"
+
+#include "Core/Errors.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <string>
+
+namespace tubular::shape
+{
+
+namespace
+{
+
+struct CentredEigen
+{
+  Eigen::MatrixXd Xc;
+  Eigen::VectorXd values;  // descending, n_s - 1 of them
+  Eigen::MatrixXd vectors; // n_s x (n_s - 1), matching columns
+};
+
+CentredEigen centredEigen(const LandmarkMatrix& X)
+{
+  const Eigen::Index ns = X.cols();
+  if (ns < 2 || X.rows() < 3 || X.rows() % 3 != 0)
+  {
+    throw InvalidInputError("a shape model needs at least 2 subjects and 3 coordinates per "
+                            "landmark (got a " +
+                            std::to_string(X.rows()) + " x " + std::to_string(ns) + " matrix)");
+  }
+  if (!X.allFinite())
+  {
+    throw InvalidInputError("the landmark matrix holds non-finite coordinates");
+  }
+  CentredEigen out;
+  out.Xc = X.colwise() - X.rowwise().mean();
+  const Eigen::MatrixXd D = (out.Xc.transpose() * out.Xc) / static_cast<double>(ns - 1);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(D);
+  // Ascending order: the last n_s - 1 are the model's (the smallest is the centring's zero).
+  out.values.resize(ns - 1);
+  out.vectors.resize(ns, ns - 1);
+  for (Eigen::Index k = 0; k < ns - 1; ++k)
+  {
+    out.values(k) = std::max(0.0, eigen.eigenvalues()(ns - 1 - k));
+    out.vectors.col(k) = eigen.eigenvectors().col(ns - 1 - k);
+  }
+  return out;
+}
+
+} // namespace
+
+Eigen::VectorXd modeVariances(const LandmarkMatrix& X)
+{
+  return centredEigen(X).values;
+}
+
+DescriptionLength descriptionLength(const LandmarkMatrix& X, double cutoff,
+                                    Eigen::MatrixXd* gradient)
+{
+  if (!(cutoff > 0.0) || !std::isfinite(cutoff))
+  {
+    throw InvalidInputError("the description length's cut-off must be a positive variance in "
+                            "mm^2");
+  }
+  const CentredEigen e = centredEigen(X);
+  const double landmarks = static_cast<double>(X.rows() / 3);
+  const double ns = static_cast<double>(X.cols());
+  DescriptionLength out;
+  out.variances = e.values;
+  out.variancesPerLandmark = e.values / landmarks;
+  Eigen::VectorXd weights(e.values.size());
+  const double lambdaCut = cutoff * landmarks;
+  for (Eigen::Index k = 0; k < e.values.size(); ++k)
+  {
+    const double perLandmark = out.variancesPerLandmark(k);
+    if (perLandmark >= cutoff)
+    {
+      out.value += 1.0 + std::log(perLandmark / cutoff);
+      weights(k) = 1.0 / e.values(k);
+      ++out.modesAboveCutoff;
+    }
+    else
+    {
+      out.value += perLandmark / cutoff;
+      weights(k) = 1.0 / lambdaCut;
+    }
+  }
+  if (gradient)
+  {
+    // Errata E1: d mu / dX = (2 / (n_s - 1)) Xc Q_r W Q_r^T (the centring is already included).
+    const Eigen::MatrixXd QW = e.vectors * weights.asDiagonal();
+    *gradient = (2.0 / (ns - 1.0)) * (e.Xc * (QW * e.vectors.transpose()));
+  }
+  return out;
+}
+
+PointDistributionModel buildPointDistributionModel(const LandmarkMatrix& X,
+                                                   double relativeTolerance)
+{
+  const CentredEigen e = centredEigen(X);
+  const double ns = static_cast<double>(X.cols());
+  PointDistributionModel model;
+  model.mean = X.rowwise().mean();
+  model.totalVariance = e.values.sum();
+  Eigen::Index m = 0;
+  const double largest = e.values.size() ? e.values(0) : 0.0;
+  while (m < e.values.size() && e.values(m) > relativeTolerance * largest && e.values(m) > 0.0)
+  {
+    ++m;
+  }
+  model.variances = e.values.head(m);
+  model.modes.resize(X.rows(), m);
+  for (Eigen::Index k = 0; k < m; ++k)
+  {
+    // Errata E3: P_m = Xc Q_m Sigma_m^-1 / sqrt(n_s - 1).
+    model.modes.col(k) = e.Xc * e.vectors.col(k) / std::sqrt(e.values(k) * (ns - 1.0));
+    model.modes.col(k).normalize();
+    // A sign for every mode that does not depend on the eigen solver: its largest entry is
+    // positive.
+    Eigen::Index largestEntry = 0;
+    model.modes.col(k).cwiseAbs().maxCoeff(&largestEntry);
+    if (model.modes(largestEntry, k) < 0.0)
+    {
+      model.modes.col(k) = -model.modes.col(k);
+    }
+  }
+  model.coefficients = e.Xc.transpose() * model.modes;
+  return model;
+}
+
+} // namespace tubular::shape
