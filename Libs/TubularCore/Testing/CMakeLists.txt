@@ -16,6 +16,7 @@ tubular_add_gtest(NAME TubularShapeAlgorithmsTests
     SplineTest.cpp
     ShapeModelTest.cpp
     CorrespondenceObjectiveTest.cpp
+    CorrespondenceQualityTest.cpp
   LIBRARIES TubularCore)
 
 tubular_add_gtest(NAME TubularBoundaryTests

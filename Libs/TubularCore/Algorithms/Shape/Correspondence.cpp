@@ -332,6 +332,7 @@ CorrespondenceResult optimizeCorrespondence(const std::vector<CorrespondenceSubj
   MinimizerSettings minimizer;
   minimizer.maxIterations = settings.maxIterations;
   minimizer.keepGoing = settings.keepGoing;
+  minimizer.gradientTolerance = settings.gradientTolerance;
 
   // Rigid stage: principal axes, parameter rotations (Eq. 3.26), full alignment (Eq. 3.27).
   progress(0.0, "rigid alignment: principal axes");
@@ -351,7 +352,7 @@ CorrespondenceResult optimizeCorrespondence(const std::vector<CorrespondenceSubj
     angles.setState(poses, global);
     report.descriptionLengthBefore = angles.descriptionLength(poses, global);
     Eigen::VectorXd x = angles.pack(poses, global);
-    MinimizerResult r = minimize(angles, x, minimizer);
+    MinimizerResult r = minimize(std::ref(angles), x, minimizer);
     angles.unpack(x, poses, global);
     report.iterations += r.iterations;
     report.evaluations += r.evaluations;
@@ -368,7 +369,7 @@ CorrespondenceResult optimizeCorrespondence(const std::vector<CorrespondenceSubj
     full.setTranslationScale(scale);
     full.setState(poses, global);
     x = full.pack(poses, global);
-    r = minimize(full, x, minimizer);
+    r = minimize(std::ref(full), x, minimizer);
     full.unpack(x, poses, global);
     for (auto& pose : poses)
     {
@@ -449,8 +450,8 @@ CorrespondenceResult optimizeCorrespondence(const std::vector<CorrespondenceSubj
     level.descriptionLengthBefore = objective.descriptionLength(levelPoses, levelGlobal);
     Eigen::VectorXd x = objective.pack(levelPoses, levelGlobal);
     MinimizerSettings m = minimizer;
-    m.relativeDecrease = minimizer.relativeDecrease / std::pow(2.0, L - 1);
-    const MinimizerResult r = minimize(objective, x, m);
+    m.gradientTolerance = settings.gradientTolerance * std::pow(2.0, -L);
+    const MinimizerResult r = minimize(std::ref(objective), x, m);
     objective.unpack(x, levelPoses, levelGlobal);
     for (auto& pose : levelPoses)
     {

@@ -89,6 +89,8 @@ struct CorrespondenceSettings
   /// The fold check grid has this many points per landmark in each direction.
   int checkDensity = 2;
   int maxIterations = 400;
+  /// Gradient-norm tolerance of the rigid stages; level L uses it times 2^-L (§3.7.3).
+  double gradientTolerance = 0.01;
   int threads = 0;
   ProgressCallback progress;
   /// Return false to cancel; checked between objective evaluations.
@@ -189,8 +191,9 @@ public:
   /// The fixed parts of the state (the blocks not freed are read from here).
   void setState(const std::vector<SubjectPose>& poses, const Eigen::VectorXd& global);
 
-  /// mu + (alpha_tau / n_s) sum (1 - |q|)^2 + (alpha_rho / n_s) sum eta(delta_i); +infinity when a
-  /// map folds on the check grid.
+  /// mu + (alpha_tau / n_s) sum (1 - |q|)^2 + (alpha_rho / n_s) sum eta(delta_i); +infinity when
+  /// det J of a map falls below settings.minimumDeterminant on the check grid (errata E5: the
+  /// line search then shrinks its step, so no accepted state is folded or close to it).
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& gradient);
 
   /// The landmark matrix (3 n_p x n_s) of a state.
@@ -202,13 +205,17 @@ public:
   /// The smallest det J of the subjects' deformations on the check grid.
   double minimumDeterminant(const std::vector<SubjectPose>& poses) const;
 
+  ~CorrespondenceObjective();
+
 private:
+  struct Workspace;
   const std::vector<CorrespondenceSubject>& subjects_;
   const LandmarkGrid& landmarks_;
   const spline::ReparameterizationGrid* grid_;
   const spline::ReparameterizationGrid* global_;
   const CorrespondenceSettings& settings_;
   int blocks_;
+  std::unique_ptr<Workspace> work_; // buffers reused from one evaluation to the next
   double translationScale_ = 1.0;
   std::vector<SubjectPose> poses_;
   Eigen::VectorXd globalParameters_;
@@ -225,6 +232,8 @@ public:
                       const spline::ReparameterizationGrid& global,
                       const std::vector<SubjectPose>& poses, double weight, int threads);
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& gradient);
+  /// rhobar's det J below this on the check grid makes the objective +infinity.
+  void setMinimumDeterminant(double value) { minimumDeterminant_ = value; }
   /// xi_S of the mean alone.
   double meanStretch(const Eigen::VectorXd& x) const;
 
@@ -236,6 +245,7 @@ private:
   const std::vector<SubjectPose>& poses_;
   double weight_;
   int threads_;
+  double minimumDeterminant_ = 0.05;
 };
 
 } // namespace tubular::shape

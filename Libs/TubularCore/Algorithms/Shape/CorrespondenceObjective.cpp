@@ -165,10 +165,9 @@ struct GlobalSamples
   std::vector<Eigen::Matrix2d> jacobian;
 };
 
-GlobalSamples globalSamples(const LandmarkGrid& landmarks, const ReparameterizationGrid* global,
-                            const Eigen::VectorXd& parameters)
+void globalSamples(const LandmarkGrid& landmarks, const ReparameterizationGrid* global,
+                   const Eigen::VectorXd& parameters, GlobalSamples& out)
 {
-  GlobalSamples out;
   out.value = landmarks.parameters;
   out.jacobian.assign(landmarks.count(), Eigen::Matrix2d::Identity());
   if (global && parameters.size() == global->parameterCount())
@@ -181,6 +180,13 @@ GlobalSamples globalSamples(const LandmarkGrid& landmarks, const Reparameterizat
       out.jacobian[k] = m.jacobian;
     }
   }
+}
+
+GlobalSamples globalSamples(const LandmarkGrid& landmarks, const ReparameterizationGrid* global,
+                            const Eigen::VectorXd& parameters)
+{
+  GlobalSamples out;
+  globalSamples(landmarks, global, parameters, out);
   return out;
 }
 
@@ -192,12 +198,11 @@ struct SubjectSamples
   std::vector<Eigen::Matrix2d> jacobian; // d rho_i / d ubar
 };
 
-SubjectSamples subjectSamples(const CorrespondenceSubject& subject, const SubjectPose& pose,
-                              const ReparameterizationGrid* grid, const GlobalSamples& at,
-                              bool derivatives)
+void subjectSamples(const CorrespondenceSubject& subject, const SubjectPose& pose,
+                    const ReparameterizationGrid* grid, const GlobalSamples& at, bool derivatives,
+                    SubjectSamples& s)
 {
   const int n = static_cast<int>(at.value.rows());
-  SubjectSamples s;
   s.centred.resize(n, 3);
   if (derivatives)
   {
@@ -232,6 +237,14 @@ SubjectSamples subjectSamples(const CorrespondenceSubject& subject, const Subjec
       s.jacobian[k] = J;
     }
   }
+}
+
+SubjectSamples subjectSamples(const CorrespondenceSubject& subject, const SubjectPose& pose,
+                              const ReparameterizationGrid* grid, const GlobalSamples& at,
+                              bool derivatives)
+{
+  SubjectSamples s;
+  subjectSamples(subject, pose, grid, at, derivatives, s);
   return s;
 }
 
@@ -248,13 +261,25 @@ double deformationDeterminant(const ReparameterizationGrid& grid, const SubjectP
 
 } // namespace
 
+struct CorrespondenceObjective::Workspace
+{
+  GlobalSamples at;
+  std::vector<SubjectSamples> samples;
+  LandmarkMatrix X;
+  Eigen::MatrixXd G;
+  DescriptionLengthWorkspace dl;
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 2>> globalGradients;
+};
+
+CorrespondenceObjective::~CorrespondenceObjective() = default;
+
 CorrespondenceObjective::CorrespondenceObjective(const std::vector<CorrespondenceSubject>& subjects,
                                                  const LandmarkGrid& landmarks,
                                                  const ReparameterizationGrid* grid,
                                                  const ReparameterizationGrid* global,
                                                  const CorrespondenceSettings& settings, int blocks)
     : subjects_(subjects), landmarks_(landmarks), grid_(grid), global_(global), settings_(settings),
-      blocks_(blocks)
+      blocks_(blocks), work_(std::make_unique<Workspace>())
 {
   if (!grid_)
   {
@@ -411,26 +436,31 @@ double CorrespondenceObjective::operator()(const Eigen::VectorXd& x, Eigen::Vect
   const int ns = static_cast<int>(subjects_.size());
   const int np = landmarks_.count();
   const int density = settings_.checkDensity;
-  if ((blocks_ & Global) &&
-      global_->minimumJacobianDeterminant(global_->expand(global), density * landmarks_.around,
-                                          density * landmarks_.along) <= 0.0)
+  if ((blocks_ & Global) && global_->minimumJacobianDeterminant(
+                                global_->expand(global), density * landmarks_.around,
+                                density * landmarks_.along) < settings_.minimumDeterminant)
   {
     return infinity;
   }
-  const GlobalSamples at = globalSamples(landmarks_, global_, global);
-  std::vector<SubjectSamples> samples(ns);
+  Workspace& w = *work_;
+  globalSamples(landmarks_, global_, global, w.at);
+  const GlobalSamples& at = w.at;
+  w.samples.resize(ns);
+  std::vector<SubjectSamples>& samples = w.samples;
   std::vector<char> folded(ns, 0);
-  LandmarkMatrix X(3 * np, ns);
+  w.X.resize(3 * np, ns);
+  LandmarkMatrix& X = w.X;
   parallelFor(ns, settings_.threads,
               [&](int i)
               {
                 if ((blocks_ & Deformation) &&
-                    deformationDeterminant(*grid_, poses[i], landmarks_, density) <= 0.0)
+                    deformationDeterminant(*grid_, poses[i], landmarks_, density) <
+                        settings_.minimumDeterminant)
                 {
                   folded[i] = 1;
                   return;
                 }
-                samples[i] = subjectSamples(subjects_[i], poses[i], grid_, at, true);
+                subjectSamples(subjects_[i], poses[i], grid_, at, true, samples[i]);
                 const Eigen::Matrix3d R = rotationOfQuaternion(poses[i].quaternion);
                 for (int k = 0; k < np; ++k)
                 {
@@ -445,8 +475,8 @@ double CorrespondenceObjective::operator()(const Eigen::VectorXd& x, Eigen::Vect
       return infinity;
     }
   }
-  Eigen::MatrixXd G;
-  const DescriptionLength dl = shape::descriptionLength(X, settings_.cutoff, &G);
+  Eigen::MatrixXd& G = w.G;
+  const DescriptionLength dl = shape::descriptionLength(X, settings_.cutoff, &G, &w.dl);
   double value = dl.value;
   const double penaltyWeight = settings_.rotationPenalty / ns;
   const double deformationWeight = settings_.deformationWeight / ns;
@@ -557,7 +587,7 @@ double UniformityObjective::operator()(const Eigen::VectorXd& x, Eigen::VectorXd
   const int np = landmarks_.count();
   const int ns = static_cast<int>(subjects_.size());
   if (global_.minimumJacobianDeterminant(global_.expand(x), 2 * landmarks_.around,
-                                         2 * landmarks_.along) <= 0.0)
+                                         2 * landmarks_.along) < minimumDeterminant_)
   {
     return infinity;
   }

@@ -60,7 +60,7 @@ MinimizerResult minimize(const Objective& f, Eigen::VectorXd& x, const Minimizer
   LBFGSpp::LBFGSParam<double> param;
   param.m = settings.memory;
   param.epsilon = settings.gradientTolerance;
-  param.epsilon_rel = settings.gradientTolerance;
+  param.epsilon_rel = 0.0;
   param.past = settings.past;
   param.delta = settings.relativeDecrease;
   param.max_iterations = settings.maxIterations;

@@ -17,7 +17,7 @@ using Objective = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd
 struct MinimizerSettings
 {
   int maxIterations = 500;
-  /// Stop when |g| <= gradientTolerance * max(1, |x|).
+  /// Stop when |g| <= gradientTolerance (absolute, as the thesis' tolerances of §3.7.3).
   double gradientTolerance = 1e-6;
   /// Stop when the value fell by less than this (relative) over `past` iterations.
   double relativeDecrease = 1e-7;

@@ -15,12 +15,14 @@ namespace
 
 struct CentredEigen
 {
-  Eigen::MatrixXd Xc;
+  Eigen::MatrixXd ownCentred;
+  Eigen::MatrixXd* workspace = nullptr; // when set, the centred matrix lives there
+  Eigen::MatrixXd& Xc() { return workspace ? *workspace : ownCentred; }
   Eigen::VectorXd values;  // descending, n_s - 1 of them
   Eigen::MatrixXd vectors; // n_s x (n_s - 1), matching columns
 };
 
-CentredEigen centredEigen(const LandmarkMatrix& X)
+void centredEigen(const LandmarkMatrix& X, CentredEigen& out)
 {
   const Eigen::Index ns = X.cols();
   if (ns < 2 || X.rows() < 3 || X.rows() % 3 != 0)
@@ -33,9 +35,10 @@ CentredEigen centredEigen(const LandmarkMatrix& X)
   {
     throw InvalidInputError("the landmark matrix holds non-finite coordinates");
   }
-  CentredEigen out;
-  out.Xc = X.colwise() - X.rowwise().mean();
-  const Eigen::MatrixXd D = (out.Xc.transpose() * out.Xc) / static_cast<double>(ns - 1);
+  Eigen::MatrixXd& Xc = out.Xc();
+  Xc.resize(X.rows(), X.cols());
+  Xc = X.colwise() - X.rowwise().mean();
+  const Eigen::MatrixXd D = (Xc.transpose() * Xc) / static_cast<double>(ns - 1);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(D);
   // Ascending order: the last n_s - 1 are the model's (the smallest is the centring's zero).
   out.values.resize(ns - 1);
@@ -45,6 +48,12 @@ CentredEigen centredEigen(const LandmarkMatrix& X)
     out.values(k) = std::max(0.0, eigen.eigenvalues()(ns - 1 - k));
     out.vectors.col(k) = eigen.eigenvectors().col(ns - 1 - k);
   }
+}
+
+CentredEigen centredEigen(const LandmarkMatrix& X)
+{
+  CentredEigen out;
+  centredEigen(X, out);
   return out;
 }
 
@@ -56,14 +65,20 @@ Eigen::VectorXd modeVariances(const LandmarkMatrix& X)
 }
 
 DescriptionLength descriptionLength(const LandmarkMatrix& X, double cutoff,
-                                    Eigen::MatrixXd* gradient)
+                                    Eigen::MatrixXd* gradient,
+                                    DescriptionLengthWorkspace* workspace)
 {
   if (!(cutoff > 0.0) || !std::isfinite(cutoff))
   {
     throw InvalidInputError("the description length's cut-off must be a positive variance in "
                             "mm^2");
   }
-  const CentredEigen e = centredEigen(X);
+  CentredEigen e;
+  if (workspace)
+  {
+    e.workspace = &workspace->centred;
+  }
+  centredEigen(X, e);
   const double landmarks = static_cast<double>(X.rows() / 3);
   const double ns = static_cast<double>(X.cols());
   DescriptionLength out;
@@ -89,8 +104,10 @@ DescriptionLength descriptionLength(const LandmarkMatrix& X, double cutoff,
   if (gradient)
   {
     // Errata E1: d mu / dX = (2 / (n_s - 1)) Xc Q_r W Q_r^T (the centring is already included).
-    const Eigen::MatrixXd QW = e.vectors * weights.asDiagonal();
-    *gradient = (2.0 / (ns - 1.0)) * (e.Xc * (QW * e.vectors.transpose()));
+    const Eigen::MatrixXd M =
+        (2.0 / (ns - 1.0)) * (e.vectors * weights.asDiagonal() * e.vectors.transpose());
+    gradient->resize(X.rows(), X.cols());
+    gradient->noalias() = e.Xc() * M;
   }
   return out;
 }
@@ -98,7 +115,7 @@ DescriptionLength descriptionLength(const LandmarkMatrix& X, double cutoff,
 PointDistributionModel buildPointDistributionModel(const LandmarkMatrix& X,
                                                    double relativeTolerance)
 {
-  const CentredEigen e = centredEigen(X);
+  CentredEigen e = centredEigen(X);
   const double ns = static_cast<double>(X.cols());
   PointDistributionModel model;
   model.mean = X.rowwise().mean();
@@ -114,7 +131,7 @@ PointDistributionModel buildPointDistributionModel(const LandmarkMatrix& X,
   for (Eigen::Index k = 0; k < m; ++k)
   {
     // Errata E3: P_m = Xc Q_m Sigma_m^-1 / sqrt(n_s - 1).
-    model.modes.col(k) = e.Xc * e.vectors.col(k) / std::sqrt(e.values(k) * (ns - 1.0));
+    model.modes.col(k) = e.Xc() * e.vectors.col(k) / std::sqrt(e.values(k) * (ns - 1.0));
     model.modes.col(k).normalize();
     // A sign for every mode that does not depend on the eigen solver: its largest entry is
     // positive.
@@ -125,7 +142,7 @@ PointDistributionModel buildPointDistributionModel(const LandmarkMatrix& X,
       model.modes.col(k) = -model.modes.col(k);
     }
   }
-  model.coefficients = e.Xc.transpose() * model.modes;
+  model.coefficients = e.Xc().transpose() * model.modes;
   return model;
 }
 

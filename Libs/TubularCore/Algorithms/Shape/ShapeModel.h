@@ -29,8 +29,15 @@ struct DescriptionLength
 /// mu of Eq. 3.15 on the per-landmark variances lambda_k / n_p with the cut-off `cutoff` in mm^2
 /// (errata E2; natural logarithm), and with `gradient` d mu / d X in the form of errata E1:
 /// (2 / (n_s - 1)) Xc Q_r W Q_r^T, w_k = 1 / lambda_k above the cut-off and 1 / lambda_c below.
+/// Scratch matrices that repeated evaluations reuse (large ones cost page faults when fresh).
+struct DescriptionLengthWorkspace
+{
+  Eigen::MatrixXd centred;
+};
+
 DescriptionLength descriptionLength(const LandmarkMatrix& X, double cutoff,
-                                    Eigen::MatrixXd* gradient = nullptr);
+                                    Eigen::MatrixXd* gradient = nullptr,
+                                    DescriptionLengthWorkspace* workspace = nullptr);
 
 /// The model of Eqs. 3.8-3.13: mean, modes P_m = Xc Q_m S_m^-1 / sqrt(n_s - 1) (errata E3) for the
 /// modes with a variance above `relativeTolerance` times the largest, and each subject's

@@ -275,19 +275,40 @@ Eigen::VectorXd ReparameterizationGrid::refine(const Eigen::VectorXd& parameters
 double ReparameterizationGrid::minimumJacobianDeterminant(const Displacement& d, int samplesAround,
                                                           int samplesAlong) const
 {
-  double smallest = std::numeric_limits<double>::infinity();
   samplesAround = std::max(samplesAround, 1);
   samplesAlong = std::max(samplesAlong, 2);
-  for (int j = 0; j < samplesAlong; ++j)
+  // The displacement's derivatives on the whole sample grid as tensor products of the two
+  // directions' basis matrices: d rho_c / du0 = B0' D_c B1^T / D0, d rho_c / du1 = B0 D_c B1'^T /
+  // D1.
+  const int m = along_ + 2;
+  Eigen::MatrixXd B0 = Eigen::MatrixXd::Zero(samplesAround, around_), B0d = B0;
+  for (int i = 0; i < samplesAround; ++i)
   {
-    const double axial = length_ * j / (samplesAlong - 1);
-    for (int i = 0; i < samplesAround; ++i)
+    const Span s = span((i + 0.5) * around_ / samplesAround);
+    for (int a = 0; a < 4; ++a)
     {
-      const double angle = (i + 0.5) * kTwoPi / samplesAround;
-      smallest = std::min(smallest, map(d, angle, axial).jacobian.determinant());
+      const int k = wrapIndex(s.first + a, around_);
+      B0(i, k) += s.value[a];
+      B0d(i, k) += s.derivative[a] / spacing_[0];
     }
   }
-  return smallest;
+  Eigen::MatrixXd B1 = Eigen::MatrixXd::Zero(samplesAlong, m), B1d = B1;
+  for (int j = 0; j < samplesAlong; ++j)
+  {
+    const Span s = span((along_ - 1.0) * j / (samplesAlong - 1), along_ - 2);
+    for (int b = 0; b < 4; ++b)
+    {
+      B1(j, s.first + b + 1) += s.value[b];
+      B1d(j, s.first + b + 1) += s.derivative[b] / spacing_[1];
+    }
+  }
+  const Eigen::MatrixXd angleAcross = B0d * d.angle, angleAlong = B0 * d.angle;
+  const Eigen::MatrixXd axialAcross = B0d * d.axial, axialAlong = B0 * d.axial;
+  const Eigen::ArrayXXd d00 = (angleAcross * B1.transpose()).array();
+  const Eigen::ArrayXXd d01 = (angleAlong * B1d.transpose()).array();
+  const Eigen::ArrayXXd d10 = (axialAcross * B1.transpose()).array();
+  const Eigen::ArrayXXd d11 = (axialAlong * B1d.transpose()).array();
+  return ((1.0 + d00) * (1.0 + d11) - d01 * d10).minCoeff();
 }
 
 } // namespace tubular::spline
