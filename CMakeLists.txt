@@ -95,8 +95,9 @@ vtk_module_scan(
     ${CMAKE_CURRENT_SOURCE_DIR}/Libs/TubularCore/vtk.module
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/CylParam/Logic/vtk.module
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/VirtualDissection/Logic/vtk.module
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/TubularSSM/Logic/vtk.module
   REQUEST_MODULES TubularShape::TubularCore TubularShape::CylParamLogic
-    TubularShape::VirtualDissectionLogic
+    TubularShape::VirtualDissectionLogic TubularShape::TubularSSMLogic
   PROVIDES_MODULES TUBULAR_VTK_MODULES
   ENABLE_TESTS OFF)
 vtk_module_build(MODULES ${TUBULAR_VTK_MODULES} INSTALL_HEADERS OFF PACKAGE TubularShape)
@@ -107,6 +108,7 @@ if(TUBULAR_BUILD_TESTING)
 endif()
 add_subdirectory(Modules/CylParam)
 add_subdirectory(Modules/VirtualDissection)
+add_subdirectory(Modules/TubularSSM)
 add_subdirectory(Applications/TubularSegment)
 add_subdirectory(Applications/tubular)
 

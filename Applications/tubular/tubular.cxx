@@ -3,6 +3,7 @@
 #include "CylParamCommand.h"
 #include "Demo.h"
 #include "SegmentCommand.h"
+#include "TubularSSMCommand.h"
 #include "VirtualDissectionCommand.h"
 
 #include "Core/Errors.h"
@@ -10,6 +11,7 @@
 #include "IO/ImageIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "IO/PhantomFiles.h"
 #include "Mesh/MeshTopology.h"
 #include "Phantoms/CTPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
@@ -52,11 +54,19 @@ Usage:
                                              surface, opened at both ends for a tube (the
                                              options of TubularSegment; see
                                              'tubular segment --help')
+  tubular ssm build <folder> <model folder> [options]
+                                             a statistical shape model with optimized
+                                             correspondence from a folder of segmentations
+                                             (the options of TubularSSM; see
+                                             'tubular ssm build --help')
   tubular topology <surface>                 print the topology of a surface and whether it
                                              is a valid tube
   tubular phantom <name> <output> [vertices] write a built-in phantom: cylinder, annulus,
                                              cone, vessel, colon, bone (surfaces), or ct-colon,
                                              ct-bone (CT volumes: .nrrd .nii.gz .nii .mha)
+  tubular phantom clavicles <folder> [count] [voxel mm]
+                                             a population of clavicle-like label maps with
+                                             subjects.csv (default 12 subjects, 1 mm voxels)
   tubular demo [folder]                      run the demo on built-in data (default:
                                              demo-output)
   tubular --help | --version
@@ -96,8 +106,46 @@ int topology(const std::vector<std::string>& args)
   }
 }
 
+int clavicles(const std::vector<std::string>& args)
+{
+  if (args.size() < 2 || args.size() > 4)
+  {
+    std::cerr << "tubular phantom clavicles: expects <folder> [count] [voxel mm]\n";
+    return 2;
+  }
+  char* end = nullptr;
+  const long count = args.size() > 2 ? std::strtol(args[2].c_str(), &end, 10) : 12;
+  if (args.size() > 2 && (*end != '\0' || count < 3 || count > 500))
+  {
+    std::cerr << "tubular phantom clavicles: the count must be a whole number from 3 to 500\n";
+    return 2;
+  }
+  const double spacing = args.size() > 3 ? std::strtod(args[3].c_str(), &end) : 1.0;
+  if (args.size() > 3 && (*end != '\0' || !(spacing >= 0.2 && spacing <= 3.0)))
+  {
+    std::cerr << "tubular phantom clavicles: the voxel size must be between 0.2 and 3 mm\n";
+    return 2;
+  }
+  try
+  {
+    tubular::writeClaviclePopulation(args[1], static_cast<int>(count), spacing);
+    std::cout << "wrote " << count << " clavicle label maps and subjects.csv to " << args[1]
+              << "\n";
+    return 0;
+  }
+  catch (const tubular::Error& error)
+  {
+    std::cerr << "tubular phantom clavicles: " << error.what() << "\n";
+    return 1;
+  }
+}
+
 int phantom(const std::vector<std::string>& args)
 {
+  if (!args.empty() && args[0] == "clavicles")
+  {
+    return clavicles(args);
+  }
   if (args.size() < 2 || args.size() > 3)
   {
     std::cerr << "tubular phantom: expects <name> <output> [vertices]\n";
@@ -199,6 +247,22 @@ int main(int argc, char** argv)
                                            : runSegmentCommand;
     return run(static_cast<int>(forwarded.size()), forwarded.data(),
                tubular::cli::OutputStyle::Shell, std::cout, std::cerr);
+  }
+  if (command == "ssm")
+  {
+    if (rest.empty() || rest[0] != "build")
+    {
+      std::cerr << "tubular ssm: expects 'build <folder> <model folder> [options]'\n";
+      return 2;
+    }
+    const std::string program = "tubular ssm build";
+    std::vector<const char*> forwarded = {program.c_str()};
+    for (int i = 3; i < argc; ++i)
+    {
+      forwarded.push_back(argv[i]);
+    }
+    return runTubularSSMCommand(static_cast<int>(forwarded.size()), forwarded.data(),
+                                tubular::cli::OutputStyle::Shell, std::cout, std::cerr);
   }
   if (command == "topology")
   {

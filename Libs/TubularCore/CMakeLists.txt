@@ -34,6 +34,7 @@ set(TUBULAR_BOUNDARY_SOURCES
   IO/MeshConversion.cxx
   IO/MeshIO.cxx
   IO/NrrdIO.cxx
+  IO/PhantomFiles.cxx
   IO/PlyFormat.cxx
   IO/SimpleSurfaceFormats.cxx
   IO/TableIO.cxx

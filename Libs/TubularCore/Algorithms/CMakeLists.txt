@@ -17,6 +17,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Mesh/TubeOrientation.cpp
   Mesh/TriangleTree.cpp
   Mesh/TubePreparation.cpp
+  Mesh/Voxelization.cpp
   Parameterization/ConformalCylindrical.cpp
   Parameterization/ConstrainedLaplacianSolver.cpp
   Parameterization/CotangentLaplacian.cpp

@@ -122,6 +122,29 @@ std::string checkFileNames(const CliModule& cli, const std::vector<std::string>&
       continue;
     }
     const NamedPath output{"output '" + path + "' (" + p.name + ")", path};
+    if (p.tag == "directory")
+    {
+      // An output folder may exist (the command decides whether it may write into it); its
+      // parent must.
+      std::error_code error;
+      if (fs::exists(path, error) && !fs::is_directory(path, error))
+      {
+        return output.role + " is a file; give a folder";
+      }
+      const fs::path parent = fs::absolute(fs::path(path).lexically_normal(), error).parent_path();
+      if (!fs::exists(path, error) && !fs::is_directory(parent, error))
+      {
+        return output.role + ": the folder '" + parent.string() + "' does not exist";
+      }
+      for (const NamedPath& input : inputs)
+      {
+        if (namesSameFile(path, input.path))
+        {
+          return output.role + " is the " + input.role + "; choose another folder";
+        }
+      }
+      continue;
+    }
     const auto extensions = acceptedExtensions(p);
     if (!extensions.empty() &&
         std::none_of(extensions.begin(), extensions.end(),
@@ -367,7 +390,7 @@ int runCommand(const CommandDefinition& command, int argc, const char* const* ar
   if (!failure.empty())
   {
     err << run.withFinalNames(failure) << std::endl;
-    return 1;
+    return command.failureExitCode;
   }
   if (style == OutputStyle::Shell)
   {
@@ -378,7 +401,7 @@ int runCommand(const CommandDefinition& command, int argc, const char* const* ar
     }
   }
   out << "Times: " << run.stageTimes() << std::endl;
-  return 0;
+  return run.exitCode();
 }
 
 } // namespace tubular::cli

@@ -85,6 +85,10 @@ public:
   const std::string& reportText() const { return report_; }
   /// "reading 0.21 s, checking the tube 0.05 s, ...".
   std::string stageTimes() const;
+  /// The exit code of a run that succeeded (0; a command may report partial success, e.g. 1
+  /// when some inputs were skipped).
+  void setExitCode(int code) { exitCode_ = code; }
+  int exitCode() const { return exitCode_; }
 
 private:
   const CliModule& cli_;
@@ -96,6 +100,7 @@ private:
   std::unique_ptr<OutputFileSet> outputs_;
   std::vector<std::pair<std::string, std::string>> results_;
   std::string report_;
+  int exitCode_ = 0;
 };
 
 /// What a module's command supplies.
@@ -119,11 +124,14 @@ struct CommandDefinition
   /// Returns "" on success, else the message for the user (naming the input); may throw
   /// tubular::Error.
   std::function<std::string(CommandRun& run)> execute;
+  /// The exit code when `execute` fails (1; a command whose partial success is 1 uses 2).
+  int failureExitCode = 1;
 };
 
-/// Runs a command: returns the process exit code (0 done, 1 refused or failed, 2 bad command
-/// line). Messages go to `err`, the report (shell style) or Slicer's progress protocol to
-/// `out`. On any failure no output file is left at its name, nor is any input changed.
+/// Runs a command: returns the process exit code (0 done, or the run's own code; 1, or the
+/// command's failureExitCode, refused or failed; 2 bad command line). Messages go to `err`, the
+/// report (shell style) or Slicer's progress protocol to `out`. On any failure no output file is
+/// left at its name, nor is any input changed.
 int runCommand(const CommandDefinition& command, int argc, const char* const* argv,
                OutputStyle style, std::ostream& out, std::ostream& err);
 

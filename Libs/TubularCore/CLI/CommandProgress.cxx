@@ -57,9 +57,11 @@ double secondsNow()
 
 // Stages that differ only in their counts ("embedding level of 70 vertices") are one stage for
 // the times and the shell's progress lines: a number standing as a word becomes '#' (numbers
-// inside names, such as file names, stay).
-std::string stageKey(const std::string& stage)
+// inside names, such as file names, stay); what follows ": " is a detail of the stage
+// ("preparing subjects: knee-03 (3 of 25)").
+std::string stageKey(const std::string& text)
 {
+  const std::string stage = text.substr(0, text.find(": "));
   std::string key;
   for (size_t i = 0; i < stage.size(); ++i)
   {

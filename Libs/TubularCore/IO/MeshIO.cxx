@@ -1,5 +1,7 @@
 #include "IO/MeshIO.h"
 
+#include "Scene/ArrayNames.h"
+
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
 #include "IO/ByteCursor.h"
@@ -87,8 +89,17 @@ void flipLeftRight(vtkPolyData* polyData)
     }
     points->Modified();
   }
-  for (vtkDataArray* normals :
-       {polyData->GetPointData()->GetNormals(), polyData->GetCellData()->GetNormals()})
+  std::vector<vtkDataArray*> directions{polyData->GetPointData()->GetNormals(),
+                                        polyData->GetCellData()->GetNormals()};
+  for (int a = 0; a < polyData->GetPointData()->GetNumberOfArrays(); ++a)
+  {
+    vtkDataArray* array = polyData->GetPointData()->GetArray(a);
+    if (array && arrays::isModeArray(array->GetName()))
+    {
+      directions.push_back(array);
+    }
+  }
+  for (vtkDataArray* normals : directions)
   {
     if (normals && normals->GetNumberOfComponents() == 3)
     {

@@ -2,6 +2,8 @@
 
 /// Names of the arrays and field values one module leaves on a node for the next. Defined here
 /// once; modules use these constants, never the literals.
+#include <cstring>
+
 namespace tubular::arrays
 {
 
@@ -32,4 +34,35 @@ inline constexpr const char* SurfaceNormal = "SurfaceNormal";
 /// Field data of a flat model: millimetres per parameter unit (1 when not scaled).
 inline constexpr const char* FlatScale = "FlatScale";
 
+/// Point arrays of a shape model (TubularSSM's model.vtp): mode j as a displacement of each
+/// landmark, in mm at one standard deviation, named "Mode1", "Mode2", ... Like normals, they
+/// turn with the points between RAS and LPS.
+inline constexpr const char* ModePrefix = "Mode";
+inline bool isModeArray(const char* name)
+{
+  if (!name || std::strncmp(name, ModePrefix, 4) != 0 || name[4] == '\0')
+  {
+    return false;
+  }
+  for (const char* c = name + 4; *c; ++c)
+  {
+    if (*c < '0' || *c > '9')
+    {
+      return false;
+    }
+  }
+  return true;
+}
+/// Field data of a shape model: mode variances (mm^2 of the 3 n_p-vector) and per landmark,
+/// the subjects' coefficients (units of sqrt(lambda)), their ids, groups, sides and pairs.
+inline constexpr const char* Variances = "Variances";
+inline constexpr const char* VariancesPerLandmark = "VariancesPerLandmark";
+inline constexpr const char* SubjectCoefficients = "SubjectCoefficients";
+inline constexpr const char* SubjectIds = "SubjectIds";
+inline constexpr const char* Groups = "Groups";
+inline constexpr const char* Sides = "Sides";
+inline constexpr const char* Pairs = "Pairs";
+/// Field data of a corresponded subject: the 4 x 4 row-major matrix from its input coordinates
+/// to the model frame.
+inline constexpr const char* SubjectToModel = "SubjectToModel";
 } // namespace tubular::arrays

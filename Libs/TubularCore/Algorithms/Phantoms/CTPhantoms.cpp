@@ -459,4 +459,137 @@ CTBonePhantom ctBonePhantom(const CTBoneSpec& spec)
   return phantom;
 }
 
+ClaviclePhantom claviclePhantom(const ClavicleSpec& spec)
+{
+  if (!(spec.spacing >= 0.1 && spec.spacing <= 5.0) || (spec.side != 'L' && spec.side != 'R'))
+  {
+    throw InvalidInputError("a clavicle phantom needs a voxel size between 0.1 and 5 mm and a side "
+                            "L or R");
+  }
+  const double L = 140.0 + 8.0 * spec.modes[0];
+  const double bend = 0.12 * (1.0 + 0.25 * spec.modes[1]);
+  const double shaft = 7.0 + 0.6 * spec.modes[2];
+  if (!(L > 80.0 && shaft > 3.0 && bend > 0.0))
+  {
+    throw InvalidInputError("clavicle phantom modes out of range");
+  }
+  // The right bone along x (medial end at -x), S-bent in the x-y plane (y anterior), slightly
+  // arched upwards; rolled about x, then turned about z.
+  std::vector<Eigen::Vector3d> control;
+  for (int c = 0; c <= 6; ++c)
+  {
+    const double x = (c / 6.0 - 0.5) * L;
+    control.emplace_back(x, bend * L * std::sin(2.0 * M_PI * c / 6.0),
+                         0.03 * L * std::sin(M_PI * c / 6.0));
+  }
+  const double scale = L / SmoothCurve(control).length();
+  const double roll = spec.roll * M_PI / 180.0, yaw = spec.yaw * M_PI / 180.0;
+  const Eigen::Matrix3d rotation = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                    Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                       .toRotationMatrix();
+  for (auto& p : control)
+  {
+    p = rotation * (p * scale);
+    if (spec.side == 'L')
+    {
+      p.x() = -p.x();
+    }
+  }
+  std::vector<Eigen::Vector3d> line = samplePolyline(SmoothCurve(control), 0.5 * spec.spacing);
+  std::vector<double> radii(line.size());
+  for (size_t i = 0; i < line.size(); ++i)
+  {
+    const double s = static_cast<double>(i) / (line.size() - 1);
+    // The sternal end swells more than the acromial one.
+    const double swell = 0.7 * std::exp(-std::pow((s - 0.07) / 0.08, 2)) +
+                         0.45 * std::exp(-std::pow((s - 0.93) / 0.09, 2));
+    radii[i] = shaft * (1.0 + swell);
+  }
+  // A grid that holds the bone with a margin, centred on it.
+  Eigen::Vector3d low = line.front(), high = line.front();
+  double reach = 0.0;
+  for (size_t i = 0; i < line.size(); ++i)
+  {
+    low = low.cwiseMin(line[i]);
+    high = high.cwiseMax(line[i]);
+    reach = std::max(reach, radii[i]);
+  }
+  const Eigen::Vector3d middle = 0.5 * (low + high);
+  std::array<int, 3> size{};
+  for (int d = 0; d < 3; ++d)
+  {
+    size[d] = static_cast<int>(
+                  std::ceil((high[d] - low[d] + 2.0 * reach + 8.0 * spec.spacing) / spec.spacing)) +
+              1;
+  }
+  for (auto& p : line)
+  {
+    p -= middle;
+  }
+  GridFrame grid(size, {spec.spacing, spec.spacing, spec.spacing}, Eigen::Matrix3d::Identity());
+  grid.centreRas = spec.position;
+  const size_t voxels = static_cast<size_t>(size[0]) * size[1] * size[2];
+  std::vector<float> distance(voxels, std::numeric_limits<float>::max());
+  rasterizeTube(grid, line, radii, 2.0 * spec.spacing, distance);
+  ClaviclePhantom phantom;
+  phantom.image.size = size;
+  phantom.image.ijkToRas = grid.ijkToRas();
+  phantom.image.values.resize(voxels);
+  for (size_t index = 0; index < voxels; ++index)
+  {
+    phantom.image.values[index] = distance[index] < 0.0f ? 1 : 0;
+  }
+  for (const auto& p : line)
+  {
+    phantom.axis.push_back(grid.toRas(p));
+  }
+  phantom.radii = radii;
+  return phantom;
+}
+
+std::vector<ClavicleSubject> claviclePopulation(int count, double spacing, std::uint64_t seed)
+{
+  if (count < 1 || count > 999)
+  {
+    throw InvalidInputError("a clavicle population needs 1 to 999 subjects");
+  }
+  Random random(seed);
+  // Standard normal deviates by Box-Muller on the project's own generator (reproducible).
+  const auto normal = [&random]()
+  {
+    const double u = std::max(random.uniform(), 1e-300), v = random.uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
+  };
+  std::vector<ClavicleSubject> subjects(count);
+  std::array<double, 3> individual{};
+  for (int i = 0; i < count; ++i)
+  {
+    ClavicleSubject& s = subjects[i];
+    char id[32];
+    std::snprintf(id, sizeof id, "clavicle-%02d", i + 1);
+    s.id = id;
+    s.pair = i / 2 + 1;
+    s.group = (i / 2) % 2 == 0 ? "female" : "male";
+    if (i % 2 == 0)
+    {
+      for (double& m : individual)
+      {
+        m = normal();
+      }
+      individual[0] += s.group == "male" ? 0.75 : -0.75;
+    }
+    for (int m = 0; m < 3; ++m)
+    {
+      s.spec.modes[m] = std::clamp(individual[m] + 0.2 * normal(), -2.5, 2.5);
+    }
+    s.spec.side = i % 2 == 0 ? 'R' : 'L';
+    s.spec.spacing = spacing;
+    s.spec.position =
+        Eigen::Vector3d(random.uniform(-20, 20), random.uniform(-20, 20), random.uniform(-20, 20));
+    s.spec.roll = random.uniform(-10.0, 10.0);
+    s.spec.yaw = random.uniform(-10.0, 10.0);
+  }
+  return subjects;
+}
+
 } // namespace tubular::phantoms

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace tubular::phantoms
@@ -102,5 +103,44 @@ struct CTBonePhantom
 };
 
 CTBonePhantom ctBonePhantom(const CTBoneSpec& spec = {});
+
+/// One subject of a clavicle-like population: an S-shaped elongated bone with swollen ends as a
+/// label map (1 inside, 0 outside), with three known modes of variation.
+struct ClavicleSpec
+{
+  /// Mode coefficients in standard deviations: length (140 mm, SD 8 mm), S-bend amplitude
+  /// (12 % of the length, SD 25 % of it) and shaft radius (7 mm, SD 0.6 mm).
+  std::array<double, 3> modes{0.0, 0.0, 0.0};
+  /// 'R' or 'L': a left bone is the mirror image (x -> -x in RAS) of the right one.
+  char side = 'R';
+  /// Voxel size (mm); about 0.33 mm gives 60k surface vertices, 1 mm about 6k.
+  double spacing = 1.0;
+  /// Where the bone's middle lies (RAS mm) and a rotation of the bone about its long axis
+  /// followed by one about the vertical (degrees), as subjects lie differently in the scanner.
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double roll = 0.0;
+  double yaw = 0.0;
+};
+
+struct ClaviclePhantom
+{
+  VoxelImage image;                  // int16 labels
+  std::vector<Eigen::Vector3d> axis; // RAS, from the medial (sternal) end to the lateral end
+  std::vector<double> radii;
+};
+
+ClaviclePhantom claviclePhantom(const ClavicleSpec& spec);
+
+/// `count` subjects, ids "clavicle-01", ...: individuals of two groups ("female", "male": the
+/// males 1.5 SD longer on average), each with a right and a left bone (subjects 2k and 2k + 1,
+/// pair k + 1) whose modes differ by 0.2 SD; modes otherwise standard normal (seeded).
+struct ClavicleSubject
+{
+  std::string id;
+  std::string group;
+  int pair = 0;
+  ClavicleSpec spec;
+};
+std::vector<ClavicleSubject> claviclePopulation(int count, double spacing, std::uint64_t seed = 7);
 
 } // namespace tubular::phantoms

@@ -42,7 +42,8 @@ TriangleMesh surfaceMesh(const spline::CylindricalSurface& surface, const Landma
   return mesh;
 }
 
-// Area-weighted centroid and covariance of a triangle mesh (errata E17).
+} // namespace
+
 void areaMoments(const TriangleMesh& mesh, Eigen::Vector3d& centroid, Eigen::Matrix3d& covariance)
 {
   double area = 0.0;
@@ -63,6 +64,24 @@ void areaMoments(const TriangleMesh& mesh, Eigen::Vector3d& centroid, Eigen::Mat
   centroid = first / area;
   covariance = second / area - centroid * centroid.transpose();
 }
+
+Eigen::Matrix3d principalRotation(const Eigen::Matrix3d& covariance)
+{
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
+  Eigen::Matrix3d U;
+  for (int k = 0; k < 3; ++k)
+  {
+    U.col(k) = eigen.eigenvectors().col(2 - k); // largest first
+  }
+  if (U.determinant() < 0.0)
+  {
+    U.col(2) = -U.col(2);
+  }
+  return U.transpose();
+}
+
+namespace
+{
 
 struct RigidCandidate
 {

@@ -138,6 +138,13 @@ struct CorrespondenceResult
   const CorrespondenceState& final() const { return states.back(); }
 };
 
+/// Area-weighted centroid and covariance of a surface (errata E17: independent of the meshing).
+void areaMoments(const TriangleMesh& mesh, Eigen::Vector3d& centroid, Eigen::Matrix3d& covariance);
+
+/// The rotation (rows: principal directions, largest variance first, determinant +1) of a
+/// covariance.
+Eigen::Matrix3d principalRotation(const Eigen::Matrix3d& covariance);
+
 /// Sets each subject's centre (area-weighted centroid of its surface).
 void prepareSubjects(std::vector<CorrespondenceSubject>& subjects);
 

@@ -1,0 +1,622 @@
+#include "SSMModel.h"
+
+#include "Core/Errors.h"
+#include "Core/Parallel.h"
+#include "IO/AtomicFile.h"
+#include "IO/CoordinateSystem.h"
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
+#include "Mesh/TriangleTree.h"
+#include "Scene/ArrayNames.h"
+#include "Shape/ParameterLocator.h"
+#include "Shape/RigidTransform.h"
+#include "Shape/ShapeModel.h"
+#include "Spline/CylindricalSurface.h"
+
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace tubular::ssm
+{
+
+using shape::CorrespondenceState;
+using shape::LandmarkGrid;
+
+void claimOutputFolder(const std::string& folder, const std::string& inputFolder)
+{
+  std::error_code error;
+  const fs::path path(folder);
+  if (fs::exists(path, error))
+  {
+    if (!fs::is_directory(path, error))
+    {
+      throw InvalidInputError("output folder '" + folder + "' is a file; give a folder");
+    }
+    if (!inputFolder.empty() && fs::equivalent(path, inputFolder, error))
+    {
+      throw InvalidInputError("output folder '" + folder +
+                              "' is the input folder; choose another one");
+    }
+    const bool marked = fs::exists(path / kMarkerFile, error);
+    const bool empty = fs::is_empty(path, error);
+    if (!marked && !empty)
+    {
+      throw InvalidInputError(
+          "output folder '" + folder +
+          "' holds files that TubularSSM did not write; choose an empty or new folder "
+          "(nothing was changed in it)");
+    }
+    if (marked)
+    {
+      return;
+    }
+  }
+  else
+  {
+    const fs::path parent = fs::absolute(path, error).parent_path();
+    if (!fs::is_directory(parent, error))
+    {
+      throw InvalidInputError("output folder '" + folder + "': the folder '" + parent.string() +
+                              "' does not exist");
+    }
+    if (!fs::create_directory(path, error))
+    {
+      throw InvalidInputError("output folder '" + folder + "' cannot be created (" +
+                              error.message() + ")");
+    }
+  }
+  const std::string marker =
+      nlohmann::json({{"writtenBy", "TubularSSM"}, {"format", 1}}).dump() + "\n";
+  writeFileAtomically((path / kMarkerFile).string(), {marker});
+}
+
+namespace
+{
+
+std::string fixed(double v, int digits)
+{
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << v;
+  return out.str();
+}
+
+double seconds(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+Eigen::Vector3d endCentroid(const PreparedSubject& s, bool second)
+{
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  const double h = s.map.length;
+  for (int v = 0; v < s.mesh.vertexCount(); ++v)
+  {
+    const double u1 = s.map.uv(v, 1);
+    if (second ? u1 >= h * (1.0 - 1e-9) : u1 <= h * 1e-9)
+    {
+      sum += s.mesh.V.row(v).transpose();
+      ++count;
+    }
+  }
+  return count ? Eigen::Vector3d(sum / count) : Eigen::Vector3d(Eigen::Vector3d::Zero());
+}
+
+// Swaps the ends of a map: (u0, u1) -> (-u0, h - u1) keeps its orientation.
+void swapEnds(CylindricalMap& map)
+{
+  for (Eigen::Index v = 0; v < map.uv.rows(); ++v)
+  {
+    map.uv(v, 0) = wrapAngle(-map.uv(v, 0));
+    map.uv(v, 1) = map.length - map.uv(v, 1);
+  }
+}
+
+// One first end for the population: subjects without a table end point are aligned by their
+// principal axes to the first subject (the best of the four proper sign choices by closest-point
+// error), and take as first end the end nearer the first subject's first end.
+void unifyFirstEnds(const std::vector<SubjectRecord>& records,
+                    std::vector<PreparedSubject>& prepared, int threads)
+{
+  if (prepared.empty())
+  {
+    return;
+  }
+  const PreparedSubject& reference = prepared.front();
+  Eigen::Vector3d cr;
+  Eigen::Matrix3d covariance;
+  shape::areaMoments(reference.mesh, cr, covariance);
+  const Eigen::Matrix3d Ur = shape::principalRotation(covariance);
+  const TriangleTree tree(reference.mesh.V, reference.mesh.F);
+  const Eigen::Vector3d referenceEnd = endCentroid(reference, false);
+  parallelFor(
+      static_cast<int>(prepared.size()) - 1, threads,
+      [&](int index)
+      {
+        PreparedSubject& s = prepared[index + 1];
+        const auto record = std::find_if(records.begin(), records.end(),
+                                         [&](const SubjectRecord& r) { return r.id == s.id; });
+        if (record != records.end() && record->firstEnd)
+        {
+          return;
+        }
+        Eigen::Vector3d c;
+        Eigen::Matrix3d cov;
+        shape::areaMoments(s.mesh, c, cov);
+        const Eigen::Matrix3d U = shape::principalRotation(cov);
+        const int step = std::max(1, s.mesh.vertexCount() / 1500);
+        double best = std::numeric_limits<double>::infinity();
+        Eigen::Matrix3d bestR = Eigen::Matrix3d::Identity();
+        for (const Eigen::Vector3d signs : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, -1, -1),
+                                            Eigen::Vector3d(-1, 1, -1), Eigen::Vector3d(-1, -1, 1)})
+        {
+          const Eigen::Matrix3d R = Ur.transpose() * signs.asDiagonal() * U;
+          double error = 0.0;
+          for (int v = 0; v < s.mesh.vertexCount(); v += step)
+          {
+            const double d = tree.closestPoint(R * (s.mesh.V.row(v).transpose() - c) + cr).distance;
+            error += d * d;
+          }
+          if (error < best)
+          {
+            best = error;
+            bestR = R;
+          }
+        }
+        const Eigen::Vector3d e0 = bestR * (endCentroid(s, false) - c) + cr;
+        const Eigen::Vector3d e1 = bestR * (endCentroid(s, true) - c) + cr;
+        if ((e1 - referenceEnd).norm() < (e0 - referenceEnd).norm())
+        {
+          swapEnds(s.map);
+          s.report["firstEndSwapped"] = true;
+        }
+      });
+}
+
+vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name,
+                                            const Eigen::Matrix<double, Eigen::Dynamic, 3>& values)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(values.rows());
+  for (Eigen::Index k = 0; k < values.rows(); ++k)
+  {
+    a->SetTuple3(k, values(k, 0), values(k, 1), values(k, 2));
+  }
+  return a;
+}
+
+void addField(vtkPolyData* poly, const char* name, const Eigen::MatrixXd& values)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(static_cast<int>(values.cols()));
+  a->SetNumberOfTuples(values.rows());
+  for (Eigen::Index r = 0; r < values.rows(); ++r)
+  {
+    for (Eigen::Index c = 0; c < values.cols(); ++c)
+    {
+      a->SetComponent(r, static_cast<int>(c), values(r, c));
+    }
+  }
+  poly->GetFieldData()->AddArray(a);
+}
+
+void addStrings(vtkPolyData* poly, const char* name, const std::vector<std::string>& values)
+{
+  vtkNew<vtkStringArray> a;
+  a->SetName(name);
+  for (const auto& v : values)
+  {
+    a->InsertNextValue(v);
+  }
+  poly->GetFieldData()->AddArray(a);
+}
+
+// A triangulated landmark grid with the points given and its cylindrical coordinates.
+vtkSmartPointer<vtkPolyData> gridSurface(const LandmarkGrid& grid,
+                                         const Eigen::Matrix<double, Eigen::Dynamic, 3>& points)
+{
+  TriangleMesh mesh;
+  mesh.V = points;
+  mesh.F = grid.faces();
+  vtkSmartPointer<vtkPolyData> poly = toPolyData(mesh);
+  vtkNew<vtkDoubleArray> uv;
+  uv->SetName(arrays::CylindricalCoordinates);
+  uv->SetNumberOfComponents(2);
+  uv->SetNumberOfTuples(grid.count());
+  for (int k = 0; k < grid.count(); ++k)
+  {
+    uv->SetTuple2(k, grid.parameters(k, 0), grid.parameters(k, 1));
+  }
+  poly->GetPointData()->AddArray(uv);
+  vtkNew<vtkDoubleArray> length;
+  length->SetName(arrays::CylinderLength);
+  length->InsertNextValue(grid.length);
+  poly->GetFieldData()->AddArray(length);
+  return poly;
+}
+
+// RAS x -> LPS, and the mirror of a left subject.
+const Eigen::Matrix4d kRasToLps = Eigen::Vector4d(-1.0, -1.0, 1.0, 1.0).asDiagonal();
+const Eigen::Matrix4d kMirror = Eigen::Vector4d(-1.0, 1.0, 1.0, 1.0).asDiagonal();
+
+std::string csvCell(const std::string& text)
+{
+  if (text.find_first_of(",\"\n") == std::string::npos)
+  {
+    return text;
+  }
+  std::string out = "\"";
+  for (char c : text)
+  {
+    out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  }
+  return out + "\"";
+}
+
+std::string exact(double v)
+{
+  std::ostringstream out;
+  out << std::setprecision(17) << v;
+  return out.str();
+}
+
+} // namespace
+
+ModelResult buildModel(const std::vector<SubjectRecord>& records,
+                       std::vector<PreparedSubject>& prepared,
+                       const std::vector<std::pair<std::string, std::string>>& skipped,
+                       const ModelSettings& settings, const std::string& outputFolder,
+                       const nlohmann::json& runInformation)
+{
+  const int ns = static_cast<int>(prepared.size());
+  if (ns < 3)
+  {
+    throw InvalidInputError("a shape model needs at least 3 usable subjects; " +
+                            std::to_string(ns) + (ns == 1 ? " was" : " were") + " prepared");
+  }
+  const auto& progress = settings.correspondence.progress;
+  const auto say = [&](double f, const std::string& text)
+  {
+    if (progress)
+    {
+      progress(f, text);
+    }
+  };
+  const int threads = settings.correspondence.threads;
+  nlohmann::json timing;
+  auto start = std::chrono::steady_clock::now();
+
+  // One first end, then every domain rescaled to the mean length (§5.6.1).
+  say(0.0, "choosing one first end for the population");
+  unifyFirstEnds(records, prepared, threads);
+  double meanLength = 0.0;
+  for (const auto& s : prepared)
+  {
+    meanLength += s.map.length / ns;
+  }
+  for (auto& s : prepared)
+  {
+    s.report["ownLength"] = s.map.length;
+    s.map.uv.col(1) *= meanLength / s.map.length;
+    s.map.length = meanLength;
+  }
+  timing["first end and mean length"] = seconds(start);
+
+  // B-spline fits (§3.3.2, errata E7, E20).
+  start = std::chrono::steady_clock::now();
+  say(0.02, "fitting B-spline surfaces");
+  std::vector<std::unique_ptr<shape::ParameterLocator>> locators(ns);
+  std::vector<shape::CorrespondenceSubject> subjects(ns);
+  std::vector<double> fitRms(ns, 0.0);
+  const int along = spline::alongKnotCount(settings.controlPoints, meanLength);
+  parallelFor(
+      ns, threads,
+      [&](int i)
+      {
+        locators[i] = std::make_unique<shape::ParameterLocator>(prepared[i].mesh, prepared[i].map);
+        const auto samples = spline::uniformParameterSamples(settings.fitSamples, meanLength);
+        const auto points = locators[i]->sample(samples);
+        subjects[i].surface = spline::fitCylindricalSurface(samples, points, settings.controlPoints,
+                                                            along, meanLength);
+        double sum = 0.0;
+        for (Eigen::Index k = 0; k < samples.rows(); ++k)
+        {
+          sum +=
+              (subjects[i].surface.point(samples(k, 0), samples(k, 1)) - points.row(k).transpose())
+                  .squaredNorm();
+        }
+        fitRms[i] = std::sqrt(sum / samples.rows());
+      });
+  shape::prepareSubjects(subjects);
+  timing["B-spline fits"] = seconds(start);
+
+  // The correspondence.
+  start = std::chrono::steady_clock::now();
+  shape::CorrespondenceSettings correspondence = settings.correspondence;
+  correspondence.progress = [&](double f, const std::string& text) { say(0.05 + 0.85 * f, text); };
+  const shape::CorrespondenceResult result =
+      shape::optimizeCorrespondence(subjects, correspondence);
+  if (result.cancelled)
+  {
+    throw SolverError("the run was cancelled");
+  }
+  timing["correspondence"] = seconds(start);
+
+  // Every subject's own mesh sampled through its maps (errata E22), after every stage.
+  start = std::chrono::steady_clock::now();
+  say(0.9, "sampling the subjects through their maps");
+  const int levels = settings.correspondence.levels;
+  const int finalLandmarks = levels > 0 ? settings.correspondence.landmarks << (2 * (levels - 1))
+                                        : settings.correspondence.rigidLandmarks;
+  const LandmarkGrid grid = shape::landmarkGrid(finalLandmarks, meanLength);
+  const int np = grid.count();
+  const int states = static_cast<int>(result.states.size());
+  // points[state][subject]: modelling coordinates.
+  std::vector<std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>>> points(
+      states, std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>>(ns));
+  parallelFor(ns * states, threads,
+              [&](int job)
+              {
+                const int state = job / ns, i = job % ns;
+                points[state][i] =
+                    locators[i]->sample(shape::subjectParameters(result.states[state], i, grid));
+              });
+  const CorrespondenceState& final = result.final();
+  std::vector<Eigen::Matrix4d> toModel(ns); // modelling coordinates -> model frame, RAS
+  shape::LandmarkMatrix Y(3 * np, ns);
+  for (int i = 0; i < ns; ++i)
+  {
+    toModel[i] = shape::poseMatrix(final.poses[i], subjects[i].centre);
+    for (int k = 0; k < np; ++k)
+    {
+      Y.block<3, 1>(3 * k, i) =
+          toModel[i].topLeftCorner<3, 3>() * points.back()[i].row(k).transpose() +
+          toModel[i].topRightCorner<3, 1>();
+    }
+  }
+  const shape::PointDistributionModel pdm = shape::buildPointDistributionModel(Y);
+  const double mu = shape::descriptionLength(Y, settings.correspondence.cutoff).value;
+  timing["sampling and model"] = seconds(start);
+
+  // The files.
+  start = std::chrono::steady_clock::now();
+  say(0.95, "writing the model");
+  const fs::path out(outputFolder);
+  std::error_code error;
+  for (const char* sub : {"subjects", "corresponded", "stages"})
+  {
+    fs::create_directories(out / sub, error);
+  }
+  std::vector<std::string> ids, groups, sides, pairs;
+  for (const auto& s : prepared)
+  {
+    const auto record = std::find_if(records.begin(), records.end(),
+                                     [&](const SubjectRecord& r) { return r.id == s.id; });
+    ids.push_back(s.id);
+    groups.push_back(record != records.end() ? record->group : "");
+    sides.push_back(std::string(1, record != records.end() ? record->side : 'R'));
+    pairs.push_back(record != records.end() ? record->pair : "");
+  }
+  const int modes = static_cast<int>(pdm.variances.size());
+  Eigen::Matrix<double, Eigen::Dynamic, 3> mean(np, 3);
+  for (int k = 0; k < np; ++k)
+  {
+    mean.row(k) = pdm.mean.segment<3>(3 * k).transpose();
+  }
+  vtkSmartPointer<vtkPolyData> model = gridSurface(grid, mean);
+  for (int m = 0; m < modes; ++m)
+  {
+    Eigen::Matrix<double, Eigen::Dynamic, 3> mode(np, 3);
+    const double sd = std::sqrt(pdm.variances(m));
+    for (int k = 0; k < np; ++k)
+    {
+      mode.row(k) = sd * pdm.modes.block<3, 1>(3 * k, m).transpose();
+    }
+    model->GetPointData()->AddArray(
+        vectorArray((std::string(arrays::ModePrefix) + std::to_string(m + 1)).c_str(), mode));
+  }
+  Eigen::MatrixXd coefficients(ns, std::max(1, modes));
+  coefficients.setZero();
+  for (int m = 0; m < modes; ++m)
+  {
+    coefficients.col(m) = pdm.coefficients.col(m) / std::sqrt(pdm.variances(m));
+  }
+  addField(model, arrays::Variances, pdm.variances);
+  addField(model, arrays::VariancesPerLandmark, pdm.variances / np);
+  addField(model, arrays::SubjectCoefficients, coefficients);
+  addField(model, "DescriptionLength", Eigen::VectorXd::Constant(1, mu));
+  addStrings(model, arrays::SubjectIds, ids);
+  addStrings(model, arrays::Groups, groups);
+  addStrings(model, arrays::Sides, sides);
+  addStrings(model, arrays::Pairs, pairs);
+  addStrings(model, "Settings",
+             {runInformation.value("settings", nlohmann::json::object()).dump()});
+  // The mode arrays turn to LPS with the points (arrays::isModeArray).
+  writeSurface(model, (out / "model.vtp").string(), CoordinateSystem::LPS);
+
+  const auto writeCorresponded = [&](const fs::path& folder, int state, int i, bool withMatrix)
+  {
+    Eigen::Matrix<double, Eigen::Dynamic, 3> p = points[state][i];
+    if (prepared[i].mirrored)
+    {
+      p.col(0) = -p.col(0);
+    }
+    vtkSmartPointer<vtkPolyData> poly = gridSurface(grid, p);
+    const Eigen::Matrix4d toModelRas =
+        shape::poseMatrix(result.states[state].poses[i], subjects[i].centre) *
+        (prepared[i].mirrored ? kMirror : Eigen::Matrix4d::Identity());
+    const Eigen::Matrix4d toModelLps = kRasToLps * toModelRas * kRasToLps;
+    if (withMatrix)
+    {
+      Eigen::Matrix<double, 1, 16> rowMajor;
+      for (int r = 0; r < 4; ++r)
+      {
+        for (int c = 0; c < 4; ++c)
+        {
+          rowMajor(4 * r + c) = toModelLps(r, c);
+        }
+      }
+      addField(poly, arrays::SubjectToModel, rowMajor);
+    }
+    writeSurface(poly, (folder / (ids[i] + ".vtp")).string(), CoordinateSystem::LPS);
+  };
+  parallelFor(ns, threads,
+              [&](int i)
+              {
+                writeCorresponded(out / "corresponded", states - 1, i, true);
+                for (int state = 0; state < states; ++state)
+                {
+                  const fs::path folder = out / "stages" / result.states[state].stage;
+                  fs::create_directories(folder, error);
+                  writeCorresponded(folder, state, i, true);
+                }
+                // The prepared input surface with its own map.
+                TriangleMesh mesh = inputCoordinates(prepared[i]);
+                vtkSmartPointer<vtkPolyData> poly = toPolyData(mesh);
+                vtkNew<vtkDoubleArray> uv;
+                uv->SetName(arrays::CylindricalCoordinates);
+                uv->SetNumberOfComponents(2);
+                uv->SetNumberOfTuples(mesh.vertexCount());
+                for (int v = 0; v < mesh.vertexCount(); ++v)
+                {
+                  uv->SetTuple2(v, prepared[i].map.uv(v, 0), prepared[i].map.uv(v, 1));
+                }
+                poly->GetPointData()->AddArray(uv);
+                vtkNew<vtkDoubleArray> length;
+                length->SetName(arrays::CylinderLength);
+                length->InsertNextValue(meanLength);
+                poly->GetFieldData()->AddArray(length);
+                writeSurface(poly, (out / "subjects" / (ids[i] + ".vtp")).string(),
+                             CoordinateSystem::LPS);
+              });
+
+  std::ostringstream scores;
+  scores << "id,group,side";
+  for (int m = 0; m < modes; ++m)
+  {
+    scores << ",b" << (m + 1);
+  }
+  scores << "\n";
+  for (int i = 0; i < ns; ++i)
+  {
+    scores << csvCell(ids[i]) << "," << csvCell(groups[i]) << "," << sides[i];
+    for (int m = 0; m < modes; ++m)
+    {
+      scores << "," << exact(coefficients(i, m));
+    }
+    scores << "\n";
+  }
+  writeFileAtomically((out / "scores.csv").string(), {scores.str()});
+  timing["writing"] = seconds(start);
+
+  // summary.json.
+  nlohmann::json summary = runInformation;
+  summary["module"] = "TubularSSM";
+  summary["subjectsModelled"] = ns;
+  summary["meanLength"] = meanLength;
+  summary["landmarks"] = np;
+  summary["modes"] = modes;
+  summary["descriptionLength"] = mu;
+  summary["variances"] = std::vector<double>(pdm.variances.data(), pdm.variances.data() + modes);
+  summary["reference"] = ids[std::max(0, result.reference)];
+  if (!result.note.empty())
+  {
+    summary["note"] = result.note;
+  }
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& stage : result.stages)
+  {
+    stages.push_back({{"name", stage.name},
+                      {"descriptionLengthBefore", stage.descriptionLengthBefore},
+                      {"descriptionLength", stage.descriptionLength},
+                      {"landmarks", stage.landmarks},
+                      {"iterations", stage.iterations},
+                      {"evaluations", stage.evaluations},
+                      {"gradientNorm", stage.gradientNorm},
+                      {"seconds", stage.seconds},
+                      {"secondsPerEvaluation", stage.secondsPerEvaluation},
+                      {"minimumDeterminant", stage.minimumDeterminant},
+                      {"meanStretchBefore", stage.meanStretchBefore},
+                      {"meanStretch", stage.meanStretch},
+                      {"stop", stage.stop},
+                      {"kept", std::any_of(result.states.begin(), result.states.end(),
+                                           [&](const CorrespondenceState& s)
+                                           { return s.stage == stage.name; })}});
+  }
+  summary["stages"] = stages;
+  nlohmann::json subjectReports = nlohmann::json::object();
+  for (int i = 0; i < ns; ++i)
+  {
+    nlohmann::json r = prepared[i].report;
+    r["fitRms"] = fitRms[i];
+    r["fromCache"] = prepared[i].fromCache;
+    subjectReports[ids[i]] = r;
+  }
+  summary["subjects"] = subjectReports;
+  nlohmann::json skippedList = nlohmann::json::array();
+  for (const auto& [id, why] : skipped)
+  {
+    skippedList.push_back({{"id", id}, {"problem", why}});
+  }
+  summary["skipped"] = skippedList;
+  summary["times"] = timing;
+  writeFileAtomically((out / "summary.json").string(), {summary.dump(2) + "\n"});
+
+  ModelResult r;
+  r.model = model;
+  r.modelled = ns;
+  r.descriptionLength = mu;
+  r.meanLength = meanLength;
+  r.note = result.note;
+  std::ostringstream text;
+  text << "Model of " << ns << " subjects, " << np << " landmarks, " << modes
+       << " modes, mean length h = " << fixed(meanLength, 3) << "\n";
+  for (const auto& stage : result.stages)
+  {
+    text << "  " << std::left << std::setw(8) << stage.name << std::right << " description length "
+         << fixed(stage.descriptionLengthBefore, 2) << " -> " << fixed(stage.descriptionLength, 2)
+         << ", " << stage.iterations << " iterations, " << fixed(stage.seconds, 1)
+         << " s, min det J " << fixed(stage.minimumDeterminant, 3) << "\n";
+  }
+  if (!result.note.empty())
+  {
+    text << "  " << result.note << "\n";
+  }
+  double worstFit = 0.0;
+  for (double f : fitRms)
+  {
+    worstFit = std::max(worstFit, f);
+  }
+  text << "  description length of the model (mesh-sampled): " << fixed(mu, 2)
+       << "; largest B-spline fit RMS " << fixed(worstFit, 3) << " mm\n";
+  if (modes > 0)
+  {
+    text << "  first modes:";
+    for (int m = 0; m < std::min(modes, 5); ++m)
+    {
+      text << " " << fixed(100.0 * pdm.variances(m) / pdm.totalVariance, 1) << " %";
+    }
+    text << " of the variance\n";
+  }
+  r.report = text.str();
+  return r;
+}
+
+} // namespace tubular::ssm

@@ -1,0 +1,58 @@
+#pragma once
+
+// The groupwise stage of TubularSSM and the output folder: one first end for the population,
+// domains rescaled to the mean length, B-spline fits, the correspondence, and the files the
+// analysis and plate modules read (model.vtp, scores.csv, subjects/, corresponded/, stages/,
+// summary.json).
+
+#include "SSMPreparation.h"
+#include "SSMSubjects.h"
+#include "Shape/Correspondence.h"
+
+#include <vtkSmartPointer.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+class vtkPolyData;
+
+namespace tubular::ssm
+{
+
+/// The file that marks a folder as written by TubularSSM (written first, so that an interrupted
+/// run may resume in it).
+inline constexpr const char* kMarkerFile = ".tubularssm";
+
+/// Makes `folder` ready for output: creates it (its parent must exist) or accepts it when it is
+/// empty or carries the marker, then writes the marker. Throws InvalidInputError otherwise; a
+/// folder of other files is never emptied.
+void claimOutputFolder(const std::string& folder, const std::string& inputFolder);
+
+struct ModelSettings
+{
+  shape::CorrespondenceSettings correspondence;
+  int controlPoints = 16; // around; along = round(16 h / 2 pi) (errata E20)
+  int fitSamples = 10000; // m_p
+};
+
+struct ModelResult
+{
+  vtkSmartPointer<vtkPolyData> model; // the mean with its modes (RAS), as written to model.vtp
+  int modelled = 0;
+  double descriptionLength = 0.0;
+  double meanLength = 0.0;
+  std::string note;
+  std::string report; // a readable summary
+};
+
+/// Runs the groupwise stage on the prepared subjects (all `ok`), writes the output folder and
+/// returns the model. `skipped` lists the subjects left out and why (for summary.json).
+/// `preparationSeconds` is reported. Throws InvalidInputError for fewer than 3 subjects.
+ModelResult buildModel(const std::vector<SubjectRecord>& records,
+                       std::vector<PreparedSubject>& prepared,
+                       const std::vector<std::pair<std::string, std::string>>& skipped,
+                       const ModelSettings& settings, const std::string& outputFolder,
+                       const nlohmann::json& runInformation);
+
+} // namespace tubular::ssm

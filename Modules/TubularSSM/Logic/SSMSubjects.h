@@ -1,0 +1,54 @@
+#pragma once
+
+// The subjects of a TubularSSM run: the files of the input folder (one subject per surface,
+// image or DICOM series folder) and the optional subject table (subjects.csv).
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tubular::ssm
+{
+
+struct SubjectRecord
+{
+  std::string id;   // file name without its extension(s)
+  std::string path; // the file, or the DICOM series folder
+  bool image = false;
+  char side = 'R'; // 'L': mirrored across the sagittal plane before modelling
+  std::string group;
+  std::string pair;
+  std::string age;
+  /// Where the tube ends or the bone is to be opened, RAS mm (the table gives LPS).
+  std::optional<Eigen::Vector3d> firstEnd, secondEnd;
+};
+
+struct SubjectList
+{
+  std::vector<SubjectRecord> subjects; // sorted by id
+  std::string tablePath;               // the table used ("" when none)
+  /// Files of the folder that are not subjects (unknown extensions), and table rows whose
+  /// subject has no file.
+  std::vector<std::string> ignored;
+  std::vector<std::string> missing;
+};
+
+/// The subjects of `folder`: .nrrd .nhdr .nii .nii.gz .mha .mhd images, .vtk .vtp .stl .ply .obj
+/// surfaces, sub-folders (DICOM series). `table` (CSV or TSV; "" = `folder`/subjects.csv when it
+/// exists) adds sides, groups, pairs, ages and end points. `skipFolder` (the output folder, when
+/// inside the input folder) is not a subject. Throws InvalidInputError naming the folder or the
+/// table, the row and the column for anything it cannot read (an unknown side, a bad point, two
+/// rows for one id).
+SubjectList discoverSubjects(const std::string& folder, const std::string& table = "",
+                             const std::string& skipFolder = "");
+
+/// A 64-bit FNV-1a digest of a subject's bytes (every file of a series folder, in name order),
+/// as 16 hex digits.
+std::string contentDigest(const std::string& path);
+
+/// FNV-1a of a string, as 16 hex digits.
+std::string textDigest(const std::string& text);
+
+} // namespace tubular::ssm
