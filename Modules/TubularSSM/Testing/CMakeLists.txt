@@ -1,1 +1,3 @@
-
+tubular_add_gtest(NAME TubularSSMTests
+  SOURCES TubularSSMPipelineTest.cpp
+  LIBRARIES TubularSSMLogic)

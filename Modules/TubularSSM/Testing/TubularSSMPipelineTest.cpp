@@ -1,0 +1,261 @@
+// TubularSSM end to end through its logic: poses recovered, left subjects mirrored, the cache,
+// determinism, skipped subjects and refusals.
+
+#include "Core/Random.h"
+#include "IO/PhantomFiles.h"
+#include "Scene/vtkTubularParameterNode.h"
+#include "Scene/vtkTubularShapeModelNode.h"
+#include "TubularSSMTestSupport.h"
+#include "vtkTubularSSMLogic.h"
+
+#include "IO/ImageConversion.h"
+#include "IO/ImageIO.h"
+
+#include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace tubular;
+using namespace tubular::test;
+namespace fs = std::filesystem;
+
+namespace
+{
+
+vtkSmartPointer<vtkTubularParameterNode>
+settings(std::initializer_list<std::pair<const char*, const char*>> values)
+{
+  auto p = vtkSmartPointer<vtkTubularParameterNode>::New();
+  vtkNew<vtkTubularSSMLogic> logic;
+  logic->SetDefaultParameters(p);
+  p->SetParameter(vtkTubularSSMLogic::ThreadsParameter, "2");
+  for (const auto& [name, value] : values)
+  {
+    p->SetParameter(name, value);
+  }
+  return p;
+}
+
+Eigen::Matrix3d randomRotation(Random& random)
+{
+  Eigen::Quaterniond q(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1),
+                       random.uniform(-1, 1));
+  return q.normalized().toRotationMatrix();
+}
+
+nlohmann::json readJson(const std::string& path)
+{
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+std::string fileText(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+} // namespace
+
+TEST(TubularSSMPipeline, RigidStageRecoversPosesOfCopiesAndAMirroredOne)
+{
+  // 20 copies of one bent, tapered elliptic tube under random rotations (flips about each axis
+  // among them), translations up to 20 mm and renumbered vertices, and one mirrored copy marked L.
+  const std::string in = freshFolder("poses-in"), out = freshFolder("poses-out") + "/model";
+  const TriangleMesh base = taperedEllipticTube();
+  const double length = 80.0;
+  Random random(31);
+  std::string table = "id,side\n";
+  for (int i = 0; i < 21; ++i)
+  {
+    Eigen::Matrix3d R = randomRotation(random);
+    if (i < 3)
+    {
+      R = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::Unit(i)).toRotationMatrix(); // axis flips
+    }
+    const Eigen::Vector3d t(random.uniform(-20, 20), random.uniform(-20, 20),
+                            random.uniform(-20, 20));
+    TriangleMesh copy = movedAndRenumbered(base, R, t, 100 + i);
+    const std::string id = "copy-" + std::to_string(100 + i);
+    if (i == 20)
+    {
+      copy = mirroredMesh(copy);
+      table += id + ",L\n";
+    }
+    writeSurface(toPolyData(copy), in + "/" + id + (i % 2 ? ".vtk" : ".vtp"));
+  }
+  writeText(in + "/subjects.csv", table);
+  vtkNew<vtkTubularSSMLogic> logic;
+  auto p = settings({{vtkTubularSSMLogic::LevelsParameter, "0"}});
+  ASSERT_TRUE(logic->BuildModel(in.c_str(), "", p, out.c_str())) << logic->GetErrorMessage();
+  EXPECT_EQ(logic->GetNumberOfModelledSubjects(), 21);
+  EXPECT_EQ(logic->GetNumberOfSkippedSubjects(), 0);
+  const Corresponded first = readCorresponded(out + "/stages/rigid/copy-100.vtp");
+  double worst = 0.0;
+  for (int i = 1; i < 21; ++i)
+  {
+    const Corresponded c =
+        readCorresponded(out + "/stages/rigid/copy-" + std::to_string(100 + i) + ".vtp");
+    ASSERT_EQ(c.points.rows(), first.points.rows());
+    worst = std::max(worst, (c.points - first.points).rowwise().norm().maxCoeff());
+  }
+  std::cout << "largest landmark distance after the rigid stage: " << worst << " mm\n";
+  EXPECT_LT(worst, 1e-3 * length) << "largest landmark distance after the rigid stage, mm";
+  // The corresponded subjects lie on their own input surfaces (they sample the meshes).
+  const Corresponded mirrored = readCorresponded(out + "/corresponded/copy-120.vtp");
+  EXPECT_GT(mirrored.input.col(0).cwiseAbs().maxCoeff(), 1.0);
+}
+
+TEST(TubularSSMPipeline, ClavicleLabelMapsCacheDeterminismAndLeftRight)
+{
+  // Five clavicle-like label maps (R, L mixed) and a mirrored copy of the first, marked L.
+  const std::string in = freshFolder("clavicles-in");
+  const auto subjects = writeClaviclePopulation(in, 5, 1.0);
+  {
+    vtkNew<vtkMatrix4x4> ijkToRas;
+    vtkSmartPointer<vtkImageData> image = readImage(in + "/clavicle-01.nrrd", ijkToRas);
+    // Mirror across the sagittal plane: x -> -x of every voxel centre.
+    vtkNew<vtkMatrix4x4> mirrored;
+    mirrored->DeepCopy(ijkToRas);
+    for (int c = 0; c < 4; ++c)
+    {
+      mirrored->SetElement(0, c, -ijkToRas->GetElement(0, c));
+    }
+    writeImage(image, mirrored, in + "/clavicle-01-mirror.nrrd");
+  }
+  std::string table = fileText(in + "/subjects.csv") + "clavicle-01-mirror,L,female,1\n";
+  writeText(in + "/subjects.csv", table);
+  const std::string out = freshFolder("clavicles-out") + "/model";
+  vtkNew<vtkTubularSSMLogic> logic;
+  auto p = settings({{vtkTubularSSMLogic::LevelsParameter, "2"},
+                     {vtkTubularSSMLogic::MaxIterationsParameter, "150"}});
+  vtkNew<vtkTubularShapeModelNode> model;
+  ASSERT_TRUE(logic->BuildModel(in.c_str(), nullptr, p, out.c_str(), model))
+      << logic->GetErrorMessage();
+  EXPECT_EQ(logic->GetNumberOfModelledSubjects(), 6);
+  EXPECT_EQ(logic->GetNumberOfCachedSubjects(), 0);
+  ASSERT_NE(model->GetPolyData(), nullptr);
+  EXPECT_NE(model->GetPolyData()->GetPointData()->GetArray("Mode1"), nullptr);
+  // Left/right: the mirrored copy lands on the right subject's correspondence.
+  const Corresponded right = readCorresponded(out + "/corresponded/clavicle-01.vtp");
+  const Corresponded left = readCorresponded(out + "/corresponded/clavicle-01-mirror.vtp");
+  const double meanDistance = (right.points - left.points).rowwise().norm().mean();
+  std::cout << "mirrored copy to its right subject: " << meanDistance << " mm\n";
+  EXPECT_LE(meanDistance, 0.1) << "mm";
+  // ... while in their input coordinates they are each other's mirror images.
+  Eigen::Matrix<double, Eigen::Dynamic, 3> back = left.input;
+  back.col(0) = -back.col(0);
+  EXPECT_LE((back - right.input).rowwise().norm().mean(), 0.1);
+  // The cache: adding one subject prepares only that one.
+  const std::string modelBefore = fileText(out + "/model.vtp"),
+                    scoresBefore = fileText(out + "/scores.csv");
+  fs::copy_file(in + "/clavicle-02.nrrd", in + "/clavicle-07.nrrd");
+  ASSERT_TRUE(logic->BuildModel(in.c_str(), nullptr, p, out.c_str())) << logic->GetErrorMessage();
+  EXPECT_EQ(logic->GetNumberOfModelledSubjects(), 7);
+  EXPECT_EQ(logic->GetNumberOfCachedSubjects(), 6);
+  const nlohmann::json summary = readJson(out + "/summary.json");
+  EXPECT_FALSE(summary["subjects"]["clavicle-07"]["fromCache"].get<bool>());
+  EXPECT_TRUE(summary["subjects"]["clavicle-03"]["fromCache"].get<bool>());
+  fs::remove(in + "/clavicle-07.nrrd");
+  // Determinism: the same model bit for bit with one thread and with two, from a fresh folder.
+  const std::string single = freshFolder("clavicles-single") + "/model";
+  auto p1 = settings({{vtkTubularSSMLogic::LevelsParameter, "2"},
+                      {vtkTubularSSMLogic::MaxIterationsParameter, "150"},
+                      {vtkTubularSSMLogic::ThreadsParameter, "1"}});
+  ASSERT_TRUE(logic->BuildModel(in.c_str(), nullptr, p1, single.c_str()))
+      << logic->GetErrorMessage();
+  EXPECT_TRUE(fileText(single + "/model.vtp") == modelBefore)
+      << "model.vtp differs between 1 and 2 threads";
+  EXPECT_TRUE(fileText(single + "/scores.csv") == scoresBefore);
+}
+
+TEST(TubularSSMPipeline, UnusableSubjectsAreSkippedAndNamed)
+{
+  const std::string in = freshFolder("skips-in");
+  const TriangleMesh base = taperedEllipticTube(24, 24);
+  for (int i = 0; i < 3; ++i)
+  {
+    Eigen::Matrix3d R = Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    writeSurface(toPolyData(movedAndRenumbered(base, R, Eigen::Vector3d(i, 0, 0), i)),
+                 in + "/tube-" + std::to_string(i) + ".vtk");
+  }
+  writeText(in + "/broken.stl", "solid broken\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n");
+  // Two tubes in one file: not a tube.
+  TriangleMesh two = base;
+  TriangleMesh shifted = base;
+  shifted.V.col(0).array() += 50.0;
+  two.V.resize(base.vertexCount() * 2, 3);
+  two.V << base.V, shifted.V;
+  two.F.resize(base.faceCount() * 2, 3);
+  two.F << base.F, (base.F.array() + base.vertexCount()).matrix();
+  writeSurface(toPolyData(two), in + "/two-tubes.vtp");
+  writeText(in + "/notes.txt", "not a subject\n");
+  const std::string out = freshFolder("skips-out") + "/model";
+  vtkNew<vtkTubularSSMLogic> logic;
+  auto p = settings({{vtkTubularSSMLogic::LevelsParameter, "1"},
+                     {vtkTubularSSMLogic::MaxIterationsParameter, "50"}});
+  ASSERT_TRUE(logic->BuildModel(in.c_str(), "", p, out.c_str())) << logic->GetErrorMessage();
+  EXPECT_EQ(logic->GetNumberOfModelledSubjects(), 3);
+  EXPECT_EQ(logic->GetNumberOfSkippedSubjects(), 2);
+  const std::string skipped = logic->GetSkippedSubjects();
+  EXPECT_NE(skipped.find("broken:"), std::string::npos) << skipped;
+  EXPECT_NE(skipped.find("two-tubes:"), std::string::npos) << skipped;
+  const nlohmann::json summary = readJson(out + "/summary.json");
+  EXPECT_EQ(summary["skipped"].size(), 2u);
+  EXPECT_EQ(summary["ignoredFiles"][0], "notes.txt");
+  EXPECT_TRUE(fs::exists(out + "/model.vtp"));
+}
+
+TEST(TubularSSMPipeline, RefusesWhatItCannotModelAndWritesNothing)
+{
+  vtkNew<vtkTubularSSMLogic> logic;
+  auto p = settings({{vtkTubularSSMLogic::LevelsParameter, "1"}});
+  // Fewer than three usable subjects: an error, no model, the cache stays.
+  const std::string in = freshFolder("few-in");
+  const TriangleMesh base = taperedEllipticTube(24, 24);
+  writeSurface(toPolyData(base), in + "/a.vtk");
+  writeSurface(toPolyData(base), in + "/b.vtk");
+  const std::string out = freshFolder("few-out") + "/model";
+  EXPECT_FALSE(logic->BuildModel(in.c_str(), "", p, out.c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("at least 3 usable subjects"),
+            std::string::npos)
+      << logic->GetErrorMessage();
+  EXPECT_FALSE(fs::exists(out + "/model.vtp"));
+  EXPECT_TRUE(fs::exists(out + "/cache/a.vtp"));
+  // A folder of other files is refused and left as it was.
+  const std::string other = freshFolder("other");
+  writeText(other + "/thesis.tex", "mine\n");
+  writeSurface(toPolyData(base), in + "/c.vtk");
+  EXPECT_FALSE(logic->BuildModel(in.c_str(), "", p, other.c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("did not write"), std::string::npos)
+      << logic->GetErrorMessage();
+  EXPECT_EQ(fs::directory_iterator(other)->path().filename(), "thesis.tex");
+  EXPECT_EQ(std::distance(fs::directory_iterator(other), fs::directory_iterator()), 1);
+  // A table it cannot read: named with its line and column.
+  writeText(in + "/subjects.csv", "id,side\na,X\n");
+  EXPECT_FALSE(logic->BuildModel(in.c_str(), "", p, out.c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("line 2, column side"), std::string::npos)
+      << logic->GetErrorMessage();
+  fs::remove(in + "/subjects.csv");
+  // A label map without the asked label is skipped with that reason.
+  const std::string labels = freshFolder("labels-in");
+  writeClaviclePopulation(labels, 3, 1.5);
+  auto p5 = settings(
+      {{vtkTubularSSMLogic::LevelsParameter, "1"}, {vtkTubularSSMLogic::LabelParameter, "5"}});
+  EXPECT_FALSE(
+      logic->BuildModel(labels.c_str(), "", p5, (freshFolder("labels-out") + "/m").c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("no voxel with label 5"), std::string::npos)
+      << logic->GetErrorMessage();
+  // Settings out of range.
+  auto bad = settings({{vtkTubularSSMLogic::CutoffParameter, "-1"}});
+  EXPECT_FALSE(logic->BuildModel(in.c_str(), "", bad, out.c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("Cutoff"), std::string::npos)
+      << logic->GetErrorMessage();
+}
