@@ -91,6 +91,54 @@ CorrespondenceSubject subjectOf(const Revolution& shape, double h, double seamAn
   return s;
 }
 
+// A subject from its parameterization x(angle, axial) on [0, 2 pi) x [0, h].
+CorrespondenceSubject subjectFrom(const std::function<Eigen::Vector3d(double, double)>& x, double h)
+{
+  const auto samples = spline::uniformParameterSamples(10000, h);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> points(samples.rows(), 3);
+  for (Eigen::Index k = 0; k < samples.rows(); ++k)
+  {
+    points.row(k) = x(samples(k, 0), samples(k, 1)).transpose();
+  }
+  CorrespondenceSubject s;
+  s.surface = spline::fitCylindricalSurface(samples, points, 16, spline::alongKnotCount(16, h), h);
+  return s;
+}
+
+// The inverse of the normalized arc length of a closed planar curve c(t), t in [0, 2 pi): the
+// curve parameter at arc-length fraction u / 2 pi, as a distortion-minimizing map places it.
+struct ArcLength
+{
+  std::vector<double> arc; // at t = 2 pi m / (n - 1)
+  explicit ArcLength(const std::function<Eigen::Vector2d(double)>& c)
+  {
+    const int n = 4001;
+    arc.assign(n, 0.0);
+    for (int m = 1; m < n; ++m)
+    {
+      arc[m] = arc[m - 1] + (c(kTwoPi * m / (n - 1)) - c(kTwoPi * (m - 1) / (n - 1))).norm();
+    }
+  }
+  double parameterAt(double u) const
+  {
+    const double s = arc.back() * wrapAngle(u) / kTwoPi;
+    const auto it = std::lower_bound(arc.begin(), arc.end(), s);
+    const size_t m = std::clamp<size_t>(it - arc.begin(), 1, arc.size() - 1);
+    const double t = (s - arc[m - 1]) / std::max(1e-300, arc[m] - arc[m - 1]);
+    return kTwoPi * (m - 1 + std::clamp(t, 0.0, 1.0)) / (arc.size() - 1);
+  }
+};
+
+struct PopulationResult
+{
+  double ideal = 0.0, rigid = 0.0, final = 0.0;
+};
+
+// Ideal (rigid stage on the intuitive correspondence), rigid and non-rigid description lengths.
+PopulationResult describe(std::vector<CorrespondenceSubject> subjects,
+                          std::vector<CorrespondenceSubject> ideal,
+                          const CorrespondenceSettings& settings, int np);
+
 double firstModeShare(const CorrespondenceResult& result,
                       const std::vector<CorrespondenceSubject>& subjects,
                       const CorrespondenceSettings& settings, int landmarks)
@@ -155,6 +203,24 @@ double diskParameterSpread(const CorrespondenceResult& result,
   return std::sqrt(square);
 }
 
+PopulationResult describe(std::vector<CorrespondenceSubject> subjects,
+                          std::vector<CorrespondenceSubject> ideal,
+                          const CorrespondenceSettings& settings, int np)
+{
+  prepareSubjects(subjects);
+  prepareSubjects(ideal);
+  CorrespondenceSettings rigidOnly = settings;
+  rigidOnly.levels = 0;
+  PopulationResult r;
+  r.ideal = finalDescriptionLength(optimizeCorrespondence(ideal, rigidOnly), ideal, settings, np);
+  const CorrespondenceResult result = optimizeCorrespondence(subjects, settings);
+  CorrespondenceResult rigid = result;
+  rigid.states.resize(1);
+  r.rigid = finalDescriptionLength(rigid, subjects, settings, np);
+  r.final = finalDescriptionLength(result, subjects, settings, np);
+  return r;
+}
+
 } // namespace
 
 TEST(CorrespondenceQuality, DisksOnATubeAreBroughtIntoCorrespondence)
@@ -212,4 +278,102 @@ TEST(CorrespondenceQuality, DisksOnATubeAreBroughtIntoCorrespondence)
   EXPECT_GE(shareFinal, 0.90);
   EXPECT_LE(muFinal, std::min(1.3 * muIdeal, 0.5 * muRigid));
   EXPECT_LE(spreadFinal, 0.25 * spreadRigid);
+  // Errata E2: with the per-landmark cut-off, mu of one correspondence hardly depends on the
+  // number of landmarks it is measured with.
+  const double mu1000 = finalDescriptionLength(result, subjects, settings, 1000);
+  EXPECT_NEAR(mu1000, muFinal, 0.5) << "n_p = 1000 against 4000";
+}
+
+TEST(CorrespondenceQuality, BeamsAndBentEllipticCylindersKeepTheirRigidQuality)
+{
+  // Regression guards (Table 3.1: the rigid stage is already near ideal for these): beams of
+  // varying width and depth, and bent tubes of elliptic section of varying size and bend, each
+  // parameterized by arc length around its section (like a distortion-minimizing map), the ideal
+  // by the sections' own parameter (the affine correspondence).
+  const double h = kTwoPi;
+  CorrespondenceSettings settings;
+  settings.threads = 2;
+  settings.maxIterations = 200;
+  for (const std::string population : {"beams", "bent elliptic cylinders"})
+  {
+    Random random(population.size());
+    std::vector<CorrespondenceSubject> subjects, ideal;
+    for (int i = 0; i < 16; ++i)
+    {
+      const double a = random.uniform(4.0, 8.0), b = random.uniform(3.0, 6.0);
+      const double bend = population == "beams" ? 0.0 : random.uniform(0.0, 0.012);
+      const double seam = random.uniform(0.0, kTwoPi);
+      // Superellipse of exponent 6 (a beam with rounded edges) or an ellipse.
+      const double p = population == "beams" ? 6.0 : 2.0;
+      const auto section = [a, b, p](double t)
+      {
+        const double c = std::cos(t), s = std::sin(t);
+        return Eigen::Vector2d(a * std::copysign(std::pow(std::abs(c), 2.0 / p), c),
+                               b * std::copysign(std::pow(std::abs(s), 2.0 / p), s));
+      };
+      const auto point = [bend, section](double t, double u1, double h)
+      {
+        const double z = 60.0 * u1 / h;
+        const Eigen::Vector2d q = section(t);
+        return Eigen::Vector3d(q(0) + bend * z * z, q(1), z);
+      };
+      const ArcLength arc(section);
+      subjects.push_back(subjectFrom(
+          [&](double u0, double u1) { return point(arc.parameterAt(u0 + seam), u1, h); }, h));
+      ideal.push_back(
+          subjectFrom([&](double u0, double u1) { return point(u0 + seam, u1, h); }, h));
+    }
+    const PopulationResult r = describe(subjects, ideal, settings, 4000);
+    std::cout << population << ": mu ideal " << r.ideal << ", rigid " << r.rigid << ", non-rigid "
+              << r.final << "\n";
+    EXPECT_LE(r.final, r.rigid + 0.05) << population;
+    EXPECT_LE(r.final, 1.3 * r.ideal) << population;
+  }
+}
+
+TEST(CorrespondenceQuality, FoldSafeguardHoldsWithWeakRegularization)
+{
+  // alpha_rho = 0.05, a quarter of the default: the maps stay one-to-one (errata E5), checked on
+  // a grid twice as dense as the safeguard's own.
+  const double h = kTwoPi;
+  Random random(77);
+  std::vector<CorrespondenceSubject> subjects;
+  for (int i = 0; i < 12; ++i)
+  {
+    const double centre = random.uniform(20.0, 40.0);
+    subjects.push_back(subjectOf(Revolution([centre](double z) { return diskProfile(z, centre); }),
+                                 h, random.uniform(0.0, kTwoPi)));
+  }
+  prepareSubjects(subjects);
+  CorrespondenceSettings settings;
+  settings.threads = 2;
+  settings.deformationWeight = 0.05;
+  settings.maxIterations = 250;
+  const CorrespondenceResult result = optimizeCorrespondence(subjects, settings);
+  ASSERT_GE(result.states.size(), 2u);
+  for (const auto& state : result.states)
+  {
+    const auto grid = stateGrid(state, h);
+    if (!grid)
+    {
+      continue;
+    }
+    const LandmarkGrid landmarks = landmarkGrid(settings.landmarks << (2 * (state.level - 1)), h);
+    for (size_t i = 0; i < state.poses.size(); ++i)
+    {
+      const double smallest = grid->minimumJacobianDeterminant(
+          grid->expand(state.poses[i].deformation), 4 * landmarks.around, 4 * landmarks.along);
+      EXPECT_GT(smallest, 0.0) << state.stage << ", subject " << i;
+    }
+    EXPECT_GT(grid->minimumJacobianDeterminant(grid->expand(state.global), 4 * landmarks.around,
+                                               4 * landmarks.along),
+              0.0);
+  }
+  for (const auto& stage : result.stages)
+  {
+    if (stage.name != "rigid")
+    {
+      EXPECT_GE(stage.minimumDeterminant, settings.minimumDeterminant) << stage.name;
+    }
+  }
 }

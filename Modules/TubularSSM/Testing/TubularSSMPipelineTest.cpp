@@ -5,6 +5,7 @@
 #include "IO/PhantomFiles.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularShapeModelNode.h"
+#include "Shape/ShapeModel.h"
 #include "TubularSSMTestSupport.h"
 #include "vtkTubularSSMLogic.h"
 
@@ -174,6 +175,110 @@ TEST(TubularSSMPipeline, ClavicleLabelMapsCacheDeterminismAndLeftRight)
   EXPECT_TRUE(fileText(single + "/model.vtp") == modelBefore)
       << "model.vtp differs between 1 and 2 threads";
   EXPECT_TRUE(fileText(single + "/scores.csv") == scoresBefore);
+}
+
+namespace
+{
+
+// lambda_3 / sum(lambda) of the subjects of one stage folder, in the model frame.
+double thirdModeShare(const std::string& folder, const std::vector<std::string>& ids)
+{
+  shape::LandmarkMatrix X;
+  for (size_t i = 0; i < ids.size(); ++i)
+  {
+    const Corresponded c = readCorresponded(folder + "/" + ids[i] + ".vtp");
+    if (i == 0)
+    {
+      X.resize(3 * c.points.rows(), ids.size());
+    }
+    for (Eigen::Index k = 0; k < c.points.rows(); ++k)
+    {
+      X.block<3, 1>(3 * k, i) = c.points.row(k).transpose();
+    }
+  }
+  const Eigen::VectorXd lambda = shape::modeVariances(X);
+  return lambda(2) / lambda.sum();
+}
+
+} // namespace
+
+TEST(TubularSSMPipeline, TwoKnownModesComeOutAsTwoModes)
+{
+  // Tubes whose radius profile varies in two known ways (amplitudes 1 and 0.5 mm) with 0.05 mm
+  // of noise on every vertex, moved and renumbered: through the whole pipeline the third mode
+  // holds at most 2 % of the variance. The control: matching the same tubes by relative length
+  // alone (the same fraction of each meridian's arc length) spreads the variation over more modes.
+  const std::string in = freshFolder("modes-in");
+  Random random(5);
+  std::vector<std::string> ids;
+  shape::LandmarkMatrix byLength;
+  const int controlAround = 24, controlAlong = 80;
+  for (int i = 0; i < 12; ++i)
+  {
+    const double b1 = random.uniform(-1.7, 1.7), b2 = random.uniform(-1.7, 1.7);
+    phantoms::SweepSpec spec;
+    spec.around = 48;
+    spec.along = 60;
+    spec.centre = [](double s) { return Eigen::Vector3d(6.0 * std::sin(M_PI * s), 0.0, 80.0 * s); };
+    spec.radius = [b1, b2](double, double s)
+    {
+      return 5.0 + b1 * 1.0 * std::exp(-std::pow((s - 0.3) / 0.035, 2)) +
+             b2 * 0.5 * std::exp(-std::pow((s - 0.7) / 0.035, 2));
+    };
+    // The control's landmarks: at fractions of each meridian's arc length.
+    const auto frames = phantoms::sweepFrames(spec);
+    if (i == 0)
+    {
+      byLength.resize(3 * controlAround * controlAlong, 12);
+    }
+    for (int a = 0; a < controlAround; ++a)
+    {
+      const double theta = 2.0 * M_PI * a / controlAround;
+      const int n = 2000;
+      std::vector<double> arc(n + 1, 0.0);
+      for (int m = 1; m <= n; ++m)
+      {
+        arc[m] = arc[m - 1] + (phantoms::sweepPoint(spec, frames, theta, double(m) / n) -
+                               phantoms::sweepPoint(spec, frames, theta, double(m - 1) / n))
+                                  .norm();
+      }
+      for (int j = 0; j < controlAlong; ++j)
+      {
+        const double target = arc[n] * j / (controlAlong - 1);
+        const size_t m = std::clamp<size_t>(
+            std::lower_bound(arc.begin(), arc.end(), target) - arc.begin(), 1, n);
+        const double s = (m - 1 + (target - arc[m - 1]) / std::max(1e-12, arc[m] - arc[m - 1])) / n;
+        byLength.block<3, 1>(3 * (j * controlAround + a), i) =
+            phantoms::sweepPoint(spec, frames, theta, s);
+      }
+    }
+    TriangleMesh mesh = phantoms::sweepTube(spec);
+    for (int v = 0; v < mesh.vertexCount(); ++v)
+    {
+      const Eigen::Vector3d x = mesh.V.row(v);
+      const Eigen::Vector3d radial =
+          Eigen::Vector3d(x(0) - 6.0 * std::sin(M_PI * x(2) / 80.0), x(1), 0.0).normalized();
+      mesh.V.row(v) += 0.05 * random.uniform(-1.7, 1.7) * radial.transpose();
+    }
+    Eigen::Matrix3d R = randomRotation(random);
+    ids.push_back("tube-" + std::to_string(10 + i));
+    writeSurface(
+        toPolyData(movedAndRenumbered(mesh, R, Eigen::Vector3d(random.uniform(-9, 9), 0, 0), i)),
+        in + "/" + ids.back() + ".vtp");
+  }
+  const Eigen::VectorXd control = shape::modeVariances(byLength);
+  const double controlShare = control(2) / control.sum();
+  const std::string out = freshFolder("modes-out") + "/model";
+  vtkNew<vtkTubularSSMLogic> logic;
+  auto p = settings({{vtkTubularSSMLogic::MaxIterationsParameter, "250"}});
+  ASSERT_TRUE(logic->BuildModel(in.c_str(), "", p, out.c_str())) << logic->GetErrorMessage();
+  const double rigid = thirdModeShare(out + "/stages/rigid", ids);
+  const double final = thirdModeShare(out + "/corresponded", ids);
+  std::cout << "lambda3 / sum: by relative length " << controlShare << ", rigid stage " << rigid
+            << ", final " << final << "\n"
+            << logic->GetReport();
+  EXPECT_GT(controlShare, 0.02);
+  EXPECT_LE(final, 0.02);
 }
 
 TEST(TubularSSMPipeline, UnusableSubjectsAreSkippedAndNamed)
