@@ -35,6 +35,11 @@ add_test(NAME Python.Api
 set_tests_properties(Python.Api PROPERTIES SKIP_RETURN_CODE 77 LABELS python
   ENVIRONMENT "PYTHONPATH=${TUBULAR_PYTHON_DIR};TUBULAR_COMMAND=$<TARGET_FILE:tubular>")
 
+add_test(NAME Python.ShapeModel
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Python/test_ssm.py)
+set_tests_properties(Python.ShapeModel PROPERTIES SKIP_RETURN_CODE 77 LABELS python TIMEOUT 600
+  ENVIRONMENT "PYTHONPATH=${TUBULAR_PYTHON_DIR};TUBULAR_COMMAND=$<TARGET_FILE:tubular>")
+
 add_test(NAME Hostile.Inputs
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Hostile/test_hostile_inputs.py)
 set_tests_properties(Hostile.Inputs PROPERTIES SKIP_RETURN_CODE 77 LABELS unit TIMEOUT 900

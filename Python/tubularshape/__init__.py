@@ -16,16 +16,26 @@ From images (CT volumes, label maps, DICOM series):
 
     ct = ts.load_volume(scene, "ct.nrrd")
     lumen = ts.segment(scene, ct, preset="colon")   # opened at both ends, ready for CylParam
+
+A statistical shape model from a folder of segmentations, in-process or on a Dask cluster:
+
+    model = ts.build_shape_model("clavicles", "clavicle-model", Levels=3)
+    from distributed import Client
+    with Client("tcp://scheduler:8786") as client:
+        model = ts.build_shape_model("clavicles", "clavicle-model", client=client)
 """
 
 from .TubularCore import *  # noqa: F401,F403
 from .CylParamLogic import *  # noqa: F401,F403
 from .VirtualDissectionLogic import *  # noqa: F401,F403
+from .TubularSSMLogic import *  # noqa: F401,F403
 
 from .TubularCore import vtkTubularModelNode, vtkTubularMarkupsNode, vtkTubularParameterNode
 from .TubularCore import vtkTubularSegmentationLogic
 from .CylParamLogic import vtkCylParamLogic
 from .VirtualDissectionLogic import vtkVirtualDissectionLogic
+from .TubularSSMLogic import vtkTubularSSMLogic
+from .TubularCore import vtkTubularShapeModelNode
 
 #: Array and field names a parameterized model carries (see Scene/ArrayNames.h).
 CYLINDRICAL_COORDINATES = "CylindricalCoordinates"
@@ -181,3 +191,95 @@ def field_value(model, name):
     if array is None:
         raise TubularShapeError("the model '%s' has no field %s" % (model.GetName(), name))
     return array.GetValue(0)
+
+
+class ShapeModelResult:
+    """What build_shape_model made: the ShapeModel node, the output folder and the run's figures."""
+
+    def __init__(self, node, folder, logic):
+        self.node = node
+        self.folder = folder
+        self.modelled = logic.GetNumberOfModelledSubjects()
+        self.skipped = [tuple(line.split(": ", 1)) for line in logic.GetSkippedSubjects().splitlines() if line]
+        self.description_length = logic.GetDescriptionLength()
+        self.mean_length = logic.GetMeanLength()
+        self.from_cache = logic.GetNumberOfCachedSubjects()
+        self.report = logic.GetReport()
+
+    def __repr__(self):
+        return "ShapeModelResult(%d subjects, %d skipped, description length %.3f, %s)" % (
+            self.modelled, len(self.skipped), self.description_length, self.folder)
+
+
+def _ssm_parameters(settings):
+    parameters = vtkTubularParameterNode()
+    logic = vtkTubularSSMLogic()
+    logic.SetDefaultParameters(parameters)
+    _apply_settings(parameters, vtkTubularSSMLogic, settings, "TubularSSM")
+    return parameters
+
+
+def list_subjects(input_folder, subject_table=None, output_folder=None):
+    """The subjects of a folder as a list of (id, path), sorted by id."""
+    logic = vtkTubularSSMLogic()
+    text = logic.ListSubjects(_path(input_folder, "list_subjects"),
+                              "" if subject_table is None else _path(subject_table, "list_subjects"),
+                              "" if output_folder is None else _path(output_folder, "list_subjects"))
+    if logic.GetErrorMessage():
+        raise TubularShapeError(logic.GetErrorMessage())
+    return [tuple(line.split("\t", 1)) for line in text.splitlines() if line]
+
+
+def prepare_subject(input_folder, subject_id, output_folder, settings=None, subject_table=None):
+    """The per-subject stage of build_shape_model for one subject: reads, segments, repairs,
+    opens and parameterizes it, and caches the result in output_folder. Takes and returns only
+    plain values (it runs as a Dask task): {"id", "ok", "problem", "cached"}."""
+    logic = vtkTubularSSMLogic()
+    parameters = _ssm_parameters(settings or {})
+    ok = logic.PrepareSubject(_path(input_folder, "prepare_subject"),
+                              "" if subject_table is None else _path(subject_table, "prepare_subject"),
+                              str(subject_id), parameters, _path(output_folder, "prepare_subject"))
+    return {"id": str(subject_id), "ok": bool(ok), "problem": "" if ok else logic.GetErrorMessage(),
+            "cached": bool(logic.GetNumberOfCachedSubjects())}
+
+
+def build_shape_model(input_folder, output_folder, subject_table=None, client=None, scene=None,
+                      **settings):
+    """A statistical shape model of the subjects in input_folder (TubularSSM), written to
+    output_folder (new, empty, or written by TubularSSM before: its cache is reused). Settings
+    by name: Levels, Landmarks, Regularization, Cutoff, Method, ...
+
+    client=None runs every stage in this process (threads). With a dask.distributed Client the
+    per-subject stage is mapped over the subjects on the cluster's workers (they must see the
+    same folders; tasks exchange file names and plain values only), and the groupwise stage
+    runs here from their cached results: the model is the one an in-process run makes.
+
+    Returns a ShapeModelResult (its .node is a ShapeModel node, added to `scene` when given);
+    raises TubularShapeError when no model was written. Subjects that could not be prepared
+    are listed in .skipped."""
+    input_folder = _path(input_folder, "build_shape_model")
+    output_folder = _path(output_folder, "build_shape_model")
+    table = "" if subject_table is None else _path(subject_table, "build_shape_model")
+    parameters = _ssm_parameters(settings)
+    logic = vtkTubularSSMLogic()
+    if client is not None:
+        _check(logic.PrepareOutputFolder(output_folder, input_folder), logic)
+        subjects = list_subjects(input_folder, subject_table, output_folder)
+        ids = [subject_id for subject_id, _ in subjects]
+        plain = {name: parameters.GetParameter(name)
+                 for name in vtkTubularSSMLogic.GetParameterNames().split(",")}
+        futures = client.map(prepare_subject, [input_folder] * len(ids), ids,
+                             [output_folder] * len(ids), [plain] * len(ids),
+                             [None if not table else table] * len(ids), pure=False)
+        client.gather(futures)
+    node = vtkTubularShapeModelNode()
+    node.SetName("ShapeModel")
+    if scene is not None:
+        scene.AddNode(parameters)
+        scene.AddNode(node)
+    ok = logic.BuildModel(input_folder, table, parameters, output_folder, node)
+    if not ok and scene is not None:
+        scene.RemoveNode(node)
+        scene.RemoveNode(parameters)
+    _check(ok, logic)
+    return ShapeModelResult(node, output_folder, logic)

@@ -1,3 +1,6 @@
 tubular_add_gtest(NAME TubularSSMTests
-  SOURCES TubularSSMPipelineTest.cpp
+  SOURCES TubularSSMPipelineTest.cpp TubularSSMCliTest.cpp
   LIBRARIES TubularSSMLogic)
+target_compile_definitions(TubularSSMTests PRIVATE TUBULARSSM_EXECUTABLE="$<TARGET_FILE:TubularSSM>"
+  TUBULAR_EXECUTABLE="$<TARGET_FILE:tubular>")
+add_dependencies(TubularSSMTests TubularSSM tubular)

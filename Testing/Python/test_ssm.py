@@ -1,0 +1,125 @@
+"""TubularSSM from Python: build_shape_model in-process and on a local Dask cluster of two worker
+processes (the models must be equal), prepare_subject as a plain task, and refusals."""
+
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.dirname(__file__))
+import skip_aware  # noqa: E402
+
+try:
+    import tubularshape as ts
+except ImportError as error:  # the package is not built
+    ts = None
+    IMPORT_ERROR = str(error)
+
+QUICK = {"Levels": 1, "MaxIterations": 60, "Threads": 2}
+
+
+def read_model(path):
+    import vtk
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    reader = vtk.vtkXMLPolyDataReader()
+    reader.SetFileName(path)
+    reader.Update()
+    data = reader.GetOutput()
+    arrays = {"points": vtk_to_numpy(data.GetPoints().GetData())}
+    for i in range(data.GetPointData().GetNumberOfArrays()):
+        array = data.GetPointData().GetArray(i)
+        arrays[array.GetName()] = vtk_to_numpy(array)
+    for name in ("Variances", "SubjectCoefficients"):
+        arrays[name] = vtk_to_numpy(data.GetFieldData().GetArray(name))
+    return arrays
+
+
+@unittest.skipIf(ts is None, "tubularshape is not built")
+class ShapeModelFromPython(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = tempfile.mkdtemp(prefix="tubularssm-python-")
+        cls.population = os.path.join(cls.folder, "clavicles")
+        command = os.environ.get("TUBULAR_COMMAND")
+        if not command:
+            raise unittest.SkipTest("TUBULAR_COMMAND is not set")
+        subprocess.run([command, "phantom", "clavicles", cls.population, "4", "1.5"], check=True,
+                       stdout=subprocess.DEVNULL)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.folder, ignore_errors=True)
+
+    def test_builds_a_model_in_process(self):
+        scene = ts.vtkTubularScene()
+        out = os.path.join(self.folder, "in-process")
+        result = ts.build_shape_model(self.population, out, scene=scene, **QUICK)
+        self.assertEqual(result.modelled, 4)
+        self.assertEqual(result.skipped, [])
+        self.assertGreater(result.description_length, 0.0)
+        self.assertIsNotNone(result.node.GetPolyData().GetPointData().GetArray("Mode1"))
+        self.assertEqual(scene.GetNodeByID(result.node.GetID()), result.node)
+        for name in ("model.vtp", "scores.csv", "summary.json"):
+            self.assertTrue(os.path.exists(os.path.join(out, name)), name)
+        # Run again: every subject comes from the cache.
+        again = ts.build_shape_model(self.population, out, **QUICK)
+        self.assertEqual(again.from_cache, 4)
+
+    def test_prepare_subject_is_a_plain_task(self):
+        out = os.path.join(self.folder, "one-subject")
+        first = ts.prepare_subject(self.population, "clavicle-02", out, {"Method": "stretch"})
+        self.assertEqual(first, {"id": "clavicle-02", "ok": True, "problem": "", "cached": False})
+        again = ts.prepare_subject(self.population, "clavicle-02", out, {"Method": "stretch"})
+        self.assertTrue(again["cached"])
+        missing = ts.prepare_subject(self.population, "nobody", out)
+        self.assertFalse(missing["ok"])
+        self.assertIn("no subject 'nobody'", missing["problem"])
+
+    def test_refusals_name_the_problem(self):
+        with self.assertRaises(ts.TubularShapeError) as raised:
+            ts.build_shape_model(self.population, os.path.join(self.folder, "x"), Levls=2)
+        self.assertIn("no setting 'Levls'", str(raised.exception))
+        with self.assertRaises(ts.TubularShapeError) as raised:
+            ts.build_shape_model(os.path.join(self.folder, "nowhere"), os.path.join(self.folder, "y"))
+        self.assertIn("no such folder", str(raised.exception))
+        other = os.path.join(self.folder, "someone-else")
+        os.makedirs(other)
+        with open(os.path.join(other, "keep.txt"), "w") as f:
+            f.write("mine\n")
+        with self.assertRaises(ts.TubularShapeError) as raised:
+            ts.build_shape_model(self.population, other, **QUICK)
+        self.assertIn("did not write", str(raised.exception))
+        self.assertEqual(os.listdir(other), ["keep.txt"])
+        with self.assertRaises(ts.TubularShapeError):
+            ts.build_shape_model(None, other)
+
+    def test_dask_cluster_gives_the_in_process_model(self):
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            self.skipTest("python3-distributed is not installed")
+        local = os.path.join(self.folder, "reference")
+        ts.build_shape_model(self.population, local, **QUICK)
+        distributed = os.path.join(self.folder, "distributed")
+        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               dashboard_address=None, silence_logs=40)
+        try:
+            with Client(cluster) as client:
+                self.assertEqual(len(client.scheduler_info()["workers"]), 2)
+                result = ts.build_shape_model(self.population, distributed, client=client, **QUICK)
+        finally:
+            cluster.close()
+        # The groupwise stage found every subject prepared by the workers.
+        self.assertEqual(result.from_cache, 4)
+        a = read_model(os.path.join(local, "model.vtp"))
+        b = read_model(os.path.join(distributed, "model.vtp"))
+        self.assertEqual(sorted(a), sorted(b))
+        for name in a:
+            self.assertTrue((a[name] == b[name]).all(), name)
+
+
+if __name__ == "__main__":
+    skip_aware.main()
