@@ -5,10 +5,13 @@
 #include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "IO/PhantomFiles.h"
+#include "Core/Errors.h"
 #include "Phantoms/CTPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 #include "Rendering/DisplayCheck.h"
 #include "Rendering/DissectionRenderer.h"
+#include "Rendering/ParameterizationDisplay.h"
 #include "Rendering/SliceRenderer.h"
 #include "Rendering/SurfaceRenderer.h"
 #include "Scene/ArrayNames.h"
@@ -16,13 +19,17 @@
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularScene.h"
+#include "Scene/vtkTubularShapeModelNode.h"
 #include "Scene/vtkTubularVolumeNode.h"
 #include "vtkCylParamLogic.h"
+#include "vtkTubularSSMLogic.h"
 #include "vtkTubularSegmentationLogic.h"
 #include "vtkVirtualDissectionLogic.h"
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkPoints.h>
 #include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkMatrix4x4.h>
@@ -324,6 +331,65 @@ vtkSmartPointer<vtkPolyData> segmentCT(vtkTubularScene* scene, const std::string
   return surface->GetPolyData();
 }
 
+// The researcher's path: a folder of clavicle-like label maps (left and right bones of two
+// groups), a shape model with optimized correspondence, and mean +- 3 SD of its first modes.
+std::string shapeModel(const std::string& folder, std::ostream& out, std::vector<std::string>& figures)
+{
+  const std::string population = folder + "/clavicles";
+  const std::string modelFolder = folder + "/clavicle-model";
+  tubular::writeClaviclePopulation(population, 12, 1.0);
+  out << "  wrote 12 clavicle-like label maps (3 modes: length, S-bend, thickness; left and right "
+         "bones) and subjects.csv to "
+      << population << "/" << std::endl;
+  vtkNew<vtkTubularSSMLogic> logic;
+  vtkNew<vtkTubularParameterNode> parameters;
+  logic->SetDefaultParameters(parameters);
+  vtkNew<vtkTubularShapeModelNode> model;
+  if (!logic->BuildModel(population.c_str(), "", parameters, modelFolder.c_str(), model))
+  {
+    throw tubular::Error(logic->GetErrorMessage());
+  }
+  std::istringstream report(logic->GetReport());
+  std::string line;
+  while (std::getline(report, line))
+  {
+    out << "  " << line << std::endl;
+  }
+  vtkPolyData* mean = model->GetPolyData();
+  vtkDataArray* variances = mean->GetFieldData()->GetArray(tubular::arrays::Variances);
+  const int modes = std::min<int>(3, variances ? static_cast<int>(variances->GetNumberOfTuples()) : 0);
+  tubular::SurfaceCamera camera;
+  camera.direction = {0.0, 0.0, -1.0}; // down the third principal axis: the S-bend in view
+  camera.up = {0.0, 1.0, 0.0};
+  camera.zoom = 1.3;
+  for (int m = 1; m <= modes; ++m)
+  {
+    vtkDataArray* mode = mean->GetPointData()->GetArray(("Mode" + std::to_string(m)).c_str());
+    std::vector<tubular::SurfacePanel> panels;
+    for (double sd : {-3.0, 0.0, 3.0})
+    {
+      vtkNew<vtkPolyData> instance;
+      instance->DeepCopy(mean);
+      for (vtkIdType k = 0; k < instance->GetNumberOfPoints(); ++k)
+      {
+        double p[3], d[3];
+        mean->GetPoint(k, p);
+        mode->GetTuple(k, d);
+        instance->GetPoints()->SetPoint(k, p[0] + sd * d[0], p[1] + sd * d[1], p[2] + sd * d[2]);
+      }
+      tubular::SurfacePanel panel;
+      panel.surface = tubular::texturedDisplayCopy(instance);
+      panel.isoLines = true;
+      panel.title = sd == 0.0 ? "mean" : "mode " + std::to_string(m) + (sd < 0 ? " -3 SD" : " +3 SD");
+      panels.push_back(panel);
+    }
+    const std::string name = "clavicle-mode-" + std::to_string(m) + ".png";
+    tubular::renderSurfacePanels(panels, 2400, 560, folder + "/" + name, camera);
+    figures.push_back(name);
+  }
+  return modelFolder;
+}
+
 void writeSummary(const std::vector<DemoRow>& rows, const std::vector<std::string>& figures,
                   const std::string& folder)
 {
@@ -420,6 +486,10 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
     out << "\n  shape     method    vertices         h Dirichlet   stretch      area     angle "
            "flipped  seconds\n";
     rows.push_back(runCase(scene, ct, "stretch", folder, out, figures));
+    out << "\nA statistical shape model of clavicle-like bones (TubularSSM):" << std::endl;
+    const std::string modelFolder = shapeModel(folder, out, figures);
+    out << "  the model: " << modelFolder << "/model.vtp (mean and modes), scores.csv, summary.json"
+        << std::endl;
     writeSummary(rows, figures, folder);
     out << "\nVolumes (.nrrd), models (.vtp, LPS), figures (.png), summary.txt and index.html are "
            "in "

@@ -1,6 +1,7 @@
 """The demo runs on built-in data and writes what the README promises."""
 
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -65,6 +66,24 @@ class Demo(unittest.TestCase):
             red = numpy.count_nonzero((rgb[:, 0] > 200) & (rgb[:, 1] < 120) & (rgb[:, 2] < 120))
             self.assertGreater(grey, 0.2 * len(rgb))
             self.assertGreater(red, 500)
+            # The researcher's section: 12 label maps, a model with the three known modes of the
+            # population holding nearly all of its variance, and mean +- 3 SD pictures.
+            population = os.path.join(folder, "clavicles")
+            self.assertEqual(len([f for f in os.listdir(population) if f.endswith(".nrrd")]), 12)
+            with open(os.path.join(folder, "clavicle-model", "summary.json")) as handle:
+                summary = json.load(handle)
+            self.assertEqual(summary["subjectsModelled"], 12)
+            variances = summary["variances"]
+            self.assertGreater(sum(variances[:3]) / sum(variances), 0.97)
+            self.assertLess(variances[3] / sum(variances), 0.01)
+            for mode in (1, 2, 3):
+                name = "clavicle-mode-%d.png" % mode
+                self.assertIn(name, page)
+                reader = vtk.vtkPNGReader()
+                reader.SetFileName(os.path.join(folder, name))
+                reader.Update()
+                pixels = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())[:, :3].astype(int)
+                self.assertGreater(numpy.count_nonzero(pixels.sum(axis=1) < 600), 0.03 * len(pixels), name)
 
 
 if __name__ == "__main__":
