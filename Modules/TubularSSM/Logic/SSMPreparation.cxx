@@ -184,8 +184,10 @@ TriangleMesh surfaceOfImage(const SubjectRecord& subject, const PreparationSetti
   return toTriangleMesh(trianglesOnly(result.surface));
 }
 
-// Voxelizes a closed surface and extracts it again (closing, cavities filled, one component).
-TriangleMesh repaired(const TriangleMesh& mesh, double resolution, nlohmann::json& report)
+} // namespace
+
+TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
+                                 nlohmann::json& report)
 {
   const Eigen::Vector3d extent = mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff();
   const double spacing = resolution > 0.0 ? resolution : std::min(0.5, extent.minCoeff() / 10.0);
@@ -222,6 +224,9 @@ TriangleMesh repaired(const TriangleMesh& mesh, double resolution, nlohmann::jso
                       {"vertices", out.vertexCount()}};
   return out;
 }
+
+namespace
+{
 
 std::string cachePath(const std::string& folder, const std::string& id, bool failed)
 {
@@ -414,7 +419,7 @@ PreparedSubject prepareSubject(const SubjectRecord& subject, const PreparationSe
       // Small handles (or pinches) from segmentation: voxelize and extract again.
       report["repairReason"] =
           topology.genus > 0 ? "genus " + std::to_string(topology.genus) : "not a clean manifold";
-      mesh = repaired(mesh, settings.repairResolution, report);
+      mesh = repairClosedSurface(mesh, settings.repairResolution, report);
       topology = analyzeTopology(mesh);
       if (!(topology.isClosed() && topology.genus == 0 && topology.isCleanManifold()))
       {

@@ -51,6 +51,13 @@ std::string preparationKey(const SubjectRecord& subject, const PreparationSettin
 PreparedSubject prepareSubject(const SubjectRecord& subject, const PreparationSettings& settings,
                                const std::string& cacheFolder, int threads = 1);
 
+/// Repairs a closed surface with handles: voxelized at `resolution` mm (0: a tenth of its
+/// smallest extent, at most 0.5 mm) and extracted again (closing, cavities filled, the largest
+/// component). Adds "repair" (voxel size, mean and largest distance to the input, mm) to
+/// `report`.
+TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
+                                 nlohmann::json& report);
+
 /// The prepared surface back in the subject's input coordinates (mirrored back, RAS).
 TriangleMesh inputCoordinates(const PreparedSubject& subject);
 
