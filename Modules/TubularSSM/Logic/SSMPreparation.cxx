@@ -26,6 +26,7 @@
 #include <vtkStringArray.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -42,7 +43,7 @@ namespace tubular::ssm
 namespace
 {
 
-constexpr const char* kCacheFormat = "TubularSSM preparation 1";
+constexpr const char* kCacheFormat = "TubularSSM preparation 2";
 constexpr const char* kKeyArray = "TubularSSMPreparationKey";
 constexpr const char* kReportArray = "TubularSSMPreparationReport";
 constexpr const char* kMirroredArray = "TubularSSMMirrored";
@@ -227,6 +228,34 @@ TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
 
 namespace
 {
+
+// Why a closed surface is repaired, in a few words ("genus 2", "4 degenerate triangles").
+std::string repairReason(const TopologyReport& t)
+{
+  std::vector<std::string> parts;
+  const auto count = [&](int n, const char* what)
+  {
+    if (n > 0)
+    {
+      parts.push_back(std::to_string(n) + " " + what);
+    }
+  };
+  if (t.genus > 0)
+  {
+    parts.push_back("genus " + std::to_string(t.genus));
+  }
+  count(t.nonManifoldEdgeCount, "non-manifold edges");
+  count(t.nonManifoldVertexCount, "non-manifold vertices");
+  count(t.degenerateFaceCount, "degenerate triangles");
+  count(t.componentCount > 1 ? t.componentCount : 0, "components");
+  count(t.orientable ? 0 : 1, "non-orientable surface");
+  std::string text;
+  for (const std::string& part : parts)
+  {
+    text += (text.empty() ? "" : ", ") + part;
+  }
+  return text.empty() ? "not a clean manifold" : text;
+}
 
 std::string cachePath(const std::string& folder, const std::string& id, bool failed)
 {
@@ -414,11 +443,18 @@ PreparedSubject prepareSubject(const SubjectRecord& subject, const PreparationSe
       mesh = mirrored(mesh);
     }
     TopologyReport topology = analyzeTopology(mesh);
-    if (topology.isClosed() && (topology.genus != 0 || !topology.isCleanManifold()))
+    // Closed up to segmentation defects: handles, or sheets that touch at an edge (which
+    // leaves boundary "loops" of two or three edges around it).
+    const bool nearlyClosed =
+        topology.faceCount > 0 &&
+        std::all_of(topology.boundaryLoopSizes.begin(), topology.boundaryLoopSizes.end(),
+                    [](int size) { return size <= 3; }) &&
+        (topology.isClosed() ||
+         topology.nonManifoldEdgeCount + topology.nonManifoldVertexCount > 0);
+    if (nearlyClosed && (topology.genus != 0 || !topology.isCleanManifold()))
     {
       // Small handles (or pinches) from segmentation: voxelize and extract again.
-      report["repairReason"] =
-          topology.genus > 0 ? "genus " + std::to_string(topology.genus) : "not a clean manifold";
+      report["repairReason"] = repairReason(topology);
       mesh = repairClosedSurface(mesh, settings.repairResolution, report);
       topology = analyzeTopology(mesh);
       if (!(topology.isClosed() && topology.genus == 0 && topology.isCleanManifold()))

@@ -4,3 +4,6 @@ tubular_add_gtest(NAME TubularSSMTests
 target_compile_definitions(TubularSSMTests PRIVATE TUBULARSSM_EXECUTABLE="$<TARGET_FILE:TubularSSM>"
   TUBULAR_EXECUTABLE="$<TARGET_FILE:tubular>")
 add_dependencies(TubularSSMTests TubularSSM tubular)
+
+tubular_add_gtest(NAME TubularSSMRealDataTests SOURCES TubularSSMRealDataTest.cpp
+  LIBRARIES TubularSSMLogic LABELS realdata)

@@ -11,6 +11,9 @@
 
 #include "IO/ImageConversion.h"
 #include "IO/ImageIO.h"
+#include "Mesh/MeshTopology.h"
+#include "SSMPreparation.h"
+#include "Segmentation/SegmentationPipeline.h"
 
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
@@ -363,4 +366,60 @@ TEST(TubularSSMPipeline, RefusesWhatItCannotModelAndWritesNothing)
   EXPECT_FALSE(logic->BuildModel(in.c_str(), "", bad, out.c_str()));
   EXPECT_NE(std::string(logic->GetErrorMessage()).find("Cutoff"), std::string::npos)
       << logic->GetErrorMessage();
+}
+
+TEST(TubularSSMPipeline, AClosedSurfaceWithAHandleIsRepairedAndReportedThenOpened)
+{
+  // A rod of radius 6 mm and length 60 mm at 0.5 mm voxels with a 0.5 mm tunnel drilled
+  // straight through it: its surface, extracted without closing, is closed and of genus 1.
+  const double voxel = 0.5;
+  const int nx = 34, ny = 34, nz = 136;
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(nx, ny, nz);
+  image->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* values = static_cast<unsigned char*>(image->GetScalarPointer());
+  for (int k = 0; k < nz; ++k)
+  {
+    for (int j = 0; j < ny; ++j)
+    {
+      for (int i = 0; i < nx; ++i)
+      {
+        const double x = (i - 0.5 * (nx - 1)) * voxel, y = (j - 0.5 * (ny - 1)) * voxel,
+                     z = k * voxel;
+        const bool rod = std::hypot(x, y) <= 6.0 && z >= 4.0 && z <= 64.0;
+        const bool tunnel = k == nz / 2 && j == ny / 2; // along x through the axis
+        values[(static_cast<size_t>(k) * ny + j) * nx + i] = rod && !tunnel ? 1 : 0;
+      }
+    }
+  }
+  vtkNew<vtkMatrix4x4> ijkToRas;
+  for (int d = 0; d < 3; ++d)
+  {
+    ijkToRas->SetElement(d, d, voxel);
+  }
+  const SegmentationResult segmented = segmentImage(image, ijkToRas, labelMapSettings({1}));
+  const TriangleMesh withHandle = toTriangleMesh(segmented.surface);
+  const TopologyReport before = analyzeTopology(withHandle);
+  ASSERT_TRUE(before.isClosed());
+  ASSERT_EQ(before.genus, 1) << "the phantom must have its handle";
+  const std::string in = freshFolder("handle-in");
+  writeSurface(segmented.surface, in + "/rod.vtp");
+
+  ssm::SubjectRecord subject;
+  subject.id = "rod";
+  subject.path = in + "/rod.vtp";
+  const ssm::PreparedSubject prepared = ssm::prepareSubject(subject, {}, "");
+  ASSERT_TRUE(prepared.ok) << prepared.problem;
+  EXPECT_EQ(prepared.report.value("repairReason", ""), "genus 1");
+  ASSERT_TRUE(prepared.report.contains("repair"));
+  const double mean = prepared.report["repair"]["meanDistance"].get<double>();
+  const double largest = prepared.report["repair"]["maxDistance"].get<double>();
+  std::cout << "repair: mean " << mean << " mm, largest " << largest << " mm\n";
+  EXPECT_LT(mean, 0.3);
+  EXPECT_LT(largest, 1.0); // the filled tunnel lies within its own radius of the input
+  // The repaired surface was opened into a tube and mapped without flips.
+  const TopologyReport tube = analyzeTopology(prepared.mesh);
+  EXPECT_EQ(tube.boundaryLoopSizes.size(), 2u);
+  EXPECT_EQ(tube.genus, 0);
+  EXPECT_EQ(prepared.report["flippedTriangles"].get<int>(), 0);
 }
