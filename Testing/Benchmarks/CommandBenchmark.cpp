@@ -23,44 +23,12 @@
 #include <unistd.h>
 
 using namespace tubular;
+using tubular::benchmark::stageTimes;
 using tubular::benchmark::Stopwatch;
+using tubular::benchmark::sumMatching;
 
 namespace
 {
-
-// "reading x 0.21 s, checking the tube 0.35 s, ...; total 9.1 s" -> stage -> seconds.
-std::map<std::string, double> stageTimes(const std::string& out)
-{
-  std::map<std::string, double> times;
-  const auto at = out.find("Times: ");
-  if (at == std::string::npos)
-  {
-    return times;
-  }
-  const std::string line = out.substr(at + 7, out.find('\n', at) - at - 7);
-  const std::regex entry("([^,;]+?) ([0-9.]+) s");
-  for (auto it = std::sregex_iterator(line.begin(), line.end(), entry);
-       it != std::sregex_iterator(); ++it)
-  {
-    std::string name = (*it)[1];
-    name.erase(0, name.find_first_not_of(' '));
-    if (name != "total")
-    {
-      times[name] += std::stod((*it)[2]);
-    }
-  }
-  return times;
-}
-
-double sumMatching(const std::map<std::string, double>& times, const std::string& prefix)
-{
-  double sum = 0.0;
-  for (const auto& [name, seconds] : times)
-  {
-    sum += name.rfind(prefix, 0) == 0 ? seconds : 0.0;
-  }
-  return sum;
-}
 
 struct CommandRun
 {

@@ -79,8 +79,8 @@
       <name>maxIterations</name>
       <longflag>maxIterations</longflag>
       <label>Iterations per stage</label>
-      <description>Upper bound on the L-BFGS iterations of each stage</description>
-      <default>400</default>
+      <description>Upper bound on the L-BFGS iterations of each stage (the levels seldom reach their gradient tolerance; more iterations lower the description length further at proportional cost)</description>
+      <default>1000</default>
       <constraints><minimum>1</minimum><maximum>100000</maximum><step>1</step></constraints>
     </integer>
   </parameters>

@@ -593,7 +593,8 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
     text << "  " << std::left << std::setw(8) << stage.name << std::right << " description length "
          << fixed(stage.descriptionLengthBefore, 2) << " -> " << fixed(stage.descriptionLength, 2)
          << ", " << stage.iterations << " iterations, " << fixed(stage.seconds, 1)
-         << " s, min det J " << fixed(stage.minimumDeterminant, 3) << "\n";
+         << " s, min det J " << fixed(stage.minimumDeterminant, 3)
+         << (stage.stop == "converged" ? std::string() : ", stopped by " + stage.stop) << "\n";
   }
   if (!result.note.empty())
   {

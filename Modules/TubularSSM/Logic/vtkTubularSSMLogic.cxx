@@ -197,7 +197,7 @@ void vtkTubularSSMLogic::SetDefaultParameters(vtkTubularParameterNode* parameter
                                                           {RepairResolutionParameter, "0"},
                                                           {ControlPointsParameter, "16"},
                                                           {FitSamplesParameter, "10000"},
-                                                          {MaxIterationsParameter, "400"}};
+                                                          {MaxIterationsParameter, "1000"}};
   for (const auto& [name, value] : defaults)
   {
     if (!parameters->HasParameter(name))

@@ -416,7 +416,7 @@ CorrespondenceResult optimizeCorrespondence(const std::vector<CorrespondenceSubj
   {
     start = std::chrono::steady_clock::now();
     const std::string name = "level-" + std::to_string(L);
-    progress(done / totalWeight, "correspondence level " + std::to_string(L));
+    progress(done / totalWeight, "correspondence: level " + std::to_string(L));
     const ReparameterizationGrid grid = ReparameterizationGrid::forLevel(L, h);
     const CorrespondenceState& previous = result.states.back();
     std::vector<SubjectPose> levelPoses = previous.poses;
@@ -511,7 +511,7 @@ CorrespondenceResult optimizeCorrespondence(const std::vector<CorrespondenceSubj
     }
     result.states.push_back({name, L, levelPoses, levelGlobal});
   }
-  progress(1.0, "correspondence done");
+  progress(1.0, "correspondence: done");
   return result;
 }
 

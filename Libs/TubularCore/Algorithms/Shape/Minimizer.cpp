@@ -71,7 +71,11 @@ MinimizerResult minimize(const Objective& f, Eigen::VectorXd& x, const Minimizer
   try
   {
     result.iterations = solver.minimize(tracked, x, value);
-    result.stop = "converged";
+    // LBFGS++ returns at the gradient tolerance, at a too small relative decrease over `past`
+    // iterations, or at the iteration limit; say which.
+    result.stop = result.iterations >= settings.maxIterations      ? "iteration limit"
+                  : bestGradientNorm <= settings.gradientTolerance ? "converged"
+                                                                   : "small decrease";
   }
   catch (const Cancelled&)
   {

@@ -1,0 +1,234 @@
+// Benchmark: `tubular ssm build` as a user runs it, file to file, on 25 clavicle-like label maps
+// at 0.45 mm voxels (about 60,000 surface vertices each), with the command's per-stage times and,
+// from its summary.json, each correspondence stage's description length, iterations, min det J
+// and the B-spline fit RMS. Then the algorithm alone: one evaluation of the level-3 objective
+// (value and gradient, about 4000 landmarks) at 25, 50 and 100 subjects, against a floor measured
+// in the same run: the eigenvalues of the same landmark matrix's Gram matrix, which every
+// evaluation has to compute. The command's preparation is compared with one subject prepared in
+// this process. Targets: the whole command <= 15 min and <= 8 GB peak memory.
+//
+// Usage: SSMBenchmark [subjects = 25] [voxel mm = 0.45]
+#include "BenchmarkSupport.h"
+#include "Core/Random.h"
+#include "IO/PhantomFiles.h"
+#include "RunProcess.h"
+#include "SSMPreparation.h"
+#include "SSMSubjects.h"
+#include "Shape/Correspondence.h"
+#include "Shape/ShapeModel.h"
+#include "Spline/CylindricalSurface.h"
+#include "Spline/Reparameterization.h"
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <sys/resource.h>
+#include <unistd.h>
+
+using namespace tubular;
+using tubular::benchmark::stageTimes;
+using tubular::benchmark::Stopwatch;
+
+namespace
+{
+
+double childPeakMemoryGB()
+{
+  rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);
+  return static_cast<double>(usage.ru_maxrss) / (1024.0 * 1024.0);
+}
+
+// A population of bent tubes with elliptic, bulging sections on the domain [0, 2 pi) x [0, h],
+// fitted as the command fits its subjects (16 control points around, 10,000 samples).
+std::vector<shape::CorrespondenceSubject> fittedTubes(int count, double h)
+{
+  Random random(11);
+  std::vector<shape::CorrespondenceSubject> subjects(count);
+  const Eigen::Matrix<double, Eigen::Dynamic, 2> samples =
+      spline::uniformParameterSamples(10000, h);
+  for (auto& s : subjects)
+  {
+    const double a = random.uniform(6.0, 8.0), b = random.uniform(4.0, 5.0);
+    const double bend = random.uniform(0.002, 0.006), length = random.uniform(120.0, 160.0);
+    const double bump = random.uniform(0.0, 1.0), where = random.uniform(0.3, 0.7);
+    Eigen::Matrix<double, Eigen::Dynamic, 3> points(samples.rows(), 3);
+    for (Eigen::Index k = 0; k < samples.rows(); ++k)
+    {
+      const double u0 = samples(k, 0), t = samples(k, 1) / h, z = length * t;
+      const double r = 1.0 + 0.3 * bump * std::exp(-std::pow((t - where) / 0.15, 2));
+      points.row(k) << r * a * std::cos(u0) + bend * z * z, r * b * std::sin(u0), z;
+    }
+    s.surface =
+        spline::fitCylindricalSurface(samples, points, 16, spline::alongKnotCount(16, h), h);
+  }
+  shape::prepareSubjects(subjects);
+  return subjects;
+}
+
+struct EvaluationTiming
+{
+  double evaluation = 0.0; // s, value and gradient
+  double floor = 0.0;      // s, Gram eigenvalues of the same landmark matrix
+  int landmarks = 0;
+};
+
+EvaluationTiming timeEvaluation(int count, double h)
+{
+  const std::vector<shape::CorrespondenceSubject> subjects = fittedTubes(count, h);
+  shape::CorrespondenceSettings settings;
+  const int level = 3;
+  const spline::ReparameterizationGrid grid = spline::ReparameterizationGrid::forLevel(level, h);
+  const shape::LandmarkGrid landmarks =
+      shape::landmarkGrid(settings.landmarks << (2 * (level - 1)), h);
+  Random random(5);
+  std::vector<shape::SubjectPose> poses(count);
+  for (auto& pose : poses)
+  {
+    // A small, valid deformation so that the fold check and the deformation terms do work.
+    pose.deformation = Eigen::VectorXd::NullaryExpr(grid.parameterCount(),
+                                                    [&] { return random.uniform(-0.01, 0.01); });
+  }
+  const Eigen::VectorXd global = Eigen::VectorXd::Zero(grid.parameterCount());
+  shape::CorrespondenceObjective objective(
+      subjects, landmarks, &grid, &grid, settings,
+      shape::CorrespondenceObjective::Rotation | shape::CorrespondenceObjective::Translation |
+          shape::CorrespondenceObjective::Angle | shape::CorrespondenceObjective::Deformation);
+  objective.setState(poses, global);
+  const Eigen::VectorXd x = objective.pack(poses, global);
+  Eigen::VectorXd gradient;
+  double value = objective(x, gradient); // warm the buffers
+  const int repeats = count <= 25 ? 20 : 10;
+  Stopwatch evaluation;
+  for (int r = 0; r < repeats; ++r)
+  {
+    value = objective(x, gradient);
+  }
+  EvaluationTiming timing;
+  timing.evaluation = evaluation.seconds() / repeats;
+  timing.landmarks = landmarks.count();
+  if (!std::isfinite(value))
+  {
+    std::printf("the objective is not finite at the benchmark state\n");
+    std::exit(1);
+  }
+  // The floor: the landmark matrix's centred Gram matrix and its eigenvalues.
+  const shape::LandmarkMatrix X = objective.landmarks(poses, global);
+  Stopwatch floor;
+  double check = 0.0;
+  for (int r = 0; r < repeats; ++r)
+  {
+    const Eigen::MatrixXd centred = X.colwise() - X.rowwise().mean();
+    const Eigen::MatrixXd gram = centred.transpose() * centred;
+    check += Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(gram, Eigen::EigenvaluesOnly)
+                 .eigenvalues()
+                 .sum();
+  }
+  timing.floor = floor.seconds() / repeats;
+  if (!(check > 0.0))
+  {
+    std::printf("the floor computation went wrong\n");
+    std::exit(1);
+  }
+  return timing;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+  const int count = argc > 1 ? std::atoi(argv[1]) : 25;
+  const double voxel = argc > 2 ? std::atof(argv[2]) : 0.45;
+  const std::string folder = "/tmp/tubular-ssm-benchmark-" + std::to_string(::getpid());
+  const std::string input = folder + "/clavicles", output = folder + "/model";
+  std::system(("rm -rf '" + folder + "' && mkdir -p '" + folder + "'").c_str());
+  Stopwatch writing;
+  writeClaviclePopulation(input, count, voxel);
+  std::printf("input: %d clavicle-like label maps at %.2f mm voxels, written in %.1f s to %s\n",
+              count, voxel, writing.seconds(), input.c_str());
+
+  // Reference in this process: one subject prepared (segmented, opened, parameterized).
+  const ssm::SubjectList list = ssm::discoverSubjects(input);
+  Stopwatch one;
+  const ssm::PreparedSubject reference = ssm::prepareSubject(list.subjects.front(), {}, "");
+  const double perSubject = one.seconds();
+  if (!reference.ok)
+  {
+    std::printf("the reference subject could not be prepared: %s\n", reference.problem.c_str());
+    return 1;
+  }
+  std::printf("reference: %s prepared in this process in %.2f s (%d vertices)\n",
+              reference.id.c_str(), perSubject, reference.mesh.vertexCount());
+
+  // The command as a user runs it.
+  const int threads = 2;
+  Stopwatch wall;
+  const test::ProcessResult run = test::runProcess(
+      TUBULAR_COMMAND, {"ssm", "build", input, output, "--threads", std::to_string(threads)});
+  const double seconds = wall.seconds();
+  const double memory = childPeakMemoryGB();
+  if (run.exitCode != 0)
+  {
+    std::printf("the command failed (exit %d): %s\n", run.exitCode, run.err.c_str());
+    return 1;
+  }
+  std::printf("\ntubular ssm build (%d threads): %.1f s wall, peak memory %.2f GB\n", threads,
+              seconds, memory);
+  for (const auto& [name, stageSeconds] : stageTimes(run.out))
+  {
+    std::printf("    %-52s %8.2f\n", name.c_str(), stageSeconds);
+  }
+  std::ifstream summaryFile(output + "/summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summaryFile);
+  double vertices = 0.0, worstFit = 0.0, meanFit = 0.0;
+  for (const auto& [id, subject] : summary["subjects"].items())
+  {
+    vertices += subject.value("vertices", 0);
+    worstFit = std::max(worstFit, subject.value("fitRms", 0.0));
+    meanFit += subject.value("fitRms", 0.0);
+  }
+  const double modelled = summary["subjectsModelled"].get<double>();
+  std::printf("subjects modelled %.0f, %.0f surface vertices on average, B-spline fit RMS mean "
+              "%.3f mm, largest %.3f mm\n",
+              modelled, vertices / modelled, meanFit / modelled, worstFit);
+  std::printf("    %-8s %9s %9s %10s %6s %8s %10s %10s  %s\n", "stage", "landmarks", "mu before",
+              "mu after", "iter", "seconds", "s / eval", "min det J", "stop");
+  for (const auto& stage : summary["stages"])
+  {
+    std::printf("    %-8s %9d %9.2f %10.2f %6d %8.1f %10.4f %10.3f  %s\n",
+                stage["name"].get<std::string>().c_str(), stage["landmarks"].get<int>(),
+                stage["descriptionLengthBefore"].get<double>(),
+                stage["descriptionLength"].get<double>(), stage["iterations"].get<int>(),
+                stage["seconds"].get<double>(), stage["secondsPerEvaluation"].get<double>(),
+                stage["minimumDeterminant"].get<double>(),
+                stage["stop"].get<std::string>().c_str());
+  }
+  const double preparation = summary["preparationSeconds"].get<double>();
+  std::printf("preparation %.1f s for %d subjects: ratio to %d x the in-process reference / %d "
+              "threads: %.2f\n",
+              preparation, count, count, threads, preparation / (count * perSubject / threads));
+  std::printf("for scale: the thesis reports 157 min for the correspondence of 25 clavicles and "
+              "40 min to parameterize 88\n");
+
+  // The algorithm alone.
+  const double h = summary["meanLength"].get<double>();
+  std::printf("\none objective evaluation, level 3 (value and gradient), h = %.2f:\n", h);
+  std::printf("    %8s %9s %12s %12s %8s\n", "subjects", "landmarks", "evaluation", "floor",
+              "ratio");
+  for (int subjects : {25, 50, 100})
+  {
+    const EvaluationTiming t = timeEvaluation(subjects, h);
+    std::printf("    %8d %9d %10.1f ms %10.1f ms %8.1f\n", subjects, t.landmarks,
+                1e3 * t.evaluation, 1e3 * t.floor, t.evaluation / t.floor);
+  }
+  std::system(("rm -rf '" + folder + "'").c_str());
+  const bool met = seconds <= 15 * 60.0 && memory <= 8.0;
+  std::printf("whole command %.1f min (target <= 15), %.2f GB (target <= 8): %s\n", seconds / 60.0,
+              memory, met ? "targets met" : "TARGETS MISSED");
+  return met ? 0 : 1;
+}
