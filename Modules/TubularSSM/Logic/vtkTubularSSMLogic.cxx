@@ -103,7 +103,7 @@ Settings settingsFrom(vtkTubularParameterNode* p)
   c.threads = integerOf(p, L::ThreadsParameter, 0, 0, 1024);
   c.uniformSampling = !p || !p->GetParameter(L::UniformSamplingParameter) ||
                       parseBoolean(p->GetParameter(L::UniformSamplingParameter));
-  c.maxIterations = integerOf(p, L::MaxIterationsParameter, 400, 1, 100000);
+  c.maxIterations = integerOf(p, L::MaxIterationsParameter, 1000, 1, 100000);
   s.model.controlPoints = integerOf(p, L::ControlPointsParameter, 16, 4, 256);
   s.model.fitSamples = integerOf(p, L::FitSamplesParameter, 10000, 100, 10000000);
   if (c.landmarks * std::pow(4.0, std::max(0, c.levels - 1)) > 2e6)
