@@ -79,6 +79,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   IOLegacy IOXML IOXMLParser IOPLY IOImage IOCore
   ImagingCore ImagingColor
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
+  ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2
   Python WrappingPythonCore)
 
 if(TUBULAR_BUILD_TESTING)
@@ -96,8 +97,10 @@ vtk_module_scan(
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/CylParam/Logic/vtk.module
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/VirtualDissection/Logic/vtk.module
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/TubularSSM/Logic/vtk.module
+    ${CMAKE_CURRENT_SOURCE_DIR}/Modules/PlateDesign/Logic/vtk.module
   REQUEST_MODULES TubularShape::TubularCore TubularShape::CylParamLogic
     TubularShape::VirtualDissectionLogic TubularShape::TubularSSMLogic
+    TubularShape::PlateDesignLogic
   PROVIDES_MODULES TUBULAR_VTK_MODULES
   ENABLE_TESTS OFF)
 vtk_module_build(MODULES ${TUBULAR_VTK_MODULES} INSTALL_HEADERS OFF PACKAGE TubularShape)
@@ -109,6 +112,7 @@ endif()
 add_subdirectory(Modules/CylParam)
 add_subdirectory(Modules/VirtualDissection)
 add_subdirectory(Modules/TubularSSM)
+add_subdirectory(Modules/PlateDesign)
 add_subdirectory(Applications/TubularSegment)
 add_subdirectory(Applications/tubular)
 

@@ -2,6 +2,7 @@
 // the corresponding Slicer CLI module.
 #include "CylParamCommand.h"
 #include "Demo.h"
+#include "PlateDesignCommand.h"
 #include "SegmentCommand.h"
 #include "TubularSSMCommand.h"
 #include "VirtualDissectionCommand.h"
@@ -59,6 +60,10 @@ Usage:
                                              correspondence from a folder of segmentations
                                              (the options of TubularSSM; see
                                              'tubular ssm build --help')
+  tubular plates <model folder> <plates folder> --regionBox a0,a1,t0,t1 [options]
+                                             fixation-plate shapes that fit the population of
+                                             a TubularSSM model (the options of PlateDesign;
+                                             see 'tubular plates --help')
   tubular topology <surface>                 print the topology of a surface and whether it
                                              is a valid tube
   tubular phantom <name> <output> [vertices] write a built-in phantom: cylinder, annulus,
@@ -263,6 +268,17 @@ int main(int argc, char** argv)
     }
     return runTubularSSMCommand(static_cast<int>(forwarded.size()), forwarded.data(),
                                 tubular::cli::OutputStyle::Shell, std::cout, std::cerr);
+  }
+  if (command == "plates")
+  {
+    const std::string program = "tubular plates";
+    std::vector<const char*> forwarded = {program.c_str()};
+    for (int i = 2; i < argc; ++i)
+    {
+      forwarded.push_back(argv[i]);
+    }
+    return runPlateDesignCommand(static_cast<int>(forwarded.size()), forwarded.data(),
+                                 tubular::cli::OutputStyle::Shell, std::cout, std::cerr);
   }
   if (command == "topology")
   {

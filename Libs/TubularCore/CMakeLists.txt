@@ -36,6 +36,7 @@ set(TUBULAR_BOUNDARY_SOURCES
   IO/NrrdIO.cxx
   IO/PhantomFiles.cxx
   IO/PlyFormat.cxx
+  IO/ShapeModelFolder.cxx
   IO/SimpleSurfaceFormats.cxx
   IO/TableIO.cxx
   IO/XmlPolyDataCheck.cxx
@@ -44,6 +45,7 @@ set(TUBULAR_BOUNDARY_SOURCES
   Segmentation/SurfaceExtraction.cxx
   Segmentation/VoxelMask.cxx
   Segmentation/vtkTubularSegmentationLogic.cxx
+  Rendering/ChartRenderer.cxx
   Rendering/DisplayCheck.cxx
   Rendering/DissectionRenderer.cxx
   Rendering/ParameterizationDisplay.cxx
@@ -79,4 +81,5 @@ vtk_module_link(TubularShape::TubularCore PUBLIC
 vtk_module_link(TubularShape::TubularCore PRIVATE ${ITK_LIBRARIES} gdcmMSFF ZLIB::ZLIB X11::X11 OpenGL::GLX)
 target_compile_options(TubularCore PRIVATE -Wall)
 vtk_module_autoinit(TARGETS TubularCore MODULES
-  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
+  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle
+  VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2)

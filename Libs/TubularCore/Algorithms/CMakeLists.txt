@@ -28,6 +28,8 @@ set(TUBULAR_ALGORITHM_SOURCES
   Parameterization/SeamPath.cpp
   Parameterization/StretchCylindrical.cpp
   Parameterization/TubeParameterization.cpp
+  Plates/PlateClustering.cpp
+  Plates/SolidPlate.cpp
   Shape/Correspondence.cpp
   Shape/CorrespondenceObjective.cpp
   Shape/Minimizer.cpp

@@ -65,6 +65,19 @@ vtkSmartPointer<vtkActor> surfaceActor(const SurfacePanel& panel, vtkRenderer* r
     {
       throw InvalidInputError("the surface has no cell array '" + panel.cellArray + "' to show");
     }
+    if (panel.directColours)
+    {
+      if (values->GetNumberOfComponents() != 3 || values->GetDataType() != VTK_UNSIGNED_CHAR)
+      {
+        throw InvalidInputError("the cell array '" + panel.cellArray +
+                                "' is not RGB colours (3 unsigned chars)");
+      }
+      mapper->ScalarVisibilityOn();
+      mapper->SetScalarModeToUseCellFieldData();
+      mapper->SelectColorArray(panel.cellArray.c_str());
+      mapper->SetColorModeToDirectScalars();
+      return actor;
+    }
     const detail::ColourMapping colours = detail::makeColourMapping(
         values, panel.range, panel.logScale,
         panel.colorBarTitle.empty() ? panel.cellArray : panel.colorBarTitle);
@@ -135,7 +148,8 @@ void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int
     }
     // Parallel projection framed on the surfaces, leaving room for the title and colour bar.
     const double top = panel.title.empty() ? 0.03 : 0.09;
-    const double bottom = panel.cellArray.empty() || panel.isoLines ? 0.03 : 0.17;
+    const double bottom =
+        panel.cellArray.empty() || panel.isoLines || panel.directColours ? 0.03 : 0.17;
     const double aspect = panelWidth * width / height;
     const double scale =
         std::max(halfHeight, halfWidth / aspect) / (1.0 - top - bottom) * 1.03 / camera.zoom;

@@ -21,6 +21,8 @@ struct SurfacePanel
   /// Colour by this cell array instead (empty: a plain surface).
   std::string cellArray;
   std::string colorBarTitle;
+  /// The cell array holds RGB colours (3 unsigned chars): shown as they are, no colour bar.
+  bool directColours = false;
   /// Colour range; [0, 0] takes the array's 1st to 99th percentile.
   std::array<double, 2> range = {0.0, 0.0};
   bool logScale = false;

@@ -1,6 +1,9 @@
 #include "Scene/ParameterValues.h"
 
 #include "Core/Errors.h"
+#include "Scene/vtkTubularParameterNode.h"
+
+#include <cmath>
 
 #include <sstream>
 
@@ -41,6 +44,35 @@ bool parseBoolean(const char* text)
 {
   const std::string value = text ? text : "";
   return value == "true" || value == "1" || value == "yes" || value == "on";
+}
+
+double parameterNumber(vtkTubularParameterNode* parameters, const char* name, double fallback,
+                       double low, double high)
+{
+  const char* text = parameters ? parameters->GetParameter(name) : nullptr;
+  if (!text || !*text)
+  {
+    return fallback;
+  }
+  const double v = parseNumbers(text, name, 1)[0];
+  if (!(v >= low && v <= high))
+  {
+    std::ostringstream out;
+    out << "the setting " << name << " = " << text << " is outside [" << low << ", " << high << "]";
+    throw InvalidInputError(out.str());
+  }
+  return v;
+}
+
+int parameterInteger(vtkTubularParameterNode* parameters, const char* name, int fallback, int low,
+                     int high)
+{
+  const double v = parameterNumber(parameters, name, fallback, low, high);
+  if (v != std::floor(v))
+  {
+    throw InvalidInputError(std::string("the setting ") + name + " must be a whole number");
+  }
+  return static_cast<int>(v);
 }
 
 } // namespace tubular

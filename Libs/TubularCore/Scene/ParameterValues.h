@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+class vtkTubularParameterNode;
+
 namespace tubular
 {
 
@@ -15,5 +17,14 @@ std::vector<double> parseNumbers(const char* text, const char* what, size_t expe
 
 /// "true", "1", "yes" and "on" are true; anything else (or nullptr) is false.
 bool parseBoolean(const char* text);
+
+/// The setting `name` of `parameters` as a number in [low, high], or `fallback` when it is unset
+/// or empty. Throws InvalidInputError naming the setting when it is not a number or out of range.
+double parameterNumber(vtkTubularParameterNode* parameters, const char* name, double fallback,
+                       double low, double high);
+
+/// The same for a whole number.
+int parameterInteger(vtkTubularParameterNode* parameters, const char* name, int fallback, int low,
+                     int high);
 
 } // namespace tubular

@@ -17,6 +17,7 @@ tubular_add_gtest(NAME TubularShapeAlgorithmsTests
     ShapeModelTest.cpp
     CorrespondenceObjectiveTest.cpp
     CorrespondenceQualityTest.cpp
+    PlatesTest.cpp
   LIBRARIES TubularCore)
 
 tubular_add_gtest(NAME TubularBoundaryTests

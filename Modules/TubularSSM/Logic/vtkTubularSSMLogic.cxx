@@ -20,7 +20,6 @@
 
 namespace fs = std::filesystem;
 using tubular::parseBoolean;
-using tubular::parseNumbers;
 
 vtkStandardNewMacro(vtkTubularSSMLogic);
 
@@ -33,35 +32,6 @@ struct Settings
   tubular::ssm::ModelSettings model;
   nlohmann::json json;
 };
-
-double numberOf(vtkTubularParameterNode* p, const char* name, double fallback, double low,
-                double high)
-{
-  const char* text = p ? p->GetParameter(name) : nullptr;
-  if (!text || !*text)
-  {
-    return fallback;
-  }
-  const double v = parseNumbers(text, name, 1)[0];
-  if (!(v >= low && v <= high))
-  {
-    std::ostringstream out;
-    out << "the setting " << name << " = " << text << " is outside [" << low << ", " << high << "]";
-    throw tubular::InvalidInputError(out.str());
-  }
-  return v;
-}
-
-int integerOf(vtkTubularParameterNode* p, const char* name, int fallback, int low, int high)
-{
-  const double v = numberOf(p, name, fallback, low, high);
-  if (v != std::floor(v))
-  {
-    throw tubular::InvalidInputError(std::string("the setting ") + name +
-                                     " must be a whole number");
-  }
-  return static_cast<int>(v);
-}
 
 std::string choiceOf(vtkTubularParameterNode* p, const char* name, const char* fallback,
                      std::initializer_list<const char*> choices)
@@ -90,22 +60,23 @@ Settings settingsFrom(vtkTubularParameterNode* p)
   Settings s;
   auto& prep = s.preparation;
   prep.method = choiceOf(p, L::MethodParameter, "stretch", {"stretch", "conformal"});
-  prep.label = integerOf(p, L::LabelParameter, 0, 0, 65535);
+  prep.label = tubular::parameterInteger(p, L::LabelParameter, 0, 0, 65535);
   prep.inputKind = choiceOf(p, L::InputKindParameter, "auto", {"auto", "labelmap", "ct"});
-  prep.threshold = numberOf(p, L::ThresholdParameter, 700.0, -3000.0, 30000.0);
-  prep.openingRadius = numberOf(p, L::OpeningRadiusParameter, 0.0, 0.0, 1000.0);
-  prep.repairResolution = numberOf(p, L::RepairResolutionParameter, 0.0, 0.0, 100.0);
+  prep.threshold = tubular::parameterNumber(p, L::ThresholdParameter, 700.0, -3000.0, 30000.0);
+  prep.openingRadius = tubular::parameterNumber(p, L::OpeningRadiusParameter, 0.0, 0.0, 1000.0);
+  prep.repairResolution =
+      tubular::parameterNumber(p, L::RepairResolutionParameter, 0.0, 0.0, 100.0);
   auto& c = s.model.correspondence;
-  c.levels = integerOf(p, L::LevelsParameter, 3, 0, 5);
-  c.landmarks = integerOf(p, L::LandmarksParameter, 250, 16, 100000);
-  c.deformationWeight = numberOf(p, L::RegularizationParameter, 0.2, 0.0, 1e6);
-  c.cutoff = numberOf(p, L::CutoffParameter, 0.01, 1e-12, 1e6);
-  c.threads = integerOf(p, L::ThreadsParameter, 0, 0, 1024);
+  c.levels = tubular::parameterInteger(p, L::LevelsParameter, 3, 0, 5);
+  c.landmarks = tubular::parameterInteger(p, L::LandmarksParameter, 250, 16, 100000);
+  c.deformationWeight = tubular::parameterNumber(p, L::RegularizationParameter, 0.2, 0.0, 1e6);
+  c.cutoff = tubular::parameterNumber(p, L::CutoffParameter, 0.01, 1e-12, 1e6);
+  c.threads = tubular::parameterInteger(p, L::ThreadsParameter, 0, 0, 1024);
   c.uniformSampling = !p || !p->GetParameter(L::UniformSamplingParameter) ||
                       parseBoolean(p->GetParameter(L::UniformSamplingParameter));
-  c.maxIterations = integerOf(p, L::MaxIterationsParameter, 1000, 1, 100000);
-  s.model.controlPoints = integerOf(p, L::ControlPointsParameter, 16, 4, 256);
-  s.model.fitSamples = integerOf(p, L::FitSamplesParameter, 10000, 100, 10000000);
+  c.maxIterations = tubular::parameterInteger(p, L::MaxIterationsParameter, 1000, 1, 100000);
+  s.model.controlPoints = tubular::parameterInteger(p, L::ControlPointsParameter, 16, 4, 256);
+  s.model.fitSamples = tubular::parameterInteger(p, L::FitSamplesParameter, 10000, 100, 10000000);
   if (c.landmarks * std::pow(4.0, std::max(0, c.levels - 1)) > 2e6)
   {
     throw tubular::InvalidInputError("Landmarks x 4^(Levels - 1) is more than 2 million landmarks");

@@ -36,4 +36,11 @@ public:
   using Error::Error;
 };
 
+/// The caller asked to stop (a keepGoing callback returned false).
+class CancelledError : public Error
+{
+public:
+  using Error::Error;
+};
+
 } // namespace tubular

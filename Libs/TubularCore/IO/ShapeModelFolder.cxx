@@ -1,0 +1,163 @@
+#include "IO/ShapeModelFolder.h"
+
+#include "Core/Errors.h"
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
+#include "Scene/ArrayNames.h"
+
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace tubular
+{
+
+namespace
+{
+
+constexpr const char* kMarker = ".tubularssm";
+
+std::vector<std::string> strings(vtkPolyData* poly, const char* name, size_t count)
+{
+  std::vector<std::string> values(count);
+  auto* a = vtkStringArray::SafeDownCast(poly->GetFieldData()->GetAbstractArray(name));
+  for (size_t i = 0; a && i < count && static_cast<vtkIdType>(i) < a->GetNumberOfValues(); ++i)
+  {
+    values[i] = a->GetValue(static_cast<vtkIdType>(i));
+  }
+  return values;
+}
+
+} // namespace
+
+bool isShapeModelFolder(const std::string& folder)
+{
+  std::error_code error;
+  return fs::is_directory(folder, error) && fs::exists(fs::path(folder) / kMarker, error);
+}
+
+ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjects)
+{
+  const fs::path path(folder);
+  std::error_code error;
+  if (!fs::is_directory(path, error))
+  {
+    throw InvalidInputError("model folder '" + folder + "' does not exist or is not a folder");
+  }
+  if (!fs::exists(path / kMarker, error) || !fs::exists(path / "model.vtp", error))
+  {
+    throw InvalidInputError("model folder '" + folder + "' is not a TubularSSM output (it has no " +
+                            (fs::exists(path / kMarker, error) ? "model.vtp" : kMarker) +
+                            "); build a model with TubularSSM first");
+  }
+  ShapeModelFolder m;
+  m.folder = folder;
+  const std::string modelFile = (path / "model.vtp").string();
+  m.model = readSurface(modelFile);
+  m.mean = toTriangleMesh(m.model);
+  const int np = m.mean.vertexCount();
+  vtkDataArray* uv = m.model->GetPointData()->GetArray(arrays::CylindricalCoordinates);
+  auto* idArray =
+      vtkStringArray::SafeDownCast(m.model->GetFieldData()->GetAbstractArray(arrays::SubjectIds));
+  vtkDataArray* coefficients = m.model->GetFieldData()->GetArray(arrays::SubjectCoefficients);
+  vtkDataArray* variances = m.model->GetFieldData()->GetArray(arrays::Variances);
+  vtkDataArray* length = m.model->GetFieldData()->GetArray(arrays::CylinderLength);
+  if (!uv || uv->GetNumberOfComponents() != 2 || uv->GetNumberOfTuples() != np || !idArray ||
+      !coefficients || !variances || !length || length->GetNumberOfTuples() < 1)
+  {
+    throw InvalidInputError("'" + modelFile + "' is not a TubularSSM model (it lacks the arrays " +
+                            std::string(arrays::CylindricalCoordinates) + ", " +
+                            arrays::SubjectIds + ", " + arrays::SubjectCoefficients + ", " +
+                            arrays::Variances + " or " + arrays::CylinderLength + ")");
+  }
+  m.length = length->GetComponent(0, 0);
+  m.parameters.resize(np, 2);
+  for (int k = 0; k < np; ++k)
+  {
+    m.parameters(k, 0) = uv->GetComponent(k, 0);
+    m.parameters(k, 1) = uv->GetComponent(k, 1);
+  }
+  const size_t ns = static_cast<size_t>(idArray->GetNumberOfValues());
+  m.ids = strings(m.model, arrays::SubjectIds, ns);
+  m.groups = strings(m.model, arrays::Groups, ns);
+  m.sides = strings(m.model, arrays::Sides, ns);
+  m.pairs = strings(m.model, arrays::Pairs, ns);
+  m.variances.resize(variances->GetNumberOfTuples() * variances->GetNumberOfComponents());
+  for (Eigen::Index j = 0; j < m.variances.size(); ++j)
+  {
+    m.variances(j) =
+        variances->GetComponent(j / variances->GetNumberOfComponents(),
+                                static_cast<int>(j % variances->GetNumberOfComponents()));
+  }
+  if (coefficients->GetNumberOfTuples() != static_cast<vtkIdType>(ns))
+  {
+    throw InvalidInputError("'" + modelFile + "': " + std::to_string(ns) + " subject ids but " +
+                            std::to_string(coefficients->GetNumberOfTuples()) +
+                            " rows of coefficients");
+  }
+  m.coefficients.resize(static_cast<Eigen::Index>(ns), coefficients->GetNumberOfComponents());
+  for (size_t i = 0; i < ns; ++i)
+  {
+    for (int j = 0; j < coefficients->GetNumberOfComponents(); ++j)
+    {
+      m.coefficients(static_cast<Eigen::Index>(i), j) =
+          coefficients->GetComponent(static_cast<vtkIdType>(i), j);
+    }
+  }
+  if (!withSubjects)
+  {
+    return m;
+  }
+  for (const std::string& id : m.ids)
+  {
+    const std::string file = (path / "corresponded" / (id + ".vtp")).string();
+    if (!fs::exists(file, error))
+    {
+      throw InvalidInputError("model folder '" + folder + "' lacks corresponded/" + id +
+                              ".vtp (subject " + id + " of model.vtp)");
+    }
+    vtkSmartPointer<vtkPolyData> poly = readSurface(file);
+    if (poly->GetNumberOfPoints() != np)
+    {
+      throw InvalidInputError("'" + file + "' has " + std::to_string(poly->GetNumberOfPoints()) +
+                              " landmarks, the model " + std::to_string(np));
+    }
+    vtkDataArray* matrix = poly->GetFieldData()->GetArray(arrays::SubjectToModel);
+    if (!matrix || matrix->GetNumberOfComponents() != 16)
+    {
+      throw InvalidInputError("'" + file + "' lacks its " + std::string(arrays::SubjectToModel) +
+                              " matrix");
+    }
+    // The matrix maps the file's LPS coordinates into the model frame (LPS); the points were
+    // read into RAS.
+    Eigen::Matrix4d lps;
+    for (int r = 0; r < 4; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        lps(r, c) = matrix->GetComponent(0, 4 * r + c);
+      }
+    }
+    const Eigen::Matrix4d flip = Eigen::Vector4d(-1, -1, 1, 1).asDiagonal();
+    const Eigen::Matrix4d ras = flip * lps * flip;
+    Eigen::Matrix<double, Eigen::Dynamic, 3> points(np, 3);
+    for (int k = 0; k < np; ++k)
+    {
+      double p[3];
+      poly->GetPoint(k, p);
+      points.row(k) = (ras.topLeftCorner<3, 3>() * Eigen::Vector3d(p[0], p[1], p[2]) +
+                       ras.topRightCorner<3, 1>())
+                          .transpose();
+    }
+    m.subjects.push_back(std::move(points));
+  }
+  return m;
+}
+
+} // namespace tubular

@@ -1,0 +1,45 @@
+#pragma once
+
+// The folder a TubularSSM run writes, as the modules that build on a shape model read it:
+// model.vtp (the mean on the landmark grid, the modes, the subjects' coefficients) and
+// corresponded/<id>.vtp (each subject at the model's landmarks, with its pose).
+
+#include "Mesh/TriangleMesh.h"
+
+#include <vtkSmartPointer.h>
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+class vtkPolyData;
+
+namespace tubular
+{
+
+struct ShapeModelFolder
+{
+  std::string folder;
+  vtkSmartPointer<vtkPolyData> model; // model.vtp as read (RAS)
+  TriangleMesh mean;                  // the mean landmarks and the grid's triangles, RAS
+  Eigen::Matrix<double, Eigen::Dynamic, 2> parameters; // angle, axial of each landmark
+  double length = 0.0;                                 // h
+  std::vector<std::string> ids, groups, sides, pairs;
+  Eigen::VectorXd variances;    // lambda_j
+  Eigen::MatrixXd coefficients; // n_s x modes, in units of sqrt(lambda_j)
+  /// Each subject's landmarks in the model frame (RAS), n_p x 3, in the order of `ids`.
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> subjects;
+  int landmarkCount() const { return mean.vertexCount(); }
+  int subjectCount() const { return static_cast<int>(ids.size()); }
+};
+
+/// Whether `folder` was written by TubularSSM (it carries the marker file).
+bool isShapeModelFolder(const std::string& folder);
+
+/// Reads a TubularSSM output folder. Throws InvalidInputError naming the folder and what is
+/// missing or inconsistent (no marker, no model.vtp, a subject file with another landmark count).
+/// `withSubjects` = false reads model.vtp only.
+ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjects = true);
+
+} // namespace tubular

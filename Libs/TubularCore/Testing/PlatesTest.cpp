@@ -1,0 +1,272 @@
+// Plate templates: the fitting errors of errata E14, rigid alignment, k-means over plate counts,
+// size clusters, and solid plates.
+
+#include "Core/Errors.h"
+#include "Core/Random.h"
+#include "Mesh/MeshGeometry.h"
+#include "Mesh/MeshTopology.h"
+#include "Plates/PlateClustering.h"
+#include "Plates/SolidPlate.h"
+
+#include <Eigen/Geometry>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+using namespace tubular;
+using namespace tubular::plates;
+
+namespace
+{
+
+// A curved, asymmetric patch of `around` x `along` landmarks, about 12 x 40 mm.
+Patch templatePatch(int around = 8, int along = 30)
+{
+  Patch p(around * along, 3);
+  for (int j = 0; j < along; ++j)
+  {
+    for (int i = 0; i < around; ++i)
+    {
+      const double x = -6.0 + 12.0 * i / (around - 1), y = -20.0 + 40.0 * j / (along - 1);
+      p.row(j * around + i) << x, y, 0.03 * x * x - 0.004 * y * y + 0.0004 * y * y * y / 10.0;
+    }
+  }
+  return p;
+}
+
+Eigen::Matrix3d randomRotation(Random& random)
+{
+  Eigen::Quaterniond q(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1),
+                       random.uniform(-1, 1));
+  return q.normalized().toRotationMatrix();
+}
+
+double gaussian(Random& random)
+{
+  const double u = std::max(1e-300, random.uniform()), v = random.uniform();
+  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
+}
+
+// Root mean square distance of the landmarks to their centroid: the patch's size.
+double size(const Patch& p)
+{
+  return std::sqrt((p.rowwise() - p.colwise().mean()).squaredNorm() / p.rows());
+}
+
+Patch moved(const Patch& p, const Eigen::Matrix3d& R, const Eigen::Vector3d& t)
+{
+  return (p * R.transpose()).rowwise() + t.transpose();
+}
+
+} // namespace
+
+TEST(Plates, FittingErrorsAreUnsquaredQuantilesOfTheDistances)
+{
+  std::vector<double> d(10);
+  std::iota(d.begin(), d.end(), 1.0); // 1 .. 10 mm
+  EXPECT_DOUBLE_EQ(quantileDistance(d, 50.0), 5.0);
+  EXPECT_DOUBLE_EQ(quantileDistance(d, 90.0), 9.0);
+  EXPECT_DOUBLE_EQ(quantileDistance(d, 100.0), 10.0);
+  EXPECT_DOUBLE_EQ(quantileDistance(d, 51.0), 6.0); // k = ceil(5.1) = 6
+  // All landmarks 2 mm away: E90 = 2 mm (the printed square would give 4).
+  EXPECT_DOUBLE_EQ(quantileDistance(std::vector<double>(40, 2.0), 90.0), 2.0);
+  // Through a fit: a patch whose landmarks sit 1 .. 10 mm from the plate along the plate's
+  // normal, arranged so that no rigid motion can reduce them (mirror-symmetric about zero).
+  Patch plate(20, 3), roc(20, 3);
+  for (int k = 0; k < 10; ++k)
+  {
+    const double x = 10.0 * k;
+    plate.row(2 * k) << x, 0, 0;
+    plate.row(2 * k + 1) << x, 5, 0;
+    roc.row(2 * k) << x, 0, 0;
+    roc.row(2 * k + 1) << x, 5, 0;
+  }
+  const SubjectFit same = subjectFit(roc, plate);
+  EXPECT_NEAR(same.e100, 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(same.within1mm, 1.0);
+  EXPECT_THROW(quantileDistance({}, 50.0), InvalidInputError);
+  EXPECT_THROW(quantileDistance(d, 0.0), InvalidInputError);
+}
+
+TEST(Plates, ProcrustesRecoversAKnownMotionAlsoForAnAlmostPlanarPatch)
+{
+  Random random(3);
+  for (const double flatness : {1.0, 1e-7})
+  {
+    Patch source = templatePatch();
+    source.col(2) *= flatness;
+    for (int trial = 0; trial < 5; ++trial)
+    {
+      const Eigen::Matrix3d R = randomRotation(random);
+      const Eigen::Vector3d t(random.uniform(-50, 50), random.uniform(-50, 50),
+                              random.uniform(-50, 50));
+      const RigidMotion m = procrustes(source, moved(source, R, t));
+      EXPECT_LT((m.rotation - R).cwiseAbs().maxCoeff(), 1e-9) << "flatness " << flatness;
+      EXPECT_LT((m.translation - t).cwiseAbs().maxCoeff(), 1e-9) << "flatness " << flatness;
+      EXPECT_NEAR(m.rotation.determinant(), 1.0, 1e-12);
+    }
+  }
+  // A mirror image is not reached by a reflection: the result stays a rotation.
+  Patch mirrored = templatePatch();
+  mirrored.col(0) = -mirrored.col(0);
+  EXPECT_NEAR(procrustes(templatePatch(), mirrored).rotation.determinant(), 1.0, 1e-12);
+}
+
+TEST(Plates, OnePlateIsTheMeanAndOnePlatePerSubjectFitsExactly)
+{
+  Random random(8);
+  const Patch base = templatePatch();
+  std::vector<Patch> rocs;
+  for (int i = 0; i < 9; ++i)
+  {
+    Patch p = base;
+    p.col(2) += 0.5 * random.uniform(-1, 1) * (p.col(1) / 20.0).array().square().matrix();
+    p += Patch::NullaryExpr(p.rows(), 3, [&] { return 0.2 * gaussian(random); });
+    rocs.push_back(moved(p, randomRotation(random), Eigen::Vector3d(i, -i, 2 * i)));
+  }
+  const std::vector<Patch> aligned = alignPatches(rocs, base);
+  ClusteringSettings settings;
+  settings.maxPlates = 20; // clipped to the 9 subjects
+  const std::vector<Clustering> result = clusterPatches(aligned, settings);
+  ASSERT_EQ(result.size(), 9u);
+  Patch mean = Patch::Zero(base.rows(), 3);
+  for (const Patch& p : aligned)
+  {
+    mean += p / 9.0;
+  }
+  EXPECT_LT((result[0].centres[0] - mean).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(result[8].objective, 0.0, 1e-20);
+  EXPECT_NEAR(result[8].e100, 0.0, 1e-9);
+  for (size_t k = 1; k < result.size(); ++k)
+  {
+    EXPECT_LE(result[k].objective, result[k - 1].objective * (1.0 + 1e-12)) << k + 1 << " plates";
+  }
+}
+
+TEST(Plates, ObjectiveNeverIncreasesWithThePlateCount)
+{
+  Random random(21);
+  const Patch base = templatePatch(6, 20);
+  std::vector<Patch> rocs;
+  for (int i = 0; i < 40; ++i)
+  {
+    Patch p = base * random.uniform(0.85, 1.15);
+    p.col(2) += random.uniform(-1, 1) * (p.col(0) / 6.0).array().square().matrix();
+    p += Patch::NullaryExpr(p.rows(), 3, [&] { return 0.1 * gaussian(random); });
+    rocs.push_back(p);
+  }
+  const std::vector<Patch> aligned = alignPatches(rocs, base);
+  for (const int restarts : {0, 3})
+  {
+    ClusteringSettings settings;
+    settings.restarts = restarts;
+    settings.seed = 5;
+    const std::vector<Clustering> result = clusterPatches(aligned, settings);
+    ASSERT_EQ(result.size(), 20u);
+    for (size_t k = 1; k < result.size(); ++k)
+    {
+      EXPECT_LE(result[k].objective, result[k - 1].objective)
+          << k + 1 << " plates, " << restarts << " restarts";
+    }
+    // Seeded: the same clusters again.
+    EXPECT_EQ(clusterPatches(aligned, settings)[4].cluster, result[4].cluster);
+  }
+}
+
+TEST(Plates, ThreeSizesComeOutAsThreePlates)
+{
+  // 3 x 20 regions of contact from one template scaled 0.9, 1.0 and 1.1 (1 % spread), 0.1 mm
+  // noise, each moved rigidly.
+  Random random(13);
+  const Patch base = templatePatch();
+  std::vector<Patch> rocs;
+  std::vector<int> truth;
+  std::vector<double> sizes;
+  for (int group = 0; group < 3; ++group)
+  {
+    for (int i = 0; i < 20; ++i)
+    {
+      const double scale = (0.9 + 0.1 * group) * (1.0 + 0.01 * gaussian(random));
+      Patch p = base * scale;
+      p += Patch::NullaryExpr(p.rows(), 3, [&] { return 0.1 * gaussian(random); });
+      p = moved(p, randomRotation(random),
+                Eigen::Vector3d(random.uniform(-30, 30), random.uniform(-30, 30), 0.0));
+      rocs.push_back(p);
+      truth.push_back(group);
+      sizes.push_back(size(p));
+    }
+  }
+  const std::vector<Patch> aligned = alignPatches(rocs, base);
+  for (size_t i = 0; i < aligned.size(); ++i)
+  {
+    EXPECT_NEAR(size(aligned[i]), sizes[i], 1e-9) << "the alignment must not scale";
+  }
+  ClusteringSettings settings;
+  settings.maxPlates = 5;
+  const std::vector<Clustering> result = clusterPatches(aligned, settings);
+  const double ari = adjustedRandIndex(result[2].cluster, truth);
+  std::cout << "3 plates: adjusted Rand index " << ari << ", E90 " << result[2].e90
+            << " mm (1 plate: " << result[0].e90 << " mm)\n";
+  EXPECT_GE(ari, 0.95);
+  EXPECT_LE(result[2].e90, 0.5 * result[0].e90);
+}
+
+TEST(Plates, AdjustedRandIndexOfKnownLabellings)
+{
+  EXPECT_DOUBLE_EQ(adjustedRandIndex({0, 0, 1, 1}, {1, 1, 0, 0}), 1.0);
+  // The classic example: {a a a b b b} vs {a a b b c c}: ARI = 0.24242...
+  EXPECT_NEAR(adjustedRandIndex({0, 0, 0, 1, 1, 1}, {0, 0, 1, 1, 2, 2}), 8.0 / 33.0, 1e-12);
+}
+
+TEST(Plates, SolidPlateIsClosedOutwardAndHasTheExpectedVolume)
+{
+  // A gently curved patch: a 40 x 16 mm piece of a cylinder of radius 60 mm, its triangles
+  // facing outward (away from the axis, where the bone is).
+  const int around = 17, along = 41;
+  TriangleMesh patch;
+  patch.V.resize(around * along, 3);
+  for (int j = 0; j < along; ++j)
+  {
+    for (int i = 0; i < around; ++i)
+    {
+      const double phi = (16.0 / 60.0) * (i / (around - 1.0) - 0.5);
+      patch.V.row(j * around + i) << 60.0 * std::cos(phi), 60.0 * std::sin(phi),
+          40.0 * j / (along - 1.0);
+    }
+  }
+  patch.F.resize(2 * (around - 1) * (along - 1), 3);
+  int f = 0;
+  for (int j = 0; j + 1 < along; ++j)
+  {
+    for (int i = 0; i + 1 < around; ++i)
+    {
+      const int a = j * around + i, b = a + 1, c = a + around, d = c + 1;
+      patch.F.row(f++) << a, b, d;
+      patch.F.row(f++) << a, d, c;
+    }
+  }
+  // Outward: the normal of the first face points away from the axis.
+  const Eigen::Vector3d n0 = (patch.V.row(patch.F(0, 1)) - patch.V.row(patch.F(0, 0)))
+                                 .cross(patch.V.row(patch.F(0, 2)) - patch.V.row(patch.F(0, 0)))
+                                 .transpose();
+  ASSERT_GT(n0.dot(Eigen::Vector3d(patch.V(0, 0), patch.V(0, 1), 0.0)), 0.0);
+
+  const double thickness = 2.0, gap = 0.5;
+  const TriangleMesh solid = solidPlate(patch, gap, thickness);
+  const TopologyReport t = analyzeTopology(solid);
+  EXPECT_TRUE(t.isClosed());
+  EXPECT_TRUE(t.isCleanManifold());
+  EXPECT_EQ(t.genus, 0);
+  EXPECT_EQ(t.inconsistentlyOrientedEdgeCount, 0);
+  const double volume = enclosedVolume(solid), expected = surfaceArea(patch) * thickness;
+  std::cout << "solid plate volume " << volume << " mm^3, area x thickness " << expected << "\n";
+  EXPECT_GT(volume, 0.0) << "normals must point out of the solid";
+  EXPECT_NEAR(volume / expected, 1.0, 0.05);
+  // The bone side lies `gap` from the template.
+  EXPECT_NEAR(std::hypot(solid.V(0, 0), solid.V(0, 1)), 60.0 + gap, 1e-4);
+
+  EXPECT_THROW(solidPlate(patch, gap, 0.0), InvalidInputError);
+  EXPECT_THROW(solidPlate(patch, -1.0, thickness), InvalidInputError);
+}

@@ -1,0 +1,468 @@
+// PlateDesign end to end through its logic and its command, on model folders written here with
+// known populations: three sizes of one bent elliptic tube.
+
+#include "Core/Random.h"
+#include "IO/MarkupsIO.h"
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
+#include "Mesh/MeshTopology.h"
+#include "Plates/PlateClustering.h"
+#include "Rendering/DisplayCheck.h"
+#include "RunProcess.h"
+#include "Scene/ArrayNames.h"
+#include "Scene/vtkTubularMarkupsNode.h"
+#include "Scene/vtkTubularParameterNode.h"
+#include "Scene/vtkTubularPlateSetNode.h"
+#include "vtkPlateDesignLogic.h"
+
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+
+#include <Eigen/Geometry>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace tubular;
+namespace fs = std::filesystem;
+
+namespace
+{
+
+constexpr int kAround = 32, kAlong = 40;
+constexpr double kLength = 8.0; // h
+
+std::string freshFolder(const std::string& name)
+{
+  const fs::path path =
+      fs::temp_directory_path() / ("platedesign-" + std::to_string(::getpid()) + "-" + name);
+  fs::remove_all(path);
+  fs::create_directories(path);
+  return path.string();
+}
+
+std::string fileText(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+int landmark(int i, int j)
+{
+  return j * kAround + ((i % kAround) + kAround) % kAround;
+}
+
+Faces gridFaces()
+{
+  Faces F(2 * kAround * (kAlong - 1), 3);
+  int f = 0;
+  for (int j = 0; j + 1 < kAlong; ++j)
+  {
+    for (int i = 0; i < kAround; ++i)
+    {
+      const int a = landmark(i, j), b = landmark(i + 1, j), c = landmark(i, j + 1),
+                d = landmark(i + 1, j + 1);
+      F.row(f++) << a, b, d;
+      F.row(f++) << a, d, c;
+    }
+  }
+  return F;
+}
+
+// A bent tube with an elliptic section, 120 mm long, scaled by `scale`, in the model frame.
+Eigen::Matrix<double, Eigen::Dynamic, 3> subjectLandmarks(double scale, double bend)
+{
+  Eigen::Matrix<double, Eigen::Dynamic, 3> p(kAround * kAlong, 3);
+  for (int j = 0; j < kAlong; ++j)
+  {
+    for (int i = 0; i < kAround; ++i)
+    {
+      const double theta = 2.0 * M_PI * i / kAround, t = static_cast<double>(j) / (kAlong - 1);
+      const double z = 120.0 * t;
+      p.row(landmark(i, j)) << scale * (7.0 * std::cos(theta) + bend * (z - 60.0) * (z - 60.0)),
+          scale * 4.5 * std::sin(theta), scale * z;
+    }
+  }
+  return p;
+}
+
+vtkSmartPointer<vtkPolyData> gridPoly(const Eigen::Matrix<double, Eigen::Dynamic, 3>& points)
+{
+  TriangleMesh mesh;
+  mesh.V = points;
+  mesh.F = gridFaces();
+  vtkSmartPointer<vtkPolyData> poly = toPolyData(mesh);
+  vtkNew<vtkDoubleArray> uv;
+  uv->SetName(arrays::CylindricalCoordinates);
+  uv->SetNumberOfComponents(2);
+  uv->SetNumberOfTuples(kAround * kAlong);
+  for (int j = 0; j < kAlong; ++j)
+  {
+    for (int i = 0; i < kAround; ++i)
+    {
+      uv->SetTuple2(landmark(i, j), 2.0 * M_PI * i / kAround, kLength * j / (kAlong - 1));
+    }
+  }
+  poly->GetPointData()->AddArray(uv);
+  vtkNew<vtkDoubleArray> h;
+  h->SetName(arrays::CylinderLength);
+  h->InsertNextValue(kLength);
+  poly->GetFieldData()->AddArray(h);
+  return poly;
+}
+
+void addStrings(vtkPolyData* poly, const char* name, const std::vector<std::string>& values)
+{
+  vtkNew<vtkStringArray> a;
+  a->SetName(name);
+  for (const auto& v : values)
+  {
+    a->InsertNextValue(v);
+  }
+  poly->GetFieldData()->AddArray(a);
+}
+
+struct Population
+{
+  std::string folder;
+  std::vector<std::string> ids;
+  std::vector<int> sizeGroup;
+};
+
+// 3 sizes x `perSize` subjects (1 % spread, 0.05 mm noise), each stored moved rigidly with its
+// SubjectToModel matrix, as TubularSSM writes them.
+Population writeModelFolder(const std::string& name, int perSize = 6)
+{
+  Population population;
+  population.folder = freshFolder(name);
+  const fs::path folder(population.folder);
+  fs::create_directories(folder / "corresponded");
+  std::ofstream(folder / ".tubularssm") << "{\"writtenBy\": \"TubularSSM\"}\n";
+  Random random(17);
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> subjects;
+  for (int group = 0; group < 3; ++group)
+  {
+    for (int s = 0; s < perSize; ++s)
+    {
+      const double scale = (0.9 + 0.1 * group) * (1.0 + 0.01 * random.uniform(-1, 1));
+      Eigen::Matrix<double, Eigen::Dynamic, 3> p =
+          subjectLandmarks(scale, 0.001 * random.uniform(0.8, 1.2));
+      p += Eigen::Matrix<double, Eigen::Dynamic, 3>::NullaryExpr(
+          p.rows(), 3, [&] { return 0.05 * random.uniform(-1, 1); });
+      const std::string id = "bone-" + std::to_string(group) + std::to_string(s);
+      population.ids.push_back(id);
+      population.sizeGroup.push_back(group);
+      subjects.push_back(p);
+      // Stored in "input" coordinates: moved by M; SubjectToModel = M^-1 (LPS in the file).
+      const Eigen::Matrix3d R = Eigen::Quaterniond(random.uniform(-1, 1), random.uniform(-1, 1),
+                                                   random.uniform(-1, 1), random.uniform(-1, 1))
+                                    .normalized()
+                                    .toRotationMatrix();
+      const Eigen::Vector3d t(random.uniform(-40, 40), random.uniform(-40, 40), 0.0);
+      const Eigen::Matrix<double, Eigen::Dynamic, 3> input =
+          (p * R.transpose()).rowwise() + t.transpose();
+      Eigen::Matrix4d toModel = Eigen::Matrix4d::Identity();
+      toModel.topLeftCorner<3, 3>() = R.transpose();
+      toModel.topRightCorner<3, 1>() = -R.transpose() * t;
+      const Eigen::Matrix4d flip = Eigen::Vector4d(-1, -1, 1, 1).asDiagonal();
+      const Eigen::Matrix4d lps = flip * toModel * flip;
+      vtkSmartPointer<vtkPolyData> poly = gridPoly(input);
+      vtkNew<vtkDoubleArray> m;
+      m->SetName(arrays::SubjectToModel);
+      m->SetNumberOfComponents(16);
+      m->SetNumberOfTuples(1);
+      for (int r = 0; r < 4; ++r)
+      {
+        for (int c = 0; c < 4; ++c)
+        {
+          m->SetComponent(0, 4 * r + c, lps(r, c));
+        }
+      }
+      poly->GetFieldData()->AddArray(m);
+      writeSurface(poly, (folder / "corresponded" / (id + ".vtp")).string());
+    }
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, 3> mean =
+      Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(kAround * kAlong, 3);
+  for (const auto& p : subjects)
+  {
+    mean += p / static_cast<double>(subjects.size());
+  }
+  vtkSmartPointer<vtkPolyData> model = gridPoly(mean);
+  const int ns = static_cast<int>(subjects.size());
+  vtkNew<vtkDoubleArray> coefficients, variances;
+  coefficients->SetName(arrays::SubjectCoefficients);
+  coefficients->SetNumberOfComponents(3);
+  coefficients->SetNumberOfTuples(ns);
+  for (int i = 0; i < ns; ++i)
+  {
+    coefficients->SetTuple3(i, population.sizeGroup[i] - 1.0, random.uniform(-1, 1),
+                            random.uniform(-1, 1));
+  }
+  variances->SetName(arrays::Variances);
+  for (double v : {100.0, 10.0, 1.0})
+  {
+    variances->InsertNextValue(v);
+  }
+  model->GetFieldData()->AddArray(coefficients);
+  model->GetFieldData()->AddArray(variances);
+  addStrings(model, arrays::SubjectIds, population.ids);
+  addStrings(model, arrays::Groups, std::vector<std::string>(ns, ""));
+  addStrings(model, arrays::Sides, std::vector<std::string>(ns, "R"));
+  addStrings(model, arrays::Pairs, std::vector<std::string>(ns, ""));
+  // A mask: columns 4 .. 11 around, rows 10 .. 29 along.
+  vtkNew<vtkDoubleArray> mask;
+  mask->SetName("Anterior");
+  mask->SetNumberOfTuples(kAround * kAlong);
+  mask->FillValue(0.0);
+  for (int j = 10; j <= 29; ++j)
+  {
+    for (int i = 4; i <= 11; ++i)
+    {
+      mask->SetValue(landmark(i, j), 1.0);
+    }
+  }
+  model->GetPointData()->AddArray(mask);
+  writeSurface(model, (folder / "model.vtp").string());
+  return population;
+}
+
+// The box of the mask above, in the parameter domain (half a step outside the landmarks).
+std::string maskBox()
+{
+  const double da = 2.0 * M_PI / kAround, dt = 1.0 / (kAlong - 1);
+  std::ostringstream box;
+  box.precision(17);
+  box << (4 - 0.5) * da << "," << (11 + 0.5) * da << "," << (10 - 0.5) * dt << ","
+      << (29 + 0.5) * dt;
+  return box.str();
+}
+
+vtkSmartPointer<vtkTubularParameterNode>
+settings(std::initializer_list<std::pair<const char*, std::string>> values)
+{
+  auto p = vtkSmartPointer<vtkTubularParameterNode>::New();
+  vtkNew<vtkPlateDesignLogic> logic;
+  logic->SetDefaultParameters(p);
+  p->SetParameter(vtkPlateDesignLogic::PicturesParameter, "false");
+  p->SetParameter(vtkPlateDesignLogic::PlatesParameter, "3");
+  p->SetParameter(vtkPlateDesignLogic::MaxPlatesParameter, "8");
+  for (const auto& [name, value] : values)
+  {
+    p->SetParameter(name, value.c_str());
+  }
+  return p;
+}
+
+std::vector<int> clustersOf(const std::string& path)
+{
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<int> clusters;
+  while (std::getline(in, line))
+  {
+    clusters.push_back(std::stoi(line.substr(line.find(',') + 1)));
+  }
+  return clusters;
+}
+
+} // namespace
+
+TEST(PlateDesign, ThreeSizesGiveThreePlatesAndEveryFile)
+{
+  const Population population = writeModelFolder("sizes-model");
+  const std::string out = freshFolder("sizes-out") + "/plates";
+  vtkNew<vtkPlateDesignLogic> logic;
+  vtkNew<vtkTubularPlateSetNode> plates;
+  ASSERT_TRUE(logic->DesignPlates(population.folder.c_str(),
+                                  settings({{vtkPlateDesignLogic::RegionBoxParameter, maskBox()}}),
+                                  out.c_str(), plates))
+      << logic->GetErrorMessage();
+  std::cout << logic->GetReport();
+  EXPECT_EQ(logic->GetNumberOfSubjects(), 18);
+  EXPECT_EQ(logic->GetNumberOfRegionLandmarks(), 8 * 20);
+  const std::vector<int> clusters = clustersOf(out + "/clusters.csv");
+  ASSERT_EQ(clusters.size(), 18u);
+  EXPECT_NEAR(plates::adjustedRandIndex(clusters, population.sizeGroup), 1.0, 1e-12);
+  const std::string fit = fileText(out + "/fit.csv");
+  EXPECT_EQ(fit.substr(0, fit.find('\n')), "plates,objective_mm2,E50,E90,E100");
+  EXPECT_EQ(std::count(fit.begin(), fit.end(), '\n'), 1 + 8);
+  EXPECT_EQ(fileText(out + "/clusters.csv").substr(0, 11), "id,cluster\n");
+  EXPECT_LT(logic->GetE90(), 0.5);
+  for (int k = 1; k <= 3; ++k)
+  {
+    const TriangleMesh solid =
+        toTriangleMesh(readSurface(out + "/solid-" + std::to_string(k) + ".stl"));
+    const TopologyReport t = analyzeTopology(solid);
+    EXPECT_TRUE(t.isClosed() && t.isCleanManifold()) << t.toString();
+    EXPECT_EQ(t.genus, 0);
+    EXPECT_TRUE(fs::exists(out + "/plate-" + std::to_string(k) + ".vtp"));
+  }
+  EXPECT_FALSE(fs::exists(out + "/solid-4.stl"));
+  ASSERT_NE(plates->GetPolyData(), nullptr);
+  EXPECT_EQ(plates->GetPolyData()->GetCellData()->GetArray("PlateId")->GetRange()[1], 3.0);
+  const std::string subjectFit = fileText(out + "/subject-fit.csv");
+  EXPECT_EQ(subjectFit.substr(0, subjectFit.find('\n')),
+            "id,cluster,E50,E90,E100,within_1mm,within_2mm");
+  EXPECT_TRUE(fs::exists(out + "/index.html"));
+  // The folder was written by PlateDesign: a second run replaces it.
+  ASSERT_TRUE(logic->DesignPlates(population.folder.c_str(),
+                                  settings({{vtkPlateDesignLogic::RegionBoxParameter, maskBox()},
+                                            {vtkPlateDesignLogic::PlatesParameter, "2"}}),
+                                  out.c_str()))
+      << logic->GetErrorMessage();
+  EXPECT_FALSE(fs::exists(out + "/solid-3.stl"));
+}
+
+TEST(PlateDesign, BoxCurveAndMaskOfTheSameLandmarksGiveTheSamePlates)
+{
+  const Population population = writeModelFolder("regions-model", 4);
+  vtkNew<vtkPlateDesignLogic> logic;
+  const std::string base = freshFolder("regions-out");
+  ASSERT_TRUE(logic->DesignPlates(population.folder.c_str(),
+                                  settings({{vtkPlateDesignLogic::RegionBoxParameter, maskBox()}}),
+                                  (base + "/box").c_str()))
+      << logic->GetErrorMessage();
+  ASSERT_TRUE(logic->DesignPlates(
+      population.folder.c_str(), settings({{vtkPlateDesignLogic::RegionMaskParameter, "Anterior"}}),
+      (base + "/mask").c_str()))
+      << logic->GetErrorMessage();
+  // A closed curve on the mean through the centres of the cells around the region.
+  const TriangleMesh mean = toTriangleMesh(readSurface(population.folder + "/model.vtp"));
+  vtkNew<vtkTubularMarkupsNode> curve;
+  curve->SetMarkupType("ClosedCurve");
+  const auto cellCentre = [&](int i, int j)
+  {
+    // The midpoint of a cell's diagonal (a grid edge) lies on the mean at the cell's centre.
+    return Eigen::Vector3d(0.5 * (mean.V.row(landmark(i, j)) + mean.V.row(landmark(i + 1, j + 1))));
+  };
+  for (const auto& [i, j] : std::vector<std::pair<int, int>>{{3, 9}, {11, 9}, {11, 29}, {3, 29}})
+  {
+    const Eigen::Vector3d p = cellCentre(i, j);
+    curve->AddControlPoint(p(0), p(1), p(2));
+  }
+  const std::string curvePath = base + "/region.mrk.json";
+  writeMarkups(curve, curvePath);
+  ASSERT_TRUE(logic->DesignPlates(
+      population.folder.c_str(), settings({{vtkPlateDesignLogic::RegionCurveParameter, curvePath}}),
+      (base + "/curve").c_str()))
+      << logic->GetErrorMessage();
+  EXPECT_EQ(logic->GetNumberOfRegionLandmarks(), 160);
+  for (const char* file : {"/clusters.csv", "/fit.csv", "/plate-1.vtp", "/solid-2.stl"})
+  {
+    EXPECT_EQ(fileText(base + "/box" + file), fileText(base + "/mask" + file)) << file;
+    EXPECT_EQ(fileText(base + "/box" + file), fileText(base + "/curve" + file)) << file;
+  }
+}
+
+TEST(PlateDesign, ABoxAcrossTheSeamWraps)
+{
+  const Population population = writeModelFolder("seam-model", 3);
+  vtkNew<vtkPlateDesignLogic> logic;
+  const double da = 2.0 * M_PI / kAround;
+  std::ostringstream box;
+  box.precision(17);
+  box << (kAround - 2.5) * da << "," << 2.5 * da << ",0.25,0.75"; // columns 30, 31, 0, 1, 2
+  ASSERT_TRUE(logic->DesignPlates(population.folder.c_str(),
+                                  settings({{vtkPlateDesignLogic::RegionBoxParameter, box.str()},
+                                            {vtkPlateDesignLogic::PlatesParameter, "2"}}),
+                                  (freshFolder("seam-out") + "/plates").c_str()))
+      << logic->GetErrorMessage();
+  int rows = 0;
+  for (int j = 0; j < kAlong; ++j)
+  {
+    const double t = static_cast<double>(j) / (kAlong - 1);
+    rows += t >= 0.25 && t <= 0.75;
+  }
+  EXPECT_EQ(logic->GetNumberOfRegionLandmarks(), 5 * rows);
+}
+
+TEST(PlateDesign, BadInputIsRefusedByNameAndNothingIsWritten)
+{
+  const Population population = writeModelFolder("bad-model", 2); // 6 subjects
+  vtkNew<vtkPlateDesignLogic> logic;
+  const std::string base = freshFolder("bad-out");
+  const auto refused = [&](const std::string& model, vtkSmartPointer<vtkTubularParameterNode> p,
+                           const std::string& phrase)
+  {
+    const std::string out = base + "/plates";
+    EXPECT_FALSE(logic->DesignPlates(model.c_str(), p, out.c_str())) << phrase;
+    EXPECT_NE(std::string(logic->GetErrorMessage()).find(phrase), std::string::npos)
+        << logic->GetErrorMessage();
+    EXPECT_FALSE(fs::exists(out)) << phrase;
+    EXPECT_TRUE(fs::is_empty(base)) << phrase << ": something was left in the output's folder";
+  };
+  // An empty region, and one of fewer than 10 landmarks (one column, 4 rows: 4 landmarks).
+  refused(population.folder,
+          settings({{vtkPlateDesignLogic::RegionBoxParameter, "1,1.01,0.5,0.501"}}),
+          "region of contact is empty");
+  const double da = 2.0 * M_PI / kAround, dt = 1.0 / (kAlong - 1);
+  std::ostringstream small;
+  small << 4.9 * da << "," << 5.1 * da << "," << 9.9 * dt << "," << 13.1 * dt;
+  refused(population.folder, settings({{vtkPlateDesignLogic::RegionBoxParameter, small.str()}}),
+          "selects 4 landmarks");
+  refused(population.folder, settings({}), "no region of contact");
+  refused(population.folder,
+          settings({{vtkPlateDesignLogic::RegionBoxParameter, maskBox()},
+                    {vtkPlateDesignLogic::RegionMaskParameter, "Anterior"}}),
+          "give one region");
+  refused(population.folder, settings({{vtkPlateDesignLogic::RegionMaskParameter, "Superior"}}),
+          "no point array 'Superior'");
+  refused(population.folder,
+          settings({{vtkPlateDesignLogic::RegionBoxParameter, maskBox()},
+                    {vtkPlateDesignLogic::PlatesParameter, "7"}}),
+          "plates = 7 is more than the 6 subjects");
+  // A folder that is not a TubularSSM output.
+  const std::string notModel = freshFolder("not-a-model");
+  std::ofstream(notModel + "/model.vtp") << "not a model\n";
+  refused(notModel, settings({{vtkPlateDesignLogic::RegionBoxParameter, maskBox()}}),
+          "is not a TubularSSM output");
+  // An output folder of someone else's files stays as it was.
+  const std::string foreign = freshFolder("foreign");
+  std::ofstream(foreign + "/notes.txt") << "keep me\n";
+  EXPECT_FALSE(logic->DesignPlates(population.folder.c_str(),
+                                   settings({{vtkPlateDesignLogic::RegionBoxParameter, maskBox()}}),
+                                   foreign.c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("did not write"), std::string::npos);
+  EXPECT_EQ(fileText(foreign + "/notes.txt"), "keep me\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(foreign), fs::directory_iterator()), 1);
+}
+
+TEST(PlateDesign, CommandWritesPicturesAndTheReturnParameters)
+{
+  if (!renderingUnavailableReason().empty())
+  {
+    GTEST_SKIP() << "no display: " << renderingUnavailableReason();
+  }
+  const Population population = writeModelFolder("command-model", 4);
+  const std::string base = freshFolder("command-out");
+  const std::string out = base + "/plates", returns = base + "/returns.txt";
+  const test::ProcessResult run = test::runProcess(
+      PLATEDESIGN_EXECUTABLE, {population.folder, out, "--regionBox", maskBox(), "--plates", "3",
+                               "--maxPlates", "6", "--returnparameterfile", returns});
+  ASSERT_EQ(run.exitCode, 0) << run.err << run.out;
+  for (const char* picture :
+       {"fit-errors.png", "plates-facing.png", "plates-side.png", "clusters-shape-space.png"})
+  {
+    EXPECT_GT(fs::file_size(out + "/" + picture), 5000u) << picture;
+    EXPECT_NE(fileText(out + "/index.html").find(picture), std::string::npos) << picture;
+  }
+  const std::string results = fileText(returns);
+  EXPECT_NE(results.find("subjects = 12"), std::string::npos) << results;
+  EXPECT_NE(results.find("regionLandmarks = 160"), std::string::npos) << results;
+  // The shell command, refused: exit 1, the reason, nothing written.
+  const test::ProcessResult bad = test::runProcess(
+      TUBULAR_EXECUTABLE, {"plates", population.folder, base + "/other", "--noPictures"});
+  EXPECT_EQ(bad.exitCode, 1);
+  EXPECT_NE(bad.err.find("no region of contact"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(base + "/other"));
+}
