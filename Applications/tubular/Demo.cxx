@@ -1,12 +1,12 @@
 #include "Demo.h"
 
+#include "Core/Errors.h"
 #include "IO/ImageConversion.h"
 #include "IO/ImageIO.h"
 #include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
 #include "IO/PhantomFiles.h"
-#include "Core/Errors.h"
 #include "Phantoms/CTPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 #include "Rendering/DisplayCheck.h"
@@ -22,6 +22,7 @@
 #include "Scene/vtkTubularShapeModelNode.h"
 #include "Scene/vtkTubularVolumeNode.h"
 #include "vtkCylParamLogic.h"
+#include "vtkPlateDesignLogic.h"
 #include "vtkTubularSSMLogic.h"
 #include "vtkTubularSegmentationLogic.h"
 #include "vtkVirtualDissectionLogic.h"
@@ -29,12 +30,12 @@
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
-#include <vtkPoints.h>
 #include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkPolyData.h>
 
 #include <algorithm>
@@ -333,7 +334,8 @@ vtkSmartPointer<vtkPolyData> segmentCT(vtkTubularScene* scene, const std::string
 
 // The researcher's path: a folder of clavicle-like label maps (left and right bones of two
 // groups), a shape model with optimized correspondence, and mean +- 3 SD of its first modes.
-std::string shapeModel(const std::string& folder, std::ostream& out, std::vector<std::string>& figures)
+std::string shapeModel(const std::string& folder, std::ostream& out,
+                       std::vector<std::string>& figures)
 {
   const std::string population = folder + "/clavicles";
   const std::string modelFolder = folder + "/clavicle-model";
@@ -357,7 +359,8 @@ std::string shapeModel(const std::string& folder, std::ostream& out, std::vector
   }
   vtkPolyData* mean = model->GetPolyData();
   vtkDataArray* variances = mean->GetFieldData()->GetArray(tubular::arrays::Variances);
-  const int modes = std::min<int>(3, variances ? static_cast<int>(variances->GetNumberOfTuples()) : 0);
+  const int modes =
+      std::min<int>(3, variances ? static_cast<int>(variances->GetNumberOfTuples()) : 0);
   tubular::SurfaceCamera camera;
   camera.direction = {0.0, 0.0, -1.0}; // down the third principal axis: the S-bend in view
   camera.up = {0.0, 1.0, 0.0};
@@ -380,7 +383,8 @@ std::string shapeModel(const std::string& folder, std::ostream& out, std::vector
       tubular::SurfacePanel panel;
       panel.surface = tubular::texturedDisplayCopy(instance);
       panel.isoLines = true;
-      panel.title = sd == 0.0 ? "mean" : "mode " + std::to_string(m) + (sd < 0 ? " -3 SD" : " +3 SD");
+      panel.title =
+          sd == 0.0 ? "mean" : "mode " + std::to_string(m) + (sd < 0 ? " -3 SD" : " +3 SD");
       panels.push_back(panel);
     }
     const std::string name = "clavicle-mode-" + std::to_string(m) + ".png";
@@ -388,6 +392,39 @@ std::string shapeModel(const std::string& folder, std::ostream& out, std::vector
     figures.push_back(name);
   }
   return modelFolder;
+}
+
+// Plates for the clavicle-like population: a strip over the middle of the bone as the region of
+// contact, 4 plates (as in the thesis), the fit for 1 to 12 plates.
+void plates(const std::string& folder, const std::string& modelFolder, std::ostream& out,
+            std::vector<std::string>& figures)
+{
+  const std::string platesFolder = folder + "/clavicle-plates";
+  vtkNew<vtkPlateDesignLogic> logic;
+  vtkNew<vtkTubularParameterNode> parameters;
+  logic->SetDefaultParameters(parameters);
+  parameters->SetParameter(vtkPlateDesignLogic::RegionBoxParameter, "0.4,1.9,0.3,0.7");
+  parameters->SetParameter(vtkPlateDesignLogic::MaxPlatesParameter, "12");
+  if (!logic->DesignPlates(modelFolder.c_str(), parameters, platesFolder.c_str()))
+  {
+    throw tubular::Error(logic->GetErrorMessage());
+  }
+  std::istringstream report(logic->GetReport());
+  std::string line;
+  while (std::getline(report, line))
+  {
+    if (line.rfind("Stage times", 0) != 0)
+    {
+      out << "  " << line << std::endl;
+    }
+  }
+  out << "  the plates: " << platesFolder
+      << "/ (clusters.csv, fit.csv, plate-k.vtp templates, solid-k.stl to print, index.html)"
+      << std::endl;
+  for (const char* picture : {"fit-errors.png", "plates-facing.png", "clusters-shape-space.png"})
+  {
+    figures.push_back(std::string("clavicle-plates/") + picture);
+  }
 }
 
 void writeSummary(const std::vector<DemoRow>& rows, const std::vector<std::string>& figures,
@@ -490,6 +527,8 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
     const std::string modelFolder = shapeModel(folder, out, figures);
     out << "  the model: " << modelFolder << "/model.vtp (mean and modes), scores.csv, summary.json"
         << std::endl;
+    out << "\nFixation plates that fit the clavicle-like population (PlateDesign):" << std::endl;
+    plates(folder, modelFolder, out, figures);
     writeSummary(rows, figures, folder);
     out << "\nVolumes (.nrrd), models (.vtp, LPS), figures (.png), summary.txt and index.html are "
            "in "

@@ -29,13 +29,15 @@ from .TubularCore import *  # noqa: F401,F403
 from .CylParamLogic import *  # noqa: F401,F403
 from .VirtualDissectionLogic import *  # noqa: F401,F403
 from .TubularSSMLogic import *  # noqa: F401,F403
+from .PlateDesignLogic import *  # noqa: F401,F403
 
 from .TubularCore import vtkTubularModelNode, vtkTubularMarkupsNode, vtkTubularParameterNode
 from .TubularCore import vtkTubularSegmentationLogic
 from .CylParamLogic import vtkCylParamLogic
 from .VirtualDissectionLogic import vtkVirtualDissectionLogic
 from .TubularSSMLogic import vtkTubularSSMLogic
-from .TubularCore import vtkTubularShapeModelNode
+from .PlateDesignLogic import vtkPlateDesignLogic
+from .TubularCore import vtkTubularShapeModelNode, vtkTubularPlateSetNode
 
 #: Array and field names a parameterized model carries (see Scene/ArrayNames.h).
 CYLINDRICAL_COORDINATES = "CylindricalCoordinates"
@@ -283,3 +285,57 @@ def build_shape_model(input_folder, output_folder, subject_table=None, client=No
         scene.RemoveNode(parameters)
     _check(ok, logic)
     return ShapeModelResult(node, output_folder, logic)
+
+
+class PlateDesignResult:
+    """What design_plates made: the PlateSet node, the output folder and the chosen count's errors."""
+
+    def __init__(self, node, folder, logic, plates):
+        self.node = node
+        self.folder = folder
+        self.plates = plates
+        self.subjects = logic.GetNumberOfSubjects()
+        self.region_landmarks = logic.GetNumberOfRegionLandmarks()
+        self.e50, self.e90, self.e100 = logic.GetE50(), logic.GetE90(), logic.GetE100()
+        self.report = logic.GetReport()
+
+    def __repr__(self):
+        return "PlateDesignResult(%d plates for %d subjects, E90 %.3f mm, %s)" % (
+            self.plates, self.subjects, self.e90, self.folder)
+
+
+def design_plates(model_folder, output_folder, region_box=None, region_mask=None,
+                  region_curve=None, scene=None, **settings):
+    """Fixation-plate shapes for the population of a TubularSSM model (PlateDesign), written to
+    output_folder. The region of contact on the mean is one of region_box (angle0, angle1,
+    axial0, axial1: radians and fractions of h), region_mask (a point array of model.vtp) or
+    region_curve (a closed .mrk.json curve). Settings by name: Plates (4), MaxPlates (20),
+    Restarts, Seed, Thickness, Gap, Pictures.
+
+    Returns a PlateDesignResult (its .node is a PlateSet node, added to `scene` when given);
+    raises TubularShapeError naming the input when nothing was written."""
+    parameters = vtkTubularParameterNode()
+    logic = vtkPlateDesignLogic()
+    logic.SetDefaultParameters(parameters)
+    _apply_settings(parameters, vtkPlateDesignLogic, settings, "PlateDesign")
+    if region_box is not None:
+        parameters.SetParameter("RegionBox",
+                                ",".join(repr(float(v)) for v in region_box))
+    if region_mask is not None:
+        parameters.SetParameter("RegionMask", str(region_mask))
+    if region_curve is not None:
+        parameters.SetParameter("RegionCurve",
+                                _path(region_curve, "design_plates"))
+    node = vtkTubularPlateSetNode()
+    node.SetName("Plates")
+    if scene is not None:
+        scene.AddNode(parameters)
+        scene.AddNode(node)
+    ok = logic.DesignPlates(_path(model_folder, "design_plates"), parameters,
+                            _path(output_folder, "design_plates"), node)
+    if not ok and scene is not None:
+        scene.RemoveNode(node)
+        scene.RemoveNode(parameters)
+    _check(ok, logic)
+    return PlateDesignResult(node, output_folder, logic,
+                             int(parameters.GetParameter("Plates")))

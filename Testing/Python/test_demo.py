@@ -84,6 +84,21 @@ class Demo(unittest.TestCase):
                 reader.Update()
                 pixels = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())[:, :3].astype(int)
                 self.assertGreater(numpy.count_nonzero(pixels.sum(axis=1) < 600), 0.03 * len(pixels), name)
+            # ... ending with fixation plates: 4 plates, the fit for 1 .. 12 plates, printable solids.
+            plates = os.path.join(folder, "clavicle-plates")
+            with open(os.path.join(plates, "fit.csv")) as table:
+                rows = table.read().splitlines()
+            self.assertEqual(rows[0], "plates,objective_mm2,E50,E90,E100")
+            self.assertEqual(len(rows), 13)
+            objectives = [float(row.split(",")[1]) for row in rows[1:]]
+            self.assertEqual(objectives, sorted(objectives, reverse=True))
+            with open(os.path.join(plates, "clusters.csv")) as table:
+                clusters = table.read().splitlines()[1:]
+            self.assertEqual(len(clusters), 12)
+            self.assertEqual(sorted({line.split(",")[1] for line in clusters}), ["1", "2", "3", "4"])
+            for k in (1, 2, 3, 4):
+                self.assertGreater(os.path.getsize(os.path.join(plates, "solid-%d.stl" % k)), 1000)
+            self.assertIn("clavicle-plates/plates-facing.png", page)
 
 
 if __name__ == "__main__":

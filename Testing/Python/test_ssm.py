@@ -121,5 +121,38 @@ class ShapeModelFromPython(unittest.TestCase):
             self.assertTrue((a[name] == b[name]).all(), name)
 
 
+    def test_plates_for_the_model(self):
+        model = os.path.join(self.folder, "for-plates")
+        ts.build_shape_model(self.population, model, **QUICK)
+        scene = ts.vtkTubularScene()
+        out = os.path.join(self.folder, "plates")
+        # An anterior strip over the middle half of the bone.
+        result = ts.design_plates(model, out, region_box=(0.5, 2.0, 0.25, 0.75), scene=scene,
+                                  Plates=2, MaxPlates=4, Pictures=False)
+        self.assertEqual(result.subjects, 4)
+        self.assertGreaterEqual(result.region_landmarks, 10)
+        self.assertGreater(result.e100, 0.0)
+        self.assertLessEqual(result.e50, result.e90)
+        self.assertLessEqual(result.e90, result.e100)
+        self.assertIsNotNone(scene.GetFirstNodeByName("Plates"))
+        with open(os.path.join(out, "fit.csv")) as table:
+            rows = table.read().splitlines()
+        self.assertEqual(rows[0], "plates,objective_mm2,E50,E90,E100")
+        self.assertEqual(len(rows), 1 + 4)
+        objectives = [float(row.split(",")[1]) for row in rows[1:]]
+        self.assertEqual(objectives, sorted(objectives, reverse=True))
+        self.assertAlmostEqual(objectives[-1], 0.0, places=12)  # one plate per subject
+        for k in (1, 2):
+            self.assertTrue(os.path.exists(os.path.join(out, "solid-%d.stl" % k)))
+        # More plates than subjects: refused by name, nothing written.
+        refused = os.path.join(self.folder, "plates-refused")
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.design_plates(model, refused, region_box=(0.5, 2.0, 0.25, 0.75), Plates=5,
+                             Pictures=False)
+        self.assertIn("more than the 4 subjects", str(caught.exception))
+        self.assertFalse(os.path.exists(refused))
+        with self.assertRaises(ts.TubularShapeError):
+            ts.design_plates(model, refused, region_box=(0.5, 2.0, 0.25, 0.75), Platez=2)
+
 if __name__ == "__main__":
     skip_aware.main()
