@@ -28,3 +28,6 @@ target_link_libraries(PlatesBenchmark PRIVATE TubularCore)
 target_include_directories(PlatesBenchmark PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Support)
 target_compile_definitions(PlatesBenchmark PRIVATE TUBULAR_COMMAND="$<TARGET_FILE:tubular>")
 add_dependencies(PlatesBenchmark tubular)
+
+add_executable(GroupTestsBenchmark GroupTestsBenchmark.cpp)
+target_link_libraries(GroupTestsBenchmark PRIVATE TubularCore)

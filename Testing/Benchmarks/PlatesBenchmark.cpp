@@ -68,8 +68,8 @@ std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> population(const Grid& g, 
   return subjects;
 }
 
-vtkSmartPointer<vtkPolyData> gridPoly(const Grid& g, const Eigen::Matrix<double, Eigen::Dynamic, 3>& p,
-                                      double h)
+vtkSmartPointer<vtkPolyData> gridPoly(const Grid& g,
+                                      const Eigen::Matrix<double, Eigen::Dynamic, 3>& p, double h)
 {
   TriangleMesh mesh;
   mesh.V = p;

@@ -36,6 +36,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Shape/ParameterLocator.cpp
   Shape/ShapeModel.cpp
   Spline/CubicBSpline.cpp
+  Statistics/GroupTests.cpp
   Spline/CylindricalSurface.cpp
   Spline/Reparameterization.cpp
   Phantoms/ColonPhantom.cpp

@@ -18,6 +18,7 @@ tubular_add_gtest(NAME TubularShapeAlgorithmsTests
     CorrespondenceObjectiveTest.cpp
     CorrespondenceQualityTest.cpp
     PlatesTest.cpp
+    GroupTestsTest.cpp
   LIBRARIES TubularCore)
 
 tubular_add_gtest(NAME TubularBoundaryTests

@@ -29,6 +29,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 using namespace tubular;
@@ -465,4 +466,36 @@ TEST(PlateDesign, CommandWritesPicturesAndTheReturnParameters)
   EXPECT_EQ(bad.exitCode, 1);
   EXPECT_NE(bad.err.find("no region of contact"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(base + "/other"));
+}
+
+TEST(PlateDesign, DescribesItselfAsSlicerExpects)
+{
+  const test::ProcessResult r = test::runProcess(PLATEDESIGN_EXECUTABLE, {"--xml"});
+  ASSERT_EQ(r.exitCode, 0);
+  // The model folder: the first input of a file type, at index 0; the plates folder: the first
+  // output, at index 1.
+  const std::regex typed(
+      "<(directory|file|table|pointfile|geometry|image)[ >][\\s\\S]*?<name>(\\w+)</name>"
+      "[\\s\\S]*?<channel>(\\w+)</channel>(\\s*<index>(\\d)</index>)?");
+  std::vector<std::pair<std::string, std::string>> inputs, outputs;
+  for (auto it = std::sregex_iterator(r.out.begin(), r.out.end(), typed);
+       it != std::sregex_iterator(); ++it)
+  {
+    ((*it)[3] == "input" ? inputs : outputs).emplace_back((*it)[2], (*it)[5]);
+  }
+  ASSERT_FALSE(inputs.empty());
+  ASSERT_FALSE(outputs.empty());
+  EXPECT_EQ(inputs.front(), (std::pair<std::string, std::string>("modelFolder", "0")));
+  EXPECT_EQ(outputs.front(), (std::pair<std::string, std::string>("outputFolder", "1")));
+  for (const char* expected :
+       {"<string>\n      <name>regionBox</name>", "<string>\n      <name>regionMask</name>",
+        "<name>regionCurve</name>"})
+  {
+    EXPECT_NE(r.out.find(expected), std::string::npos) << expected;
+  }
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex("<integer>\\s*<name>plates</name>[\\s\\S]*?<default>4</default>")));
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex("<integer>\\s*<name>maxPlates</name>[\\s\\S]*?<default>20</default>")));
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("<pointfile[^>]*>\\s*<name>regionCurve</name>")));
 }
