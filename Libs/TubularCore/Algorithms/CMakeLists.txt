@@ -37,6 +37,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Shape/ShapeModel.cpp
   Spline/CubicBSpline.cpp
   Statistics/GroupTests.cpp
+  Statistics/ModelQuality.cpp
   Spline/CylindricalSurface.cpp
   Spline/Reparameterization.cpp
   Phantoms/ColonPhantom.cpp

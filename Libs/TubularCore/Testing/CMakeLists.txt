@@ -19,6 +19,7 @@ tubular_add_gtest(NAME TubularShapeAlgorithmsTests
     CorrespondenceQualityTest.cpp
     PlatesTest.cpp
     GroupTestsTest.cpp
+    ModelQualityTest.cpp
   LIBRARIES TubularCore)
 
 tubular_add_gtest(NAME TubularBoundaryTests

@@ -1,0 +1,104 @@
+// Model quality (Eqs. 3.37-3.40 as errata E23 says) on a population with two true modes.
+
+#include "Statistics/ModelQuality.h"
+#include "Core/Random.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace tubular;
+using namespace tubular::stats;
+
+namespace
+{
+
+double gaussian(Random& random)
+{
+  const double u = std::max(1e-300, random.uniform()), v = random.uniform();
+  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
+}
+
+// A tube along z, 60 mm long, of radius `radius`, bent in x by `bend` (mm at the middle), on an
+// around x along grid (closed around).
+TriangleMesh bentTube(double radius, double bend, int around, int along)
+{
+  TriangleMesh m;
+  m.V.resize(around * along, 3);
+  for (int j = 0; j < along; ++j)
+  {
+    for (int i = 0; i < around; ++i)
+    {
+      const double theta = 2.0 * M_PI * i / around, t = static_cast<double>(j) / (along - 1);
+      m.V.row(j * around + i) << radius * std::cos(theta) + bend * std::sin(M_PI * t),
+          radius * std::sin(theta), 60.0 * t;
+    }
+  }
+  m.F.resize(2 * around * (along - 1), 3);
+  int f = 0;
+  for (int j = 0; j + 1 < along; ++j)
+  {
+    for (int i = 0; i < around; ++i)
+    {
+      const int a = j * around + i, b = j * around + (i + 1) % around, c = a + around,
+                d = b + around;
+      m.F.row(f++) << a, b, d;
+      m.F.row(f++) << a, d, c;
+    }
+  }
+  return m;
+}
+
+} // namespace
+
+TEST(ModelQuality, TwoTrueModesAreFoundAndGeneralizationFlattensAfterThem)
+{
+  Random random(7);
+  QualityInput input;
+  for (int s = 0; s < 20; ++s)
+  {
+    const double radius = 5.0 + 0.6 * gaussian(random), bend = 3.0 * gaussian(random);
+    TriangleMesh landmarks = bentTube(radius, bend, 16, 24);
+    landmarks.V += Eigen::MatrixXd::NullaryExpr(landmarks.V.rows(), 3,
+                                                [&] { return 0.05 * gaussian(random); });
+    input.landmarks.push_back(landmarks.V);
+    input.faces = landmarks.F;
+    input.surfaces.push_back(bentTube(radius, bend, 48, 72)); // the true, finer surface
+  }
+  QualitySettings settings;
+  settings.maxModes = 6;
+  settings.samples = 60;
+  const std::vector<QualityRow> rows = modelQuality(input, settings);
+  ASSERT_EQ(rows.size(), 6u);
+  for (const QualityRow& r : rows)
+  {
+    std::cout << "m " << r.modes << ": C " << r.compactness << " (" << r.compactnessFraction
+              << ") R " << r.reconstruction << " G " << r.generalization << " +- "
+              << r.generalizationSe << " S " << r.specificity << "\n";
+  }
+  EXPECT_GE(rows[1].compactnessFraction, 0.98);
+  EXPECT_GE(rows[0].generalization, 2.0 * rows[1].generalization);
+  const double gain = rows[0].generalization - rows[1].generalization;
+  for (size_t m = 2; m < rows.size(); ++m)
+  {
+    EXPECT_LE(rows[1].generalization - rows[m].generalization, 0.1 * gain) << "m = " << m + 1;
+  }
+  // Reconstruction never gets worse with more modes; compactness grows with its error.
+  for (size_t m = 1; m < rows.size(); ++m)
+  {
+    EXPECT_LE(rows[m].reconstruction, rows[m - 1].reconstruction + 1e-3);
+    EXPECT_GE(rows[m].compactness, rows[m - 1].compactness);
+  }
+  EXPECT_GT(rows[0].compactnessSe, 0.0);
+  EXPECT_GT(rows[0].specificitySe, 0.0);
+  // Seeded: the same figures again.
+  EXPECT_EQ(modelQuality(input, settings)[2].specificity, rows[2].specificity);
+}
+
+TEST(ModelQuality, SurfaceDistanceOfAnOffsetCylinder)
+{
+  // A cylinder of radius 5 against one of radius 5.5: every point of the first lies 0.5 mm
+  // from the second (up to the faceting of the finer mesh).
+  const TriangleMesh inner = bentTube(5.0, 0.0, 64, 40), outer = bentTube(5.5, 0.0, 256, 40);
+  EXPECT_NEAR(meanSurfaceDistance(inner, outer), 0.5, 0.005);
+}
