@@ -36,6 +36,7 @@ set(TUBULAR_BOUNDARY_SOURCES
   IO/NrrdIO.cxx
   IO/PhantomFiles.cxx
   IO/PlyFormat.cxx
+  IO/OutputFolder.cxx
   IO/ShapeModelFolder.cxx
   IO/SimpleSurfaceFormats.cxx
   IO/TableIO.cxx

@@ -156,8 +156,26 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
                           .transpose();
     }
     m.subjects.push_back(std::move(points));
+    m.toModel.push_back(ras);
   }
   return m;
+}
+
+TriangleMesh subjectSurface(const ShapeModelFolder& model, int i)
+{
+  const std::string file =
+      (fs::path(model.folder) / "subjects" / (model.ids.at(i) + ".vtp")).string();
+  std::error_code error;
+  if (!fs::exists(file, error))
+  {
+    throw InvalidInputError("model folder '" + model.folder + "' lacks subjects/" +
+                            model.ids.at(i) + ".vtp (the subject's surface)");
+  }
+  TriangleMesh mesh = toTriangleMesh(readSurface(file));
+  const Eigen::Matrix4d& T = model.toModel.at(i);
+  mesh.V = (mesh.V * T.topLeftCorner<3, 3>().transpose()).rowwise() +
+           T.topRightCorner<3, 1>().transpose();
+  return mesh;
 }
 
 } // namespace tubular

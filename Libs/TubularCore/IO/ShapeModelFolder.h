@@ -30,6 +30,8 @@ struct ShapeModelFolder
   Eigen::MatrixXd coefficients; // n_s x modes, in units of sqrt(lambda_j)
   /// Each subject's landmarks in the model frame (RAS), n_p x 3, in the order of `ids`.
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> subjects;
+  /// Each subject's map from its input coordinates into the model frame (RAS, 4 x 4).
+  std::vector<Eigen::Matrix4d> toModel;
   int landmarkCount() const { return mean.vertexCount(); }
   int subjectCount() const { return static_cast<int>(ids.size()); }
 };
@@ -41,5 +43,9 @@ bool isShapeModelFolder(const std::string& folder);
 /// missing or inconsistent (no marker, no model.vtp, a subject file with another landmark count).
 /// `withSubjects` = false reads model.vtp only.
 ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjects = true);
+
+/// Subject i's own surface (subjects/<id>.vtp) in the model frame. Throws InvalidInputError
+/// when the file is missing or unreadable.
+TriangleMesh subjectSurface(const ShapeModelFolder& model, int i);
 
 } // namespace tubular

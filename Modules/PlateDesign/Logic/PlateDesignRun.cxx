@@ -5,6 +5,7 @@
 #include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "IO/OutputFolder.h"
 #include "Mesh/MeshConnectivity.h"
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
@@ -230,36 +231,6 @@ void writeText(const std::string& path, const std::string& text)
   writeFileAtomically(path, {text});
 }
 
-// The output folder: new (its parent exists), empty, or written by PlateDesign.
-void checkOutputFolder(const std::string& folder, const std::string& modelFolder)
-{
-  std::error_code error;
-  const fs::path path(folder);
-  if (fs::exists(path, error))
-  {
-    if (!fs::is_directory(path, error))
-    {
-      throw InvalidInputError("output folder '" + folder + "' is a file; give a folder");
-    }
-    if (fs::equivalent(path, modelFolder, error))
-    {
-      throw InvalidInputError("output folder '" + folder +
-                              "' is the model folder; choose another one");
-    }
-    if (!fs::is_empty(path, error) && !fs::exists(path / kMarker, error))
-    {
-      throw InvalidInputError("output folder '" + folder +
-                              "' holds files that PlateDesign did not write; choose an empty or "
-                              "new folder (nothing was changed in it)");
-    }
-  }
-  else if (!fs::is_directory(fs::absolute(path, error).parent_path(), error))
-  {
-    throw InvalidInputError("output folder '" + folder + "': the folder '" +
-                            fs::absolute(path, error).parent_path().string() + "' does not exist");
-  }
-}
-
 std::string htmlEscape(const std::string& s)
 {
   std::string out;
@@ -402,7 +373,7 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     throw InvalidInputError("plates = " + std::to_string(settings.plates) + " is more than the " +
                             std::to_string(ns) + " subjects of the model in '" + modelFolder + "'");
   }
-  checkOutputFolder(outputFolder, modelFolder);
+  checkOutputFolder(outputFolder, kMarker, "PlateDesign", modelFolder);
   DesignResult result;
   result.ids = model.ids;
   result.region = selectRegion(model, settings.region);
@@ -452,21 +423,10 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
 
   // The files, in a temporary folder beside the output folder.
   say(0.7, "writing the plates");
-  const fs::path out = fs::absolute(outputFolder);
-  const fs::path staging =
-      out.parent_path() / (out.filename().string() + ".partial-" + std::to_string(::getpid()));
-  std::error_code error;
-  fs::remove_all(staging, error);
-  fs::create_directory(staging, error);
-  if (error)
-  {
-    throw InvalidInputError("cannot create '" + staging.string() + "' (" + error.message() + ")");
-  }
-  try
+  StagedFolder staged(outputFolder, kMarker, "PlateDesign");
+  const fs::path staging(staged.path());
   {
     const plates::Clustering& chosen = result.clusterings[result.chosen];
-    writeText((staging / kMarker).string(),
-              nlohmann::json({{"writtenBy", "PlateDesign"}, {"format", 1}}).dump() + "\n");
     std::string clusters = "id,cluster\n";
     std::string fits = "id,cluster,E50,E90,E100,within_1mm,within_2mm\n";
     for (int i = 0; i < ns; ++i)
@@ -705,19 +665,7 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     {
       throw CancelledError("the plate design was cancelled");
     }
-    const fs::path old =
-        out.parent_path() / (out.filename().string() + ".old-" + std::to_string(::getpid()));
-    if (fs::exists(out, error))
-    {
-      fs::rename(out, old);
-    }
-    fs::rename(staging, out);
-    fs::remove_all(old, error);
-  }
-  catch (...)
-  {
-    fs::remove_all(staging, error);
-    throw;
+    staged.commit();
   }
   lap("finishing");
   std::ostringstream report;
