@@ -23,6 +23,7 @@
 #include "Scene/vtkTubularVolumeNode.h"
 #include "vtkCylParamLogic.h"
 #include "vtkPlateDesignLogic.h"
+#include "vtkTubularSSMAnalysisLogic.h"
 #include "vtkTubularSSMLogic.h"
 #include "vtkTubularSegmentationLogic.h"
 #include "vtkVirtualDissectionLogic.h"
@@ -394,6 +395,31 @@ std::string shapeModel(const std::string& folder, std::ostream& out,
   return modelFolder;
 }
 
+// The report on the clavicle-like model: quality, shape space, female vs male.
+void analysis(const std::string& folder, const std::string& modelFolder, std::ostream& out,
+              std::vector<std::string>& figures)
+{
+  const std::string reportFolder = folder + "/clavicle-analysis";
+  vtkNew<vtkTubularSSMAnalysisLogic> logic;
+  vtkNew<vtkTubularParameterNode> parameters;
+  logic->SetDefaultParameters(parameters);
+  if (!logic->Analyze(modelFolder.c_str(), "", parameters, reportFolder.c_str()))
+  {
+    throw tubular::Error(logic->GetErrorMessage());
+  }
+  std::istringstream report(logic->GetReport());
+  std::string line;
+  while (std::getline(report, line))
+  {
+    out << "  " << line << std::endl;
+  }
+  out << "  the report: " << reportFolder << "/index.html" << std::endl;
+  for (const char* picture : {"quality.png", "shape-space.png", "pvalues-female-vs-male.png"})
+  {
+    figures.push_back(std::string("clavicle-analysis/") + picture);
+  }
+}
+
 // Plates for the clavicle-like population: a strip over the middle of the bone as the region of
 // contact, 4 plates (as in the thesis), the fit for 1 to 12 plates.
 void plates(const std::string& folder, const std::string& modelFolder, std::ostream& out,
@@ -527,6 +553,8 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
     const std::string modelFolder = shapeModel(folder, out, figures);
     out << "  the model: " << modelFolder << "/model.vtp (mean and modes), scores.csv, summary.json"
         << std::endl;
+    out << "\nThe model analyzed (TubularSSMAnalysis):" << std::endl;
+    analysis(folder, modelFolder, out, figures);
     out << "\nFixation plates that fit the clavicle-like population (PlateDesign):" << std::endl;
     plates(folder, modelFolder, out, figures);
     writeSummary(rows, figures, folder);

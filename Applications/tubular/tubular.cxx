@@ -4,6 +4,7 @@
 #include "Demo.h"
 #include "PlateDesignCommand.h"
 #include "SegmentCommand.h"
+#include "TubularSSMAnalysisCommand.h"
 #include "TubularSSMCommand.h"
 #include "VirtualDissectionCommand.h"
 
@@ -60,6 +61,10 @@ Usage:
                                              correspondence from a folder of segmentations
                                              (the options of TubularSSM; see
                                              'tubular ssm build --help')
+  tubular ssm analyze <model folder> <report folder> [options]
+                                             the model's quality, shape space and group
+                                             differences as a report (the options of
+                                             TubularSSMAnalysis)
   tubular plates <model folder> <plates folder> --regionBox a0,a1,t0,t1 [options]
                                              fixation-plate shapes that fit the population of
                                              a TubularSSM model (the options of PlateDesign;
@@ -255,19 +260,21 @@ int main(int argc, char** argv)
   }
   if (command == "ssm")
   {
-    if (rest.empty() || rest[0] != "build")
+    if (rest.empty() || (rest[0] != "build" && rest[0] != "analyze"))
     {
-      std::cerr << "tubular ssm: expects 'build <folder> <model folder> [options]'\n";
+      std::cerr << "tubular ssm: expects 'build <folder> <model folder> [options]' or 'analyze "
+                   "<model folder> <report folder> [options]'\n";
       return 2;
     }
-    const std::string program = "tubular ssm build";
+    const std::string program = "tubular ssm " + rest[0];
     std::vector<const char*> forwarded = {program.c_str()};
     for (int i = 3; i < argc; ++i)
     {
       forwarded.push_back(argv[i]);
     }
-    return runTubularSSMCommand(static_cast<int>(forwarded.size()), forwarded.data(),
-                                tubular::cli::OutputStyle::Shell, std::cout, std::cerr);
+    const auto run = rest[0] == "build" ? runTubularSSMCommand : runTubularSSMAnalysisCommand;
+    return run(static_cast<int>(forwarded.size()), forwarded.data(),
+               tubular::cli::OutputStyle::Shell, std::cout, std::cerr);
   }
   if (command == "plates")
   {

@@ -13,6 +13,15 @@ target_link_libraries(TubularSSMCommand PUBLIC TubularSSMLogic)
 tubular_add_cli_module(NAME TubularSSM XML CLI/TubularSSM.xml
   SOURCES CLI/TubularSSM.cxx LIBRARIES TubularSSMCommand)
 
+tubular_embed_cli_xml(${CMAKE_CURRENT_BINARY_DIR}/TubularSSMAnalysisXml.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/CLI/TubularSSMAnalysis.xml kTubularSSMAnalysisXml)
+add_library(TubularSSMAnalysisCommand STATIC CLI/TubularSSMAnalysisCommand.cxx)
+target_include_directories(TubularSSMAnalysisCommand PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/CLI
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(TubularSSMAnalysisCommand PUBLIC TubularSSMLogic)
+tubular_add_cli_module(NAME TubularSSMAnalysis XML CLI/TubularSSMAnalysis.xml
+  SOURCES CLI/TubularSSMAnalysis.cxx LIBRARIES TubularSSMAnalysisCommand)
+
 if(TUBULAR_BUILD_TESTING)
   add_subdirectory(Testing)
 endif()

@@ -35,7 +35,7 @@ from .TubularCore import vtkTubularModelNode, vtkTubularMarkupsNode, vtkTubularP
 from .TubularCore import vtkTubularSegmentationLogic
 from .CylParamLogic import vtkCylParamLogic
 from .VirtualDissectionLogic import vtkVirtualDissectionLogic
-from .TubularSSMLogic import vtkTubularSSMLogic
+from .TubularSSMLogic import vtkTubularSSMLogic, vtkTubularSSMAnalysisLogic
 from .PlateDesignLogic import vtkPlateDesignLogic
 from .TubularCore import vtkTubularShapeModelNode, vtkTubularPlateSetNode
 
@@ -339,3 +339,25 @@ def design_plates(model_folder, output_folder, region_box=None, region_mask=None
     _check(ok, logic)
     return PlateDesignResult(node, output_folder, logic,
                              int(parameters.GetParameter("Plates")))
+
+
+def analyze_shape_model(model_folder, output_folder, subject_table=None, **settings):
+    """A report on a TubularSSM model (TubularSSMAnalysis) written to output_folder: model quality
+    (quality.csv), the shape space, and group differences per landmark (groups.vtp and
+    groups-<A>-vs-<B>.vtp with HotellingT2, PValue, PValueCorrected, Significant,
+    MeanDifference), with index.html. Settings by name: GroupA, GroupB, Test (auto, unpaired,
+    paired), Permutations (10000), Alpha (0.05), Seed, Modes, Samples, ShapeModes, Quality,
+    Pictures, Threads. Groups and pairs come from subject_table (id, group, pair) or the model.
+
+    Returns a dict with "comparisons", "discoveries" (of the first comparison) and "report";
+    raises TubularShapeError naming the input when nothing was written."""
+    parameters = vtkTubularParameterNode()
+    logic = vtkTubularSSMAnalysisLogic()
+    logic.SetDefaultParameters(parameters)
+    _apply_settings(parameters, vtkTubularSSMAnalysisLogic, settings, "TubularSSMAnalysis")
+    ok = logic.Analyze(_path(model_folder, "analyze_shape_model"),
+                       "" if subject_table is None else _path(subject_table, "analyze_shape_model"),
+                       parameters, _path(output_folder, "analyze_shape_model"))
+    _check(ok, logic)
+    return {"comparisons": logic.GetNumberOfComparisons(),
+            "discoveries": logic.GetNumberOfDiscoveries(), "report": logic.GetReport()}

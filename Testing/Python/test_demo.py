@@ -84,6 +84,14 @@ class Demo(unittest.TestCase):
                 reader.Update()
                 pixels = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())[:, :3].astype(int)
                 self.assertGreater(numpy.count_nonzero(pixels.sum(axis=1) < 600), 0.03 * len(pixels), name)
+            # ... its report: quality for every mode kept, female vs male.
+            analysis = os.path.join(folder, "clavicle-analysis")
+            with open(os.path.join(analysis, "quality.csv")) as table:
+                quality = table.read().splitlines()
+            self.assertTrue(quality[0].startswith("modes,compactness,compactness_se,"))
+            self.assertGreaterEqual(len(quality), 3)
+            self.assertTrue(os.path.exists(os.path.join(analysis, "groups-female-vs-male.vtp")))
+            self.assertIn("clavicle-analysis/pvalues-female-vs-male.png", page)
             # ... ending with fixation plates: 4 plates, the fit for 1 .. 12 plates, printable solids.
             plates = os.path.join(folder, "clavicle-plates")
             with open(os.path.join(plates, "fit.csv")) as table:

@@ -154,5 +154,29 @@ class ShapeModelFromPython(unittest.TestCase):
         with self.assertRaises(ts.TubularShapeError):
             ts.design_plates(model, refused, region_box=(0.5, 2.0, 0.25, 0.75), Platez=2)
 
+    def test_analysis_report(self):
+        model = os.path.join(self.folder, "for-analysis")
+        ts.build_shape_model(self.population, model, **QUICK)
+        out = os.path.join(self.folder, "analysis")
+        # Two groups of two: too few for the test; the report then has the quality alone.
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.analyze_shape_model(model, out, Permutations=99, Pictures=False, Samples=10)
+        self.assertIn("needs at least 2 in each group and 5 in all", str(caught.exception))
+        self.assertFalse(os.path.exists(out))
+        table = os.path.join(self.folder, "one-group.csv")
+        with open(table, "w") as handle:
+            handle.write("id,group\n")
+            for subject_id, _ in ts.list_subjects(self.population):
+                handle.write("%s,all\n" % subject_id)
+        result = ts.analyze_shape_model(model, out, subject_table=table, Permutations=99,
+                                        Pictures=False, Samples=10, Modes=2)
+        self.assertEqual(result["comparisons"], 0)
+        with open(os.path.join(out, "quality.csv")) as handle:
+            rows = handle.read().splitlines()
+        self.assertEqual(len(rows), 3)
+        self.assertTrue(rows[0].startswith("modes,compactness,compactness_se,"))
+        with self.assertRaises(ts.TubularShapeError):
+            ts.analyze_shape_model(model, out, Permutation=10)
+
 if __name__ == "__main__":
     skip_aware.main()

@@ -124,6 +124,23 @@ void renderLineChart(const std::vector<LineSeries>& series, const std::string& t
       }
     }
   }
+  // The y axis from 0 (or the lowest value) to a little above the highest, so that no curve
+  // runs along the frame.
+  double yLow = 0.0, yHigh = -std::numeric_limits<double>::infinity();
+  for (const LineSeries& s : series)
+  {
+    for (double y : s.y)
+    {
+      yLow = std::min(yLow, y);
+      yHigh = std::max(yHigh, y);
+    }
+  }
+  if (std::isfinite(yHigh))
+  {
+    vtkAxis* axis = chart->GetAxis(vtkAxis::LEFT);
+    axis->SetBehavior(vtkAxis::FIXED);
+    axis->SetRange(yLow, yHigh > yLow ? yHigh + 0.08 * (yHigh - yLow) : yLow + 1.0);
+  }
   // Whole-number x values (counts) get whole-number ticks.
   std::vector<double> xs;
   for (const LineSeries& s : series)

@@ -6,6 +6,7 @@
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
 #include "IO/OutputFolder.h"
+#include "IO/ReportText.h"
 #include "Mesh/MeshConnectivity.h"
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
@@ -47,20 +48,6 @@ namespace
 constexpr const char* kMarker = ".platedesign";
 constexpr double kTwoPi = 2.0 * M_PI;
 
-std::string number(double v, int digits = 4)
-{
-  std::ostringstream out;
-  out << std::setprecision(digits) << std::fixed << v;
-  return out.str();
-}
-
-std::string csvNumber(double v)
-{
-  std::ostringstream out;
-  out << std::setprecision(10) << v;
-  return out.str();
-}
-
 double wrapAngle(double a)
 {
   a = std::fmod(a, kTwoPi);
@@ -100,7 +87,8 @@ std::vector<int> regionFromBox(const ShapeModelFolder& model, const std::array<d
   }
   if (!(t0 >= 0.0 && t1 <= 1.0 && t0 < t1))
   {
-    throw InvalidInputError("regionBox: the axial range " + number(t0, 3) + ".." + number(t1, 3) +
+    throw InvalidInputError("regionBox: the axial range " + fixedNumber(t0, 3) + ".." +
+                            fixedNumber(t1, 3) +
                             " must lie in [0, 1] (fractions of h) with axial0 < axial1");
   }
   if (std::abs(a1 - a0) >= kTwoPi)
@@ -634,9 +622,9 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
          << "<th>E100</th></tr>\n";
     for (const plates::Clustering& c : result.clusterings)
     {
-      html << "<tr><td>" << c.plates << "</td><td>" << number(c.objective) << "</td><td>"
-           << number(c.e50, 3) << "</td><td>" << number(c.e90, 3) << "</td><td>"
-           << number(c.e100, 3) << "</td></tr>\n";
+      html << "<tr><td>" << c.plates << "</td><td>" << fixedNumber(c.objective) << "</td><td>"
+           << fixedNumber(c.e50, 3) << "</td><td>" << fixedNumber(c.e90, 3) << "</td><td>"
+           << fixedNumber(c.e100, 3) << "</td></tr>\n";
     }
     html << "</table>\n<h2>Subjects (<a href=\"clusters.csv\">clusters.csv</a>, "
          << "<a href=\"subject-fit.csv\">subject-fit.csv</a>)</h2>\n<table><tr><th>id</th>"
@@ -646,9 +634,10 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     {
       const plates::SubjectFit& f = chosen.fits[i];
       html << "<tr><td>" << htmlEscape(model.ids[i]) << "</td><td>" << chosen.cluster[i] + 1
-           << "</td><td>" << number(f.e50, 3) << "</td><td>" << number(f.e90, 3) << "</td><td>"
-           << number(f.e100, 3) << "</td><td>" << number(100.0 * f.within1mm, 1) << " %</td><td>"
-           << number(100.0 * f.within2mm, 1) << " %</td></tr>\n";
+           << "</td><td>" << fixedNumber(f.e50, 3) << "</td><td>" << fixedNumber(f.e90, 3)
+           << "</td><td>" << fixedNumber(f.e100, 3) << "</td><td>"
+           << fixedNumber(100.0 * f.within1mm, 1) << " %</td><td>"
+           << fixedNumber(100.0 * f.within2mm, 1) << " %</td></tr>\n";
     }
     html << "</table>\n<h2>Files</h2><ul>";
     for (int k = 1; k <= settings.plates; ++k)
@@ -675,9 +664,9 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
   report << "  plates  objective mm^2      E50      E90     E100\n";
   for (const plates::Clustering& c : result.clusterings)
   {
-    report << "  " << std::setw(6) << c.plates << "  " << std::setw(14) << number(c.objective)
-           << "  " << std::setw(7) << number(c.e50, 3) << "  " << std::setw(7) << number(c.e90, 3)
-           << "  " << std::setw(7) << number(c.e100, 3)
+    report << "  " << std::setw(6) << c.plates << "  " << std::setw(14) << fixedNumber(c.objective)
+           << "  " << std::setw(7) << fixedNumber(c.e50, 3) << "  " << std::setw(7)
+           << fixedNumber(c.e90, 3) << "  " << std::setw(7) << fixedNumber(c.e100, 3)
            << (c.plates == settings.plates ? "  <- chosen" : "") << "\n";
   }
   double within1 = 0.0, within2 = 0.0;
@@ -686,13 +675,13 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     within1 += f.within1mm / ns;
     within2 += f.within2mm / ns;
   }
-  report << "With " << settings.plates << " plates, on average " << number(100.0 * within1, 1)
+  report << "With " << settings.plates << " plates, on average " << fixedNumber(100.0 * within1, 1)
          << " % of a subject's region lies within 1 mm of its plate and "
-         << number(100.0 * within2, 1) << " % within 2 mm\n";
+         << fixedNumber(100.0 * within2, 1) << " % within 2 mm\n";
   report << "Stage times:";
   for (size_t i = 0; i < times.size(); ++i)
   {
-    report << (i ? ", " : " ") << times[i].first << " " << number(times[i].second, 2) << " s";
+    report << (i ? ", " : " ") << times[i].first << " " << fixedNumber(times[i].second, 2) << " s";
   }
   report << "\n";
   result.report = report.str();

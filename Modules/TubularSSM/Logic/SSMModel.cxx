@@ -6,6 +6,7 @@
 #include "IO/CoordinateSystem.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "IO/ReportText.h"
 #include "Mesh/TriangleTree.h"
 #include "Scene/ArrayNames.h"
 #include "Shape/ParameterLocator.h"
@@ -203,18 +204,7 @@ vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name,
 
 void addField(vtkPolyData* poly, const char* name, const Eigen::MatrixXd& values)
 {
-  vtkNew<vtkDoubleArray> a;
-  a->SetName(name);
-  a->SetNumberOfComponents(static_cast<int>(values.cols()));
-  a->SetNumberOfTuples(values.rows());
-  for (Eigen::Index r = 0; r < values.rows(); ++r)
-  {
-    for (Eigen::Index c = 0; c < values.cols(); ++c)
-    {
-      a->SetComponent(r, static_cast<int>(c), values(r, c));
-    }
-  }
-  poly->GetFieldData()->AddArray(a);
+  poly->GetFieldData()->AddArray(doubleArray(name, values));
 }
 
 void addStrings(vtkPolyData* poly, const char* name, const std::vector<std::string>& values)

@@ -1,5 +1,5 @@
 tubular_add_gtest(NAME TubularSSMTests
-  SOURCES TubularSSMPipelineTest.cpp TubularSSMCliTest.cpp
+  SOURCES TubularSSMPipelineTest.cpp TubularSSMCliTest.cpp TubularSSMAnalysisTest.cpp
   LIBRARIES TubularSSMLogic)
 target_compile_definitions(TubularSSMTests PRIVATE TUBULARSSM_EXECUTABLE="$<TARGET_FILE:TubularSSM>"
   TUBULAR_EXECUTABLE="$<TARGET_FILE:tubular>")

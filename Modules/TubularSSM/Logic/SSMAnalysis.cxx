@@ -1,0 +1,742 @@
+#include "SSMAnalysis.h"
+
+#include "Core/Errors.h"
+#include "IO/AtomicFile.h"
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
+#include "IO/OutputFolder.h"
+#include "IO/ReportText.h"
+#include "IO/ShapeModelFolder.h"
+#include "IO/TableIO.h"
+#include "Rendering/ChartRenderer.h"
+#include "Rendering/DisplayCheck.h"
+#include "Rendering/ParameterizationDisplay.h"
+#include "Rendering/SurfaceRenderer.h"
+#include "Scene/ArrayNames.h"
+
+#include <vtkAbstractArray.h>
+#include <vtkAppendPolyData.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkTable.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkVariant.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace tubular::ssm
+{
+
+namespace
+{
+
+constexpr const char* kMarker = ".tubularssm-analysis";
+
+std::string fileSafe(const std::string& name)
+{
+  std::string out;
+  for (char c : name)
+  {
+    out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  }
+  return out.empty() ? "group" : out;
+}
+
+std::string htmlEscape(const std::string& s)
+{
+  std::string out;
+  for (char c : s)
+  {
+    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  }
+  return out;
+}
+
+// The mean on its grid, with the model's cylindrical coordinates.
+vtkSmartPointer<vtkPolyData> meanSurface(const ShapeModelFolder& model,
+                                         const Eigen::Matrix<double, Eigen::Dynamic, 3>& points)
+{
+  TriangleMesh mesh = model.mean;
+  mesh.V = points;
+  vtkSmartPointer<vtkPolyData> poly = toPolyData(mesh);
+  vtkNew<vtkDoubleArray> uv;
+  uv->SetName(arrays::CylindricalCoordinates);
+  uv->SetNumberOfComponents(2);
+  uv->SetNumberOfTuples(model.landmarkCount());
+  for (int k = 0; k < model.landmarkCount(); ++k)
+  {
+    uv->SetTuple2(k, model.parameters(k, 0), model.parameters(k, 1));
+  }
+  poly->GetPointData()->AddArray(uv);
+  vtkNew<vtkDoubleArray> h;
+  h->SetName(arrays::CylinderLength);
+  h->InsertNextValue(model.length);
+  poly->GetFieldData()->AddArray(h);
+  return poly;
+}
+
+void addPointArray(vtkPolyData* poly, const char* name, const Eigen::MatrixXd& values)
+{
+  poly->GetPointData()->AddArray(doubleArray(name, values));
+}
+
+// A point array's per-triangle mean as a cell array, for the renderers.
+void addCellMean(vtkPolyData* poly, const TriangleMesh& mesh, const Eigen::VectorXd& values,
+                 const char* name)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfTuples(mesh.faceCount());
+  for (int f = 0; f < mesh.faceCount(); ++f)
+  {
+    a->SetValue(f, (values(mesh.F(f, 0)) + values(mesh.F(f, 1)) + values(mesh.F(f, 2))) / 3.0);
+  }
+  poly->GetCellData()->AddArray(a);
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 3>
+meanOf(const std::vector<const Eigen::Matrix<double, Eigen::Dynamic, 3>*>& subjects)
+{
+  Eigen::Matrix<double, Eigen::Dynamic, 3> m =
+      Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(subjects.front()->rows(), 3);
+  for (const auto* s : subjects)
+  {
+    m += *s / static_cast<double>(subjects.size());
+  }
+  return m;
+}
+
+struct Labels
+{
+  std::vector<std::string> groups, pairs;
+};
+
+Labels labelsFor(const ShapeModelFolder& model, const std::string& table)
+{
+  Labels labels{model.groups, model.pairs};
+  if (table.empty())
+  {
+    return labels;
+  }
+  vtkSmartPointer<vtkTable> t = readCsv(table);
+  vtkAbstractArray* ids = t->GetColumnByName("id");
+  if (!ids)
+  {
+    throw InvalidInputError("subject table '" + table + "' has no column 'id'");
+  }
+  vtkAbstractArray* group = t->GetColumnByName("group");
+  vtkAbstractArray* pair = t->GetColumnByName("pair");
+  std::map<std::string, vtkIdType> row;
+  for (vtkIdType r = 0; r < t->GetNumberOfRows(); ++r)
+  {
+    row[ids->GetVariantValue(r).ToString()] = r;
+  }
+  for (int i = 0; i < model.subjectCount(); ++i)
+  {
+    const auto it = row.find(model.ids[i]);
+    if (it == row.end())
+    {
+      continue; // keeps the model's labels
+    }
+    if (group)
+    {
+      labels.groups[i] = group->GetVariantValue(it->second).ToString();
+    }
+    if (pair)
+    {
+      labels.pairs[i] = pair->GetVariantValue(it->second).ToString();
+    }
+  }
+  return labels;
+}
+
+} // namespace
+
+AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettings& settings,
+                            const std::string& outputFolder, const std::string& commandLine)
+{
+  const auto started = std::chrono::steady_clock::now();
+  const auto say = [&](double f, const std::string& stage)
+  {
+    if (settings.progress)
+    {
+      settings.progress(f, stage);
+    }
+  };
+  say(0.0, "reading the model");
+  if (settings.pictures)
+  {
+    requireRendering();
+  }
+  if (!(settings.alpha > 0.0 && settings.alpha < 1.0))
+  {
+    throw InvalidInputError("the FDR level must lie in (0, 1)");
+  }
+  if (settings.test != "auto" && settings.test != "unpaired" && settings.test != "paired")
+  {
+    throw InvalidInputError("test '" + settings.test + "' is not one of auto, unpaired, paired");
+  }
+  const ShapeModelFolder model = readShapeModelFolder(modelFolder);
+  checkOutputFolder(outputFolder, kMarker, "TubularSSMAnalysis", modelFolder);
+  const int ns = model.subjectCount();
+  const Labels labels = labelsFor(model, settings.subjectTable);
+
+  // The comparisons.
+  std::set<std::string> present;
+  for (const std::string& g : labels.groups)
+  {
+    if (!g.empty())
+    {
+      present.insert(g);
+    }
+  }
+  std::vector<std::pair<std::string, std::string>> pairsOfGroups;
+  if (!settings.groupA.empty() || !settings.groupB.empty())
+  {
+    for (const std::string& g : {settings.groupA, settings.groupB})
+    {
+      if (!present.count(g))
+      {
+        std::string list;
+        for (const std::string& p : present)
+        {
+          list += (list.empty() ? "" : ", ") + p;
+        }
+        throw InvalidInputError(
+            "group '" + g + "' has no subject in the model" +
+            (list.empty() ? std::string(" (it has no groups)") : " (its groups: " + list + ")"));
+      }
+    }
+    if (settings.groupA == settings.groupB)
+    {
+      throw InvalidInputError("groupA and groupB are both '" + settings.groupA + "'");
+    }
+    pairsOfGroups.emplace_back(settings.groupA, settings.groupB);
+  }
+  else
+  {
+    for (auto a = present.begin(); a != present.end(); ++a)
+    {
+      for (auto b = std::next(a); b != present.end(); ++b)
+      {
+        pairsOfGroups.emplace_back(*a, *b);
+      }
+    }
+  }
+  AnalysisResult result;
+  result.subjects = ns;
+  for (const auto& [a, b] : pairsOfGroups)
+  {
+    Comparison c;
+    c.a = a;
+    c.b = b;
+    std::vector<int> inA, inB;
+    for (int i = 0; i < ns; ++i)
+    {
+      if (labels.groups[i] == a)
+      {
+        inA.push_back(i);
+      }
+      else if (labels.groups[i] == b)
+      {
+        inB.push_back(i);
+      }
+    }
+    // Pairs: one subject of each group under one pair id.
+    std::map<std::string, std::pair<int, int>> byPair;
+    for (int i : inA)
+    {
+      if (!labels.pairs[i].empty())
+      {
+        byPair[labels.pairs[i]].first = i + 1;
+      }
+    }
+    for (int i : inB)
+    {
+      if (!labels.pairs[i].empty())
+      {
+        byPair[labels.pairs[i]].second = i + 1;
+      }
+    }
+    std::vector<std::pair<int, int>> complete;
+    for (const auto& [id, p] : byPair)
+    {
+      if (p.first > 0 && p.second > 0)
+      {
+        complete.emplace_back(p.first - 1, p.second - 1);
+      }
+    }
+    const bool allPaired = complete.size() == inA.size() && complete.size() == inB.size();
+    c.paired =
+        settings.test == "paired" || (settings.test == "auto" && allPaired && complete.size() >= 4);
+    if (c.paired && complete.size() < 4)
+    {
+      throw InvalidInputError("the paired test of '" + a + "' and '" + b +
+                              "' needs at least 4 "
+                              "pairs (the pair column gives " +
+                              std::to_string(complete.size()) + ")");
+    }
+    if (!c.paired && (inA.size() < 2 || inB.size() < 2 || inA.size() + inB.size() < 5))
+    {
+      throw InvalidInputError("comparing '" + a + "' (" + std::to_string(inA.size()) +
+                              " subjects) with '" + b + "' (" + std::to_string(inB.size()) +
+                              "): the test needs at least 2 in each group and 5 in all");
+    }
+    c.na = c.paired ? static_cast<int>(complete.size()) : static_cast<int>(inA.size());
+    c.nb = c.paired ? static_cast<int>(complete.size()) : static_cast<int>(inB.size());
+    c.file = "groups-" + fileSafe(a) + "-vs-" + fileSafe(b) + ".vtp";
+    result.comparisons.push_back(c);
+  }
+
+  // Group tests.
+  const int nc = static_cast<int>(result.comparisons.size());
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> meanA(nc), meanB(nc);
+  for (int ci = 0; ci < nc; ++ci)
+  {
+    Comparison& c = result.comparisons[ci];
+    stats::PermutationSettings ps;
+    ps.permutations = settings.permutations;
+    ps.seed = settings.seed;
+    ps.threads = settings.threads;
+    ps.keepGoing = settings.keepGoing;
+    const double begin = 0.05 + 0.45 * ci / std::max(1, nc), end = 0.05 + 0.45 * (ci + 1) / nc;
+    ps.progress = [&, begin, end](double f, const std::string& stage)
+    { say(begin + (end - begin) * f, c.a + " vs " + c.b + ": " + stage); };
+    std::vector<const Eigen::Matrix<double, Eigen::Dynamic, 3>*> xa, xb;
+    if (c.paired)
+    {
+      std::map<std::string, std::pair<int, int>> byPair;
+      for (int i = 0; i < ns; ++i)
+      {
+        if (!labels.pairs[i].empty() && labels.groups[i] == c.a)
+        {
+          byPair[labels.pairs[i]].first = i + 1;
+        }
+        if (!labels.pairs[i].empty() && labels.groups[i] == c.b)
+        {
+          byPair[labels.pairs[i]].second = i + 1;
+        }
+      }
+      std::vector<stats::LandmarkSet> x, y;
+      for (const auto& [id, p] : byPair)
+      {
+        if (p.first > 0 && p.second > 0)
+        {
+          x.push_back(model.subjects[p.first - 1]);
+          y.push_back(model.subjects[p.second - 1]);
+          xa.push_back(&model.subjects[p.first - 1]);
+          xb.push_back(&model.subjects[p.second - 1]);
+        }
+      }
+      c.test = stats::pairedTest(x, y, ps);
+    }
+    else
+    {
+      std::vector<stats::LandmarkSet> subjects;
+      std::vector<char> inX;
+      for (int i = 0; i < ns; ++i)
+      {
+        if (labels.groups[i] == c.a || labels.groups[i] == c.b)
+        {
+          subjects.push_back(model.subjects[i]);
+          inX.push_back(labels.groups[i] == c.a ? 1 : 0);
+          (labels.groups[i] == c.a ? xa : xb).push_back(&model.subjects[i]);
+        }
+      }
+      c.test = stats::unpairedTest(subjects, inX, ps);
+    }
+    c.fdr = stats::benjaminiHochberg(c.test.p, settings.alpha);
+    meanA[ci] = meanOf(xa);
+    meanB[ci] = meanOf(xb);
+  }
+
+  // Quality.
+  if (settings.quality)
+  {
+    stats::QualityInput input;
+    input.landmarks = model.subjects;
+    input.faces = model.mean.F;
+    for (int i = 0; i < ns; ++i)
+    {
+      input.surfaces.push_back(subjectSurface(model, i));
+    }
+    stats::QualitySettings qs;
+    qs.maxModes = settings.maxModes;
+    qs.samples = settings.samples;
+    qs.seed = settings.seed;
+    qs.threads = settings.threads;
+    qs.keepGoing = settings.keepGoing;
+    qs.progress = [&](double f, const std::string& stage) { say(0.5 + 0.35 * f, stage); };
+    result.quality = stats::modelQuality(input, qs);
+  }
+
+  // Landmark covariance (Eqs. 5.14-5.15).
+  const int np = model.landmarkCount();
+  Eigen::MatrixXd covariance(np, 9);
+  Eigen::VectorXd frobenius(np);
+  {
+    std::vector<const Eigen::Matrix<double, Eigen::Dynamic, 3>*> all;
+    for (const auto& s : model.subjects)
+    {
+      all.push_back(&s);
+    }
+    const Eigen::Matrix<double, Eigen::Dynamic, 3> mean = meanOf(all);
+    for (int k = 0; k < np; ++k)
+    {
+      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+      for (const auto& s : model.subjects)
+      {
+        const Eigen::Vector3d d = (s.row(k) - mean.row(k)).transpose();
+        C += d * d.transpose() / (ns - 1.0);
+      }
+      covariance.row(k) = Eigen::Map<const Eigen::Matrix<double, 1, 9>>(C.data());
+      frobenius(k) = C.norm();
+    }
+  }
+
+  // The files.
+  say(0.85, "writing the report");
+  StagedFolder staged(outputFolder, kMarker, "TubularSSMAnalysis");
+  std::vector<std::string> pictures;
+  if (settings.quality)
+  {
+    std::string csv = "modes,compactness,compactness_se,compactness_fraction,reconstruction_mm,"
+                      "reconstruction_se,generalization_mm,generalization_se,specificity_mm,"
+                      "specificity_se\n";
+    for (const stats::QualityRow& r : result.quality)
+    {
+      csv += std::to_string(r.modes) + "," + csvNumber(r.compactness) + "," +
+             csvNumber(r.compactnessSe) + "," + csvNumber(r.compactnessFraction) + "," +
+             csvNumber(r.reconstruction) + "," + csvNumber(r.reconstructionSe) + "," +
+             csvNumber(r.generalization) + "," + csvNumber(r.generalizationSe) + "," +
+             csvNumber(r.specificity) + "," + csvNumber(r.specificitySe) + "\n";
+    }
+    writeFileAtomically(staged.file("quality.csv"), {csv});
+  }
+  for (int ci = 0; ci < nc; ++ci)
+  {
+    const Comparison& c = result.comparisons[ci];
+    vtkSmartPointer<vtkPolyData> poly = meanSurface(model, model.mean.V);
+    addPointArray(poly, "HotellingT2", c.test.statistic);
+    addPointArray(poly, "PValue", c.test.p);
+    addPointArray(poly, "PValueCorrected", c.fdr.q);
+    Eigen::VectorXd significant(np);
+    for (int k = 0; k < np; ++k)
+    {
+      significant(k) = c.fdr.significant[k];
+    }
+    addPointArray(poly, "Significant", significant);
+    addPointArray(poly, "MeanDifference", meanA[ci] - meanB[ci]);
+    writeSurface(poly, staged.file(c.file));
+    if (ci == 0)
+    {
+      writeSurface(poly, staged.file("groups.vtp"));
+    }
+  }
+  {
+    vtkSmartPointer<vtkPolyData> poly = meanSurface(model, model.mean.V);
+    addPointArray(poly, "CovarianceFrobenius", frobenius);
+    addPointArray(poly, "Covariance", covariance);
+    writeSurface(poly, staged.file("covariance.vtp"));
+  }
+  const int shapeModes =
+      std::min<int>(settings.shapeModes, static_cast<int>(model.variances.size()));
+  for (int j = 1; j <= shapeModes; ++j)
+  {
+    vtkDataArray* mode = model.model->GetPointData()->GetArray(
+        (std::string(arrays::ModePrefix) + std::to_string(j)).c_str());
+    if (!mode)
+    {
+      continue;
+    }
+    for (const double sd : {-3.0, 3.0})
+    {
+      Eigen::Matrix<double, Eigen::Dynamic, 3> p = model.mean.V;
+      for (int k = 0; k < np; ++k)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          p(k, c) += sd * mode->GetComponent(k, c);
+        }
+      }
+      writeSurface(meanSurface(model, p), staged.file("mode-" + std::to_string(j) +
+                                                      (sd < 0 ? "-minus" : "-plus") + "3sd.vtp"));
+    }
+  }
+
+  if (settings.pictures)
+  {
+    say(0.9, "drawing the pictures");
+    if (settings.quality && !result.quality.empty())
+    {
+      std::vector<double> m, rec, gen, spec, frac;
+      for (const stats::QualityRow& r : result.quality)
+      {
+        m.push_back(r.modes);
+        rec.push_back(r.reconstruction);
+        gen.push_back(r.generalization);
+        spec.push_back(r.specificity);
+        frac.push_back(100.0 * r.compactnessFraction);
+      }
+      renderLineChart({{"reconstruction", m, rec, paletteColour(0), false, true},
+                       {"generalization", m, gen, paletteColour(1), false, true},
+                       {"specificity", m, spec, paletteColour(2), true, true}},
+                      "Model quality (mean surface distance)", "modes", "mm", 900, 560,
+                      staged.file("quality.png"));
+      renderLineChart({{"compactness", m, frac, paletteColour(5), false, true}},
+                      "Compactness (cumulative variance)", "modes", "% of the variance", 900, 480,
+                      staged.file("compactness.png"));
+      pictures.push_back("quality.png");
+      pictures.push_back("compactness.png");
+    }
+    const int pairModes = std::min<int>(5, static_cast<int>(model.coefficients.cols()));
+    if (pairModes >= 2)
+    {
+      std::map<std::string, int> index;
+      std::vector<PointGroup> groups;
+      for (int i = 0; i < ns; ++i)
+      {
+        const std::string g = labels.groups[i].empty() ? "(no group)" : labels.groups[i];
+        if (!index.count(g))
+        {
+          index[g] = static_cast<int>(groups.size());
+          groups.push_back({g, {}, paletteColour(static_cast<int>(groups.size()))});
+        }
+        std::vector<double> b(pairModes);
+        for (int j = 0; j < pairModes; ++j)
+        {
+          b[j] = model.coefficients(i, j);
+        }
+        groups[index[g]].points.push_back(b);
+      }
+      std::vector<std::string> axes;
+      for (int j = 0; j < pairModes; ++j)
+      {
+        axes.push_back("mode " + std::to_string(j + 1) + " (SD)");
+      }
+      renderPairPlots(groups, axes, "Subjects in the shape space", 1100, 1100,
+                      staged.file("shape-space.png"));
+      pictures.push_back("shape-space.png");
+    }
+    SurfaceCamera camera; // anterior view
+    for (int j = 1; j <= shapeModes; ++j)
+    {
+      std::vector<SurfacePanel> panels;
+      for (const char* which : {"minus", "", "plus"})
+      {
+        const std::string file =
+            *which ? "mode-" + std::to_string(j) + "-" + which + "3sd.vtp" : "";
+        vtkSmartPointer<vtkPolyData> surface =
+            file.empty() ? meanSurface(model, model.mean.V) : readSurface(staged.file(file));
+        SurfacePanel panel;
+        panel.surface = texturedDisplayCopy(surface);
+        panel.isoLines = true;
+        panel.title = file.empty() ? std::string("mean")
+                                   : "mode " + std::to_string(j) +
+                                         (std::string(which) == "minus" ? " -3 SD" : " +3 SD");
+        panels.push_back(panel);
+      }
+      const std::string name = "mode-" + std::to_string(j) + ".png";
+      renderSurfacePanels(panels, 1800, 520, staged.file(name), camera);
+      pictures.push_back(name);
+    }
+    {
+      vtkSmartPointer<vtkPolyData> poly = toPolyData(model.mean);
+      addCellMean(poly, model.mean, frobenius, "CovarianceFrobenius");
+      SurfacePanel panel;
+      panel.surface = poly;
+      panel.cellArray = "CovarianceFrobenius";
+      panel.colorBarTitle = "landmark covariance, Frobenius norm (mm^2)";
+      panel.title = "Variability of each landmark";
+      renderSurfacePanels({panel}, 1000, 620, staged.file("covariance.png"), camera);
+      pictures.push_back("covariance.png");
+    }
+    for (int ci = 0; ci < nc; ++ci)
+    {
+      const Comparison& c = result.comparisons[ci];
+      vtkSmartPointer<vtkPolyData> poly = toPolyData(model.mean);
+      Eigen::VectorXd logq = (-c.fdr.q.array().max(1e-300).log10()).matrix();
+      addCellMean(poly, model.mean, logq, "Log10Q");
+      Eigen::VectorXd significant(np);
+      for (int k = 0; k < np; ++k)
+      {
+        significant(k) = c.fdr.significant[k];
+      }
+      addCellMean(poly, model.mean, significant, "Significant");
+      SurfacePanel qPanel;
+      qPanel.surface = poly;
+      qPanel.cellArray = "Log10Q";
+      qPanel.colorBarTitle = "-log10 q (FDR-adjusted p)";
+      qPanel.range = {0.0, std::max(2.0, logq.maxCoeff())};
+      qPanel.title = c.a + " vs " + c.b + (c.paired ? " (paired)" : "");
+      SurfacePanel sPanel = qPanel;
+      sPanel.cellArray = "Significant";
+      sPanel.colorBarTitle = "significant at FDR " + fixedNumber(settings.alpha, 2);
+      sPanel.range = {0.0, 1.0};
+      sPanel.title = std::to_string(c.fdr.discoveries) + " of " + std::to_string(np) +
+                     " landmarks significant";
+      // The two group means overlaid, each in its colour.
+      vtkNew<vtkAppendPolyData> means;
+      for (int g = 0; g < 2; ++g)
+      {
+        TriangleMesh m = model.mean;
+        m.V = g == 0 ? meanA[ci] : meanB[ci];
+        vtkSmartPointer<vtkPolyData> p = toPolyData(m);
+        vtkNew<vtkUnsignedCharArray> rgb;
+        rgb->SetName("Colour");
+        rgb->SetNumberOfComponents(3);
+        rgb->SetNumberOfTuples(m.faceCount());
+        const Colour colour = paletteColour(g);
+        for (int f = 0; f < m.faceCount(); ++f)
+        {
+          rgb->SetTypedTuple(f, colour.data());
+        }
+        p->GetCellData()->AddArray(rgb);
+        means->AddInputData(p);
+      }
+      means->Update();
+      SurfacePanel meansPanel;
+      meansPanel.surface = means->GetOutput();
+      meansPanel.cellArray = "Colour";
+      meansPanel.directColours = true;
+      meansPanel.title = "group means: " + c.a + " (blue), " + c.b + " (orange)";
+      const std::string name = "pvalues-" + fileSafe(c.a) + "-vs-" + fileSafe(c.b) + ".png";
+      renderSurfacePanels({qPanel, sPanel, meansPanel}, 1800, 560, staged.file(name), camera);
+      pictures.push_back(name);
+    }
+  }
+
+  // Summary and index.
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  nlohmann::json summary = {{"module", "TubularSSMAnalysis"},
+                            {"modelFolder", modelFolder},
+                            {"subjects", ns},
+                            {"landmarks", np},
+                            {"permutations", settings.permutations},
+                            {"alpha", settings.alpha},
+                            {"seed", settings.seed},
+                            {"command", commandLine},
+                            {"seconds", seconds}};
+  nlohmann::json comparisons = nlohmann::json::array();
+  for (const Comparison& c : result.comparisons)
+  {
+    comparisons.push_back({{"groups", {c.a, c.b}},
+                           {"paired", c.paired},
+                           {"subjects", {c.na, c.nb}},
+                           {"labellings", c.test.labellings},
+                           {"exact", c.test.exact},
+                           {"discoveries", c.fdr.discoveries},
+                           {"file", c.file}});
+  }
+  summary["comparisons"] = comparisons;
+  writeFileAtomically(staged.file("summary.json"), {summary.dump(2) + "\n"});
+
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Shape model analysis"
+       << "</title><style>body{font-family:sans-serif;max-width:1200px;margin:2em auto}"
+       << "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px;"
+       << "text-align:right}img{max-width:100%}</style></head><body>\n"
+       << "<h1>Shape model analysis</h1>\n<p>Model <code>" << htmlEscape(modelFolder)
+       << "</code>: " << ns << " subjects, " << np << " landmarks, " << model.variances.size()
+       << " modes, mean length h = " << fixedNumber(model.length, 3) << ".</p>\n";
+  if (!commandLine.empty())
+  {
+    html << "<p>Command: <code>" << htmlEscape(commandLine) << "</code></p>\n";
+  }
+  if (settings.quality)
+  {
+    html << "<h2>Model quality (<a href=\"quality.csv\">quality.csv</a>)</h2>\n<p>Compactness "
+         << "per landmark (mm&sup2;); reconstruction, generalization (leave-one-out) and "
+         << "specificity (" << settings.samples << " random instances) as area-weighted mean "
+         << "distances to the subjects' own surfaces (mm), each &plusmn; its standard error."
+         << "</p>\n<table><tr><th>modes</th><th>compactness</th><th>% of variance</th>"
+         << "<th>reconstruction</th><th>generalization</th><th>specificity</th></tr>\n";
+    for (const stats::QualityRow& r : result.quality)
+    {
+      html << "<tr><td>" << r.modes << "</td><td>" << fixedNumber(r.compactness) << " &plusmn; "
+           << fixedNumber(r.compactnessSe) << "</td><td>"
+           << fixedNumber(100 * r.compactnessFraction, 1) << "</td><td>"
+           << fixedNumber(r.reconstruction, 3) << " &plusmn; " << fixedNumber(r.reconstructionSe, 3)
+           << "</td><td>" << fixedNumber(r.generalization, 3) << " &plusmn; "
+           << fixedNumber(r.generalizationSe, 3) << "</td><td>" << fixedNumber(r.specificity, 3)
+           << " &plusmn; " << fixedNumber(r.specificitySe, 3) << "</td></tr>\n";
+    }
+    html << "</table>\n";
+  }
+  html << "<h2>Group differences</h2>\n";
+  if (result.comparisons.empty())
+  {
+    html << "<p>The model's subjects carry fewer than two groups: no comparison.</p>\n";
+  }
+  for (const Comparison& c : result.comparisons)
+  {
+    html << "<p><b>" << htmlEscape(c.a) << " vs " << htmlEscape(c.b) << "</b>: "
+         << (c.paired ? "paired Hotelling T&sup2; on " + std::to_string(c.na) + " pairs"
+                      : "Hotelling T&sup2;, " + std::to_string(c.na) + " vs " +
+                            std::to_string(c.nb) + " subjects")
+         << ", " << c.test.labellings
+         << (c.test.exact ? " labellings (all of them)" : " permutations") << "; "
+         << c.fdr.discoveries << " of " << np << " landmarks significant at FDR "
+         << fixedNumber(settings.alpha, 2) << " (<a href=\"" << c.file << "\">" << c.file
+         << "</a>). p = (1 + #{t &ge; t<sub>ref</sub>}) / (m + 1): the smallest possible p is "
+         << fixedNumber(1.0 / (c.test.labellings + 1.0), 5) << ", so a discovery needs at least "
+         << std::ceil(np * (1.0 / (c.test.labellings + 1.0)) / settings.alpha)
+         << " landmarks at that floor.</p>\n";
+  }
+  for (const std::string& p : pictures)
+  {
+    html << "<p><img src=\"" << p << "\" alt=\"" << p << "\"></p>\n";
+  }
+  html << "<h2>Files</h2><ul><li><a href=\"covariance.vtp\">covariance.vtp</a> (landmark "
+       << "covariance, its Frobenius norm)</li>";
+  for (int j = 1; j <= shapeModes; ++j)
+  {
+    html << "<li>mode " << j << ": <a href=\"mode-" << j
+         << "-minus3sd.vtp\">-3 SD</a>, <a href=\"mode-" << j << "-plus3sd.vtp\">+3 SD</a></li>";
+  }
+  html << "<li><a href=\"summary.json\">summary.json</a></li></ul></body></html>\n";
+  writeFileAtomically(staged.file("index.html"), {html.str()});
+  if (settings.keepGoing && !settings.keepGoing())
+  {
+    throw CancelledError("the analysis was cancelled");
+  }
+  staged.commit();
+
+  std::ostringstream report;
+  report << "Analysis of " << ns << " subjects, " << np << " landmarks\n";
+  for (const stats::QualityRow& r : result.quality)
+  {
+    report << "  " << r.modes << " modes: compactness "
+           << fixedNumber(100 * r.compactnessFraction, 1) << " %, reconstruction "
+           << fixedNumber(r.reconstruction, 3) << " mm, generalization "
+           << fixedNumber(r.generalization, 3) << " mm, specificity "
+           << fixedNumber(r.specificity, 3) << " mm\n";
+  }
+  for (const Comparison& c : result.comparisons)
+  {
+    report << "  " << c.a << " vs " << c.b << (c.paired ? " (paired)" : "") << ": "
+           << c.fdr.discoveries << " of " << np << " landmarks significant at FDR "
+           << fixedNumber(settings.alpha, 2) << "\n";
+  }
+  if (result.comparisons.empty())
+  {
+    report << "  no groups to compare\n";
+  }
+  result.report = report.str();
+  say(1.0, "done");
+  return result;
+}
+
+} // namespace tubular::ssm

@@ -1,0 +1,65 @@
+#pragma once
+
+#include <vtkObject.h>
+
+#include <atomic>
+#include <string>
+
+class vtkTubularParameterNode;
+
+/// The analysis of a TubularSSM model (the TubularSSMAnalysis command): model quality
+/// (compactness, reconstruction, generalization, specificity with their standard errors), the
+/// shape space (mean +- 3 SD of the first modes, the subjects' coefficients by group, the
+/// landmark covariance) and group differences per landmark (Hotelling T², permutation p-values,
+/// Benjamini-Hochberg FDR), written as a report folder: index.html, quality.csv, groups.vtp and
+/// groups-<A>-vs-<B>.vtp, covariance.vtp, mode surfaces, pictures. No GUI code.
+class vtkTubularSSMAnalysisLogic : public vtkObject
+{
+public:
+  static vtkTubularSSMAnalysisLogic* New();
+  vtkTypeMacro(vtkTubularSSMAnalysisLogic, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  static constexpr const char* GroupAParameter = "GroupA"; // "" : automatic
+  static constexpr const char* GroupBParameter = "GroupB";
+  static constexpr const char* TestParameter = "Test";                 // auto|unpaired|paired
+  static constexpr const char* PermutationsParameter = "Permutations"; // 10000
+  static constexpr const char* AlphaParameter = "Alpha";               // 0.05
+  static constexpr const char* SeedParameter = "Seed";                 // 1
+  static constexpr const char* ModesParameter = "Modes";     // quality up to (0: 99 % variance)
+  static constexpr const char* SamplesParameter = "Samples"; // specificity, 200
+  static constexpr const char* ShapeModesParameter = "ShapeModes"; // mean +- 3 SD, 3
+  static constexpr const char* QualityParameter = "Quality";       // true | false
+  static constexpr const char* PicturesParameter = "Pictures";     // true | false
+  static constexpr const char* ThreadsParameter = "Threads";       // 0: all cores
+
+  void SetDefaultParameters(vtkTubularParameterNode* parameters);
+  static const char* GetParameterNames();
+
+  /// Analyzes the model in `modelFolder` into `outputFolder` (new, empty, or written by this
+  /// command before). `subjectTable` ("" or nullptr: the groups and pairs stored in the model)
+  /// gives groups and pairs by id. Returns false with GetErrorMessage() naming the input; then
+  /// nothing is written.
+  bool Analyze(const char* modelFolder, const char* subjectTable,
+               vtkTubularParameterNode* parameters, const char* outputFolder);
+
+  void Cancel() { this->CancelRequested = true; }
+  const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
+  const char* GetReport() const { return this->Report.c_str(); }
+  const char* GetProgressText() const { return this->ProgressText.c_str(); }
+  vtkGetMacro(NumberOfComparisons, int);
+  /// Significant landmarks of the first comparison.
+  vtkGetMacro(NumberOfDiscoveries, int);
+
+protected:
+  vtkTubularSSMAnalysisLogic() = default;
+  ~vtkTubularSSMAnalysisLogic() override = default;
+
+private:
+  std::string ErrorMessage, Report, ProgressText;
+  int NumberOfComparisons = 0, NumberOfDiscoveries = 0;
+  std::atomic<bool> CancelRequested{false};
+
+  vtkTubularSSMAnalysisLogic(const vtkTubularSSMAnalysisLogic&) = delete;
+  void operator=(const vtkTubularSSMAnalysisLogic&) = delete;
+};

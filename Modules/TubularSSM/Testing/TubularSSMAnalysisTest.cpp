@@ -1,0 +1,173 @@
+// TubularSSMAnalysis through a real TubularSSM model: two groups of tubes differing by 10 % in
+// radius are told apart at nearly every landmark; the report's files; refusals.
+
+#include "Core/Random.h"
+#include "Rendering/DisplayCheck.h"
+#include "Scene/vtkTubularParameterNode.h"
+#include "TubularSSMTestSupport.h"
+#include "vtkTubularSSMAnalysisLogic.h"
+#include "vtkTubularSSMLogic.h"
+
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+
+using namespace tubular;
+using namespace tubular::test;
+namespace fs = std::filesystem;
+
+namespace
+{
+
+std::string text(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// 6 + 6 tapered elliptic tubes, group "wide" 10 % larger in radius, 2 % spread, moved rigidly.
+std::string radiusModel()
+{
+  static std::string model;
+  if (!model.empty())
+  {
+    return model;
+  }
+  const std::string in = freshFolder("analysis-in");
+  Random random(5);
+  std::string table = "id,group\n";
+  for (int i = 0; i < 12; ++i)
+  {
+    TriangleMesh tube = taperedEllipticTube(28, 30);
+    const double scale = (i < 6 ? 1.0 : 1.1) * (1.0 + 0.02 * random.uniform(-1, 1));
+    tube.V.col(0) *= scale;
+    tube.V.col(1) *= scale;
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(random.uniform(-0.3, 0.3), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const std::string id = "tube-" + std::to_string(10 + i);
+    writeSurface(toPolyData(movedAndRenumbered(tube, R, Eigen::Vector3d(i, -i, 0), i)),
+                 in + "/" + id + ".vtk");
+    table += id + "," + (i < 6 ? "narrow" : "wide") + "\n";
+  }
+  writeText(in + "/subjects.csv", table);
+  model = freshFolder("analysis-model") + "/model";
+  vtkNew<vtkTubularSSMLogic> logic;
+  auto p = vtkSmartPointer<vtkTubularParameterNode>::New();
+  logic->SetDefaultParameters(p);
+  p->SetParameter(vtkTubularSSMLogic::LevelsParameter, "1");
+  p->SetParameter(vtkTubularSSMLogic::MaxIterationsParameter, "100");
+  p->SetParameter(vtkTubularSSMLogic::ThreadsParameter, "2");
+  if (!logic->BuildModel(in.c_str(), "", p, model.c_str()))
+  {
+    ADD_FAILURE() << logic->GetErrorMessage();
+  }
+  return model;
+}
+
+vtkSmartPointer<vtkTubularParameterNode>
+settings(std::initializer_list<std::pair<const char*, const char*>> values)
+{
+  auto p = vtkSmartPointer<vtkTubularParameterNode>::New();
+  vtkNew<vtkTubularSSMAnalysisLogic> logic;
+  logic->SetDefaultParameters(p);
+  p->SetParameter(vtkTubularSSMAnalysisLogic::PermutationsParameter, "999");
+  p->SetParameter(vtkTubularSSMAnalysisLogic::SamplesParameter, "20");
+  p->SetParameter(vtkTubularSSMAnalysisLogic::ModesParameter, "3");
+  p->SetParameter(vtkTubularSSMAnalysisLogic::PicturesParameter,
+                  renderingUnavailableReason().empty() ? "true" : "false");
+  for (const auto& [name, value] : values)
+  {
+    p->SetParameter(name, value);
+  }
+  return p;
+}
+
+} // namespace
+
+TEST(TubularSSMAnalysis, GroupsDifferingInRadiusAreToldApartAndTheReportIsComplete)
+{
+  const std::string model = radiusModel();
+  const std::string out = freshFolder("analysis-out") + "/report";
+  vtkNew<vtkTubularSSMAnalysisLogic> logic;
+  ASSERT_TRUE(logic->Analyze(model.c_str(), "", settings({}), out.c_str()))
+      << logic->GetErrorMessage();
+  std::cout << logic->GetReport();
+  EXPECT_EQ(logic->GetNumberOfComparisons(), 1);
+  vtkSmartPointer<vtkPolyData> groups = readSurface(out + "/groups.vtp");
+  const int np = static_cast<int>(groups->GetNumberOfPoints());
+  for (const char* name : {"HotellingT2", "PValue", "PValueCorrected", "Significant"})
+  {
+    ASSERT_NE(groups->GetPointData()->GetArray(name), nullptr) << name;
+  }
+  ASSERT_NE(groups->GetPointData()->GetArray("MeanDifference"), nullptr);
+  EXPECT_EQ(groups->GetPointData()->GetArray("MeanDifference")->GetNumberOfComponents(), 3);
+  vtkDataArray* significant = groups->GetPointData()->GetArray("Significant");
+  int count = 0;
+  for (int k = 0; k < np; ++k)
+  {
+    count += significant->GetComponent(k, 0) > 0.5;
+  }
+  EXPECT_EQ(count, logic->GetNumberOfDiscoveries());
+  EXPECT_GE(count, 0.9 * np) << count << " of " << np;
+  EXPECT_TRUE(fs::exists(out + "/groups-narrow-vs-wide.vtp"));
+  // quality.csv: the exact header, one row per mode.
+  const std::string quality = text(out + "/quality.csv");
+  EXPECT_EQ(quality.substr(0, quality.find('\n')),
+            "modes,compactness,compactness_se,compactness_fraction,reconstruction_mm,"
+            "reconstruction_se,generalization_mm,generalization_se,specificity_mm,specificity_se");
+  EXPECT_EQ(std::count(quality.begin(), quality.end(), '\n'), 4);
+  EXPECT_TRUE(fs::exists(out + "/covariance.vtp"));
+  EXPECT_TRUE(fs::exists(out + "/mode-1-plus3sd.vtp"));
+  // Every file the page refers to exists.
+  const std::string html = text(out + "/index.html");
+  const std::regex reference("(?:src|href)=\"([^\"]+)\"");
+  int references = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), reference);
+       it != std::sregex_iterator(); ++it, ++references)
+  {
+    EXPECT_TRUE(fs::exists(out + "/" + (*it)[1].str())) << (*it)[1];
+  }
+  EXPECT_GE(references, 4);
+  // Seeded: the same p-values again.
+  const std::string again = freshFolder("analysis-again") + "/report";
+  ASSERT_TRUE(logic->Analyze(model.c_str(), "",
+                             settings({{vtkTubularSSMAnalysisLogic::QualityParameter, "false"},
+                                       {vtkTubularSSMAnalysisLogic::PicturesParameter, "false"}}),
+                             again.c_str()));
+  vtkSmartPointer<vtkPolyData> second = readSurface(again + "/groups.vtp");
+  for (int k = 0; k < np; ++k)
+  {
+    ASSERT_EQ(second->GetPointData()->GetArray("PValue")->GetComponent(k, 0),
+              groups->GetPointData()->GetArray("PValue")->GetComponent(k, 0));
+  }
+  EXPECT_FALSE(fs::exists(again + "/quality.csv"));
+}
+
+TEST(TubularSSMAnalysis, RefusesWhatItCannotAnalyzeAndWritesNothing)
+{
+  const std::string model = radiusModel();
+  const std::string base = freshFolder("analysis-bad");
+  vtkNew<vtkTubularSSMAnalysisLogic> logic;
+  const auto refused = [&](const std::string& folder, vtkSmartPointer<vtkTubularParameterNode> p,
+                           const std::string& phrase)
+  {
+    EXPECT_FALSE(logic->Analyze(folder.c_str(), "", p, (base + "/report").c_str())) << phrase;
+    EXPECT_NE(std::string(logic->GetErrorMessage()).find(phrase), std::string::npos)
+        << logic->GetErrorMessage();
+    EXPECT_TRUE(fs::is_empty(base)) << phrase;
+  };
+  refused(model,
+          settings({{vtkTubularSSMAnalysisLogic::GroupAParameter, "narrow"},
+                    {vtkTubularSSMAnalysisLogic::GroupBParameter, "tall"}}),
+          "group 'tall' has no subject");
+  refused(model, settings({{vtkTubularSSMAnalysisLogic::TestParameter, "paired"}}),
+          "needs at least 4 pairs");
+  refused(base, settings({}), "is not a TubularSSM output");
+}
