@@ -20,11 +20,15 @@
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkSphereSource.h>
 #include <vtkTable.h>
+#include <vtkTensorGlyph.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkVariant.h>
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -559,7 +563,71 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       panel.cellArray = "CovarianceFrobenius";
       panel.colorBarTitle = "landmark covariance, Frobenius norm (mm^2)";
       panel.title = "Variability of each landmark";
-      renderSurfacePanels({panel}, 1000, 620, staged.file("covariance.png"), camera);
+      // The covariance tensors as ellipsoids of 2 SD at every fourth landmark of every fourth
+      // ring, on the mean.
+      vtkNew<vtkPoints> centres;
+      vtkNew<vtkDoubleArray> tensors;
+      tensors->SetNumberOfComponents(9);
+      for (int k = 0; k < np; k += 4)
+      {
+        const Eigen::Matrix3d C = Eigen::Map<const Eigen::Matrix3d>(covariance.row(k).data());
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+        const Eigen::Matrix3d root = eig.eigenvectors() *
+                                     eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
+                                     eig.eigenvectors().transpose();
+        centres->InsertNextPoint(model.mean.V(k, 0), model.mean.V(k, 1), model.mean.V(k, 2));
+        tensors->InsertNextTuple(root.data());
+      }
+      vtkNew<vtkPolyData> at;
+      at->SetPoints(centres);
+      at->GetPointData()->SetTensors(tensors);
+      vtkNew<vtkSphereSource> sphere;
+      sphere->SetThetaResolution(12);
+      sphere->SetPhiResolution(8);
+      vtkNew<vtkTensorGlyph> glyphs;
+      glyphs->SetInputData(at);
+      glyphs->SetSourceConnection(sphere->GetOutputPort());
+      glyphs->ExtractEigenvaluesOn();
+      // Exaggerated to be seen: the largest ellipsoid's radius a 12th of the mean's size.
+      double largestSd = 1e-12;
+      for (int k = 0; k < np; k += 4)
+      {
+        largestSd = std::max(largestSd, std::sqrt(frobenius(k)));
+      }
+      const double diagonal =
+          (model.mean.V.colwise().maxCoeff() - model.mean.V.colwise().minCoeff()).norm();
+      const double exaggeration = std::max(1.0, std::round(diagonal / 12.0 / largestSd));
+      glyphs->SetScaleFactor(2.0 * exaggeration); // the unit sphere has diameter 1
+      glyphs->ColorGlyphsOff();
+      glyphs->Update();
+      vtkNew<vtkAppendPolyData> both;
+      const auto coloured = [](vtkPolyData* input, const Colour& colour)
+      {
+        auto poly = vtkSmartPointer<vtkPolyData>::New();
+        poly->ShallowCopy(input);
+        poly->GetPointData()->Initialize();
+        poly->GetCellData()->Initialize();
+        vtkNew<vtkUnsignedCharArray> rgb;
+        rgb->SetName("Colour");
+        rgb->SetNumberOfComponents(3);
+        rgb->SetNumberOfTuples(poly->GetNumberOfCells());
+        for (vtkIdType c = 0; c < poly->GetNumberOfCells(); ++c)
+        {
+          rgb->SetTypedTuple(c, colour.data());
+        }
+        poly->GetCellData()->AddArray(rgb);
+        return poly;
+      };
+      both->AddInputData(coloured(toPolyData(model.mean), {225, 220, 205}));
+      both->AddInputData(coloured(glyphs->GetOutput(), paletteColour(0)));
+      both->Update();
+      SurfacePanel tensorPanel;
+      tensorPanel.surface = both->GetOutput();
+      tensorPanel.cellArray = "Colour";
+      tensorPanel.directColours = true;
+      tensorPanel.title = "Landmark covariance: 1 SD ellipsoids, enlarged " +
+                          fixedNumber(exaggeration, 0) + " times";
+      renderSurfacePanels({panel, tensorPanel}, 1800, 620, staged.file("covariance.png"), camera);
       pictures.push_back("covariance.png");
     }
     for (int ci = 0; ci < nc; ++ci)

@@ -32,32 +32,38 @@ std::string text(const std::string& path)
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-// 6 + 6 tapered elliptic tubes, group "wide" 10 % larger in radius, 2 % spread, moved rigidly.
-std::string radiusModel()
+// 6 + 6 tapered elliptic tubes, the second group 10 % larger in radius (or in length), 2 %
+// spread, moved rigidly.
+std::string twoGroupModel(bool byLength)
 {
-  static std::string model;
+  static std::string models[2];
+  std::string& model = models[byLength ? 1 : 0];
   if (!model.empty())
   {
     return model;
   }
-  const std::string in = freshFolder("analysis-in");
+  const std::string in = freshFolder(byLength ? "analysis-length-in" : "analysis-in");
   Random random(5);
   std::string table = "id,group\n";
   for (int i = 0; i < 12; ++i)
   {
-    TriangleMesh tube = taperedEllipticTube(28, 30);
     const double scale = (i < 6 ? 1.0 : 1.1) * (1.0 + 0.02 * random.uniform(-1, 1));
-    tube.V.col(0) *= scale;
-    tube.V.col(1) *= scale;
+    TriangleMesh tube = taperedEllipticTube(28, 30, byLength ? 80.0 * scale : 80.0);
+    if (!byLength)
+    {
+      tube.V.col(0) *= scale;
+      tube.V.col(1) *= scale;
+    }
     const Eigen::Matrix3d R =
         Eigen::AngleAxisd(random.uniform(-0.3, 0.3), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const std::string id = "tube-" + std::to_string(10 + i);
     writeSurface(toPolyData(movedAndRenumbered(tube, R, Eigen::Vector3d(i, -i, 0), i)),
                  in + "/" + id + ".vtk");
-    table += id + "," + (i < 6 ? "narrow" : "wide") + "\n";
+    table +=
+        id + "," + (byLength ? (i < 6 ? "short" : "long") : (i < 6 ? "narrow" : "wide")) + "\n";
   }
   writeText(in + "/subjects.csv", table);
-  model = freshFolder("analysis-model") + "/model";
+  model = freshFolder(byLength ? "analysis-length-model" : "analysis-model") + "/model";
   vtkNew<vtkTubularSSMLogic> logic;
   auto p = vtkSmartPointer<vtkTubularParameterNode>::New();
   logic->SetDefaultParameters(p);
@@ -93,7 +99,7 @@ settings(std::initializer_list<std::pair<const char*, const char*>> values)
 
 TEST(TubularSSMAnalysis, GroupsDifferingInRadiusAreToldApartAndTheReportIsComplete)
 {
-  const std::string model = radiusModel();
+  const std::string model = twoGroupModel(false);
   const std::string out = freshFolder("analysis-out") + "/report";
   vtkNew<vtkTubularSSMAnalysisLogic> logic;
   ASSERT_TRUE(logic->Analyze(model.c_str(), "", settings({}), out.c_str()))
@@ -152,7 +158,7 @@ TEST(TubularSSMAnalysis, GroupsDifferingInRadiusAreToldApartAndTheReportIsComple
 
 TEST(TubularSSMAnalysis, RefusesWhatItCannotAnalyzeAndWritesNothing)
 {
-  const std::string model = radiusModel();
+  const std::string model = twoGroupModel(false);
   const std::string base = freshFolder("analysis-bad");
   vtkNew<vtkTubularSSMAnalysisLogic> logic;
   const auto refused = [&](const std::string& folder, vtkSmartPointer<vtkTubularParameterNode> p,
@@ -170,4 +176,20 @@ TEST(TubularSSMAnalysis, RefusesWhatItCannotAnalyzeAndWritesNothing)
   refused(model, settings({{vtkTubularSSMAnalysisLogic::TestParameter, "paired"}}),
           "needs at least 4 pairs");
   refused(base, settings({}), "is not a TubularSSM output");
+}
+
+TEST(TubularSSMAnalysis, GroupsDifferingInLengthAreToldApartAtMostLandmarks)
+{
+  const std::string model = twoGroupModel(true);
+  const std::string out = freshFolder("analysis-length-out") + "/report";
+  vtkNew<vtkTubularSSMAnalysisLogic> logic;
+  ASSERT_TRUE(logic->Analyze(model.c_str(), "",
+                             settings({{vtkTubularSSMAnalysisLogic::QualityParameter, "false"},
+                                       {vtkTubularSSMAnalysisLogic::PicturesParameter, "false"}}),
+                             out.c_str()))
+      << logic->GetErrorMessage();
+  std::cout << logic->GetReport();
+  const int np =
+      static_cast<int>(readSurface(out + "/groups-long-vs-short.vtp")->GetNumberOfPoints());
+  EXPECT_GE(logic->GetNumberOfDiscoveries(), 0.7 * np);
 }
