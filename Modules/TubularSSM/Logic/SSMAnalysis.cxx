@@ -10,9 +10,14 @@
 #include "IO/TableIO.h"
 #include "Rendering/ChartRenderer.h"
 #include "Rendering/DisplayCheck.h"
+#include "Rendering/DissectionRenderer.h"
 #include "Rendering/ParameterizationDisplay.h"
 #include "Rendering/SurfaceRenderer.h"
 #include "Scene/ArrayNames.h"
+#include "Scene/FlatModel.h"
+#include "Unfolding/Centreline.h"
+#include "Unfolding/FlatMesh.h"
+#include "Unfolding/ShadingNormals.h"
 
 #include <vtkAbstractArray.h>
 #include <vtkAppendPolyData.h>
@@ -682,6 +687,32 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       const std::string name = "pvalues-" + fileSafe(c.a) + "-vs-" + fileSafe(c.b) + ".png";
       renderSurfacePanels({qPanel, sPanel, meansPanel}, 1800, 560, staged.file(name), camera);
       pictures.push_back(name);
+      // The same maps on the flat 2 pi x h view of the mean (the virtual dissection's
+      // rendering of the cylinder domain).
+      CylindricalMap map;
+      map.uv = model.parameters;
+      map.length = model.length;
+      map.method = "correspondence";
+      const FlatMesh flat = unfoldToRectangle(model.mean, map);
+      const Centreline centreline = computeCentreline(model.mean, map);
+      const Eigen::MatrixX3d normals = flatSurfaceNormals(flat, vertexNormals(model.mean));
+      vtkSmartPointer<vtkPolyData> flatModel =
+          flatPolyData(flat, centrelineViewNormals(flat, normals, centreline), normals, poly, 1.0);
+      FlatPanel qFlat;
+      qFlat.flat = flatModel;
+      qFlat.overlay = "Log10Q";
+      qFlat.colorBarTitle = qPanel.colorBarTitle;
+      qFlat.range = qPanel.range;
+      qFlat.title = c.a + " vs " + c.b + ": the wall unfolded";
+      FlatPanel sFlat = qFlat;
+      sFlat.overlay = "Significant";
+      sFlat.colorBarTitle = sPanel.colorBarTitle;
+      sFlat.range = {0.0, 1.0};
+      sFlat.title = sPanel.title;
+      const std::string flatName =
+          "pvalues-" + fileSafe(c.a) + "-vs-" + fileSafe(c.b) + "-flat.png";
+      renderFlatViews({qFlat, sFlat}, 500, 700, staged.file(flatName));
+      pictures.push_back(flatName);
     }
   }
 
