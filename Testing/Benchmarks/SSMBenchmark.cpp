@@ -5,7 +5,8 @@
 // (value and gradient, about 4000 landmarks) at 25, 50 and 100 subjects, against a floor measured
 // in the same run: the eigenvalues of the same landmark matrix's Gram matrix, which every
 // evaluation has to compute. The command's preparation is compared with one subject prepared in
-// this process. Targets: the whole command <= 15 min and <= 8 GB peak memory.
+// this process. Then `tubular ssm analyze` on the model. Targets: the whole command <= 15 min and
+// <= 8 GB peak memory; the four quality measures <= 120 s.
 //
 // Usage: SSMBenchmark [subjects = 25] [voxel mm = 0.45]
 #include "BenchmarkSupport.h"
@@ -226,8 +227,32 @@ int main(int argc, char** argv)
     std::printf("    %8d %9d %10.1f ms %10.1f ms %8.1f\n", subjects, t.landmarks,
                 1e3 * t.evaluation, 1e3 * t.floor, t.evaluation / t.floor);
   }
+  // The analysis of the model as a user runs it: the four quality measures and female vs male
+  // with 10,000 permutations (target: the quality <= 120 s).
+  Stopwatch analysisWall;
+  const test::ProcessResult analysis =
+      test::runProcess(TUBULAR_COMMAND, {"ssm", "analyze", output, folder + "/report",
+                                         "--noPictures", "--threads", std::to_string(threads)});
+  const double analysisSeconds = analysisWall.seconds();
+  double qualitySeconds = -1.0;
+  if (analysis.exitCode != 0)
+  {
+    std::printf("the analysis failed (exit %d): %s\n", analysis.exitCode, analysis.err.c_str());
+  }
+  else
+  {
+    std::printf("\ntubular ssm analyze: %.1f s wall\n", analysisSeconds);
+    for (const auto& [name, stageSeconds] : stageTimes(analysis.out))
+    {
+      std::printf("    %-52s %8.2f\n", name.c_str(), stageSeconds);
+      qualitySeconds = name == "model quality" ? stageSeconds : qualitySeconds;
+    }
+    std::printf("%s", analysis.out.substr(analysis.out.find("Analysis of")).c_str());
+  }
   std::system(("rm -rf '" + folder + "'").c_str());
-  const bool met = seconds <= 15 * 60.0 && memory <= 8.0;
+  const bool met = seconds <= 15 * 60.0 && memory <= 8.0 && analysis.exitCode == 0 &&
+                   qualitySeconds >= 0.0 && qualitySeconds <= 120.0;
+  std::printf("model quality of %d subjects: %.1f s (target <= 120 s)\n", count, qualitySeconds);
   std::printf("whole command %.1f min (target <= 15), %.2f GB (target <= 8): %s\n", seconds / 60.0,
               memory, met ? "targets met" : "TARGETS MISSED");
   return met ? 0 : 1;

@@ -263,6 +263,12 @@ std::vector<QualityRow> modelQuality(const QualityInput& input, const QualitySet
     }
   }
   std::vector<std::vector<double>> specific(M, std::vector<double>(settings.samples));
+  constexpr int kCandidates = 5;
+  Eigen::MatrixXd stackedSubjects(3 * input.landmarks.front().rows(), ns);
+  for (int i = 0; i < ns; ++i)
+  {
+    stackedSubjects.col(i) = stacked(input.landmarks[i]);
+  }
   parallelFor(settings.samples, settings.threads,
               [&](int s)
               {
@@ -274,12 +280,24 @@ std::vector<QualityRow> modelQuality(const QualityInput& input, const QualitySet
                   {
                     b(j) = std::sqrt(full.variances(j)) * draws(s, j);
                   }
-                  const TriangleMesh instance =
-                      meshOf(unstacked(full.mean + full.modes.leftCols(m) * b), input.faces);
-                  double nearest = std::numeric_limits<double>::infinity();
+                  const Eigen::VectorXd y = full.mean + full.modes.leftCols(m) * b;
+                  const TriangleMesh instance = meshOf(unstacked(y), input.faces);
+                  // The nearest subject by surface distance, looked for among the subjects
+                  // nearest by landmark distance (the surface distance follows it closely; the
+                  // full search over every subject costs n_s / kCandidates times more).
+                  std::vector<std::pair<double, int>> byLandmarks(ns);
                   for (int i = 0; i < ns; ++i)
                   {
-                    nearest = std::min(nearest, meanDistanceToTree(instance, *trees[i]));
+                    byLandmarks[i] = {(stackedSubjects.col(i) - y).squaredNorm(), i};
+                  }
+                  const int candidates = std::min(ns, kCandidates);
+                  std::partial_sort(byLandmarks.begin(), byLandmarks.begin() + candidates,
+                                    byLandmarks.end());
+                  double nearest = std::numeric_limits<double>::infinity();
+                  for (int c = 0; c < candidates; ++c)
+                  {
+                    nearest = std::min(nearest,
+                                       meanDistanceToTree(instance, *trees[byLandmarks[c].second]));
                   }
                   specific[m - 1][s] = nearest;
                 }

@@ -4,7 +4,8 @@
 // generalization and specificity for m = 1 .. M modes, each with its standard error. Distances
 // are area-weighted mean closest-point distances in mm to the subjects' own surfaces, with the
 // model fitted as errata E23 says (closest points, rigid Procrustes, projection, iterated), not
-// landmark-to-landmark distances (which favour models optimized on those landmarks).
+// landmark-to-landmark distances (which favour models optimized on those landmarks). The
+// specificity's nearest subject is looked for among the five nearest by landmark distance.
 
 #include "Core/Progress.h"
 #include "Mesh/TriangleMesh.h"
