@@ -263,7 +263,7 @@ std::vector<QualityRow> modelQuality(const QualityInput& input, const QualitySet
     }
   }
   std::vector<std::vector<double>> specific(M, std::vector<double>(settings.samples));
-  constexpr int kCandidates = 5;
+  constexpr int kCandidates = 10;
   Eigen::MatrixXd stackedSubjects(3 * input.landmarks.front().rows(), ns);
   for (int i = 0; i < ns; ++i)
   {

@@ -5,7 +5,7 @@
 // are area-weighted mean closest-point distances in mm to the subjects' own surfaces, with the
 // model fitted as errata E23 says (closest points, rigid Procrustes, projection, iterated), not
 // landmark-to-landmark distances (which favour models optimized on those landmarks). The
-// specificity's nearest subject is looked for among the five nearest by landmark distance.
+// specificity's nearest subject is looked for among the ten nearest by landmark distance.
 
 #include "Core/Progress.h"
 #include "Mesh/TriangleMesh.h"
