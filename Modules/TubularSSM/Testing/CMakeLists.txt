@@ -2,8 +2,9 @@ tubular_add_gtest(NAME TubularSSMTests
   SOURCES TubularSSMPipelineTest.cpp TubularSSMCliTest.cpp TubularSSMAnalysisTest.cpp
   LIBRARIES TubularSSMLogic)
 target_compile_definitions(TubularSSMTests PRIVATE TUBULARSSM_EXECUTABLE="$<TARGET_FILE:TubularSSM>"
+  TUBULARSSMANALYSIS_EXECUTABLE="$<TARGET_FILE:TubularSSMAnalysis>"
   TUBULAR_EXECUTABLE="$<TARGET_FILE:tubular>")
-add_dependencies(TubularSSMTests TubularSSM tubular)
+add_dependencies(TubularSSMTests TubularSSM TubularSSMAnalysis tubular)
 
 tubular_add_gtest(NAME TubularSSMRealDataTests SOURCES TubularSSMRealDataTest.cpp
   LIBRARIES TubularSSMLogic LABELS realdata)

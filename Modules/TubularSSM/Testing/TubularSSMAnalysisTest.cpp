@@ -2,6 +2,7 @@
 // radius are told apart at nearly every landmark; the report's files; refusals.
 
 #include "Core/Random.h"
+#include "RunProcess.h"
 #include "Rendering/DisplayCheck.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "TubularSSMTestSupport.h"
@@ -192,4 +193,35 @@ TEST(TubularSSMAnalysis, GroupsDifferingInLengthAreToldApartAtMostLandmarks)
   const int np =
       static_cast<int>(readSurface(out + "/groups-long-vs-short.vtp")->GetNumberOfPoints());
   EXPECT_GE(logic->GetNumberOfDiscoveries(), 0.7 * np);
+}
+
+TEST(TubularSSMAnalysis, DescribesItselfAsSlicerExpects)
+{
+  const ProcessResult r = runProcess(TUBULARSSMANALYSIS_EXECUTABLE, {"--xml"});
+  ASSERT_EQ(r.exitCode, 0);
+  // The model folder: the first input of a file type at index 0; the report folder the first
+  // output at index 1; the subject table an optional input <file> named subjectTable.
+  const std::regex typed(
+      "<(directory|file|table|pointfile|geometry|image)[ >][\\s\\S]*?<name>(\\w+)</name>"
+      "[\\s\\S]*?<channel>(\\w+)</channel>(\\s*<index>(\\d)</index>)?");
+  std::vector<std::pair<std::string, std::string>> inputs, outputs;
+  std::vector<std::string> inputFiles;
+  for (auto it = std::sregex_iterator(r.out.begin(), r.out.end(), typed);
+       it != std::sregex_iterator(); ++it)
+  {
+    ((*it)[3] == "input" ? inputs : outputs).emplace_back((*it)[2], (*it)[5]);
+    if ((*it)[1] == "file" && (*it)[3] == "input")
+    {
+      inputFiles.push_back((*it)[2]);
+    }
+  }
+  ASSERT_FALSE(inputs.empty());
+  ASSERT_FALSE(outputs.empty());
+  EXPECT_EQ(inputs.front(), (std::pair<std::string, std::string>("modelFolder", "0")));
+  EXPECT_EQ(outputs.front(), (std::pair<std::string, std::string>("outputFolder", "1")));
+  EXPECT_EQ(inputFiles, std::vector<std::string>{"subjectTable"});
+  for (const char* option : {"groupA", "groupB", "test", "permutations", "alpha", "seed"})
+  {
+    EXPECT_NE(r.out.find(std::string("<name>") + option + "</name>"), std::string::npos) << option;
+  }
 }
