@@ -7,6 +7,7 @@
 #include "TubularSSMAnalysisCommand.h"
 #include "TubularSSMCommand.h"
 #include "VirtualDissectionCommand.h"
+#include "vtkTubularSSMAnalysisLogic.h"
 
 #include "Core/Errors.h"
 #include "IO/ImageConversion.h"
@@ -65,6 +66,10 @@ Usage:
                                              the model's quality, shape space and group
                                              differences as a report (the options of
                                              TubularSSMAnalysis)
+  tubular ssm fit <model folder> <surface> <output folder> [--side L|R] [--threads N]
+                                             is this bone unusual? a new subject fitted to
+                                             the model: coefficients (SD), Mahalanobis
+                                             distance, residual map
   tubular plates <model folder> <plates folder> --regionBox a0,a1,t0,t1 [options]
                                              fixation-plate shapes that fit the population of
                                              a TubularSSM model (the options of PlateDesign;
@@ -227,6 +232,63 @@ int phantom(const std::vector<std::string>& args)
   }
 }
 
+// tubular ssm fit MODEL SUBJECT OUT [--side L|R] [--threads N]
+int fitSubject(const std::vector<std::string>& args)
+{
+  std::vector<std::string> positional;
+  std::string side = "R";
+  int threads = 0;
+  for (size_t i = 1; i < args.size(); ++i)
+  {
+    if ((args[i] == "--side" || args[i] == "--threads") && i + 1 < args.size())
+    {
+      if (args[i] == "--side")
+      {
+        side = args[++i];
+      }
+      else
+      {
+        char* end = nullptr;
+        const long n = std::strtol(args[++i].c_str(), &end, 10);
+        if (!end || *end || n < 0 || n > 1024)
+        {
+          std::cerr << "tubular ssm fit: --threads takes a whole number from 0 to 1024\n";
+          return 2;
+        }
+        threads = static_cast<int>(n);
+      }
+    }
+    else if (args[i].rfind("--", 0) == 0)
+    {
+      std::cerr << "tubular ssm fit: unknown option '" << args[i]
+                << "'; usage: tubular ssm fit <model folder> <subject> <output folder> "
+                   "[--side L|R] [--threads N]\n";
+      return 2;
+    }
+    else
+    {
+      positional.push_back(args[i]);
+    }
+  }
+  if (positional.size() != 3)
+  {
+    std::cerr << "tubular ssm fit: expects <model folder> <subject> <output folder> "
+                 "[--side L|R] [--threads N]\n";
+    return 2;
+  }
+  vtkNew<vtkTubularSSMAnalysisLogic> logic;
+  if (!logic->FitSubject(positional[0].c_str(), positional[1].c_str(), side.c_str(),
+                         positional[2].c_str(), threads))
+  {
+    std::cerr << "tubular ssm fit: " << logic->GetErrorMessage() << "\n";
+    return 1;
+  }
+  std::cout << logic->GetReport();
+  std::cout << "Written: " << positional[2] << "/fit.vtp (Residual per landmark), fit.json, "
+            << "coefficients.csv\n";
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -260,6 +322,10 @@ int main(int argc, char** argv)
   }
   if (command == "ssm")
   {
+    if (!rest.empty() && rest[0] == "fit")
+    {
+      return fitSubject(rest);
+    }
     if (rest.empty() || (rest[0] != "build" && rest[0] != "analyze"))
     {
       std::cerr << "tubular ssm: expects 'build <folder> <model folder> [options]' or 'analyze "

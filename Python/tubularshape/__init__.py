@@ -361,3 +361,16 @@ def analyze_shape_model(model_folder, output_folder, subject_table=None, **setti
     _check(ok, logic)
     return {"comparisons": logic.GetNumberOfComparisons(),
             "discoveries": logic.GetNumberOfDiscoveries(), "report": logic.GetReport()}
+
+
+def fit_subject(model_folder, subject, output_folder, side="R", threads=0):
+    """Is this bone unusual? Fits a new subject (surface, label map, CT volume or DICOM folder)
+    to a TubularSSM model with the model's subjects fixed, and writes output_folder (fit.vtp with
+    the Residual of each landmark, fit.json, coefficients.csv). Returns a dict with the
+    "mahalanobis" distance, the mean "residual" (mm) and the "report"."""
+    logic = vtkTubularSSMAnalysisLogic()
+    ok = logic.FitSubject(_path(model_folder, "fit_subject"), _path(subject, "fit_subject"),
+                          str(side), _path(output_folder, "fit_subject"), int(threads))
+    _check(ok, logic)
+    return {"mahalanobis": logic.GetMahalanobis(), "residual": logic.GetResidualMean(),
+            "report": logic.GetReport()}

@@ -177,6 +177,11 @@ class ShapeModelFromPython(unittest.TestCase):
         self.assertTrue(rows[0].startswith("modes,compactness,compactness_se,"))
         with self.assertRaises(ts.TubularShapeError):
             ts.analyze_shape_model(model, out, Permutation=10)
+        # One of the model's own subjects fitted back: an ordinary bone.
+        subject_id, subject_path = ts.list_subjects(self.population)[0]  # clavicle-01, a right one
+        fit = ts.fit_subject(model, subject_path, os.path.join(self.folder, "fit"), side="R")
+        self.assertLess(fit["residual"], 0.5)
+        self.assertTrue(os.path.exists(os.path.join(self.folder, "fit", "fit.json")))
 
 if __name__ == "__main__":
     skip_aware.main()

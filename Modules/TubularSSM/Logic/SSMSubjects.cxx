@@ -417,4 +417,35 @@ std::string textDigest(const std::string& text)
   return fnv.hex();
 }
 
+SubjectRecord subjectFromPath(const std::string& path, char side)
+{
+  std::error_code error;
+  if (!fs::exists(path, error))
+  {
+    throw InvalidInputError("'" + path + "' does not exist");
+  }
+  if (side != 'L' && side != 'R')
+  {
+    throw InvalidInputError("side must be L or R");
+  }
+  SubjectRecord s;
+  s.path = path;
+  s.side = side;
+  const std::string name = fs::path(path).filename().string();
+  if (fs::is_directory(path, error))
+  {
+    s.id = name;
+    s.image = true;
+    return s;
+  }
+  s.id = subjectId(name, s.image);
+  if (s.id.empty())
+  {
+    throw InvalidInputError("'" + path +
+                            "' is not a subject: give a label map, CT volume or "
+                            "surface (.nrrd .nii .nii.gz .mha .mhd .vtk .vtp .stl .ply .obj)");
+  }
+  return s;
+}
+
 } // namespace tubular::ssm

@@ -35,6 +35,10 @@ struct SubjectList
   std::vector<std::string> missing;
 };
 
+/// One subject from a file (or a DICOM series folder) outside any subject folder, with its side.
+/// Throws InvalidInputError for a missing path or an extension that is no subject.
+SubjectRecord subjectFromPath(const std::string& path, char side = 'R');
+
 /// The subjects of `folder`: .nrrd .nhdr .nii .nii.gz .mha .mhd images, .vtk .vtp .stl .ply .obj
 /// surfaces, sub-folders (DICOM series). `table` (CSV or TSV; "" = `folder`/subjects.csv when it
 /// exists) adds sides, groups, pairs, ages and end points. `skipFolder` (the output folder, when

@@ -3,6 +3,7 @@
 #include "Core/Errors.h"
 #include "Rendering/DisplayCheck.h"
 #include "SSMAnalysis.h"
+#include "SSMFit.h"
 #include "Scene/ParameterValues.h"
 #include "Scene/vtkTubularParameterNode.h"
 
@@ -119,6 +120,55 @@ bool vtkTubularSSMAnalysisLogic::Analyze(const char* modelFolder, const char* su
   catch (const std::exception& error)
   {
     this->ErrorMessage = std::string("TubularSSMAnalysis: ") + error.what();
+  }
+  return false;
+}
+
+bool vtkTubularSSMAnalysisLogic::FitSubject(const char* modelFolder, const char* subject,
+                                            const char* side, const char* outputFolder, int threads)
+{
+  this->ErrorMessage.clear();
+  this->Report.clear();
+  this->CancelRequested = false;
+  try
+  {
+    if (!modelFolder || !*modelFolder || !subject || !*subject || !outputFolder || !*outputFolder)
+    {
+      throw tubular::InvalidInputError("fitting a subject needs a model folder, the subject's "
+                                       "file and an output folder");
+    }
+    const std::string s = side && *side ? side : "R";
+    if (s != "L" && s != "R")
+    {
+      throw tubular::InvalidInputError("side '" + s + "' is neither L nor R");
+    }
+    tubular::ssm::FitSettings settings;
+    settings.side = s[0];
+    settings.threads = threads;
+    settings.progress = [this](double fraction, const std::string& stage)
+    {
+      this->ProgressText = stage;
+      this->InvokeEvent(vtkCommand::ProgressEvent, &fraction);
+    };
+    settings.keepGoing = [this]() { return !this->CancelRequested.load(); };
+    const tubular::ssm::FitResult r =
+        tubular::ssm::fitSubject(modelFolder, subject, settings, outputFolder);
+    this->Mahalanobis = r.mahalanobis;
+    this->ResidualMean = r.residualMean;
+    this->Report = r.report;
+    return true;
+  }
+  catch (const tubular::CancelledError&)
+  {
+    this->ErrorMessage = "the fit was cancelled; nothing was written";
+  }
+  catch (const tubular::Error& error)
+  {
+    this->ErrorMessage = error.what();
+  }
+  catch (const std::exception& error)
+  {
+    this->ErrorMessage = std::string("fitting the subject: ") + error.what();
   }
   return false;
 }

@@ -43,6 +43,18 @@ public:
   bool Analyze(const char* modelFolder, const char* subjectTable,
                vtkTubularParameterNode* parameters, const char* outputFolder);
 
+  /// Fits a new subject (a surface, label map, CT volume or DICOM folder; `side` "L" mirrors it
+  /// as the model's left subjects were) to the model in `modelFolder`: it is prepared as the
+  /// model's subjects were and corresponded to the model with the model's subjects fixed.
+  /// Writes `outputFolder` (fit.vtp with the Residual of each landmark, fit.json,
+  /// coefficients.csv). Returns false with GetErrorMessage() naming the input.
+  bool FitSubject(const char* modelFolder, const char* subject, const char* side,
+                  const char* outputFolder, int threads = 0);
+  /// Of the last FitSubject(): the Mahalanobis distance in the model's modes and the mean
+  /// residual distance (mm) to the model's reconstruction.
+  vtkGetMacro(Mahalanobis, double);
+  vtkGetMacro(ResidualMean, double);
+
   void Cancel() { this->CancelRequested = true; }
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
   const char* GetReport() const { return this->Report.c_str(); }
@@ -58,6 +70,7 @@ protected:
 private:
   std::string ErrorMessage, Report, ProgressText;
   int NumberOfComparisons = 0, NumberOfDiscoveries = 0;
+  double Mahalanobis = 0.0, ResidualMean = 0.0;
   std::atomic<bool> CancelRequested{false};
 
   vtkTubularSSMAnalysisLogic(const vtkTubularSSMAnalysisLogic&) = delete;

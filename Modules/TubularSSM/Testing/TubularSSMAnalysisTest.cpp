@@ -2,8 +2,8 @@
 // radius are told apart at nearly every landmark; the report's files; refusals.
 
 #include "Core/Random.h"
-#include "RunProcess.h"
 #include "Rendering/DisplayCheck.h"
+#include "RunProcess.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "TubularSSMTestSupport.h"
 #include "vtkTubularSSMAnalysisLogic.h"
@@ -14,11 +14,14 @@
 #include <vtkPointData.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
+#include <sstream>
+#include <unistd.h>
 
 using namespace tubular;
 using namespace tubular::test;
@@ -224,4 +227,76 @@ TEST(TubularSSMAnalysis, DescribesItselfAsSlicerExpects)
   {
     EXPECT_NE(r.out.find(std::string("<name>") + option + "</name>"), std::string::npos) << option;
   }
+}
+
+TEST(TubularSSMAnalysis, ANewSubjectIsFittedAndAnUnusualOneStandsOut)
+{
+  const std::string model = twoGroupModel(false);
+  const std::string in = freshFolder("fit-in");
+  // A typical tube (between the two groups' radii) and an unusual one (radius 1.4 x).
+  for (const auto& [name, scale] :
+       std::vector<std::pair<std::string, double>>{{"typical", 1.05}, {"unusual", 1.4}})
+  {
+    TriangleMesh tube = taperedEllipticTube(28, 30);
+    tube.V.col(0) *= scale;
+    tube.V.col(1) *= scale;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    writeSurface(toPolyData(movedAndRenumbered(tube, R, Eigen::Vector3d(3, 2, 1), 7)),
+                 in + "/" + name + ".vtk");
+  }
+  vtkNew<vtkTubularSSMAnalysisLogic> logic;
+  const std::string typical = freshFolder("fit-typical") + "/fit";
+  ASSERT_TRUE(logic->FitSubject(model.c_str(), (in + "/typical.vtk").c_str(), "R", typical.c_str()))
+      << logic->GetErrorMessage();
+  std::cout << logic->GetReport();
+  const double typicalDistance = logic->GetMahalanobis(),
+               typicalResidual = logic->GetResidualMean();
+  const std::string unusual = freshFolder("fit-unusual") + "/fit";
+  ASSERT_TRUE(logic->FitSubject(model.c_str(), (in + "/unusual.vtk").c_str(), "R", unusual.c_str()))
+      << logic->GetErrorMessage();
+  std::cout << logic->GetReport();
+  EXPECT_LT(typicalDistance, 2.0);
+  EXPECT_GT(logic->GetMahalanobis(), 3.0 * typicalDistance);
+  EXPECT_LT(typicalResidual, 0.5);
+  const nlohmann::json summary = nlohmann::json::parse(text(unusual + "/fit.json"));
+  EXPECT_EQ(summary["modelSubjectsFarther"].get<int>(), 0);
+  vtkSmartPointer<vtkPolyData> fitted = readSurface(unusual + "/fit.vtp");
+  ASSERT_NE(fitted->GetPointData()->GetArray("Residual"), nullptr);
+  EXPECT_EQ(fitted->GetNumberOfPoints(), readSurface(model + "/model.vtp")->GetNumberOfPoints());
+  EXPECT_EQ(text(unusual + "/coefficients.csv").substr(0, 20), "mode,coefficient_sd\n");
+  // A subject of the model refitted gets its own coefficients back (scores.csv).
+  const std::string modelInput =
+      (fs::temp_directory_path() / ("tubularssm-" + std::to_string(::getpid()) + "-analysis-in"))
+          .string();
+  const std::string again = freshFolder("fit-again") + "/fit";
+  ASSERT_TRUE(
+      logic->FitSubject(model.c_str(), (modelInput + "/tube-13.vtk").c_str(), "R", again.c_str()))
+      << logic->GetErrorMessage();
+  const nlohmann::json refit = nlohmann::json::parse(text(again + "/fit.json"));
+  std::istringstream scores(text(model + "/scores.csv"));
+  std::string line, own;
+  while (std::getline(scores, line))
+  {
+    own = line.rfind("tube-13,", 0) == 0 ? line : own;
+  }
+  ASSERT_FALSE(own.empty());
+  // id,group,side,b1,...
+  std::vector<double> b;
+  std::istringstream cells(own);
+  std::string cell;
+  for (int column = 0; std::getline(cells, cell, ','); ++column)
+  {
+    if (column >= 3)
+    {
+      b.push_back(std::stod(cell));
+    }
+  }
+  std::cout << "tube-13: own b1 " << b[0] << ", refitted " << refit["coefficientsSD"][0] << "\n";
+  EXPECT_NEAR(refit["coefficientsSD"][0].get<double>(), b[0], 0.05);
+  // A missing subject: refused by name, nothing written.
+  const std::string refused = freshFolder("fit-refused") + "/fit";
+  EXPECT_FALSE(
+      logic->FitSubject(model.c_str(), (in + "/absent.vtk").c_str(), "R", refused.c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("absent.vtk"), std::string::npos);
+  EXPECT_FALSE(fs::exists(refused));
 }
