@@ -6,6 +6,7 @@
 #include "SSMFit.h"
 #include "Scene/ParameterValues.h"
 #include "Scene/vtkTubularParameterNode.h"
+#include "Scene/vtkTubularShapeModelNode.h"
 
 #include <vtkCommand.h>
 #include <vtkObjectFactory.h>
@@ -171,4 +172,21 @@ bool vtkTubularSSMAnalysisLogic::FitSubject(const char* modelFolder, const char*
     this->ErrorMessage = std::string("fitting the subject: ") + error.what();
   }
   return false;
+}
+
+bool vtkTubularSSMAnalysisLogic::AnalyzeNode(vtkTubularShapeModelNode* model,
+                                             const char* subjectTable,
+                                             vtkTubularParameterNode* parameters,
+                                             const char* outputFolder)
+{
+  const char* folder = model ? model->GetAttribute("TubularSSM.OutputFolder") : nullptr;
+  if (!folder || !*folder)
+  {
+    this->ErrorMessage =
+        std::string("the ShapeModel node") +
+        (model && model->GetName() ? " '" + std::string(model->GetName()) + "'" : std::string()) +
+        " has no TubularSSM.OutputFolder: build it with TubularSSM first";
+    return false;
+  }
+  return this->Analyze(folder, subjectTable, parameters, outputFolder);
 }

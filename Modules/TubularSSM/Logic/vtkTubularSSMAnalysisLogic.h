@@ -6,6 +6,7 @@
 #include <string>
 
 class vtkTubularParameterNode;
+class vtkTubularShapeModelNode;
 
 /// The analysis of a TubularSSM model (the TubularSSMAnalysis command): model quality
 /// (compactness, reconstruction, generalization, specificity with their standard errors), the
@@ -42,6 +43,11 @@ public:
   /// nothing is written.
   bool Analyze(const char* modelFolder, const char* subjectTable,
                vtkTubularParameterNode* parameters, const char* outputFolder);
+
+  /// The same for a ShapeModel node of the scene (as TubularSSM fills it: its attribute
+  /// TubularSSM.OutputFolder names the model folder).
+  bool AnalyzeNode(vtkTubularShapeModelNode* model, const char* subjectTable,
+                   vtkTubularParameterNode* parameters, const char* outputFolder);
 
   /// Fits a new subject (a surface, label map, CT volume or DICOM folder; `side` "L" mirrors it
   /// as the model's left subjects were) to the model in `modelFolder`: it is prepared as the

@@ -5,6 +5,7 @@
 #include "Rendering/DisplayCheck.h"
 #include "RunProcess.h"
 #include "Scene/vtkTubularParameterNode.h"
+#include "Scene/vtkTubularShapeModelNode.h"
 #include "TubularSSMTestSupport.h"
 #include "vtkTubularSSMAnalysisLogic.h"
 #include "vtkTubularSSMLogic.h"
@@ -180,6 +181,20 @@ TEST(TubularSSMAnalysis, RefusesWhatItCannotAnalyzeAndWritesNothing)
   refused(model, settings({{vtkTubularSSMAnalysisLogic::TestParameter, "paired"}}),
           "needs at least 4 pairs");
   refused(base, settings({}), "is not a TubularSSM output");
+  // From a scene node: the node names its folder; a node TubularSSM did not fill is refused.
+  vtkNew<vtkTubularShapeModelNode> node;
+  node->SetName("ShapeModel");
+  EXPECT_FALSE(logic->AnalyzeNode(node, "", settings({}), (base + "/report").c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("no TubularSSM.OutputFolder"),
+            std::string::npos);
+  node->SetAttribute("TubularSSM.OutputFolder", model.c_str());
+  EXPECT_TRUE(
+      logic->AnalyzeNode(node, "",
+                         settings({{vtkTubularSSMAnalysisLogic::QualityParameter, "false"},
+                                   {vtkTubularSSMAnalysisLogic::PicturesParameter, "false"}}),
+                         (base + "/report").c_str()))
+      << logic->GetErrorMessage();
+  EXPECT_TRUE(fs::exists(base + "/report/groups.vtp"));
 }
 
 TEST(TubularSSMAnalysis, GroupsDifferingInLengthAreToldApartAtMostLandmarks)
