@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <numeric>
 
 using namespace tubular;
@@ -269,4 +271,104 @@ TEST(Plates, SolidPlateIsClosedOutwardAndHasTheExpectedVolume)
 
   EXPECT_THROW(solidPlate(patch, gap, 0.0), InvalidInputError);
   EXPECT_THROW(solidPlate(patch, -1.0, thickness), InvalidInputError);
+}
+
+namespace
+{
+
+// The exact k-means optimum (every partition of the subjects into k non-empty clusters), its
+// objective and E100 (the library's fit: each subject aligned rigidly to its centre).
+std::pair<double, double> exactOptimum(const std::vector<Patch>& rocs, int k)
+{
+  const int n = static_cast<int>(rocs.size());
+  std::vector<int> labels(n, 0);
+  double bestObjective = std::numeric_limits<double>::infinity(), bestE100 = 0.0;
+  // Restricted growth strings enumerate each partition once.
+  std::function<void(int, int)> next = [&](int i, int used)
+  {
+    if (i == n)
+    {
+      if (used != k)
+      {
+        return;
+      }
+      std::vector<Patch> centres(k, Patch::Zero(rocs[0].rows(), 3));
+      std::vector<int> sizes(k, 0);
+      for (int s = 0; s < n; ++s)
+      {
+        centres[labels[s]] += rocs[s];
+        ++sizes[labels[s]];
+      }
+      double objective = 0.0, e100 = 0.0;
+      for (int c = 0; c < k; ++c)
+      {
+        centres[c] /= sizes[c];
+      }
+      for (int s = 0; s < n; ++s)
+      {
+        objective += (rocs[s] - centres[labels[s]]).squaredNorm();
+        e100 += subjectFit(rocs[s], centres[labels[s]]).e100 / n;
+      }
+      if (objective < bestObjective - 1e-12)
+      {
+        bestObjective = objective;
+        bestE100 = e100;
+      }
+      return;
+    }
+    for (int l = 0; l <= std::min(used, k - 1); ++l)
+    {
+      labels[i] = l;
+      next(i + 1, std::max(used, l + 1));
+    }
+  };
+  next(0, 0);
+  return {bestObjective / (n * rocs[0].rows()), bestE100};
+}
+
+} // namespace
+
+TEST(Plates, TheFittingErrorNeedNotFallWithMorePlates)
+{
+  // Documentation: 7 subjects whose regions differ from a common flat patch of 15 x 15
+  // landmarks (2 mm apart) only by normal offsets at three landmarks far apart. The exact
+  // k-means optimum lowers the objective from 2 to 3 plates while E100, the largest distance of
+  // a subject's region to its plate averaged over the subjects, rises: more plates fit better
+  // on average squared distance, not necessarily at each subject's worst landmark.
+  const double offsets[7][3] = {
+      {1.277, -0.003, 4.142}, {1.311, 2.811, 4.588},  {2.876, 0.433, 3.387}, {2.808, 1.322, 2.101},
+      {2.352, 3.764, 3.677},  {3.322, -1.022, 1.857}, {3.352, 4.852, 2.654}};
+  Patch base(225, 3);
+  for (int j = 0; j < 15; ++j)
+  {
+    for (int i = 0; i < 15; ++i)
+    {
+      base.row(j * 15 + i) << 2.0 * i, 2.0 * j, 0.0;
+    }
+  }
+  const int at[3] = {0 * 15 + 0, 7 * 15 + 14, 14 * 15 + 3};
+  std::vector<Patch> rocs;
+  for (const auto& o : offsets)
+  {
+    Patch p = base;
+    for (int c = 0; c < 3; ++c)
+    {
+      p(at[c], 2) += o[c];
+    }
+    rocs.push_back(p);
+  }
+  const auto [objective2, e100two] = exactOptimum(rocs, 2);
+  const auto [objective3, e100three] = exactOptimum(rocs, 3);
+  std::cout << "exact optimum: objective " << objective2 << " -> " << objective3 << " mm^2, E100 "
+            << e100two << " -> " << e100three << " mm\n";
+  EXPECT_LT(objective3, objective2);
+  EXPECT_GT(e100three, e100two);
+  // The clustering finds these optima.
+  ClusteringSettings settings;
+  settings.maxPlates = 3;
+  settings.restarts = 20;
+  const std::vector<Clustering> result = clusterPatches(rocs, settings);
+  EXPECT_NEAR(result[1].objective, objective2, 1e-12);
+  EXPECT_NEAR(result[2].objective, objective3, 1e-12);
+  EXPECT_GT(result[2].e100, result[1].e100);
 }
