@@ -568,12 +568,12 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       panel.cellArray = "CovarianceFrobenius";
       panel.colorBarTitle = "landmark covariance, Frobenius norm (mm^2)";
       panel.title = "Variability of each landmark";
-      // The covariance tensors as ellipsoids of 2 SD at every fourth landmark of every fourth
-      // ring, on the mean.
+      // The covariance tensors as 1 SD ellipsoids at about 150 landmarks, on the mean.
       vtkNew<vtkPoints> centres;
       vtkNew<vtkDoubleArray> tensors;
       tensors->SetNumberOfComponents(9);
-      for (int k = 0; k < np; k += 4)
+      const int stride = std::max(4, np / 150); // about 150 ellipsoids
+      for (int k = 0; k < np; k += stride)
       {
         const Eigen::Matrix3d C = Eigen::Map<const Eigen::Matrix3d>(covariance.row(k).data());
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
@@ -593,15 +593,15 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       glyphs->SetInputData(at);
       glyphs->SetSourceConnection(sphere->GetOutputPort());
       glyphs->ExtractEigenvaluesOn();
-      // Exaggerated to be seen: the largest ellipsoid's radius a 12th of the mean's size.
       double largestSd = 1e-12;
-      for (int k = 0; k < np; k += 4)
+      for (int k = 0; k < np; k += stride)
       {
         largestSd = std::max(largestSd, std::sqrt(frobenius(k)));
       }
       const double diagonal =
           (model.mean.V.colwise().maxCoeff() - model.mean.V.colwise().minCoeff()).norm();
-      const double exaggeration = std::max(1.0, std::round(diagonal / 12.0 / largestSd));
+      // Scaled so that the largest ellipsoid's radius is a 20th of the mean's size.
+      const double exaggeration = diagonal / 20.0 / largestSd;
       glyphs->SetScaleFactor(2.0 * exaggeration); // the unit sphere has diameter 1
       glyphs->ColorGlyphsOff();
       glyphs->Update();
@@ -630,8 +630,9 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       tensorPanel.surface = both->GetOutput();
       tensorPanel.cellArray = "Colour";
       tensorPanel.directColours = true;
-      tensorPanel.title = "Landmark covariance: 1 SD ellipsoids, enlarged " +
-                          fixedNumber(exaggeration, 0) + " times";
+      std::ostringstream factor;
+      factor << std::setprecision(2) << exaggeration;
+      tensorPanel.title = "Landmark covariance: 1 SD ellipsoids, scaled x" + factor.str();
       renderSurfacePanels({panel, tensorPanel}, 1800, 620, staged.file("covariance.png"), camera);
       pictures.push_back("covariance.png");
     }
