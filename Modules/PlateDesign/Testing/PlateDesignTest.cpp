@@ -499,3 +499,25 @@ TEST(PlateDesign, DescribesItselfAsSlicerExpects)
       r.out, std::regex("<integer>\\s*<name>maxPlates</name>[\\s\\S]*?<default>20</default>")));
   EXPECT_TRUE(std::regex_search(r.out, std::regex("<pointfile[^>]*>\\s*<name>regionCurve</name>")));
 }
+
+TEST(PlateDesign, WithoutADisplayPicturesAreRefusedAtOnceAndNoPicturesWorks)
+{
+  const Population population = writeModelFolder("nodisplay-model", 2);
+  const std::string base = freshFolder("nodisplay-out");
+  const auto withoutDisplay = [](std::vector<std::string> arguments)
+  {
+    arguments.insert(arguments.begin(), {"-u", "DISPLAY", TUBULAR_EXECUTABLE});
+    return test::runProcess("env", arguments);
+  };
+  const test::ProcessResult refused = withoutDisplay(
+      {"plates", population.folder, base + "/plates", "--regionBox", maskBox(), "--plates", "2"});
+  EXPECT_EQ(refused.exitCode, 1);
+  EXPECT_NE(refused.err.find("xvfb-run -a"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(base + "/plates"));
+  const test::ProcessResult done =
+      withoutDisplay({"plates", population.folder, base + "/plates", "--regionBox", maskBox(),
+                      "--plates", "2", "--noPictures"});
+  EXPECT_EQ(done.exitCode, 0) << done.err;
+  EXPECT_TRUE(fs::exists(base + "/plates/fit.csv"));
+  EXPECT_FALSE(fs::exists(base + "/plates/fit-errors.png"));
+}

@@ -315,3 +315,24 @@ TEST(TubularSSMAnalysis, ANewSubjectIsFittedAndAnUnusualOneStandsOut)
   EXPECT_NE(std::string(logic->GetErrorMessage()).find("absent.vtk"), std::string::npos);
   EXPECT_FALSE(fs::exists(refused));
 }
+
+TEST(TubularSSMAnalysis, WithoutADisplayPicturesAreRefusedAtOnceAndNoPicturesWorks)
+{
+  const std::string model = twoGroupModel(false);
+  const std::string base = freshFolder("analysis-nodisplay");
+  const auto withoutDisplay = [](std::vector<std::string> arguments)
+  {
+    arguments.insert(arguments.begin(), {"-u", "DISPLAY", TUBULAR_EXECUTABLE});
+    return runProcess("env", arguments);
+  };
+  const ProcessResult refused =
+      withoutDisplay({"ssm", "analyze", model, base + "/report", "--permutations", "99"});
+  EXPECT_EQ(refused.exitCode, 1);
+  EXPECT_NE(refused.err.find("xvfb-run -a"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(base + "/report"));
+  const ProcessResult done =
+      withoutDisplay({"ssm", "analyze", model, base + "/report", "--permutations", "99",
+                      "--noPictures", "--noQuality"});
+  EXPECT_EQ(done.exitCode, 0) << done.err;
+  EXPECT_TRUE(fs::exists(base + "/report/groups.vtp"));
+}
