@@ -25,11 +25,7 @@ int main(int argc, char** argv)
   const int landmarks = argc > 2 ? std::atoi(argv[2]) : 4000;
   const int permutations = argc > 3 ? std::atoi(argv[3]) : 10000;
   Random random(1);
-  const auto gaussian = [&]
-  {
-    const double u = std::max(1e-300, random.uniform()), v = random.uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
-  };
+  const auto gaussian = [&] { return random.gaussian(); };
   std::vector<stats::LandmarkSet> subjects;
   for (int i = 0; i < count; ++i)
   {

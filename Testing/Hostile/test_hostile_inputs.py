@@ -17,7 +17,7 @@ Each failing pair is reported on one line: the command, the case, its defect and
 
 Executables come from TUBULAR_COMMAND, TUBULAR_CYLPARAM, TUBULAR_VIRTUALDISSECTION and
 TUBULAR_SEGMENT, the Python package from TUBULAR_PYTHON_DIR; the defaults are in the build folder
-TUBULAR_BUILD_DIR (default /work/main/build). A command whose executable is missing is skipped,
+TUBULAR_BUILD_DIR (default: build/ at the top of the source tree). A command whose executable is missing is skipped,
 never passed. With TUBULAR_HOSTILE_LOG=FILE, every run (passed or not) is also listed in FILE
 with its exit code, time and last line of stderr.
 """
@@ -43,7 +43,7 @@ sys.path.insert(0, str(HERE))
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 import make_hostile_inputs  # noqa: E402
 
-BUILD = Path(os.environ.get("TUBULAR_BUILD_DIR") or "/work/main/build")
+BUILD = Path(os.environ.get("TUBULAR_BUILD_DIR") or Path(__file__).resolve().parents[2] / "build")
 MEMORY_LIMIT = 4 << 30  # bytes of address space: a 2e9-element claim must fail, not swap
 TIMEOUT = 30  # seconds per process
 WORKERS = 2

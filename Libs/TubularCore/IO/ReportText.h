@@ -5,12 +5,14 @@
 
 #include <vtkDoubleArray.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 
 #include <Eigen/Core>
 
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace tubular
 {
@@ -46,6 +48,46 @@ inline vtkSmartPointer<vtkDoubleArray> doubleArray(const char* name, const Eigen
     }
   }
   return a;
+}
+
+/// A string array named `name` holding `values`.
+inline vtkSmartPointer<vtkStringArray> stringArray(const char* name,
+                                                   const std::vector<std::string>& values)
+{
+  auto a = vtkSmartPointer<vtkStringArray>::New();
+  a->SetName(name);
+  for (const std::string& v : values)
+  {
+    a->InsertNextValue(v);
+  }
+  return a;
+}
+
+/// `text` with <, >, & and " written as HTML entities.
+inline std::string htmlEscaped(const std::string& text)
+{
+  std::string out;
+  for (char c : text)
+  {
+    switch (c)
+    {
+    case '<':
+      out += "&lt;";
+      break;
+    case '>':
+      out += "&gt;";
+      break;
+    case '&':
+      out += "&amp;";
+      break;
+    case '"':
+      out += "&quot;";
+      break;
+    default:
+      out += c;
+    }
+  }
+  return out;
 }
 
 } // namespace tubular

@@ -13,6 +13,7 @@
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkLookupTable.h>
+#include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
@@ -22,6 +23,7 @@
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 #include <vtkTexture.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <cmath>
@@ -165,6 +167,25 @@ void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int
     window->AddRenderer(renderer);
   }
   detail::writeWindowPng(window, path);
+}
+
+vtkSmartPointer<vtkPolyData> colouredCopy(vtkPolyData* surface,
+                                          const std::array<unsigned char, 3>& colour)
+{
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->ShallowCopy(surface);
+  poly->GetPointData()->Initialize();
+  poly->GetCellData()->Initialize();
+  vtkNew<vtkUnsignedCharArray> rgb;
+  rgb->SetName("Colour");
+  rgb->SetNumberOfComponents(3);
+  rgb->SetNumberOfTuples(poly->GetNumberOfCells());
+  for (vtkIdType c = 0; c < poly->GetNumberOfCells(); ++c)
+  {
+    rgb->SetTypedTuple(c, colour.data());
+  }
+  poly->GetCellData()->AddArray(rgb);
+  return poly;
 }
 
 } // namespace tubular

@@ -38,6 +38,11 @@ struct SurfaceCamera
   double zoom = 1.0;
 };
 
+/// A copy of `surface` (its points and cells shared, its arrays dropped) whose cells carry
+/// `colour` in the cell array "Colour", for a panel with `directColours`.
+vtkSmartPointer<vtkPolyData> colouredCopy(vtkPolyData* surface,
+                                          const std::array<unsigned char, 3>& colour);
+
 /// Renders the panels side by side into a PNG of width x height pixels (offscreen; needs an X
 /// display, e.g. xvfb-run). Writes to a temporary name and renames. Throws InvalidInputError
 /// when the file cannot be written or a named array is missing.

@@ -19,15 +19,9 @@ using namespace tubular::stats;
 namespace
 {
 
-double gaussian(Random& random)
-{
-  const double u = std::max(1e-300, random.uniform()), v = random.uniform();
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
-}
-
 LandmarkSet noise(Random& random, int np, double sd)
 {
-  return LandmarkSet::NullaryExpr(np, 3, [&] { return sd * gaussian(random); });
+  return LandmarkSet::NullaryExpr(np, 3, [&] { return sd * random.gaussian(); });
 }
 
 std::vector<char> firstAreX(int nx, int ny)
@@ -245,7 +239,7 @@ TEST(GroupTests, PowerUnpairedAndPaired)
   std::vector<LandmarkSet> subjects;
   for (int i = 0; i < 20; ++i)
   {
-    const double length = (i < 10 ? 100.0 : 110.0) * (1.0 + 0.03 * gaussian(random));
+    const double length = (i < 10 ? 100.0 : 110.0) * (1.0 + 0.03 * random.gaussian());
     subjects.push_back(tube(length, 5.0) + noise(random, 240, 0.05));
   }
   PermutationSettings settings;
@@ -257,7 +251,7 @@ TEST(GroupTests, PowerUnpairedAndPaired)
   std::vector<LandmarkSet> right, left, both;
   for (int i = 0; i < 15; ++i)
   {
-    const double length = 100.0 * (1.0 + 0.08 * gaussian(random));
+    const double length = 100.0 * (1.0 + 0.08 * random.gaussian());
     right.push_back(tube(1.02 * length, 5.0) + noise(random, 240, 0.05));
     left.push_back(tube(length, 5.0) + noise(random, 240, 0.05));
   }

@@ -13,12 +13,6 @@ using namespace tubular::stats;
 namespace
 {
 
-double gaussian(Random& random)
-{
-  const double u = std::max(1e-300, random.uniform()), v = random.uniform();
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
-}
-
 // A tube along z, 60 mm long, of radius `radius`, bent in x by `bend` (mm at the middle), on an
 // around x along grid (closed around).
 TriangleMesh bentTube(double radius, double bend, int around, int along)
@@ -57,10 +51,10 @@ TEST(ModelQuality, TwoTrueModesAreFoundAndGeneralizationFlattensAfterThem)
   QualityInput input;
   for (int s = 0; s < 20; ++s)
   {
-    const double radius = 5.0 + 0.6 * gaussian(random), bend = 3.0 * gaussian(random);
+    const double radius = 5.0 + 0.6 * random.gaussian(), bend = 3.0 * random.gaussian();
     TriangleMesh landmarks = bentTube(radius, bend, 16, 24);
     landmarks.V += Eigen::MatrixXd::NullaryExpr(landmarks.V.rows(), 3,
-                                                [&] { return 0.05 * gaussian(random); });
+                                                [&] { return 0.05 * random.gaussian(); });
     input.landmarks.push_back(landmarks.V);
     input.faces = landmarks.F;
     input.surfaces.push_back(bentTube(radius, bend, 48, 72)); // the true, finer surface

@@ -45,12 +45,6 @@ Eigen::Matrix3d randomRotation(Random& random)
   return q.normalized().toRotationMatrix();
 }
 
-double gaussian(Random& random)
-{
-  const double u = std::max(1e-300, random.uniform()), v = random.uniform();
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
-}
-
 // Root mean square distance of the landmarks to their centroid: the patch's size.
 double size(const Patch& p)
 {
@@ -125,7 +119,7 @@ TEST(Plates, OnePlateIsTheMeanAndOnePlatePerSubjectFitsExactly)
   {
     Patch p = base;
     p.col(2) += 0.5 * random.uniform(-1, 1) * (p.col(1) / 20.0).array().square().matrix();
-    p += Patch::NullaryExpr(p.rows(), 3, [&] { return 0.2 * gaussian(random); });
+    p += Patch::NullaryExpr(p.rows(), 3, [&] { return 0.2 * random.gaussian(); });
     rocs.push_back(moved(p, randomRotation(random), Eigen::Vector3d(i, -i, 2 * i)));
   }
   const std::vector<Patch> aligned = alignPatches(rocs, base);
@@ -156,7 +150,7 @@ TEST(Plates, ObjectiveNeverIncreasesWithThePlateCount)
   {
     Patch p = base * random.uniform(0.85, 1.15);
     p.col(2) += random.uniform(-1, 1) * (p.col(0) / 6.0).array().square().matrix();
-    p += Patch::NullaryExpr(p.rows(), 3, [&] { return 0.1 * gaussian(random); });
+    p += Patch::NullaryExpr(p.rows(), 3, [&] { return 0.1 * random.gaussian(); });
     rocs.push_back(p);
   }
   const std::vector<Patch> aligned = alignPatches(rocs, base);
@@ -190,9 +184,9 @@ TEST(Plates, ThreeSizesComeOutAsThreePlates)
   {
     for (int i = 0; i < 20; ++i)
     {
-      const double scale = (0.9 + 0.1 * group) * (1.0 + 0.01 * gaussian(random));
+      const double scale = (0.9 + 0.1 * group) * (1.0 + 0.01 * random.gaussian());
       Patch p = base * scale;
-      p += Patch::NullaryExpr(p.rows(), 3, [&] { return 0.1 * gaussian(random); });
+      p += Patch::NullaryExpr(p.rows(), 3, [&] { return 0.1 * random.gaussian(); });
       p = moved(p, randomRotation(random),
                 Eigen::Vector3d(random.uniform(-30, 30), random.uniform(-30, 30), 0.0));
       rocs.push_back(p);

@@ -24,7 +24,6 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkUnsignedCharArray.h>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -217,32 +216,6 @@ vtkSmartPointer<vtkPolyData> withPlateId(const TriangleMesh& mesh, int id)
 void writeText(const std::string& path, const std::string& text)
 {
   writeFileAtomically(path, {text});
-}
-
-std::string htmlEscape(const std::string& s)
-{
-  std::string out;
-  for (char c : s)
-  {
-    switch (c)
-    {
-    case '<':
-      out += "&lt;";
-      break;
-    case '>':
-      out += "&gt;";
-      break;
-    case '&':
-      out += "&amp;";
-      break;
-    case '"':
-      out += "&quot;";
-      break;
-    default:
-      out += c;
-    }
-  }
-  return out;
 }
 
 } // namespace
@@ -473,20 +446,6 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
                       (staging / "fit-errors.png").string());
       pictures.push_back("fit-errors.png");
       // Each plate on the mean, in its colour, side by side.
-      const auto coloured = [](const TriangleMesh& mesh, const Colour& colour)
-      {
-        vtkSmartPointer<vtkPolyData> poly = toPolyData(mesh);
-        vtkNew<vtkUnsignedCharArray> rgb;
-        rgb->SetName("Colour");
-        rgb->SetNumberOfComponents(3);
-        rgb->SetNumberOfTuples(mesh.faceCount());
-        for (int f = 0; f < mesh.faceCount(); ++f)
-        {
-          rgb->SetTypedTuple(f, colour.data());
-        }
-        poly->GetCellData()->AddArray(rgb);
-        return poly;
-      };
       std::vector<SurfacePanel> panels;
       for (int k = 0; k < chosen.plates; ++k)
       {
@@ -495,8 +454,8 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
             plates::procrustes(chosen.centres[k], frame).apply(chosen.centres[k]);
         const TriangleMesh solid = plates::solidPlate(patchMesh(placed, faces), 0.1, 0.4);
         vtkNew<vtkAppendPolyData> both;
-        both->AddInputData(coloured(model.mean, {225, 220, 205}));
-        both->AddInputData(coloured(solid, paletteColour(k)));
+        both->AddInputData(colouredCopy(toPolyData(model.mean), {225, 220, 205}));
+        both->AddInputData(colouredCopy(toPolyData(solid), paletteColour(k)));
         both->Update();
         SurfacePanel panel;
         panel.surface = both->GetOutput();
@@ -604,14 +563,14 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
          << "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px;"
          << "text-align:right}img{max-width:100%}</style></head><body>\n"
          << "<h1>Fixation plates for " << ns << " subjects</h1>\n"
-         << "<p>Model: <code>" << htmlEscape(modelFolder) << "</code>; region of contact: " << nv
+         << "<p>Model: <code>" << htmlEscaped(modelFolder) << "</code>; region of contact: " << nv
          << " landmarks of the mean; " << settings.plates << " plates, " << settings.thickness
          << " mm thick, " << settings.gap << " mm from the bone. Errors E<sub>q</sub> are the "
          << "q-th percentile of the distances between a subject's region and its plate after a "
          << "rigid alignment, averaged over the subjects (mm).</p>\n";
     if (!commandLine.empty())
     {
-      html << "<p>Command: <code>" << htmlEscape(commandLine) << "</code></p>\n";
+      html << "<p>Command: <code>" << htmlEscaped(commandLine) << "</code></p>\n";
     }
     for (const std::string& p : pictures)
     {
@@ -633,7 +592,7 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     for (int i = 0; i < ns; ++i)
     {
       const plates::SubjectFit& f = chosen.fits[i];
-      html << "<tr><td>" << htmlEscape(model.ids[i]) << "</td><td>" << chosen.cluster[i] + 1
+      html << "<tr><td>" << htmlEscaped(model.ids[i]) << "</td><td>" << chosen.cluster[i] + 1
            << "</td><td>" << fixedNumber(f.e50, 3) << "</td><td>" << fixedNumber(f.e90, 3)
            << "</td><td>" << fixedNumber(f.e100, 3) << "</td><td>"
            << fixedNumber(100.0 * f.within1mm, 1) << " %</td><td>"

@@ -5,6 +5,7 @@
 #include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "IO/ReportText.h"
 #include "Mesh/MeshTopology.h"
 #include "Plates/PlateClustering.h"
 #include "Rendering/DisplayCheck.h"
@@ -21,7 +22,6 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkStringArray.h>
 
 #include <Eigen/Geometry>
 
@@ -122,13 +122,7 @@ vtkSmartPointer<vtkPolyData> gridPoly(const Eigen::Matrix<double, Eigen::Dynamic
 
 void addStrings(vtkPolyData* poly, const char* name, const std::vector<std::string>& values)
 {
-  vtkNew<vtkStringArray> a;
-  a->SetName(name);
-  for (const auto& v : values)
-  {
-    a->InsertNextValue(v);
-  }
-  poly->GetFieldData()->AddArray(a);
+  poly->GetFieldData()->AddArray(stringArray(name, values));
 }
 
 struct Population

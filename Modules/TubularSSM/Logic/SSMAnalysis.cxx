@@ -30,7 +30,6 @@
 #include <vtkSphereSource.h>
 #include <vtkTable.h>
 #include <vtkTensorGlyph.h>
-#include <vtkUnsignedCharArray.h>
 #include <vtkVariant.h>
 
 #include <Eigen/Eigenvalues>
@@ -60,16 +59,6 @@ std::string fileSafe(const std::string& name)
     out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
   }
   return out.empty() ? "group" : out;
-}
-
-std::string htmlEscape(const std::string& s)
-{
-  std::string out;
-  for (char c : s)
-  {
-    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-  }
-  return out;
 }
 
 // The mean on its grid, with the model's cylindrical coordinates.
@@ -245,6 +234,8 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   }
   AnalysisResult result;
   result.subjects = ns;
+  // Per comparison: its complete pairs (subject of A, subject of B), sorted by pair id.
+  std::vector<std::vector<std::pair<int, int>>> pairsOf;
   for (const auto& [a, b] : pairsOfGroups)
   {
     Comparison c;
@@ -306,6 +297,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     c.nb = c.paired ? static_cast<int>(complete.size()) : static_cast<int>(inB.size());
     c.file = "groups-" + fileSafe(a) + "-vs-" + fileSafe(b) + ".vtp";
     result.comparisons.push_back(c);
+    pairsOf.push_back(complete);
   }
 
   // Group tests.
@@ -325,28 +317,13 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     std::vector<const Eigen::Matrix<double, Eigen::Dynamic, 3>*> xa, xb;
     if (c.paired)
     {
-      std::map<std::string, std::pair<int, int>> byPair;
-      for (int i = 0; i < ns; ++i)
-      {
-        if (!labels.pairs[i].empty() && labels.groups[i] == c.a)
-        {
-          byPair[labels.pairs[i]].first = i + 1;
-        }
-        if (!labels.pairs[i].empty() && labels.groups[i] == c.b)
-        {
-          byPair[labels.pairs[i]].second = i + 1;
-        }
-      }
       std::vector<stats::LandmarkSet> x, y;
-      for (const auto& [id, p] : byPair)
+      for (const auto& [i, j] : pairsOf[ci])
       {
-        if (p.first > 0 && p.second > 0)
-        {
-          x.push_back(model.subjects[p.first - 1]);
-          y.push_back(model.subjects[p.second - 1]);
-          xa.push_back(&model.subjects[p.first - 1]);
-          xb.push_back(&model.subjects[p.second - 1]);
-        }
+        x.push_back(model.subjects[i]);
+        y.push_back(model.subjects[j]);
+        xa.push_back(&model.subjects[i]);
+        xb.push_back(&model.subjects[j]);
       }
       c.test = stats::pairedTest(x, y, ps);
     }
@@ -459,6 +436,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     addPointArray(poly, "Covariance", covariance);
     writeSurface(poly, staged.file("covariance.vtp"));
   }
+  std::map<std::string, vtkSmartPointer<vtkPolyData>> modeSurfaces; // by file name
   const int shapeModes =
       std::min<int>(settings.shapeModes, static_cast<int>(model.variances.size()));
   for (int j = 1; j <= shapeModes; ++j)
@@ -479,8 +457,10 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
           p(k, c) += sd * mode->GetComponent(k, c);
         }
       }
-      writeSurface(meanSurface(model, p), staged.file("mode-" + std::to_string(j) +
-                                                      (sd < 0 ? "-minus" : "-plus") + "3sd.vtp"));
+      const std::string file =
+          "mode-" + std::to_string(j) + (sd < 0 ? "-minus" : "-plus") + "3sd.vtp";
+      modeSurfaces[file] = meanSurface(model, p);
+      writeSurface(modeSurfaces[file], staged.file(file));
     }
   }
 
@@ -547,7 +527,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
         const std::string file =
             *which ? "mode-" + std::to_string(j) + "-" + which + "3sd.vtp" : "";
         vtkSmartPointer<vtkPolyData> surface =
-            file.empty() ? meanSurface(model, model.mean.V) : readSurface(staged.file(file));
+            file.empty() ? meanSurface(model, model.mean.V) : modeSurfaces.at(file);
         SurfacePanel panel;
         panel.surface = texturedDisplayCopy(surface);
         panel.isoLines = true;
@@ -606,25 +586,8 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       glyphs->ColorGlyphsOff();
       glyphs->Update();
       vtkNew<vtkAppendPolyData> both;
-      const auto coloured = [](vtkPolyData* input, const Colour& colour)
-      {
-        auto poly = vtkSmartPointer<vtkPolyData>::New();
-        poly->ShallowCopy(input);
-        poly->GetPointData()->Initialize();
-        poly->GetCellData()->Initialize();
-        vtkNew<vtkUnsignedCharArray> rgb;
-        rgb->SetName("Colour");
-        rgb->SetNumberOfComponents(3);
-        rgb->SetNumberOfTuples(poly->GetNumberOfCells());
-        for (vtkIdType c = 0; c < poly->GetNumberOfCells(); ++c)
-        {
-          rgb->SetTypedTuple(c, colour.data());
-        }
-        poly->GetCellData()->AddArray(rgb);
-        return poly;
-      };
-      both->AddInputData(coloured(toPolyData(model.mean), {225, 220, 205}));
-      both->AddInputData(coloured(glyphs->GetOutput(), paletteColour(0)));
+      both->AddInputData(colouredCopy(toPolyData(model.mean), {225, 220, 205}));
+      both->AddInputData(colouredCopy(glyphs->GetOutput(), paletteColour(0)));
       both->Update();
       SurfacePanel tensorPanel;
       tensorPanel.surface = both->GetOutput();
@@ -666,18 +629,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       {
         TriangleMesh m = model.mean;
         m.V = g == 0 ? meanA[ci] : meanB[ci];
-        vtkSmartPointer<vtkPolyData> p = toPolyData(m);
-        vtkNew<vtkUnsignedCharArray> rgb;
-        rgb->SetName("Colour");
-        rgb->SetNumberOfComponents(3);
-        rgb->SetNumberOfTuples(m.faceCount());
-        const Colour colour = paletteColour(g);
-        for (int f = 0; f < m.faceCount(); ++f)
-        {
-          rgb->SetTypedTuple(f, colour.data());
-        }
-        p->GetCellData()->AddArray(rgb);
-        means->AddInputData(p);
+        means->AddInputData(colouredCopy(toPolyData(m), paletteColour(g)));
       }
       means->Update();
       SurfacePanel meansPanel;
@@ -748,12 +700,12 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
        << "</title><style>body{font-family:sans-serif;max-width:1200px;margin:2em auto}"
        << "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px;"
        << "text-align:right}img{max-width:100%}</style></head><body>\n"
-       << "<h1>Shape model analysis</h1>\n<p>Model <code>" << htmlEscape(modelFolder)
+       << "<h1>Shape model analysis</h1>\n<p>Model <code>" << htmlEscaped(modelFolder)
        << "</code>: " << ns << " subjects, " << np << " landmarks, " << model.variances.size()
        << " modes, mean length h = " << fixedNumber(model.length, 3) << ".</p>\n";
   if (!commandLine.empty())
   {
-    html << "<p>Command: <code>" << htmlEscape(commandLine) << "</code></p>\n";
+    html << "<p>Command: <code>" << htmlEscaped(commandLine) << "</code></p>\n";
   }
   if (settings.quality)
   {
@@ -782,7 +734,8 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   }
   for (const Comparison& c : result.comparisons)
   {
-    html << "<p><b>" << htmlEscape(c.a) << " vs " << htmlEscape(c.b) << "</b>: "
+    const double floorP = c.test.exact ? 1.0 / c.test.labellings : 1.0 / (c.test.labellings + 1.0);
+    html << "<p><b>" << htmlEscaped(c.a) << " vs " << htmlEscaped(c.b) << "</b>: "
          << (c.paired ? "paired Hotelling T&sup2; on " + std::to_string(c.na) + " pairs"
                       : "Hotelling T&sup2;, " + std::to_string(c.na) + " vs " +
                             std::to_string(c.nb) + " subjects")
@@ -790,9 +743,11 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
          << (c.test.exact ? " labellings (all of them)" : " permutations") << "; "
          << c.fdr.discoveries << " of " << np << " landmarks significant at FDR "
          << fixedNumber(settings.alpha, 2) << " (<a href=\"" << c.file << "\">" << c.file
-         << "</a>). p = (1 + #{t &ge; t<sub>ref</sub>}) / (m + 1): the smallest possible p is "
-         << fixedNumber(1.0 / (c.test.labellings + 1.0), 5) << ", so a discovery needs at least "
-         << std::ceil(np * (1.0 / (c.test.labellings + 1.0)) / settings.alpha)
+         << "</a>). "
+         << (c.test.exact ? "p = #{t &ge; t<sub>ref</sub>} / L over all L labellings"
+                          : "p = (1 + #{t &ge; t<sub>ref</sub>}) / (m + 1)")
+         << ": the smallest possible p is " << fixedNumber(floorP, 5)
+         << ", so a discovery needs at least " << std::ceil(np * floorP / settings.alpha)
          << " landmarks at that floor.</p>\n";
   }
   for (const std::string& p : pictures)

@@ -6,6 +6,7 @@
 #include "IO/CoordinateSystem.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "IO/OutputFolder.h"
 #include "IO/ReportText.h"
 #include "Mesh/TriangleTree.h"
 #include "Scene/ArrayNames.h"
@@ -39,46 +40,17 @@ using shape::LandmarkGrid;
 
 void claimOutputFolder(const std::string& folder, const std::string& inputFolder)
 {
+  checkOutputFolder(folder, kMarkerFile, "TubularSSM", inputFolder);
   std::error_code error;
   const fs::path path(folder);
-  if (fs::exists(path, error))
+  if (fs::exists(path / kMarkerFile, error))
   {
-    if (!fs::is_directory(path, error))
-    {
-      throw InvalidInputError("output folder '" + folder + "' is a file; give a folder");
-    }
-    if (!inputFolder.empty() && fs::equivalent(path, inputFolder, error))
-    {
-      throw InvalidInputError("output folder '" + folder +
-                              "' is the input folder; choose another one");
-    }
-    const bool marked = fs::exists(path / kMarkerFile, error);
-    const bool empty = fs::is_empty(path, error);
-    if (!marked && !empty)
-    {
-      throw InvalidInputError(
-          "output folder '" + folder +
-          "' holds files that TubularSSM did not write; choose an empty or new folder "
-          "(nothing was changed in it)");
-    }
-    if (marked)
-    {
-      return;
-    }
+    return;
   }
-  else
+  if (!fs::exists(path, error) && !fs::create_directory(path, error))
   {
-    const fs::path parent = fs::absolute(path, error).parent_path();
-    if (!fs::is_directory(parent, error))
-    {
-      throw InvalidInputError("output folder '" + folder + "': the folder '" + parent.string() +
-                              "' does not exist");
-    }
-    if (!fs::create_directory(path, error))
-    {
-      throw InvalidInputError("output folder '" + folder + "' cannot be created (" +
-                              error.message() + ")");
-    }
+    throw InvalidInputError("output folder '" + folder + "' cannot be created (" + error.message() +
+                            ")");
   }
   const std::string marker =
       nlohmann::json({{"writtenBy", "TubularSSM"}, {"format", 1}}).dump() + "\n";
@@ -209,13 +181,7 @@ void addField(vtkPolyData* poly, const char* name, const Eigen::MatrixXd& values
 
 void addStrings(vtkPolyData* poly, const char* name, const std::vector<std::string>& values)
 {
-  vtkNew<vtkStringArray> a;
-  a->SetName(name);
-  for (const auto& v : values)
-  {
-    a->InsertNextValue(v);
-  }
-  poly->GetFieldData()->AddArray(a);
+  poly->GetFieldData()->AddArray(stringArray(name, values));
 }
 
 // A triangulated landmark grid with the points given and its cylindrical coordinates.

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 namespace tubular
@@ -25,6 +27,13 @@ public:
 
   /// Uniform in [low, high).
   double uniform(double low, double high) { return low + (high - low) * uniform(); }
+
+  /// A standard normal deviate (Box-Muller on two uniforms).
+  double gaussian()
+  {
+    const double u = std::max(uniform(), 1e-300), v = uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
+  }
 
 private:
   std::uint64_t state_;

@@ -554,12 +554,8 @@ std::vector<ClavicleSubject> claviclePopulation(int count, double spacing, std::
     throw InvalidInputError("a clavicle population needs 1 to 999 subjects");
   }
   Random random(seed);
-  // Standard normal deviates by Box-Muller on the project's own generator (reproducible).
-  const auto normal = [&random]()
-  {
-    const double u = std::max(random.uniform(), 1e-300), v = random.uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
-  };
+  // Standard normal deviates on the project's own generator (reproducible).
+  const auto normal = [&random]() { return random.gaussian(); };
   std::vector<ClavicleSubject> subjects(count);
   std::array<double, 3> individual{};
   for (int i = 0; i < count; ++i)

@@ -179,16 +179,8 @@ RigidStart principalAxesStart(const std::vector<CorrespondenceSubject>& subjects
                 Eigen::Matrix3d covariance;
                 areaMoments(c.mesh, c.centre, covariance);
                 c.centre = subjects[i].centre;
-                Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
-                Eigen::Matrix3d U;
-                for (int k = 0; k < 3; ++k)
-                {
-                  U.col(k) = eigen.eigenvectors().col(2 - k); // largest first
-                }
-                if (U.determinant() < 0.0)
-                {
-                  U.col(2) = -U.col(2);
-                }
+                // Columns: the principal directions, largest first, right-handed.
+                Eigen::Matrix3d U = principalRotation(covariance).transpose();
                 // The first end lies on the negative side of the long axis.
                 Eigen::Vector3d firstEnd = Eigen::Vector3d::Zero();
                 for (int m = 0; m < 64; ++m)

@@ -258,8 +258,7 @@ std::vector<QualityRow> modelQuality(const QualityInput& input, const QualitySet
   {
     for (int j = 0; j < M; ++j)
     {
-      const double u = std::max(1e-300, random.uniform()), v = random.uniform();
-      draws(s, j) = std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
+      draws(s, j) = random.gaussian();
     }
   }
   std::vector<std::vector<double>> specific(M, std::vector<double>(settings.samples));
