@@ -80,13 +80,18 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   ImagingCore ImagingColor
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
   ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2
-  Python WrappingPythonCore)
+  Python WrappingPythonCore
+  GUISupportQt PythonInterpreter RenderingImage)
+
+# The Workbench (host viewer): Qt 5 Widgets with VTK's QVTKOpenGLNativeWidget.
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets OpenGL Test)
 
 if(TUBULAR_BUILD_TESTING)
   enable_testing()
 endif()
 include(TubularTesting)
 include(TubularCLI)
+include(TubularWorkbench)
 
 # The algorithms, then the VTK modules (TubularCore and the module logics) and their Python
 # wrapping, then everything that uses them.
@@ -98,9 +103,10 @@ vtk_module_scan(
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/VirtualDissection/Logic/vtk.module
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/TubularSSM/Logic/vtk.module
     ${CMAKE_CURRENT_SOURCE_DIR}/Modules/PlateDesign/Logic/vtk.module
+    ${CMAKE_CURRENT_SOURCE_DIR}/Libs/Workbench/Bridge/vtk.module
   REQUEST_MODULES TubularShape::TubularCore TubularShape::CylParamLogic
     TubularShape::VirtualDissectionLogic TubularShape::TubularSSMLogic
-    TubularShape::PlateDesignLogic
+    TubularShape::PlateDesignLogic TubularShape::WorkbenchBridge
   PROVIDES_MODULES TUBULAR_VTK_MODULES
   ENABLE_TESTS OFF)
 vtk_module_build(MODULES ${TUBULAR_VTK_MODULES} INSTALL_HEADERS OFF PACKAGE TubularShape)
@@ -109,6 +115,7 @@ include(TubularPython)
 if(TUBULAR_BUILD_TESTING)
   add_subdirectory(Libs/TubularCore/Testing)
 endif()
+add_subdirectory(Libs/Workbench)
 add_subdirectory(Modules/CylParam)
 add_subdirectory(Modules/VirtualDissection)
 add_subdirectory(Modules/TubularSSM)

@@ -12,6 +12,9 @@ target_link_libraries(CylParamCommand PUBLIC CylParamLogic)
 tubular_add_cli_module(NAME CylParam XML CLI/CylParam.xml
   SOURCES CLI/CylParam.cxx LIBRARIES CylParamCommand)
 
+# The module's panel in the Workbench (a Qt plugin).
+tubular_add_workbench_module(NAME CylParam SOURCES Widget/qTubularCylParamModule.cxx LIBRARIES CylParamLogic)
+
 if(TUBULAR_BUILD_TESTING)
   add_subdirectory(Testing)
 endif()

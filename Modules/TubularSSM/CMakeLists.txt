@@ -22,6 +22,9 @@ target_link_libraries(TubularSSMAnalysisCommand PUBLIC TubularSSMLogic)
 tubular_add_cli_module(NAME TubularSSMAnalysis XML CLI/TubularSSMAnalysis.xml
   SOURCES CLI/TubularSSMAnalysis.cxx LIBRARIES TubularSSMAnalysisCommand)
 
+# The module's panel in the Workbench (a Qt plugin).
+tubular_add_workbench_module(NAME SSM SOURCES Widget/qTubularSSMModule.cxx LIBRARIES TubularSSMLogic)
+
 if(TUBULAR_BUILD_TESTING)
   add_subdirectory(Testing)
 endif()

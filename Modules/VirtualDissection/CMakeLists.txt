@@ -12,6 +12,9 @@ target_link_libraries(VirtualDissectionCommand PUBLIC VirtualDissectionLogic)
 tubular_add_cli_module(NAME VirtualDissection XML CLI/VirtualDissection.xml
   SOURCES CLI/VirtualDissection.cxx LIBRARIES VirtualDissectionCommand)
 
+# The module's panel in the Workbench (a Qt plugin).
+tubular_add_workbench_module(NAME VirtualDissection SOURCES Widget/qTubularVirtualDissectionModule.cxx LIBRARIES VirtualDissectionLogic)
+
 if(TUBULAR_BUILD_TESTING)
   add_subdirectory(Testing)
 endif()

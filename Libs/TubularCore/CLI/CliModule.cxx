@@ -210,6 +210,9 @@ CliModule::CliModule(std::string xml) : xml_(std::move(xml))
       }
       CliParameter p;
       p.tag = tag;
+      p.group = childText(group, "label");
+      p.advanced = group->GetAttribute("advanced") &&
+                   std::string(group->GetAttribute("advanced")) == "true";
       p.name = childText(element, "name");
       p.flag = childText(element, "flag");
       p.longflag = childText(element, "longflag");

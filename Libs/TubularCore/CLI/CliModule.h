@@ -28,6 +28,8 @@ struct CliParameter
   bool multiple = false;
   std::vector<std::string> elements;       // choices of an enumeration
   std::vector<std::string> fileExtensions; // the tag's fileExtensions attribute (".png", ...)
+  std::string group;     // the <label> of its <parameters> group
+  bool advanced = false; // the group's advanced="true"
   std::optional<double> minimum, maximum;  // <constraints> of a number (each value of a vector)
 
   /// Whether the value names a file or folder (geometry, image, file, directory, pointfile,
@@ -73,6 +75,7 @@ public:
   const std::string& xml() const { return xml_; }
   const std::string& title() const { return title_; }
   const std::string& version() const { return version_; }
+  const std::string& description() const { return description_; }
   std::string usage(const std::string& program) const;
 
   /// The file given with --returnparameterfile ("" when none).

@@ -151,8 +151,9 @@ vtkSmartPointer<vtkImageData> readTyped(const std::vector<std::string>& files, i
   return toVtk<T>(reader->GetOutput(), vtkType, ijkToRas);
 }
 
-// The files of the largest DICOM series in `folder`.
-std::vector<std::string> dicomSeries(const std::string& folder, int* seriesCount)
+// The files of the largest DICOM series in `folder`, or of the series `wanted`.
+std::vector<std::string> dicomSeries(const std::string& folder, int* seriesCount,
+                                     const std::string& wanted = "")
 {
   auto names = itk::GDCMSeriesFileNames::New();
   names->SetUseSeriesDetails(true);
@@ -160,6 +161,15 @@ std::vector<std::string> dicomSeries(const std::string& folder, int* seriesCount
   std::vector<std::string> best;
   const auto& uids = names->GetSeriesUIDs();
   *seriesCount = static_cast<int>(uids.size());
+  if (!wanted.empty())
+  {
+    if (std::find(uids.begin(), uids.end(), wanted) == uids.end())
+    {
+      throw InvalidInputError("'" + folder + "': the folder holds no DICOM series '" + wanted +
+                              "' (it holds " + std::to_string(uids.size()) + " series)");
+    }
+    return names->GetFileNames(wanted);
+  }
   for (const std::string& uid : uids)
   {
     std::vector<std::string> files = names->GetFileNames(uid);
@@ -449,7 +459,7 @@ bool isImagePath(const std::string& path)
 }
 
 vtkSmartPointer<vtkImageData> readImage(const std::string& path, vtkMatrix4x4* ijkToRas,
-                                        ImageFileInfo* info)
+                                        ImageFileInfo* info, const std::string& seriesUid)
 {
   registerImageFormats();
   std::error_code error;
@@ -464,7 +474,11 @@ vtkSmartPointer<vtkImageData> readImage(const std::string& path, vtkMatrix4x4* i
     int seriesCount = 0;
     if (fs::is_directory(path, error))
     {
-      files = dicomSeries(path, &seriesCount);
+      files = dicomSeries(path, &seriesCount, seriesUid);
+      if (!seriesUid.empty())
+      {
+        seriesCount = 1; // one chosen series: the checks speak of it alone
+      }
       if (files.empty())
       {
         throw InvalidInputError("'" + path + "': the folder holds no DICOM series");
@@ -638,6 +652,34 @@ void writeImage(vtkImageData* image, vtkMatrix4x4* ijkToRas, const std::string& 
     throw InvalidInputError("'" + path + "': could not be written (" +
                             std::string(exception.GetDescription()) + ")");
   }
+}
+
+std::vector<DicomSeriesInfo> listDicomSeries(const std::string& folder)
+{
+  std::error_code error;
+  if (!fs::is_directory(folder, error))
+  {
+    throw InvalidInputError("'" + folder + "': not a folder");
+  }
+  std::vector<DicomSeriesInfo> series;
+  try
+  {
+    auto names = itk::GDCMSeriesFileNames::New();
+    names->SetUseSeriesDetails(true);
+    names->SetDirectory(folder);
+    for (const std::string& uid : names->GetSeriesUIDs())
+    {
+      series.push_back({uid, static_cast<int>(names->GetFileNames(uid).size())});
+    }
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    throw InvalidInputError("'" + folder + "': the DICOM files cannot be listed: " +
+                            e.GetDescription());
+  }
+  std::stable_sort(series.begin(), series.end(),
+                   [](const DicomSeriesInfo& a, const DicomSeriesInfo& b) { return a.files > b.files; });
+  return series;
 }
 
 } // namespace tubular

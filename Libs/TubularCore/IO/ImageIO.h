@@ -3,6 +3,7 @@
 #include <vtkSmartPointer.h>
 
 #include <string>
+#include <vector>
 
 class vtkImageData;
 class vtkMatrix4x4;
@@ -30,8 +31,20 @@ bool isImagePath(const std::string& path);
 /// file's origin, spacing and direction, read in LPS by ITK, turned to RAS). A 2D file gives one
 /// slice. Throws InvalidInputError naming the file when it is missing, unreadable, not a
 /// supported format, or not a scalar image.
+/// `seriesUid` picks one series of a DICOM folder (see listDicomSeries); "" takes the largest.
 vtkSmartPointer<vtkImageData> readImage(const std::string& path, vtkMatrix4x4* ijkToRas,
-                                        ImageFileInfo* info = nullptr);
+                                        ImageFileInfo* info = nullptr,
+                                        const std::string& seriesUid = "");
+
+/// One series of a DICOM folder.
+struct DicomSeriesInfo
+{
+  std::string uid;
+  int files = 0;
+};
+/// The series a folder holds, largest first. Throws InvalidInputError when `folder` is not a
+/// readable folder.
+std::vector<DicomSeriesInfo> listDicomSeries(const std::string& folder);
 
 /// Writes a scalar image with its placement: .nrrd and .nii.gz compressed, .nii, .mha and .mhd.
 /// Atomic; throws InvalidInputError for an unsupported extension or type, or a failed write.

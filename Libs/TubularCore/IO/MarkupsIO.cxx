@@ -26,7 +26,7 @@ void writeMarkups(vtkTubularMarkupsNode* node, const std::string& path, Coordina
     node->GetNthControlPointPosition(i, p);
     points.push_back({{"id", std::to_string(i + 1)},
                       {"label", node->GetNthControlPointLabel(i)},
-                      {"description", ""},
+                      {"description", node->GetNthControlPointDescription(i)},
                       {"associatedNodeID", ""},
                       {"position", {flip * p[0], flip * p[1], p[2]}},
                       {"orientation", {-1.0, -0.0, -0.0, -0.0, -1.0, -0.0, 0.0, 0.0, 1.0}},
@@ -117,7 +117,8 @@ vtkSmartPointer<vtkTubularMarkupsNode> readFcsv(const std::string& path)
       const auto found = std::find(columns.begin(), columns.end(), name);
       return found == columns.end() ? -1 : static_cast<int>(found - columns.begin());
     };
-    const int x = column("x"), y = column("y"), z = column("z"), label = column("label");
+    const int x = column("x"), y = column("y"), z = column("z"), label = column("label"),
+              description = column("desc");
     if (x < 0 || y < 0 || z < 0 || static_cast<int>(cells.size()) <= std::max({x, y, z}))
     {
       throw InvalidInputError("'" + path + "': line " + std::to_string(number) +
@@ -138,7 +139,12 @@ vtkSmartPointer<vtkTubularMarkupsNode> readFcsv(const std::string& path)
     const double flip = lps ? -1.0 : 1.0;
     const std::string name =
         label >= 0 && label < static_cast<int>(cells.size()) ? cells[label] : "";
-    node->AddControlPoint(flip * p[0], flip * p[1], p[2], name.empty() ? nullptr : name.c_str());
+    const int added =
+        node->AddControlPoint(flip * p[0], flip * p[1], p[2], name.empty() ? nullptr : name.c_str());
+    if (description >= 0 && description < static_cast<int>(cells.size()))
+    {
+      node->SetNthControlPointDescription(added, cells[description].c_str());
+    }
   }
   return node;
 }
@@ -233,7 +239,8 @@ vtkSmartPointer<vtkTubularMarkupsNode> readMarkups(const std::string& path)
     {
       throw fail(where + " has a position that is not finite");
     }
-    node->AddControlPoint(flip * x, flip * y, z, text(point, "label", "").c_str());
+    const int added = node->AddControlPoint(flip * x, flip * y, z, text(point, "label", "").c_str());
+    node->SetNthControlPointDescription(added, text(point, "description", "").c_str());
   }
   return node;
 }

@@ -38,16 +38,6 @@ double fieldValue(vtkPolyData* model, const char* name)
   return array->GetComponent(0, 0);
 }
 
-void setTissueLook(vtkProperty* property)
-{
-  property->SetInterpolationToPhong();
-  property->SetColor(0.90, 0.66, 0.58);
-  property->SetAmbient(0.08);
-  property->SetDiffuse(0.85);
-  property->SetSpecular(0.25);
-  property->SetSpecularPower(25.0);
-}
-
 } // namespace
 
 void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int panelHeight,
@@ -73,7 +63,7 @@ void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int p
     mapper->ScalarVisibilityOff();
     vtkNew<vtkActor> actor;
     actor->SetMapper(mapper);
-    setTissueLook(actor->GetProperty());
+    detail::setTissueLook(actor->GetProperty());
     vtkNew<vtkRenderer> renderer;
     renderer->SetViewport(static_cast<double>(i) / count, 0.0, static_cast<double>(i + 1) / count,
                           1.0);
@@ -156,7 +146,7 @@ void renderCameraView(vtkPolyData* surface, const CameraPose& pose, int width, i
   mapper->ScalarVisibilityOff();
   vtkNew<vtkActor> actor;
   actor->SetMapper(mapper);
-  setTissueLook(actor->GetProperty());
+  detail::setTissueLook(actor->GetProperty());
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(0.05, 0.05, 0.06);
   renderer->TwoSidedLightingOn();

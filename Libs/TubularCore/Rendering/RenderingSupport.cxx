@@ -9,6 +9,7 @@
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
+#include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
@@ -146,6 +147,16 @@ void addPanelTitle(vtkRenderer* renderer, const std::string& text, int height, b
   title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
   title->SetPosition(0.5, 0.97);
   renderer->AddViewProp(title);
+}
+
+void setTissueLook(vtkProperty* property)
+{
+  property->SetInterpolationToPhong();
+  property->SetColor(0.90, 0.66, 0.58);
+  property->SetAmbient(0.08);
+  property->SetDiffuse(0.85);
+  property->SetSpecular(0.25);
+  property->SetSpecularPower(25.0);
 }
 
 } // namespace tubular::detail

@@ -9,6 +9,7 @@
 
 class vtkDataArray;
 class vtkLookupTable;
+class vtkProperty;
 class vtkRenderWindow;
 class vtkRenderer;
 class vtkScalarBarActor;
@@ -34,6 +35,9 @@ void addPanelTitle(vtkRenderer* renderer, const std::string& text, int height, b
 /// process cannot render (no display: see DisplayCheck.h) or the size is not one it can
 /// render (1 to 16384 pixels a side, at most 64 megapixels).
 vtkSmartPointer<vtkRenderWindow> newOffscreenWindow(int width, int height);
+
+/// The colon wall's colour and material for the flat and endoscopic views.
+void setTissueLook(vtkProperty* property);
 
 /// Renders `window` and writes it as a PNG (atomically). Throws InvalidInputError on failure.
 void writeWindowPng(vtkRenderWindow* window, const std::string& path);

@@ -233,7 +233,9 @@ void readNodeData(vtkTubularNode* node, const std::string& path, const std::stri
     {
       double p[3];
       read->GetNthControlPointPosition(i, p);
-      markups->AddControlPoint(p[0], p[1], p[2], read->GetNthControlPointLabel(i));
+      const int added =
+          markups->AddControlPoint(p[0], p[1], p[2], read->GetNthControlPointLabel(i));
+      markups->SetNthControlPointDescription(added, read->GetNthControlPointDescription(i));
     }
   }
   else if (auto* table = vtkTubularTableNode::SafeDownCast(node))

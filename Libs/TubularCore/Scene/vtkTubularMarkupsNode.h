@@ -26,6 +26,11 @@ public:
   int GetNumberOfControlPoints() const { return static_cast<int>(this->Points.size()); }
   void GetNthControlPointPosition(int n, double position[3]) const;
   const char* GetNthControlPointLabel(int n) const;
+  void SetNthControlPointLabel(int n, const char* label);
+  /// A free-text note per point (Slicer's control point "description").
+  const char* GetNthControlPointDescription(int n) const;
+  void SetNthControlPointDescription(int n, const char* description);
+  void RemoveNthControlPoint(int n);
   void RemoveAllControlPoints();
 
 protected:
@@ -37,6 +42,7 @@ private:
   {
     std::array<double, 3> position;
     std::string label;
+    std::string description;
   };
   std::string MarkupType = "Fiducial";
   std::vector<ControlPoint> Points;

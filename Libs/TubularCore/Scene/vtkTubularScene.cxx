@@ -220,7 +220,8 @@ vtkTubularModelNode* vtkTubularScene::AddModelFromFile(const char* path)
   return node;
 }
 
-vtkTubularVolumeNode* vtkTubularScene::AddVolumeFromFile(const char* path, bool labelMap)
+vtkTubularVolumeNode* vtkTubularScene::AddVolumeFromFile(const char* path, bool labelMap,
+                                                         const char* seriesUid)
 {
   vtkSmartPointer<vtkTubularVolumeNode> node;
   if (labelMap)
@@ -234,7 +235,11 @@ vtkTubularVolumeNode* vtkTubularScene::AddVolumeFromFile(const char* path, bool 
   vtkNew<vtkMatrix4x4> ijkToRas;
   const bool read = guarded(
       this->ErrorMessage, path ? path : "",
-      [&] { node->SetAndObserveImageData(tubular::readImage(path ? path : "", ijkToRas)); });
+      [&]
+      {
+        node->SetAndObserveImageData(tubular::readImage(path ? path : "", ijkToRas, nullptr,
+                                                        seriesUid ? seriesUid : ""));
+      });
   if (!read)
   {
     return nullptr;

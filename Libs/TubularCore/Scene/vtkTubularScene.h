@@ -56,7 +56,9 @@ public:
   /// Reads an image (.nrrd .nii .nii.gz .mha .mhd .dcm, or a folder holding a DICOM series)
   /// into a new volume node, or a label map node when `labelMap` is true, added to the scene;
   /// nullptr, with GetErrorMessage(), on failure.
-  vtkTubularVolumeNode* AddVolumeFromFile(const char* path, bool labelMap = false);
+  /// `seriesUid` picks a series of a DICOM folder (nullptr or "": the largest).
+  vtkTubularVolumeNode* AddVolumeFromFile(const char* path, bool labelMap = false,
+                                          const char* seriesUid = nullptr);
   /// Writes a node's data to a file in the format of its extension; false on failure.
   bool WriteNodeData(vtkTubularNode* node, const char* path);
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }

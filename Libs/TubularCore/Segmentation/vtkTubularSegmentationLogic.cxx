@@ -262,6 +262,10 @@ void vtkTubularSegmentationLogic::SetProgress(double fraction, const std::string
   this->Progress = fraction;
   this->ProgressText = text;
   this->InvokeEvent(vtkCommand::ProgressEvent, &fraction);
+  if (this->CancelRequested.exchange(false))
+  {
+    throw tubular::CancelledError("the run was cancelled");
+  }
 }
 
 void vtkTubularSegmentationLogic::SetDefaultParameters(vtkTubularParameterNode* parameters,
@@ -345,6 +349,10 @@ bool vtkTubularSegmentationLogic::Segment(vtkTubularVolumeNode* input,
     this->NumberOfHandles = static_cast<int>(result.handles.size());
     this->Genus = result.topology.genus;
     return true;
+  }
+  catch (const tubular::CancelledError&)
+  {
+    this->ErrorMessage = "Segmentation: the run was cancelled; nothing was changed";
   }
   catch (const tubular::Error& error)
   {
@@ -455,6 +463,10 @@ bool vtkTubularSegmentationLogic::CompareThresholds(vtkTubularVolumeNode* input,
     table->SetName((name + " thresholds").c_str());
     this->Report = report.str();
     return true;
+  }
+  catch (const tubular::CancelledError&)
+  {
+    this->ErrorMessage = "Segmentation: the run was cancelled; nothing was changed";
   }
   catch (const tubular::Error& error)
   {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vtkObject.h>
+#include <atomic>
 
 #include <string>
 
@@ -67,6 +68,10 @@ public:
   /// The names of every setting above, separated by commas (for checking scripts' settings).
   static const char* GetParameterNames();
 
+  /// Asks a run in progress (on another thread) to stop after its current step; the run then
+  /// fails with a message that says it was cancelled and leaves its outputs untouched.
+  void Cancel() { this->CancelRequested = true; }
+
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
   /// The last run: time per step, topology, handles and openings (or the candidate table).
   const char* GetReport() const { return this->Report.c_str(); }
@@ -89,6 +94,7 @@ private:
   void SetProgress(double fraction, const std::string& text);
 
   std::string ErrorMessage;
+  std::atomic<bool> CancelRequested{false};
   std::string Report;
   std::string ProgressText;
   double Progress = 0.0;

@@ -195,6 +195,10 @@ void vtkCylParamLogic::SetProgress(double fraction, const std::string& text)
   this->Progress = fraction;
   this->ProgressText = text;
   this->InvokeEvent(vtkCommand::ProgressEvent, &fraction);
+  if (this->CancelRequested.exchange(false))
+  {
+    throw tubular::CancelledError("the run was cancelled");
+  }
 }
 
 bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParameterNode* parameters,
@@ -253,6 +257,10 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
     this->Report = describe(result);
     this->SetProgress(1.0, "done");
     return true;
+  }
+  catch (const tubular::CancelledError&)
+  {
+    this->ErrorMessage = "CylParam: the run was cancelled; nothing was changed";
   }
   catch (const tubular::TopologyError& error)
   {

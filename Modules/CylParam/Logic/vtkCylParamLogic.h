@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vtkObject.h>
+#include <atomic>
 
 #include <string>
 
@@ -52,6 +53,10 @@ public:
   /// The names of every setting above, separated by commas (for checking scripts' settings).
   static const char* GetParameterNames();
 
+  /// Asks a run in progress (on another thread) to stop at its next progress report; the run
+  /// then fails with a message that says it was cancelled and leaves its outputs untouched.
+  void Cancel() { this->CancelRequested = true; }
+
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
   /// A readable summary of the last successful run (topology, preparation, h, distortions).
   const char* GetReport() const { return this->Report.c_str(); }
@@ -76,6 +81,7 @@ private:
   void SetProgress(double fraction, const std::string& text);
 
   std::string ErrorMessage;
+  std::atomic<bool> CancelRequested{false};
   std::string Report;
   std::string ProgressText;
   double Progress = 0.0;

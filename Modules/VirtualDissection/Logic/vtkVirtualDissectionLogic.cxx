@@ -143,6 +143,10 @@ void vtkVirtualDissectionLogic::SetProgress(double fraction, const std::string& 
 {
   this->ProgressText = text;
   this->InvokeEvent(vtkCommand::ProgressEvent, &fraction);
+  if (this->CancelRequested.exchange(false))
+  {
+    throw tubular::CancelledError("the run was cancelled");
+  }
 }
 
 bool vtkVirtualDissectionLogic::Fail(const std::string& message)
@@ -238,6 +242,10 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
     this->Report = report.str();
     this->SetProgress(1.0, "done");
     return true;
+  }
+  catch (const tubular::CancelledError&)
+  {
+    return this->Fail("the run was cancelled; nothing was changed");
   }
   catch (const tubular::Error& error)
   {
@@ -356,6 +364,50 @@ bool vtkVirtualDissectionLogic::QueryPixel(vtkTubularModelNode* flat,
   }
 }
 
+bool vtkVirtualDissectionLogic::QueryParameter(vtkTubularModelNode* flat,
+                                               vtkTubularMarkupsNode* centreline, double angle,
+                                               double axial)
+{
+  this->ErrorMessage.clear();
+  this->Query->valid = false;
+  if (!flat || !flat->GetPolyData() || !centreline)
+  {
+    return this->Fail("no flat model or centreline to navigate");
+  }
+  try
+  {
+    const Navigation* navigation = this->NavigationFor(flat, centreline);
+    const auto hit = navigation->navigator->hitAtParameter(Eigen::Vector2d(angle, axial));
+    if (!hit)
+    {
+      return this->Fail("the flat point (" + std::to_string(angle) + ", " +
+                        std::to_string(axial) + ") lies outside the unfolded surface");
+    }
+    this->Query->hit = *hit;
+    this->Query->centrelinePoint = navigation->centreline.at(hit->parameter.y());
+    this->Query->camera = navigation->navigator->cameraFor(*hit);
+    this->Query->pixel = {-1, -1};
+    this->Query->valid = true;
+    return true;
+  }
+  catch (const tubular::Error& error)
+  {
+    return this->Fail(error.what());
+  }
+}
+
+double vtkVirtualDissectionLogic::GetFlatScale(vtkTubularModelNode* flat)
+{
+  this->ErrorMessage.clear();
+  if (!flat || !flat->GetPolyData())
+  {
+    this->Fail("no flat model");
+    return 0.0;
+  }
+  vtkDataArray* scale = flat->GetPolyData()->GetFieldData()->GetArray(tubular::arrays::FlatScale);
+  return scale && scale->GetNumberOfTuples() > 0 ? scale->GetTuple1(0) : 1.0;
+}
+
 bool vtkVirtualDissectionLogic::QueryPoint(vtkTubularModelNode* flat,
                                            vtkTubularMarkupsNode* centreline, int width, int height,
                                            const double point[3])
@@ -441,6 +493,12 @@ bool vtkVirtualDissectionLogic::GetCameraFallback() const
 {
   return this->Query->camera.fallback;
 }
+void vtkVirtualDissectionLogic::GetParameter(double parameter[2]) const
+{
+  parameter[0] = this->Query->hit.parameter.x();
+  parameter[1] = this->Query->hit.parameter.y();
+}
+
 void vtkVirtualDissectionLogic::GetPixel(int pixel[2]) const
 {
   pixel[0] = this->Query->pixel.x();

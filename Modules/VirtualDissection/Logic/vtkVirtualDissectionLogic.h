@@ -2,6 +2,7 @@
 
 #include <vtkObject.h>
 
+#include <atomic>
 #include <memory>
 #include <string>
 
@@ -54,6 +55,12 @@ public:
   /// (RAS); also sets the surface point, centreline point and camera for it.
   bool QueryPoint(vtkTubularModelNode* flat, vtkTubularMarkupsNode* centreline, int width,
                   int height, const double point[3]);
+  /// The surface point at (angle, axial) of the flat model's rectangle (in parameter units,
+  /// not scaled), its centreline point and camera, as QueryPixel does for a pixel. Fails outside
+  /// the rectangle.
+  bool QueryParameter(vtkTubularModelNode* flat, vtkTubularMarkupsNode* centreline, double angle,
+                      double axial);
+
   /// Renders the surface seen by the camera of the last query.
   bool RenderCameraView(vtkTubularModelNode* flat, int width, int height, const char* path);
 
@@ -65,6 +72,14 @@ public:
   void GetCameraViewUp(double direction[3]) const;
   bool GetCameraFallback() const;
   void GetPixel(int pixel[2]) const;
+  /// (angle, axial) of the last query's surface point.
+  void GetParameter(double parameter[2]) const;
+  /// The flat model's scale: its vertices are (angle, axial, 0) times this (1, or mm per unit).
+  double GetFlatScale(vtkTubularModelNode* flat);
+
+  /// Asks an Unfold in progress (on another thread) to stop at its next progress report; it
+  /// then fails with a message that says it was cancelled and leaves its outputs untouched.
+  void Cancel() { this->CancelRequested = true; }
 
   /// Results of the last Unfold.
   vtkGetMacro(CylinderLength, double);
@@ -90,6 +105,7 @@ private:
   std::unique_ptr<Navigation> Cache;
   std::unique_ptr<QueryResult> Query;
   std::string ErrorMessage;
+  std::atomic<bool> CancelRequested{false};
   std::string Report;
   std::string ProgressText;
   double CylinderLength = 0.0;
