@@ -21,6 +21,8 @@ add_test(NAME Python.CliDescription
 set_tests_properties(Python.CliDescription PROPERTIES SKIP_RETURN_CODE 77 LABELS python
   ENVIRONMENT "TUBULAR_CYLPARAM=$<TARGET_FILE:CylParam>;TUBULAR_VIRTUALDISSECTION=$<TARGET_FILE:VirtualDissection>;TUBULAR_SEGMENT=$<TARGET_FILE:TubularSegment>;TUBULAR_COMMAND=$<TARGET_FILE:tubular>")
 
+add_subdirectory(Workbench)
+
 if(TUBULAR_BUILD_BENCHMARKS)
   add_subdirectory(Benchmarks)
 endif()

@@ -39,6 +39,7 @@
 #include <QHeaderView>
 #include <QInputDialog>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
@@ -1943,6 +1944,22 @@ std::vector<std::string> MainWindow::dataPanelNames()
     names.push_back(data_->topLevelItem(i)->text(0).toStdString());
   }
   return names;
+}
+
+void MainWindow::consoleType(const std::string& line)
+{
+  consoleDock_->show();
+  QLineEdit* input = console_->input();
+  input->setFocus();
+  input->setText(QString::fromStdString(line));
+  QTest::keyClick(input, Qt::Key_Return);
+  QApplication::processEvents();
+}
+
+std::string MainWindow::consoleText()
+{
+  QApplication::processEvents();
+  return console_->outputText().toStdString();
 }
 
 bool MainWindow::setWindowLevelPreset(const std::string& name, std::string& error)

@@ -113,6 +113,8 @@ public:
   bool setPanelParameter(const std::string& name, const std::string& value,
                          std::string& error) override;
   std::vector<std::string> dataPanelNames() override;
+  void consoleType(const std::string& line) override;
+  std::string consoleText() override;
   bool setWindowLevelPreset(const std::string& name, std::string& error) override;
   void crosshair(double lps[3]) override;
   bool setOverlay(const std::string& arrayName, std::string& error) override;

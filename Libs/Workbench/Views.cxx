@@ -35,6 +35,7 @@
 #include <vtkInteractorStyleImage.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkLookupTable.h>
+#include <vtkMath.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
@@ -805,6 +806,7 @@ struct DisplayManager::Private
   vtkNew<vtkCallbackCommand> sceneCallback;
   vtkNew<vtkCallbackCommand> nodeCallback;
   vtkNew<vtkCallbackCommand> flatRenderCallback;
+  vtkNew<vtkCallbackCommand> threeDRenderCallback;
   std::map<vtkTubularNode*, unsigned long> observed;
 
   struct Entry
@@ -909,6 +911,23 @@ DisplayManager::DisplayManager(ThreeDView* threeD, FlatView* flat, std::array<Sl
         }
       });
   flat->renderer()->AddObserver(vtkCommand::StartEvent, d->flatRenderCallback);
+  // The 3D marker too keeps its size on screen: a few percent of the view's height at its depth.
+  d->threeDRenderCallback->SetClientData(d.get());
+  d->threeDRenderCallback->SetCallback(
+      [](vtkObject*, unsigned long, void* client, void*)
+      {
+        auto* p = static_cast<Private*>(client);
+        vtkCamera* camera = p->threeD->camera();
+        double position[3];
+        camera->GetPosition(position);
+        const double distance = std::sqrt(vtkMath::Distance2BetweenPoints(position, p->marker));
+        const double halfHeight =
+            camera->GetParallelProjection()
+                ? camera->GetParallelScale()
+                : distance * std::tan(vtkMath::RadiansFromDegrees(0.5 * camera->GetViewAngle()));
+        p->marker3D->SetScale(std::max(1e-3, 0.035 * halfHeight));
+      });
+  threeD->renderer()->AddObserver(vtkCommand::StartEvent, d->threeDRenderCallback);
 
   connect(flat->overlaySelector(), QOverload<int>::of(&QComboBox::activated), this,
           [this](int index)
@@ -1449,10 +1468,8 @@ void DisplayManager::update()
   }
 
   // Marker.
-  const double markerRadius = std::clamp(0.003 * d->sceneSize, 1.0, 2.5);
   d->marker3D->SetVisibility(d->haveMarker);
   d->marker3D->SetPosition(d->marker);
-  d->marker3D->SetScale(markerRadius);
   d->markerFlat->SetVisibility(d->haveMarker && d->markerInFlat && shownFlat);
   d->markerFlatRing->SetVisibility(d->haveMarker && d->markerInFlat && shownFlat);
   d->markerFlat->SetPosition(d->markerFlatPoint[0], d->markerFlatPoint[1], 0.8);

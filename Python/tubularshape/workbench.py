@@ -74,6 +74,14 @@ class Application:
         """The node names the data panel lists, top to bottom."""
         return _lines(_host().GetDataPanelNames())
 
+    def consoleType(self, line):
+        """Types a line into the Python console and presses Return (through Qt key events)."""
+        _host().ConsoleType(line)
+
+    def consoleText(self):
+        """Everything the console shows."""
+        return _host().GetConsoleText()
+
     def pressButton(self, text):
         """Clicks (through Qt events) the visible button with this text in the module panel,
         the view tool bar or the main window."""

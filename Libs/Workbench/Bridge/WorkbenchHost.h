@@ -66,6 +66,9 @@ public:
   virtual bool setPanelParameter(const std::string& name, const std::string& value,
                                  std::string& error) = 0;
   virtual std::vector<std::string> dataPanelNames() = 0;
+  /// Types a line into the Python console's input and presses Return (Qt key events).
+  virtual void consoleType(const std::string& line) = 0;
+  virtual std::string consoleText() = 0;
 
   virtual bool setWindowLevelPreset(const std::string& name, std::string& error) = 0;
   virtual void crosshair(double lps[3]) = 0;

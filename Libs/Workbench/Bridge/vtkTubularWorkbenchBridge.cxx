@@ -253,6 +253,19 @@ std::string vtkTubularWorkbenchBridge::GetDataPanelNames()
   return this->NoHost() ? std::string() : joined(this->Host->dataPanelNames());
 }
 
+void vtkTubularWorkbenchBridge::ConsoleType(const char* line)
+{
+  if (!this->NoHost())
+  {
+    this->Host->consoleType(textOf(line));
+  }
+}
+
+std::string vtkTubularWorkbenchBridge::GetConsoleText()
+{
+  return this->NoHost() ? std::string() : this->Host->consoleText();
+}
+
 bool vtkTubularWorkbenchBridge::SetWindowLevelPreset(const char* name)
 {
   return !this->NoHost() && this->Host->setWindowLevelPreset(textOf(name), this->ErrorMessage);

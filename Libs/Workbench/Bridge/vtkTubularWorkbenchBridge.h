@@ -81,6 +81,8 @@ public:
   bool SetPanelNode(const char* slot, vtkTubularNode* node);
   bool SetPanelParameter(const char* name, const char* value);
   std::string GetDataPanelNames();
+  void ConsoleType(const char* line);
+  std::string GetConsoleText();
 
   bool SetWindowLevelPreset(const char* name);
   void GetCrosshair(double lps[3]);

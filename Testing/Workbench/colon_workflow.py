@@ -1,0 +1,135 @@
+"""The radiologist's path in TubularWorkbench, driven through its panels and real mouse clicks:
+start with no data, load the colon phantom, run CylParam and VirtualDissection from their panels,
+click the flat view at the pixel of a known polyp; the 3D camera looks at the polyp from the
+centreline (focal point within 2 mm) and the marker shows at it in both views (read from the
+grabbed window's pixels); then a click on the 3D surface places the marker in the flat view.
+
+Run as: TubularWorkbench --testing --python-script colon_workflow.py <output folder>
+"""
+
+import os
+import sys
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOImage import vtkPNGReader
+
+import tubularshape.workbench as wb
+
+out = sys.argv[1] if len(sys.argv) > 1 else "."
+os.makedirs(out, exist_ok=True)
+app = wb.app()
+failures = []
+
+
+def check(condition, message):
+    print(("ok   " if condition else "FAIL ") + message)
+    if not condition:
+        failures.append(message)
+
+
+def image(path):
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    data = reader.GetOutput()
+    w, h, _ = data.GetDimensions()
+    pixels = vtk_to_numpy(data.GetPointData().GetScalars()).reshape(h, w, -1)
+    return pixels[::-1]  # rows from the top, as the window's pixels
+
+
+def marker_near(pixels, x, y, radius=3):
+    """Whether the navigation marker's green shows within `radius` pixels of (x, y)."""
+    patch = pixels[max(0, y - radius):y + radius + 1, max(0, x - radius):x + radius + 1, :3].astype(int)
+    green = (patch[..., 1] > 200) & (patch[..., 0] < 90) & (patch[..., 2] < 90)
+    return bool(green.any())
+
+
+def lps(ras):
+    return [-ras[0], -ras[1], ras[2]]
+
+
+check(wb.scene().GetNumberOfNodes() == 0, "the application starts with an empty scene")
+wb.loadDemo("colon")
+colon = wb.scene().GetFirstNodeByName("Colon phantom")
+check(colon is not None, "File > Load Demo Data gives the colon phantom")
+
+# CylParam from its panel.
+wb.selectModule("CylParam")
+app.setPanelNode("Input model", colon)
+app.setPanelParameter("Method", "stretch")
+app.pressButton("Apply")
+app.waitForIdle(600)
+check(app.panelStatus().startswith("Completed ("), "CylParam's panel: " + app.panelStatus())
+param = wb.scene().GetFirstNodeByName("Colon phantom parameterized")
+check(param is not None and param.GetPolyData().GetPointData().GetArray("CylindricalCoordinates")
+      is not None, "the parameterized model is in the scene with its coordinates")
+
+# VirtualDissection from its panel.
+wb.selectModule("VirtualDissection")
+app.setPanelNode("Input model", param)
+app.pressButton("Apply")
+app.waitForIdle(600)
+check(app.panelStatus().startswith("Completed ("), "VirtualDissection's panel: " + app.panelStatus())
+check(app.currentLayout() == "3D + flat", "the layout switched to 3D + flat")
+wb.processEvents()
+
+# A known polyp: the surface point of polyp 1 nearest its centroid (the top of its dome).
+poly = colon.GetPolyData()
+labels = vtk_to_numpy(poly.GetCellData().GetArray("PolypLabel"))
+points = vtk_to_numpy(poly.GetPoints().GetData())
+cells = vtk_to_numpy(poly.GetPolys().GetData()).reshape(-1, 4)[:, 1:]
+polyp_vertices = np.unique(cells[labels == 1].ravel())
+centroid = points[polyp_vertices].mean(axis=0)
+polyp = points[polyp_vertices[np.argmin(np.linalg.norm(points[polyp_vertices] - centroid, axis=1))]]
+print("polyp (RAS):", polyp)
+
+flat = wb.flatView()
+x, y = flat.displayPositionOf(lps(polyp))
+print("flat view pixel of the polyp:", x, y, "of", flat.size())
+flat.click(x, y)
+camera = wb.threeDView().camera()
+focal = np.array(camera.GetFocalPoint())
+distance = float(np.linalg.norm(focal - polyp))
+check(distance < 2.0, "the 3D camera's focal point is %.2f mm from the polyp" % distance)
+position = np.array(camera.GetPosition())
+check(np.linalg.norm(position - focal) > 2.0, "the camera stands off the wall (%.1f mm)"
+      % np.linalg.norm(position - focal))
+check(np.linalg.norm(np.array(wb.marker()) - np.array(lps(polyp))) < 2.0,
+      "the marker is at the polyp")
+check(np.linalg.norm(np.array(wb.crosshair()) - np.array(lps(polyp))) < 2.0,
+      "the slice views' crosshair moved to the spot")
+
+shot = os.path.join(out, "workflow-flat-click.png")
+wb.grabWindow(shot)
+pixels = image(shot)
+wx, wy = flat.windowPositionOf((x, y))
+check(marker_near(pixels, wx, wy), "the marker shows in the flat view at the clicked pixel")
+tx, ty = wb.threeDView().displayPositionOf(lps(polyp))
+t3x, t3y = wb.threeDView().windowPositionOf((tx, ty))
+check(marker_near(pixels, t3x, t3y, radius=6), "the marker shows in the 3D view at the polyp")
+size3d = wb.threeDView().size()
+check(abs(tx - size3d[0] / 2) < 0.1 * size3d[0] and abs(ty - size3d[1] / 2) < 0.1 * size3d[1],
+      "the polyp is in the middle of the 3D view (%d, %d of %s)" % (tx, ty, size3d))
+
+# A click on the 3D surface: the marker moves there in both views.
+wb.threeDView().camera().Zoom(0.6)
+wb.processEvents()
+cx, cy = size3d[0] // 2 + 60, size3d[1] // 2 + 160
+wb.threeDView().click(cx, cy)
+picked = np.array(wb.marker())
+check(np.linalg.norm(picked - np.array(lps(polyp))) > 2.0, "a 3D click moved the marker (%.1f mm)" % np.linalg.norm(picked - np.array(lps(polyp))))
+fx, fy = flat.displayPositionOf(picked)
+shot2 = os.path.join(out, "workflow-3d-click.png")
+wb.grabWindow(shot2)
+pixels = image(shot2)
+wfx, wfy = flat.windowPositionOf((fx, fy))
+check(marker_near(pixels, wfx, wfy), "the marker from the 3D click shows in the flat view")
+
+# The distortion overlay is switchable.
+wb.setOverlay("DistortionArea")
+wb.grabWindow(os.path.join(out, "workflow-overlay.png"))
+wb.setOverlay("")
+
+print("%d failures" % len(failures))
+sys.exit(1 if failures else 0)
