@@ -5,6 +5,8 @@
 3. No translation unit sees both ITK and Eigen (ITK bundles its own Eigen; the two do not
    compile together): the project headers a file includes, followed transitively, never bring
    Eigen into a file that includes ITK.
+4. TubularCore, the module logics, their CLIs and the Workbench's scripting bridge include no Qt
+   header: Qt lives in Libs/Workbench and the modules' Widget/ folders only.
 """
 
 import pathlib
@@ -32,6 +34,15 @@ for path in files("Libs/TubularCore/Algorithms"):
     for number, line in enumerate(path.read_text().splitlines(), 1):
         if forbidden.search(line):
             offenders.append(f"{path.relative_to(root)}:{number}: algorithms include {line.strip()}")
+
+qt = re.compile(r'#\s*include\s*[<"](Q[A-Z]\w*|Qt[A-Z]\w*/|QVTK)')
+qt_free = ["Libs/TubularCore", "Libs/Workbench/Bridge", "Applications"]
+qt_free += [str(p.relative_to(root)) for p in (root / "Modules").glob("*/*")
+            if p.is_dir() and p.name != "Widget"]
+for path in files(*qt_free):
+    for number, line in enumerate(path.read_text().splitlines(), 1):
+        if qt.search(line):
+            offenders.append(f"{path.relative_to(root)}:{number}: Qt outside the Workbench: {line.strip()}")
 
 # Project headers by the names they are included with.
 search_dirs = [root / "Libs/TubularCore", root / "Libs/TubularCore/Algorithms",

@@ -712,6 +712,16 @@ bool ThreeDView::interacting() const
   return lod_->interacting;
 }
 
+long long ThreeDView::proxyTriangles() const
+{
+  long long total = 0;
+  for (const auto& [actor, proxy] : lod_->proxies)
+  {
+    total += vtkPolyData::SafeDownCast(proxy.proxy->GetInput())->GetNumberOfPolys();
+  }
+  return total;
+}
+
 void ThreeDView::startInteraction()
 {
   lod_->interacting = true;

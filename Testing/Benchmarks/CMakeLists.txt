@@ -31,3 +31,7 @@ add_dependencies(PlatesBenchmark tubular)
 
 add_executable(GroupTestsBenchmark GroupTestsBenchmark.cpp)
 target_link_libraries(GroupTestsBenchmark PRIVATE TubularCore)
+
+add_executable(WorkbenchBenchmark WorkbenchBenchmark.cxx)
+target_link_libraries(WorkbenchBenchmark PRIVATE TubularWorkbenchLib)
+add_dependencies(WorkbenchBenchmark TubularWorkbench)

@@ -24,3 +24,8 @@ add_test(NAME Workbench.driver.module-removed
     $<TARGET_FILE:TubularWorkbench> ${TUBULAR_WB_OUT}/driver-module-removed
     ${TUBULAR_LOADABLE_MODULES_DIR})
 set_tests_properties(Workbench.driver.module-removed PROPERTIES LABELS "workbench;gui" TIMEOUT 600)
+
+add_test(NAME Workbench.outside
+  COMMAND ${Python3_EXECUTABLE} ${TUBULAR_WB_DIR}/test_outside.py)
+set_tests_properties(Workbench.outside PROPERTIES LABELS "workbench;python"
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")

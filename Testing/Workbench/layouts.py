@@ -70,6 +70,19 @@ check(abs(moved[2] - crosshair[2]) < 1e-6 and (abs(moved[0] - crosshair[0]) > 1 
 wb.setWindowLevelPreset("CT-Abdomen")
 wb.grabWindow(os.path.join(out, "layout-four-up-click.png"))
 
+# Segmentation's seed point from a click in a slice view ("Pick", then click).
+wb.selectModule("Segmentation")
+app.pressButton("Pick")
+wb.sliceView("Red").click(w // 2 - 50, h // 2 + 20)
+check(wb.crosshair() == moved, "the picking click does not move the crosshair")
+parameters = [wb.scene().GetNthNode(i) for i in range(wb.scene().GetNumberOfNodes())
+              if wb.scene().GetNthNode(i).GetName() == "SegmentationParameters"]
+seed = parameters[0].GetParameter("SeedPoint") if parameters else None
+check(seed is not None and len(seed.split(",")) == 3, "the click gave the seed point %s" % seed)
+if seed:
+    check(abs(float(seed.split(",")[2]) - moved[2]) < 0.01,
+          "the seed lies on the axial slice (S %s vs %.2f)" % (seed.split(",")[2], moved[2]))
+
 for name in expected:
     wb.setLayout(name)
     path = os.path.join(out, "layout-%s.png" % name.replace(" ", "").replace("+", "-"))
