@@ -1004,6 +1004,7 @@ void MainWindow::applyLayout(const QString& name)
 
 void MainWindow::renderAll()
 {
+  threeD_->renderer()->ResetCameraClippingRange();
   for (RenderView* v : {static_cast<RenderView*>(threeD_), static_cast<RenderView*>(flat_),
                         static_cast<RenderView*>(slices_[0]), static_cast<RenderView*>(slices_[1]),
                         static_cast<RenderView*>(slices_[2])})

@@ -362,6 +362,7 @@ struct SliceView::Slices
   std::array<double, 3> normal{0, 0, 1};
   std::array<double, 3> up{0, 1, 0};
   bool haveVolume = false;
+  bool crosshairPlaced = false;
 };
 
 SliceView::SliceView(const QString& name, Orientation orientation, QWidget* parent)
@@ -525,8 +526,22 @@ void SliceView::resetView()
     spacing = std::min(spacing, length);
   }
   s.spacing = spacing > 0 && spacing < 1e9 ? spacing : 1.0;
-  std::copy(centre, centre + 3, s.crosshair);
-  placeCamera(centre);
+  // Fit the volume in the view; the slice stays at the crosshair once one was placed.
+  if (!s.crosshairPlaced)
+  {
+    std::copy(centre, centre + 3, s.crosshair);
+  }
+  double focal[3] = {centre[0], centre[1], centre[2]};
+  double along = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    along += (s.crosshair[k] - centre[k]) * s.normal[k];
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    focal[k] += along * s.normal[k];
+  }
+  placeCamera(focal);
   // Fit the in-plane extent.
   double halfHeight = 0.0, halfWidth = 0.0;
   const double extent[3] = {bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4]};
@@ -549,6 +564,7 @@ void SliceView::setCrosshair(const double ras[3])
 {
   Slices& s = *slices_;
   std::copy(ras, ras + 3, s.crosshair);
+  s.crosshairPlaced = true;
   double focal[3];
   camera()->GetFocalPoint(focal);
   double along = 0.0;
