@@ -25,6 +25,21 @@ check(app.panelStatus().startswith("Completed ("), "the CLI's panel: " + app.pan
 made = wb.scene().GetFirstNodeByName("Parameterized model")
 check(made is not None and made.GetPolyData().GetPointData().GetArray("CylindricalCoordinates")
       is not None, "the CLI's output model is in the scene with its coordinates")
+# A CLI run cancelled from its panel: the process is stopped, the scene stays as it was.
+import time  # noqa: E402
+names_before = sorted(wb.scene().GetNthNode(i).GetName() for i in range(wb.scene().GetNumberOfNodes()))
+app.setPanelParameter("method", "stretch")
+app.pressButton("Apply")
+start = time.time()
+while time.time() - start < 0.8:
+    wb.processEvents()
+check(app.isBusy(), "the CLI is running")
+app.pressButton("Cancel")
+app.waitForIdle(60)
+check(app.panelStatus().startswith("Cancelled"), "the CLI's panel after Cancel: " + app.panelStatus())
+names_after = sorted(wb.scene().GetNthNode(i).GetName() for i in range(wb.scene().GetNumberOfNodes()))
+check(names_after == names_before, "the cancelled CLI added nothing: %s" % names_after)
+
 # Scripted, with a bad setting: the CLI's own refusal is the error.
 try:
     wb.runModule("CylParam (CLI)", {"method": "magic"}, [colon])

@@ -42,6 +42,24 @@ try:
 except ts.TubularShapeError as error:
     check("Markups" in str(error), "a node of the wrong type is refused: %s" % error)
 
+# A corrupt file: a clear error naming it, nothing added, the file untouched.
+broken = os.path.join(output_folder(), "broken.vtp")
+with open(broken, "wb") as f:
+    f.write(b"<VTKFile type='PolyData'>\x00\x01 truncated")
+count = wb.scene().GetNumberOfNodes()
+try:
+    wb.loadModel(broken)
+    check(False, "a corrupt model is refused")
+except ts.TubularShapeError as error:
+    check("broken.vtp" in str(error), "a corrupt model is refused naming it: %s" % str(error)[:160])
+check(wb.scene().GetNumberOfNodes() == count, "and nothing is added to the scene")
+check(open(broken, "rb").read() == b"<VTKFile type='PolyData'>\x00\x01 truncated", "the file is untouched")
+try:
+    wb.loadVolume(os.path.join(output_folder(), "missing.nrrd"))
+    check(False, "a missing volume is refused")
+except ts.TubularShapeError as error:
+    check("missing.nrrd" in str(error), "a missing volume is refused naming it")
+
 # Findings and the ruler.
 marked = wb.marker()
 finding = wb.addFinding(marked, "polyp 1", "sessile, about 6 mm")
