@@ -24,6 +24,21 @@
 namespace tubular::workbench
 {
 
+/// The first input as a node of type T that holds data (`hasData`), or nullptr with `error`
+/// saying what the module wants.
+template <class T, class HasData>
+T* firstInput(const std::vector<vtkTubularNode*>& inputs, HasData hasData, const std::string& what,
+              std::string& error)
+{
+  T* input = T::SafeDownCast(inputs.empty() ? nullptr : inputs[0]);
+  if (!input || !hasData(input))
+  {
+    error = what;
+    return nullptr;
+  }
+  return input;
+}
+
 /// A parameter node outside the scene with the same settings.
 inline vtkSmartPointer<vtkTubularParameterNode> copyParameters(vtkTubularParameterNode* from)
 {

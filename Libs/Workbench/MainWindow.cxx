@@ -900,6 +900,21 @@ RenderView* MainWindow::view(const std::string& name) const
   return nullptr;
 }
 
+RenderView* MainWindow::shownView(const std::string& name, bool onScreen, std::string& error) const
+{
+  RenderView* v = view(name);
+  if (!v)
+  {
+    error = "no view named '" + name + "' (3D, flat, Red, Yellow, Green)";
+  }
+  else if (onScreen && !v->isVisible())
+  {
+    error = "the " + name + " view is not in the layout '" + layout_.toStdString() + "'";
+    v = nullptr;
+  }
+  return v;
+}
+
 void MainWindow::applyLayout(const QString& name)
 {
   auto* grid = static_cast<QGridLayout*>(viewArea_->layout());
@@ -1723,15 +1738,9 @@ bool MainWindow::setLayout(const std::string& name, std::string& error)
 bool MainWindow::displayPositionOf(const std::string& name, const double lps[3], int pixel[2],
                                    std::string& error)
 {
-  RenderView* v = view(name);
+  RenderView* v = shownView(name, true, error);
   if (!v)
   {
-    error = "no view named '" + name + "' (3D, flat, Red, Yellow, Green)";
-    return false;
-  }
-  if (!v->isVisible())
-  {
-    error = "the " + name + " view is not in the layout '" + layout_.toStdString() + "'";
     return false;
   }
   double ras[3];
@@ -1763,10 +1772,9 @@ bool MainWindow::displayPositionOf(const std::string& name, const double lps[3],
 bool MainWindow::windowPositionOf(const std::string& name, const int pixel[2], int window[2],
                                   std::string& error)
 {
-  RenderView* v = view(name);
+  RenderView* v = shownView(name, false, error);
   if (!v)
   {
-    error = "no view named '" + name + "'";
     return false;
   }
   const QPoint at = v->vtkWidget()->mapTo(this, QPoint(pixel[0], pixel[1]));
@@ -1777,10 +1785,9 @@ bool MainWindow::windowPositionOf(const std::string& name, const int pixel[2], i
 
 bool MainWindow::viewSize(const std::string& name, int size[2], std::string& error)
 {
-  RenderView* v = view(name);
+  RenderView* v = shownView(name, false, error);
   if (!v)
   {
-    error = "no view named '" + name + "'";
     return false;
   }
   size[0] = v->vtkWidget()->width();
@@ -1790,15 +1797,9 @@ bool MainWindow::viewSize(const std::string& name, int size[2], std::string& err
 
 bool MainWindow::click(const std::string& name, int x, int y, std::string& error)
 {
-  RenderView* v = view(name);
+  RenderView* v = shownView(name, true, error);
   if (!v)
   {
-    error = "no view named '" + name + "' (3D, flat, Red, Yellow, Green)";
-    return false;
-  }
-  if (!v->isVisible())
-  {
-    error = "the " + name + " view is not in the layout '" + layout_.toStdString() + "'";
     return false;
   }
   QTest::mouseClick(v->vtkWidget(), Qt::LeftButton, Qt::NoModifier, QPoint(x, y));

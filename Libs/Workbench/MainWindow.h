@@ -158,6 +158,8 @@ private:
   LoadedModule* findModule(const QString& name);
   ModulePanel* currentPanel() const;
   RenderView* view(const std::string& name) const;
+  /// The view named `name` (and on screen when `onScreen`), or nullptr with `error`.
+  RenderView* shownView(const std::string& name, bool onScreen, std::string& error) const;
   void applyLayout(const QString& name);
   void observeScene();
   void sceneChanged();

@@ -1273,30 +1273,11 @@ void DisplayManager::update()
         detail::setTissueLook(actor->GetProperty());
         if (!d->overlay.empty())
         {
-          vtkDataArray* cells = flat->GetCellData()->GetArray(d->overlay.c_str());
-          vtkDataArray* points = flat->GetPointData()->GetArray(d->overlay.c_str());
-          if (cells || points)
+          if (vtkSmartPointer<vtkScalarBarActor> bar = detail::colourByArray(
+                  flat, mapper, actor, d->overlay, {0.0, 0.0}, false, d->overlay))
           {
-            const detail::ColourMapping colours =
-                detail::makeColourMapping(cells ? cells : points, {0.0, 0.0}, false, d->overlay);
-            mapper->ScalarVisibilityOn();
-            if (cells)
-            {
-              mapper->SetScalarModeToUseCellFieldData();
-            }
-            else
-            {
-              mapper->SetScalarModeToUsePointFieldData();
-            }
-            mapper->SelectColorArray(d->overlay.c_str());
-            mapper->SetLookupTable(colours.lookupTable);
-            mapper->UseLookupTableScalarRangeOn();
-            actor->GetProperty()->SetColor(1.0, 1.0, 1.0);
-            colours.bar->SetBarRatio(0.3);
-            colours.bar->GetLabelTextProperty()->SetColor(0.9, 0.9, 0.9);
-            colours.bar->GetTitleTextProperty()->SetColor(0.9, 0.9, 0.9);
-            entry.propsFlat.push_back(colours.bar.Get());
-            d->flatView->renderer()->AddViewProp(colours.bar);
+            entry.propsFlat.push_back(bar.Get());
+            d->flatView->renderer()->AddViewProp(bar);
           }
         }
         entry.flatActor = actor;

@@ -10,32 +10,16 @@ Run as: TubularWorkbench --testing --python-script colon_workflow.py <output fol
 import os
 import sys
 
-import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkIOImage import vtkPNGReader
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from wbtest import check, finish, image, lps, output_folder  # noqa: E402
 
-import tubularshape.workbench as wb
+import numpy as np  # noqa: E402
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 
-out = sys.argv[1] if len(sys.argv) > 1 else "."
-os.makedirs(out, exist_ok=True)
+import tubularshape.workbench as wb  # noqa: E402
+
+out = output_folder()
 app = wb.app()
-failures = []
-
-
-def check(condition, message):
-    print(("ok   " if condition else "FAIL ") + message)
-    if not condition:
-        failures.append(message)
-
-
-def image(path):
-    reader = vtkPNGReader()
-    reader.SetFileName(path)
-    reader.Update()
-    data = reader.GetOutput()
-    w, h, _ = data.GetDimensions()
-    pixels = vtk_to_numpy(data.GetPointData().GetScalars()).reshape(h, w, -1)
-    return pixels[::-1]  # rows from the top, as the window's pixels
 
 
 def marker_near(pixels, x, y, radius=3):
@@ -43,10 +27,6 @@ def marker_near(pixels, x, y, radius=3):
     patch = pixels[max(0, y - radius):y + radius + 1, max(0, x - radius):x + radius + 1, :3].astype(int)
     green = (patch[..., 1] > 200) & (patch[..., 0] < 90) & (patch[..., 2] < 90)
     return bool(green.any())
-
-
-def lps(ras):
-    return [-ras[0], -ras[1], ras[2]]
 
 
 check(wb.scene().GetNumberOfNodes() == 0, "the application starts with an empty scene")
@@ -131,5 +111,4 @@ wb.setOverlay("DistortionArea")
 wb.grabWindow(os.path.join(out, "workflow-overlay.png"))
 wb.setOverlay("")
 
-print("%d failures" % len(failures))
-sys.exit(1 if failures else 0)
+finish()

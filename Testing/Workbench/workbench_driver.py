@@ -8,14 +8,8 @@ import sys
 import tempfile
 
 here = os.path.dirname(os.path.abspath(__file__))
-failures = []
-
-
-def check(condition, message):
-    print(("ok   " if condition else "FAIL ") + message)
-    sys.stdout.flush()
-    if not condition:
-        failures.append(message)
+sys.path.insert(0, here)
+from wbtest import check, finish  # noqa: E402
 
 
 def run(binary, args, env=None, timeout=600):
@@ -96,8 +90,7 @@ def main():
         no_display(binary, out)
     elif mode == "startup":
         startup(binary, out)
-    print("%d failures" % len(failures))
-    sys.exit(1 if failures else 0)
+    finish()
 
 
 main()

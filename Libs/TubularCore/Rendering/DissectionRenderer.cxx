@@ -80,26 +80,9 @@ void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int p
         throw InvalidInputError("the flat model has no cell or point array '" + panel.overlay +
                                 "' to overlay");
       }
-      const detail::ColourMapping colours = detail::makeColourMapping(
-          cells ? cells : points, panel.range, panel.logScale,
-          panel.colorBarTitle.empty() ? panel.overlay : panel.colorBarTitle);
-      mapper->ScalarVisibilityOn();
-      if (cells)
-      {
-        mapper->SetScalarModeToUseCellFieldData();
-      }
-      else
-      {
-        mapper->SetScalarModeToUsePointFieldData();
-      }
-      mapper->SelectColorArray(panel.overlay.c_str());
-      mapper->SetLookupTable(colours.lookupTable);
-      mapper->UseLookupTableScalarRangeOn();
-      actor->GetProperty()->SetColor(1.0, 1.0, 1.0);
-      colours.bar->SetBarRatio(0.3);
-      colours.bar->GetLabelTextProperty()->SetColor(0.9, 0.9, 0.9);
-      colours.bar->GetTitleTextProperty()->SetColor(0.9, 0.9, 0.9);
-      renderer->AddViewProp(colours.bar);
+      renderer->AddViewProp(detail::colourByArray(
+          panel.flat, mapper, actor, panel.overlay, panel.range, panel.logScale,
+          panel.colorBarTitle.empty() ? panel.overlay : panel.colorBarTitle));
     }
     if (!panel.title.empty())
     {

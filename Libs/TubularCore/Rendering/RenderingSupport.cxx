@@ -4,11 +4,16 @@
 #include "IO/AtomicFile.h"
 #include "Rendering/DisplayCheck.h"
 
+#include <vtkActor.h>
+#include <vtkCellData.h>
 #include <vtkCoordinate.h>
 #include <vtkDataArray.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
@@ -157,6 +162,37 @@ void setTissueLook(vtkProperty* property)
   property->SetDiffuse(0.85);
   property->SetSpecular(0.25);
   property->SetSpecularPower(25.0);
+}
+
+vtkSmartPointer<vtkScalarBarActor> colourByArray(vtkPolyData* surface, vtkPolyDataMapper* mapper,
+                                                 vtkActor* actor, const std::string& name,
+                                                 std::array<double, 2> range, bool logScale,
+                                                 const std::string& title)
+{
+  vtkDataArray* cells = surface->GetCellData()->GetArray(name.c_str());
+  vtkDataArray* points = surface->GetPointData()->GetArray(name.c_str());
+  if (!cells && !points)
+  {
+    return nullptr;
+  }
+  const ColourMapping colours = makeColourMapping(cells ? cells : points, range, logScale, title);
+  mapper->ScalarVisibilityOn();
+  if (cells)
+  {
+    mapper->SetScalarModeToUseCellFieldData();
+  }
+  else
+  {
+    mapper->SetScalarModeToUsePointFieldData();
+  }
+  mapper->SelectColorArray(name.c_str());
+  mapper->SetLookupTable(colours.lookupTable);
+  mapper->UseLookupTableScalarRangeOn();
+  actor->GetProperty()->SetColor(1.0, 1.0, 1.0);
+  colours.bar->SetBarRatio(0.3);
+  colours.bar->GetLabelTextProperty()->SetColor(0.9, 0.9, 0.9);
+  colours.bar->GetTitleTextProperty()->SetColor(0.9, 0.9, 0.9);
+  return colours.bar;
 }
 
 } // namespace tubular::detail

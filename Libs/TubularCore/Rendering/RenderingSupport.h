@@ -7,7 +7,10 @@
 #include <array>
 #include <string>
 
+class vtkActor;
 class vtkDataArray;
+class vtkPolyData;
+class vtkPolyDataMapper;
 class vtkLookupTable;
 class vtkProperty;
 class vtkRenderWindow;
@@ -26,6 +29,15 @@ struct ColourMapping
 };
 ColourMapping makeColourMapping(vtkDataArray* values, std::array<double, 2> range, bool logScale,
                                 const std::string& title);
+
+/// Colours `actor`, drawn by `mapper` from `surface`, by its cell (or else point) array `name`
+/// through makeColourMapping(), the material's own colour set to white so that the lighting
+/// still shades it. Returns the colour bar (light text, for dark backgrounds); nullptr when the
+/// surface has no such array.
+vtkSmartPointer<vtkScalarBarActor> colourByArray(vtkPolyData* surface, vtkPolyDataMapper* mapper,
+                                                 vtkActor* actor, const std::string& name,
+                                                 std::array<double, 2> range, bool logScale,
+                                                 const std::string& title);
 
 /// A title centred at the top of the renderer's viewport, sized for a window `height` pixels
 /// tall; dark for light backgrounds, or light.

@@ -164,10 +164,11 @@ public:
                                  const std::vector<vtkTubularNode*>& outputs,
                                  std::string& error) override
   {
-    auto* input = vtkTubularVolumeNode::SafeDownCast(inputs.empty() ? nullptr : inputs[0]);
-    if (!input || !input->GetImageData())
+    auto* input = firstInput<vtkTubularVolumeNode>(
+        inputs, [](vtkTubularVolumeNode* n) { return n->GetImageData() != nullptr; },
+        "Segmentation: choose an input volume that holds an image", error);
+    if (!input)
     {
-      error = "Segmentation: choose an input volume that holds an image";
       return nullptr;
     }
     // A copy for the worker thread: the slice views keep drawing the original.

@@ -129,10 +129,11 @@ public:
                                  const std::vector<vtkTubularNode*>& outputs,
                                  std::string& error) override
   {
-    auto* input = vtkTubularModelNode::SafeDownCast(inputs.empty() ? nullptr : inputs[0]);
-    if (!input || !input->GetPolyData())
+    auto* input = firstInput<vtkTubularModelNode>(
+        inputs, [](vtkTubularModelNode* n) { return n->GetPolyData() != nullptr; },
+        "CylParam: choose an input model that holds a surface", error);
+    if (!input)
     {
-      error = "CylParam: choose an input model that holds a surface";
       return nullptr;
     }
     auto job = std::make_unique<LogicJob<vtkCylParamLogic>>();

@@ -324,6 +324,21 @@ vtkVirtualDissectionLogic::NavigationFor(vtkTubularModelNode* flatNode,
   return this->Cache.get();
 }
 
+namespace
+{
+// The answer of a query: the surface point, its centreline point, the camera looking at it.
+template <class Result, class Navigation>
+void answer(Result& query, const Navigation& navigation, const tubular::SurfaceHit& hit, int x,
+            int y)
+{
+  query.hit = hit;
+  query.centrelinePoint = navigation.centreline.at(hit.parameter.y());
+  query.camera = navigation.navigator->cameraFor(hit);
+  query.pixel = {x, y};
+  query.valid = true;
+}
+} // namespace
+
 bool vtkVirtualDissectionLogic::QueryPixel(vtkTubularModelNode* flat,
                                            vtkTubularMarkupsNode* centreline, int width, int height,
                                            int x, int y)
@@ -351,11 +366,7 @@ bool vtkVirtualDissectionLogic::QueryPixel(vtkTubularModelNode* flat,
       return this->Fail("pixel " + std::to_string(x) + "," + std::to_string(y) +
                         " shows no surface (it lies in the margin of the flat view)");
     }
-    this->Query->hit = *hit;
-    this->Query->centrelinePoint = navigation->centreline.at(hit->parameter.y());
-    this->Query->camera = navigation->navigator->cameraFor(*hit);
-    this->Query->pixel = {x, y};
-    this->Query->valid = true;
+    answer(*this->Query, *navigation, *hit, x, y);
     return true;
   }
   catch (const tubular::Error& error)
@@ -380,14 +391,10 @@ bool vtkVirtualDissectionLogic::QueryParameter(vtkTubularModelNode* flat,
     const auto hit = navigation->navigator->hitAtParameter(Eigen::Vector2d(angle, axial));
     if (!hit)
     {
-      return this->Fail("the flat point (" + std::to_string(angle) + ", " +
-                        std::to_string(axial) + ") lies outside the unfolded surface");
+      return this->Fail("the flat point (" + std::to_string(angle) + ", " + std::to_string(axial) +
+                        ") lies outside the unfolded surface");
     }
-    this->Query->hit = *hit;
-    this->Query->centrelinePoint = navigation->centreline.at(hit->parameter.y());
-    this->Query->camera = navigation->navigator->cameraFor(*hit);
-    this->Query->pixel = {-1, -1};
-    this->Query->valid = true;
+    answer(*this->Query, *navigation, *hit, -1, -1);
     return true;
   }
   catch (const tubular::Error& error)
@@ -433,11 +440,7 @@ bool vtkVirtualDissectionLogic::QueryPoint(vtkTubularModelNode* flat,
     {
       return this->Fail("the point has no place in the flat view");
     }
-    this->Query->hit = *hit;
-    this->Query->centrelinePoint = navigation->centreline.at(hit->parameter.y());
-    this->Query->camera = navigation->navigator->cameraFor(*hit);
-    this->Query->pixel = {x, y};
-    this->Query->valid = true;
+    answer(*this->Query, *navigation, *hit, x, y);
     return true;
   }
   catch (const tubular::Error& error)
