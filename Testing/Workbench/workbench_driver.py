@@ -28,6 +28,9 @@ def module_removed(binary, modules, out):
             shutil.copy(os.path.join(modules, name), folder)
             copied.append(name)
     check(len(copied) >= 3, "the other module libraries: %s" % copied)
+    # And a library that is not a module at all.
+    with open(os.path.join(folder, "libqTubularBrokenModule.so"), "wb") as f:
+        f.write(b"\x7fELF but not really a shared library")
     empty = os.path.join(out, "no-cli-modules")
     os.makedirs(empty, exist_ok=True)
     code, stdout, stderr = run(binary, ["--testing", "--modules-path", folder,
@@ -37,6 +40,8 @@ def module_removed(binary, modules, out):
     print(stdout)
     print(stderr[-3000:])
     check(code == 0, "the application starts and the others work (exit %d)" % code)
+    check("libqTubularBrokenModule.so: not loaded" in stderr,
+          "the broken library is named as not loaded")
 
 
 def script_exit(binary, out):
