@@ -812,11 +812,22 @@ void FlatView::frame(vtkPolyData* flat)
   const double cx = 0.5 * (b[0] + b[1]), cy = 0.5 * (b[2] + b[3]);
   camera()->SetFocalPoint(cx, cy, 0);
   camera()->SetPosition(cx, cy, 1000);
-  camera()->SetViewUp(0, 1, 0);
-  const double aspect =
-      vtkWidget()->height() > 0 ? double(vtkWidget()->width()) / vtkWidget()->height() : 1.0;
+  const double aspect = std::max(
+      1e-3, vtkWidget()->height() > 0 ? double(vtkWidget()->width()) / vtkWidget()->height() : 1.0);
   const double halfWidth = 0.5 * (b[1] - b[0]), halfHeight = 0.5 * (b[3] - b[2]);
-  camera()->SetParallelScale(1.04 * std::max(halfHeight, halfWidth / std::max(aspect, 1e-3)));
+  // Upright (the axial coordinate up the view) or lying (along it, the first end on the left):
+  // whichever shows the rectangle larger in this view.
+  const double upright = std::max(halfHeight, halfWidth / aspect);
+  const double lying = std::max(halfWidth, halfHeight / aspect);
+  if (upright <= lying)
+  {
+    camera()->SetViewUp(0, 1, 0);
+  }
+  else
+  {
+    camera()->SetViewUp(-1, 0, 0);
+  }
+  camera()->SetParallelScale(1.04 * std::min(upright, lying));
   camera()->SetClippingRange(1.0, 2000.0);
 }
 

@@ -169,7 +169,7 @@ public:
   explicit FlatView(QWidget* parent = nullptr);
   ~FlatView() override;
   QComboBox* overlaySelector() const { return overlay_; }
-  /// Frames the rectangle of a flat model.
+  /// Frames the rectangle of a flat model, upright or lying, whichever shows it larger.
   void frame(vtkPolyData* flat);
 
 private:
