@@ -1958,6 +1958,26 @@ void MainWindow::consoleType(const std::string& line)
   QApplication::processEvents();
 }
 
+std::string MainWindow::consoleKeys(const std::string& text, const std::string& key)
+{
+  consoleDock_->show();
+  QLineEdit* input = console_->input();
+  input->setFocus();
+  if (!text.empty())
+  {
+    QTest::keyClicks(input, QString::fromStdString(text));
+  }
+  const std::map<std::string, Qt::Key> keys = {
+      {"Tab", Qt::Key_Tab}, {"Up", Qt::Key_Up}, {"Down", Qt::Key_Down}, {"Return", Qt::Key_Return}};
+  const auto found = keys.find(key);
+  if (found != keys.end())
+  {
+    QTest::keyClick(input, found->second);
+  }
+  QApplication::processEvents();
+  return input->text().toStdString();
+}
+
 std::string MainWindow::consoleText()
 {
   QApplication::processEvents();

@@ -115,6 +115,7 @@ public:
   std::vector<std::string> dataPanelNames() override;
   void consoleType(const std::string& line) override;
   std::string consoleText() override;
+  std::string consoleKeys(const std::string& text, const std::string& key) override;
   bool setWindowLevelPreset(const std::string& name, std::string& error) override;
   void crosshair(double lps[3]) override;
   bool setOverlay(const std::string& arrayName, std::string& error) override;

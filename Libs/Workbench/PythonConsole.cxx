@@ -257,6 +257,79 @@ QString PythonConsole::outputText() const
   return output_->toPlainText();
 }
 
+QStringList PythonConsole::completions(const QString& prefix)
+{
+  QStringList found;
+  if (!initialized_)
+  {
+    return found;
+  }
+  vtkPythonScopeGilEnsurer gil(true);
+  auto* locals = static_cast<PyObject*>(d->console->GetInteractiveConsoleLocalsPyObject());
+  PyObject* module = PyImport_ImportModule("rlcompleter");
+  PyObject* completer =
+      module && locals ? PyObject_CallMethod(module, "Completer", "O", locals) : nullptr;
+  for (int i = 0; completer && i < 500; ++i)
+  {
+    PyObject* item =
+        PyObject_CallMethod(completer, "complete", "si", prefix.toUtf8().constData(), i);
+    if (!item || item == Py_None)
+    {
+      Py_XDECREF(item);
+      break;
+    }
+    found << QString::fromUtf8(PyUnicode_AsUTF8(item));
+    Py_DECREF(item);
+  }
+  if (PyErr_Occurred())
+  {
+    PyErr_Clear(); // a failed completion completes nothing
+  }
+  Py_XDECREF(completer);
+  Py_XDECREF(module);
+  found.removeDuplicates();
+  return found;
+}
+
+void PythonConsole::complete()
+{
+  const QString text = input_->text();
+  const int cursor = input_->cursorPosition();
+  int start = cursor;
+  while (start > 0 &&
+         (text[start - 1].isLetterOrNumber() || text[start - 1] == '_' || text[start - 1] == '.'))
+  {
+    --start;
+  }
+  const QString prefix = text.mid(start, cursor - start);
+  if (prefix.isEmpty())
+  {
+    input_->insert("    "); // Tab where there is no name to complete indents
+    return;
+  }
+  const QStringList found = completions(prefix);
+  if (found.isEmpty())
+  {
+    return;
+  }
+  QString common = found.first();
+  for (const QString& candidate : found)
+  {
+    int n = 0;
+    while (n < common.size() && n < candidate.size() && common[n] == candidate[n])
+    {
+      ++n;
+    }
+    common.truncate(n);
+  }
+  if (found.size() > 1)
+  {
+    append(found.join("  ") + "\n", false);
+  }
+  input_->setText(text.left(start) + common + text.mid(cursor));
+  input_->setCursorPosition(start + common.size());
+}
+
 void PythonConsole::append(const QString& text, bool error)
 {
   QTextCursor cursor = output_->textCursor();
@@ -273,6 +346,11 @@ bool PythonConsole::eventFilter(QObject* watched, QEvent* event)
   if (watched == input_ && event->type() == QEvent::KeyPress)
   {
     auto* key = static_cast<QKeyEvent*>(event);
+    if (key->key() == Qt::Key_Tab)
+    {
+      complete();
+      return true;
+    }
     if (key->key() == Qt::Key_Up && !history_.isEmpty())
     {
       historyIndex_ = std::max(0, historyIndex_ - 1);

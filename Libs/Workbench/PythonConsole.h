@@ -36,6 +36,12 @@ public:
   /// and in the console). `exited` tells whether the script called sys.exit().
   int runScript(const QString& path, const QStringList& arguments, bool& exited);
   QString outputText() const;
+  /// The completions of the name before the cursor (Tab), as Python's rlcompleter finds them in
+  /// the console's namespace.
+  QStringList completions(const QString& prefix);
+  /// Completes the input line as Tab does: the common part of the completions, the choices
+  /// listed when there are several.
+  void complete();
   QLineEdit* input() const { return input_; }
 
 protected:

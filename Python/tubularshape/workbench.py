@@ -78,6 +78,11 @@ class Application:
         """Types a line into the Python console and presses Return (through Qt key events)."""
         _host().ConsoleType(line)
 
+    def consoleKeys(self, text="", key=""):
+        """Types `text` into the console's input without Return, then presses `key` ("Tab",
+        "Up", "Down", "Return" or ""); returns the input line."""
+        return _host().ConsoleKeys(text, key)
+
     def consoleText(self):
         """Everything the console shows."""
         return _host().GetConsoleText()

@@ -17,6 +17,21 @@ text = app.consoleText()
 check("answer 42" in text, "a multi-line definition and its call print 'answer 42'")
 check("... " in text, "the console shows the continuation prompt of the block")
 
+# History and completion, through key events.
+check(app.consoleKeys("", "Up") == "print('answer', twice(21))", "Up recalls the last line")
+check(app.consoleKeys("", "Up") == "    return y", "Up again the one before (blank lines skipped)")
+check(app.consoleKeys("", "Down") == "print('answer', twice(21))", "Down goes forward again")
+app.consoleKeys("", "Down")
+while app.consoleKeys("", "") != "":
+    app.consoleKeys("", "Down")
+line = app.consoleKeys("twi", "Tab")
+check(line == "twice(", "Tab completes a name of the console (a function gets its parenthesis): %r" % line)
+app.consoleType("")  # the completed name stays unrun: clear the line
+app.consoleKeys("", "Down")
+line = app.consoleKeys("wb.loadMod", "Tab")
+check(line == "wb.loadModel(", "Tab completes an attribute: %r" % line)
+app.consoleType("")
+
 app.consoleType("1 / 0")
 text = app.consoleText()
 check("Traceback" in text and "ZeroDivisionError" in text, "an error shows its traceback")

@@ -69,6 +69,9 @@ public:
   /// Types a line into the Python console's input and presses Return (Qt key events).
   virtual void consoleType(const std::string& line) = 0;
   virtual std::string consoleText() = 0;
+  /// Types text into the console's input (no Return), or presses a key there ("Tab", "Up",
+  /// "Down", "Return"); returns the input line afterwards.
+  virtual std::string consoleKeys(const std::string& text, const std::string& key) = 0;
 
   virtual bool setWindowLevelPreset(const std::string& name, std::string& error) = 0;
   virtual void crosshair(double lps[3]) = 0;

@@ -261,6 +261,11 @@ void vtkTubularWorkbenchBridge::ConsoleType(const char* line)
   }
 }
 
+std::string vtkTubularWorkbenchBridge::ConsoleKeys(const char* text, const char* key)
+{
+  return this->NoHost() ? std::string() : this->Host->consoleKeys(textOf(text), textOf(key));
+}
+
 std::string vtkTubularWorkbenchBridge::GetConsoleText()
 {
   return this->NoHost() ? std::string() : this->Host->consoleText();

@@ -83,6 +83,7 @@ public:
   std::string GetDataPanelNames();
   void ConsoleType(const char* line);
   std::string GetConsoleText();
+  std::string ConsoleKeys(const char* text, const char* key);
 
   bool SetWindowLevelPreset(const char* name);
   void GetCrosshair(double lps[3]);
