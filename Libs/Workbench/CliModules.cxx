@@ -1,10 +1,16 @@
 #include "CliModules.h"
 
 #include "CLI/CliModule.h"
+#include "LogicJob.h"
 #include "Scene/SceneStorage.h"
 #include "Scene/vtkTubularNode.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularScene.h"
+#include "Scene/vtkTubularTableNode.h"
+#include "Scene/vtkTubularVolumeNode.h"
+
+#include <vtkMatrix4x4.h>
+#include <vtkWeakPointer.h>
 
 #include <QDir>
 #include <QFile>
@@ -65,6 +71,50 @@ std::string extensionOf(const cli::CliParameter& p)
   return ".vtp";
 }
 
+/// Replaces the data of `to` by that of `from` (nodes of one kind); false for kinds that differ.
+bool copyNodeData(vtkTubularNode* from, vtkTubularNode* to)
+{
+  if (auto* model = vtkTubularModelNode::SafeDownCast(to))
+  {
+    auto* source = vtkTubularModelNode::SafeDownCast(from);
+    if (!source)
+    {
+      return false;
+    }
+    model->SetAndObservePolyData(source->GetPolyData());
+    return true;
+  }
+  if (auto* volume = vtkTubularVolumeNode::SafeDownCast(to))
+  {
+    auto* source = vtkTubularVolumeNode::SafeDownCast(from);
+    if (!source)
+    {
+      return false;
+    }
+    vtkNew<vtkMatrix4x4> matrix;
+    source->GetIJKToRASMatrix(matrix);
+    volume->SetAndObserveImageData(source->GetImageData());
+    volume->SetIJKToRASMatrix(matrix);
+    return true;
+  }
+  if (auto* markups = vtkTubularMarkupsNode::SafeDownCast(to))
+  {
+    auto* source = vtkTubularMarkupsNode::SafeDownCast(from);
+    return source && commitMarkups(markups->GetScene(), source, markups, "") == markups;
+  }
+  if (auto* table = vtkTubularTableNode::SafeDownCast(to))
+  {
+    auto* source = vtkTubularTableNode::SafeDownCast(from);
+    if (!source)
+    {
+      return false;
+    }
+    table->SetAndObserveTable(source->GetTable());
+    return true;
+  }
+  return false;
+}
+
 class CliJob : public Job
 {
 public:
@@ -77,7 +127,9 @@ public:
     std::string path;
     std::string tag;
     std::string label;
-    vtkTubularNode* target = nullptr; // existing node, or nullptr for a new one
+    // The chosen existing node (weak: it may be deleted while the process runs), or none.
+    vtkWeakPointer<vtkTubularNode> target;
+    vtkSmartPointer<vtkTubularNode> read; // the file, read on the worker thread
   };
   std::vector<Output> outputs;
   std::string name;
@@ -149,11 +201,22 @@ public:
               (text.isEmpty() ? std::string() : ": " + text.toStdString());
       return false;
     }
-    for (const Output& output : outputs)
+    // Every output is read before any reaches the scene: a bad one leaves the scene as it was.
+    for (Output& output : outputs)
     {
       if (!QFileInfo::exists(QString::fromStdString(output.path)))
       {
         error = name + ": the output '" + output.label + "' was not written";
+        return false;
+      }
+      try
+      {
+        output.read = tubular::createNodeForTag(output.tag);
+        tubular::readNodeData(output.read, output.path);
+      }
+      catch (const std::exception& e)
+      {
+        error = name + ": the output '" + output.label + "' could not be read: " + e.what();
         return false;
       }
     }
@@ -172,33 +235,15 @@ public:
     std::vector<vtkTubularNode*> nodes;
     for (const Output& output : outputs)
     {
-      try
+      vtkTubularNode* target = output.target;
+      if (target && target->GetScene() == scene && copyNodeData(output.read, target))
       {
-        vtkTubularNode* target = output.target;
-        vtkSmartPointer<vtkTubularNode> made;
-        if (!target || !scene->GetNodeByID(target->GetID()))
-        {
-          made = tubular::createNodeForTag(output.tag);
-          target = made;
-        }
-        tubular::readNodeData(target, output.path);
-        if (made)
-        {
-          made->SetName(output.label.c_str());
-          scene->AddNode(made);
-        }
         nodes.push_back(target);
+        continue;
       }
-      catch (const std::exception& e)
-      {
-        error = name + ": the output '" + output.label + "' could not be read: " + e.what();
-        return {};
-      }
-    }
-    if (nodes.empty())
-    {
-      // A CLI without node outputs (files, folders): its return parameters are its result.
-      error.clear();
+      output.read->SetName(output.label.c_str());
+      scene->AddNode(output.read);
+      nodes.push_back(output.read);
     }
     return nodes;
   }

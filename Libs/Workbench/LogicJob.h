@@ -16,6 +16,7 @@
 #include <vtkNew.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkWeakPointer.h>
 
 #include <functional>
 #include <string>
@@ -118,6 +119,17 @@ inline vtkTubularMarkupsNode* commitMarkups(vtkTubularScene* scene, vtkTubularMa
   result->SetName(name.c_str());
   scene->AddNode(result);
   return result;
+}
+
+/// Sets a reference to `id` when that node is still in the scene (it may have been deleted while
+/// the job ran; a reference to a missing node would make the saved scene unreadable).
+inline void referenceIfPresent(vtkTubularScene* scene, vtkTubularNode* node, const char* role,
+                               const std::string& id)
+{
+  if (scene->GetNodeByID(id.c_str()))
+  {
+    node->SetNodeReferenceID(role, id.c_str());
+  }
 }
 
 /// A job around one logic object: `run` on the worker thread (returns the logic's success),

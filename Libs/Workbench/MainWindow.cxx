@@ -275,6 +275,12 @@ void MainWindow::buildDocks()
   connect(remove, &QPushButton::clicked, this,
           [this]
           {
+            if (runner_->busy())
+            {
+              showError(tr("Delete"), tr("A module is running: cancel it or wait for it before "
+                                         "deleting nodes."));
+              return;
+            }
             for (QTreeWidgetItem* item : data_->selectedItems())
             {
               if (vtkTubularNode* node = scene_->GetNodeByID(
@@ -468,6 +474,11 @@ void MainWindow::buildMenus()
       tr("&Close Scene"), this,
       [this]
       {
+        if (runner_->busy())
+        {
+          showError(tr("Close scene"), tr("A module is running: cancel it or wait for it first."));
+          return;
+        }
         if (askToSave())
         {
           scene_->Clear();
@@ -744,14 +755,13 @@ void MainWindow::observeScene()
 void MainWindow::sceneChanged()
 {
   setModified(true);
-  static bool pending = false;
-  if (!pending)
+  if (!refreshPending_)
   {
-    pending = true;
+    refreshPending_ = true;
     QTimer::singleShot(0, this,
                        [this]
                        {
-                         pending = false;
+                         refreshPending_ = false;
                          refreshDataPanel();
                          refreshFindings();
                          for (LoadedModule& m : modules_)
@@ -1002,7 +1012,8 @@ void MainWindow::applyLayout(const QString& name)
   {
     box->setCurrentText(layout_);
   }
-  QApplication::processEvents();
+  // The views' new sizes now, without processing events (a run may be ending).
+  grid->activate();
   if (display_->flatModel() && flat_->isVisible())
   {
     flat_->frame(display_->flatModel()->GetPolyData());
@@ -1688,15 +1699,21 @@ bool MainWindow::runModule(const std::string& name, vtkTubularParameterNode* par
   {
     return false;
   }
-  bool ok = false;
+  bool ok = false, heard = false;
   QString message;
+  std::vector<vtkSmartPointer<vtkTubularNode>> made;
   auto connection = connect(runner_, &JobRunner::finished, this,
                             [&](const QString&, bool success, bool, const QString& text,
                                 const std::vector<vtkTubularNode*>& nodes, double)
                             {
+                              if (heard)
+                              {
+                                return; // a later run's end, not ours
+                              }
+                              heard = true;
                               ok = success;
                               message = text;
-                              results = nodes;
+                              made.assign(nodes.begin(), nodes.end());
                             });
   runner_->start(std::move(job), loaded->module, scene_);
   runner_->wait(1e9);
@@ -1706,6 +1723,14 @@ bool MainWindow::runModule(const std::string& name, vtkTubularParameterNode* par
     error = message.toStdString();
   }
   renderAll();
+  results.clear();
+  for (const vtkSmartPointer<vtkTubularNode>& node : made)
+  {
+    if (node->GetScene() == scene_)
+    {
+      results.push_back(node); // a result deleted meanwhile is not returned
+    }
+  }
   return ok;
 }
 

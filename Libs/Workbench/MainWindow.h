@@ -213,6 +213,7 @@ private:
   double crosshair_[3] = {0, 0, 0};
   bool modified_ = false;
   bool refreshing_ = false;
+  bool refreshPending_ = false;
   bool framed3D_ = false;
   int exitStatus_ = 0;
   double lastNavigation_ = 0.0;

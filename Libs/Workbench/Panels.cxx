@@ -24,6 +24,8 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include <vtkSmartPointer.h>
+
 #include <cmath>
 
 namespace tubular::workbench
@@ -213,7 +215,9 @@ void JobRunner::done(bool ok)
   thread_->wait();
   thread_->deleteLater();
   thread_ = nullptr;
-  std::unique_ptr<Job> job = std::move(job_);
+  // The job stays ours (busy() stays true) until everybody has heard of its end, so that nothing
+  // started from the events processed meanwhile can replace the scene under its results.
+  Job* job = job_.get();
   Module* module = module_;
   const double seconds = clock_.elapsed() / 1000.0;
   std::vector<vtkTubularNode*> outputs;
@@ -232,7 +236,9 @@ void JobRunner::done(bool ok)
   {
     module->afterRun(outputs);
   }
+  std::vector<vtkSmartPointer<vtkTubularNode>> held(outputs.begin(), outputs.end());
   emit finished(module ? module->name() : QString(), ok, cancelled, error, outputs, seconds);
+  job_.reset();
 }
 
 bool JobRunner::wait(double seconds)

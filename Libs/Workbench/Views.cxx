@@ -1039,6 +1039,15 @@ void DisplayManager::nodeRemoved(vtkTubularNode* node)
   {
     d->background = nullptr;
   }
+  // The slice views and the flat glyph list must not keep the node's data until update().
+  d->flatGlyphs.clear();
+  if (vtkTubularVolumeNode::SafeDownCast(node))
+  {
+    for (SliceView* slice : d->slices)
+    {
+      slice->setVolumes(nullptr, nullptr);
+    }
+  }
   // Actors go now: the node may be deleted once the scene lets it go.
   const auto entry = d->entries.find(node);
   if (entry != d->entries.end())

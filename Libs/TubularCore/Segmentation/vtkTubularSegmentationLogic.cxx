@@ -1,5 +1,6 @@
 #include "Segmentation/vtkTubularSegmentationLogic.h"
 
+#include "Core/Cancel.h"
 #include "Core/Errors.h"
 #include "Scene/ParameterValues.h"
 #include "Scene/vtkTubularLabelMapNode.h"
@@ -315,6 +316,7 @@ bool vtkTubularSegmentationLogic::Segment(vtkTubularVolumeNode* input,
                                           vtkTubularParameterNode* parameters,
                                           vtkTubularModelNode* output)
 {
+  const tubular::ClearOnExit clearCancel(this->CancelRequested);
   this->ErrorMessage.clear();
   const std::string name = nodeName(input);
   if (!input || !input->GetImageData())
@@ -370,6 +372,7 @@ bool vtkTubularSegmentationLogic::CompareThresholds(vtkTubularVolumeNode* input,
                                                     const char* lowers, vtkTubularScene* scene,
                                                     vtkTubularTableNode* table)
 {
+  const tubular::ClearOnExit clearCancel(this->CancelRequested);
   this->ErrorMessage.clear();
   const std::string name = nodeName(input);
   if (!input || !input->GetImageData() || !scene || !table)

@@ -195,7 +195,8 @@ public:
     }
     auto job = std::make_unique<LogicJob<vtkTubularSegmentationLogic>>();
     auto result = vtkSmartPointer<vtkTubularModelNode>::New();
-    auto* target = vtkTubularModelNode::SafeDownCast(outputs.empty() ? nullptr : outputs[0]);
+    vtkWeakPointer<vtkTubularModelNode> target =
+        vtkTubularModelNode::SafeDownCast(outputs.empty() ? nullptr : outputs[0]);
     const std::string name = std::string(input->GetName()) + " surface";
     job->run = [source, settings, result](vtkTubularSegmentationLogic* logic)
     { return logic->Segment(source, settings, result); };

@@ -1,5 +1,6 @@
 #include "vtkCylParamLogic.h"
 
+#include "Core/Cancel.h"
 #include "Core/Errors.h"
 #include "IO/MeshConversion.h"
 #include "Parameterization/TubeParameterization.h"
@@ -204,6 +205,7 @@ void vtkCylParamLogic::SetProgress(double fraction, const std::string& text)
 bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParameterNode* parameters,
                                     vtkTubularModelNode* output, vtkTubularModelNode* display)
 {
+  const tubular::ClearOnExit clearCancel(this->CancelRequested);
   this->ErrorMessage.clear();
   const std::string inputName = input ? input->GetName() : "";
   if (!input || !input->GetPolyData())

@@ -141,9 +141,10 @@ public:
     vtkSmartPointer<vtkTubularParameterNode> settings = copyParameters(parameters);
     auto result = vtkSmartPointer<vtkTubularModelNode>::New();
     vtkSmartPointer<vtkTubularModelNode> display;
-    vtkTubularModelNode* target =
+    // Weak: the user may delete a chosen output node while the job runs.
+    vtkWeakPointer<vtkTubularModelNode> target =
         vtkTubularModelNode::SafeDownCast(outputs.size() > 0 ? outputs[0] : nullptr);
-    vtkTubularModelNode* displayTarget =
+    vtkWeakPointer<vtkTubularModelNode> displayTarget =
         vtkTubularModelNode::SafeDownCast(outputs.size() > 1 ? outputs[1] : nullptr);
     if (displayTarget)
     {
@@ -157,7 +158,7 @@ public:
     {
       std::vector<vtkTubularNode*> nodes;
       vtkTubularModelNode* out = commitModel(scene, result, target, name);
-      out->SetNodeReferenceID("CylParam.Input", inputId.c_str());
+      referenceIfPresent(scene, out, "CylParam.Input", inputId);
       nodes.push_back(out);
       if (display)
       {

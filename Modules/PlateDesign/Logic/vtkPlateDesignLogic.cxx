@@ -1,5 +1,7 @@
 #include "vtkPlateDesignLogic.h"
 
+#include "Core/Cancel.h"
+
 #include "Core/Errors.h"
 #include "PlateDesignRun.h"
 #include "Rendering/DisplayCheck.h"
@@ -65,7 +67,7 @@ bool vtkPlateDesignLogic::DesignPlates(const char* modelFolder, vtkTubularParame
 {
   this->ErrorMessage.clear();
   this->Report.clear();
-  this->CancelRequested = false;
+  const tubular::ClearOnExit clearCancel(this->CancelRequested);
   try
   {
     if (!modelFolder || !*modelFolder || !outputFolder || !*outputFolder)

@@ -1,5 +1,7 @@
 #include "vtkTubularSSMAnalysisLogic.h"
 
+#include "Core/Cancel.h"
+
 #include "Core/Errors.h"
 #include "Rendering/DisplayCheck.h"
 #include "SSMAnalysis.h"
@@ -69,7 +71,7 @@ bool vtkTubularSSMAnalysisLogic::Analyze(const char* modelFolder, const char* su
 {
   this->ErrorMessage.clear();
   this->Report.clear();
-  this->CancelRequested = false;
+  const tubular::ClearOnExit clearCancel(this->CancelRequested);
   try
   {
     if (!modelFolder || !*modelFolder || !outputFolder || !*outputFolder)
@@ -130,7 +132,7 @@ bool vtkTubularSSMAnalysisLogic::FitSubject(const char* modelFolder, const char*
 {
   this->ErrorMessage.clear();
   this->Report.clear();
-  this->CancelRequested = false;
+  const tubular::ClearOnExit clearCancel(this->CancelRequested);
   try
   {
     if (!modelFolder || !*modelFolder || !subject || !*subject || !outputFolder || !*outputFolder)

@@ -1,5 +1,7 @@
 #include "vtkTubularSSMLogic.h"
 
+#include "Core/Cancel.h"
+
 #include "Core/Errors.h"
 #include "Core/Parallel.h"
 #include "SSMModel.h"
@@ -271,7 +273,7 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
   this->Report.clear();
   this->Skipped.clear();
   this->NumberOfModelledSubjects = this->NumberOfSkippedSubjects = this->NumberOfCachedSubjects = 0;
-  this->CancelRequested = false;
+  const tubular::ClearOnExit clearCancel(this->CancelRequested);
   const std::string input = text(inputFolder), output = text(outputFolder);
   try
   {

@@ -163,7 +163,8 @@ public:
     }
     auto job = std::make_unique<LogicJob<vtkTubularSSMLogic>>();
     auto model = vtkSmartPointer<vtkTubularShapeModelNode>::New();
-    auto* target = vtkTubularShapeModelNode::SafeDownCast(outputs.empty() ? nullptr : outputs[0]);
+    vtkWeakPointer<vtkTubularShapeModelNode> target =
+        vtkTubularShapeModelNode::SafeDownCast(outputs.empty() ? nullptr : outputs[0]);
     job->run = [=](vtkTubularSSMLogic* logic)
     {
       return logic->BuildModel(input.c_str(), table.empty() ? nullptr : table.c_str(), settings,
@@ -320,6 +321,11 @@ private:
     {
       const std::string name = std::string(arrays::ModePrefix) + std::to_string(j + 1);
       vtkDataArray* mode = mean->GetPointData()->GetArray(name.c_str());
+      if (mode && (mode->GetNumberOfComponents() != 3 ||
+                   mode->GetNumberOfTuples() < points->GetNumberOfPoints()))
+      {
+        mode = nullptr; // not a displacement per landmark: not a mode of this model
+      }
       sliders_[j]->setEnabled(mode != nullptr);
       const double b = sliders_[j]->value() / 100.0;
       if (!mode)

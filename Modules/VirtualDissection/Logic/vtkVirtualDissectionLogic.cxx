@@ -1,5 +1,6 @@
 #include "vtkVirtualDissectionLogic.h"
 
+#include "Core/Cancel.h"
 #include "Core/Errors.h"
 #include "IO/MeshConversion.h"
 #include "Parameterization/TubeParameterization.h"
@@ -161,6 +162,7 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
                                        vtkTubularMarkupsNode* centrelineNode,
                                        vtkTubularModelNode* centrelineModel)
 {
+  const tubular::ClearOnExit clearCancel(this->CancelRequested);
   this->ErrorMessage.clear();
   if (!input || !input->GetPolyData())
   {

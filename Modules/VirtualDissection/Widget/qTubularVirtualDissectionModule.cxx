@@ -23,12 +23,17 @@ class DissectionNavigator : public Navigator
 {
 public:
   vtkNew<vtkVirtualDissectionLogic> logic;
-  vtkTubularModelNode* flat = nullptr;
-  vtkTubularMarkupsNode* centreline = nullptr;
+  // Weak: the user may delete either; the navigation then says so instead of reading freed nodes.
+  vtkWeakPointer<vtkTubularModelNode> flat;
+  vtkWeakPointer<vtkTubularMarkupsNode> centreline;
   double scale = 1.0;
 
   bool fromFlat(double x, double y, NavigationResult& result, std::string& error) override
   {
+    if (!present(error))
+    {
+      return false;
+    }
     if (!logic->QueryParameter(flat, centreline, x / scale, y / scale))
     {
       error = logic->GetErrorMessage();
@@ -39,6 +44,10 @@ public:
   }
   bool fromSurface(const double ras[3], NavigationResult& result, std::string& error) override
   {
+    if (!present(error))
+    {
+      return false;
+    }
     if (!logic->QueryPoint(flat, centreline, 256, 0, ras))
     {
       error = logic->GetErrorMessage();
@@ -49,6 +58,15 @@ public:
   }
 
 private:
+  bool present(std::string& error) const
+  {
+    if (!flat || !centreline || !flat->GetScene() || !centreline->GetScene())
+    {
+      error = "the dissection's flat model or centreline was deleted; run VirtualDissection again";
+      return false;
+    }
+    return true;
+  }
   void fill(NavigationResult& result)
   {
     logic->GetSurfacePoint(result.surface);
@@ -131,8 +149,10 @@ public:
     vtkSmartPointer<vtkTubularParameterNode> settings = copyParameters(parameters);
     auto flat = vtkSmartPointer<vtkTubularModelNode>::New();
     auto centreline = vtkSmartPointer<vtkTubularMarkupsNode>::New();
-    auto* flatTarget = vtkTubularModelNode::SafeDownCast(outputs.size() > 0 ? outputs[0] : nullptr);
-    auto* centrelineTarget =
+    // Weak: the user may delete a chosen output node while the job runs.
+    vtkWeakPointer<vtkTubularModelNode> flatTarget =
+        vtkTubularModelNode::SafeDownCast(outputs.size() > 0 ? outputs[0] : nullptr);
+    vtkWeakPointer<vtkTubularMarkupsNode> centrelineTarget =
         vtkTubularMarkupsNode::SafeDownCast(outputs.size() > 1 ? outputs[1] : nullptr);
     const std::string name = input->GetName();
     const std::string inputId = input->GetID();
@@ -143,7 +163,7 @@ public:
       vtkTubularModelNode* f = commitModel(scene, flat, flatTarget, name + " flat");
       vtkTubularMarkupsNode* c =
           commitMarkups(scene, centreline, centrelineTarget, name + " centreline");
-      f->SetNodeReferenceID("VirtualDissection.Surface", inputId.c_str());
+      referenceIfPresent(scene, f, "VirtualDissection.Surface", inputId);
       f->SetNodeReferenceID("VirtualDissection.Centreline", c->GetID());
       return std::vector<vtkTubularNode*>{f, c};
     };
