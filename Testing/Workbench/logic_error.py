@@ -66,4 +66,19 @@ after = sorted(scene.GetNthNode(i).GetName() for i in range(scene.GetNumberOfNod
 check(after == names, "the scene holds the same nodes: %s" % after)
 check(colon.GetPolyData().GetMTime() == before, "the input is untouched")
 check(app.messageBoxText() == "", "a cancelled run shows no error")
+
+# The chosen output node deleted while the run goes on: the result goes to a new node.
+target = ts.vtkTubularModelNode()
+target.SetName("chosen output")
+scene.AddNode(target)
+app.setPanelNode("Parameterized model", target)
+app.setPanelParameter("Method", "conformal")
+app.pressButton("Apply")
+scene.RemoveNode(target)
+del target
+app.waitForIdle(120)
+check(app.panelStatus().startswith("Completed ("), "the run completes: " + app.panelStatus())
+check(scene.GetFirstNodeByName("chosen output") is None and
+      scene.GetFirstNodeByName("Colon phantom parameterized") is not None,
+      "its result is a new node")
 finish()

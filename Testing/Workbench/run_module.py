@@ -42,6 +42,14 @@ try:
 except ts.TubularShapeError as error:
     check("Markups" in str(error), "a node of the wrong type is refused: %s" % error)
 
+# The centreline deleted: a click in the flat view says so, nothing breaks.
+before = wb.marker()
+wb.scene().RemoveNode(centreline)
+del centreline
+wb.flatView().click(w // 2, h // 3)
+check(np.linalg.norm(np.array(wb.marker()) - np.array(before)) < 1e-9,
+      "with its centreline deleted the flat view's click moves nothing")
+
 # A corrupt file: a clear error naming it, nothing added, the file untouched.
 broken = os.path.join(output_folder(), "broken.vtp")
 with open(broken, "wb") as f:
