@@ -81,6 +81,14 @@ wb.runModule("VirtualDissection", {}, [ct_param])
 wb.setLayout("3D + flat + slices")
 w, h = wb.flatView().size()
 wb.flatView().click(w // 2, h // 3)
+check(ct_param.GetPolyData().GetPointData().GetArray("CylindricalCoordinates") is not None,
+      "the CT's lumen is segmented and parameterized")
+surface_points = vtk_to_numpy(ct_param.GetPolyData().GetPoints().GetData())
+spot = np.array(lps(wb.marker()))  # back to RAS
+gap = float(np.min(np.linalg.norm(surface_points - spot, axis=1)))
+check(gap < 2.0, "the flat-view click marks a point of the CT's colon surface (%.2f mm from a vertex)" % gap)
+focal = np.array(wb.threeDView().camera().GetFocalPoint())
+check(np.linalg.norm(focal - spot) < 1e-6, "and the 3D camera looks at it")
 shot("workbench-ct-dissection")
 for layout in ("Four-Up", "Conventional"):
     wb.setLayout(layout)
