@@ -693,6 +693,7 @@ struct ThreeDView::Lod
   };
   std::map<vtkActor*, Proxy> proxies;
   bool interacting = false;
+  int multiSamples = 0;
   vtkNew<vtkCellPicker> picker;
   vtkNew<vtkCallbackCommand> start;
   vtkNew<vtkCallbackCommand> end;
@@ -741,6 +742,10 @@ long long ThreeDView::proxyTriangles() const
 void ThreeDView::startInteraction()
 {
   lod_->interacting = true;
+  // Without multisampling while the camera moves (llvmpipe pays for every sample); the still
+  // frame gets it back.
+  lod_->multiSamples = renderWindow()->GetMultiSamples();
+  renderWindow()->SetMultiSamples(0);
   for (auto& [actor, proxy] : lod_->proxies)
   {
     actor->SetMapper(proxy.proxy);
@@ -750,6 +755,7 @@ void ThreeDView::startInteraction()
 void ThreeDView::endInteraction()
 {
   lod_->interacting = false;
+  renderWindow()->SetMultiSamples(lod_->multiSamples);
   for (auto& [actor, proxy] : lod_->proxies)
   {
     actor->SetMapper(proxy.full);

@@ -144,7 +144,7 @@ public:
   bool pick(int x, int y, double ras[3]) const;
   /// Triangles above which a model gets a proxy for interaction, and the proxy's target size.
   static constexpr long long kProxyThreshold = 200000;
-  static constexpr long long kProxyTarget = 26000;
+  static constexpr long long kProxyTarget = 30000;
   /// Triangles of the proxies shown while interacting.
   long long proxyTriangles() const;
   /// Whether the proxies are shown (between the interactor's start and end of interaction).

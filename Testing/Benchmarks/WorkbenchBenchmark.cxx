@@ -128,6 +128,8 @@ int main(int argc, char** argv)
               triangles, makeSeconds, displaySeconds);
 
   wb::ThreeDView* view = window.threeDView();
+  std::printf("3D view: %d multisamples, default surface format %d samples\n",
+              view->renderWindow()->GetMultiSamples(), QSurfaceFormat::defaultFormat().samples());
   const double still = framesPerSecond(view, 10);
   view->startInteraction();
   const double moving = framesPerSecond(view, 60);
