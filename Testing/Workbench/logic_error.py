@@ -44,6 +44,12 @@ check(app.panelStatus().startswith("Completed with errors"), "status: " + app.pa
 check(scene.GetNumberOfNodes() == count, "a failed run adds no node")
 app.closeMessageBoxes()
 check(app.messageBoxText() == "", "the message box closes")
+try:
+    wb.runModule("CylParam", {"Method": "conformal"}, [node])
+    check(False, "runModule raises on the sphere")
+except ts.TubularShapeError as error:
+    check(str(error) == expected, "runModule raises TubularShapeError with the logic's message")
+check(app.messageBoxText() == "", "a scripted run opens no message box")
 
 # A long run, cancelled.
 wb.loadDemo("colon")
