@@ -9,7 +9,7 @@ packages=(
   libopenmesh-dev nlohmann-json3-dev zlib1g-dev libx11-dev libgl-dev liblbfgspp-dev
   libvtk9-dev libvtk9-qt-dev python3-vtk9 python3-dev python3-numpy python3-distributed
   libinsighttoolkit5-dev libgdcm-dev libgdcm-tools
-  qtbase5-dev
+  qtbase5-dev libqt5opengl5-dev
   libgtest-dev libgmock-dev
   xvfb xauth mesa-utils libgl1-mesa-dri
 )

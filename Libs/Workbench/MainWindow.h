@@ -73,8 +73,6 @@ public:
   double lastNavigationSeconds() const { return lastNavigation_; }
   ThreeDView* threeDView() const { return threeD_; }
   FlatView* flatView() const { return flat_; }
-  PythonConsole* console() const { return console_; }
-  QStringList loadProblems() const { return problems_; }
 
   // Host
   vtkTubularScene* scene() override;

@@ -226,11 +226,6 @@ void JobRunner::done(bool ok)
   if (ok)
   {
     outputs = job->commit(scene_);
-    if (outputs.empty() && !job->error.empty())
-    {
-      ok = false;
-      error = QString::fromStdString(job->error);
-    }
   }
   if (ok && module)
   {

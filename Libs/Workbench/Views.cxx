@@ -1089,11 +1089,6 @@ void DisplayManager::scheduleUpdate()
   }
 }
 
-void DisplayManager::updateAll()
-{
-  update();
-}
-
 void DisplayManager::setFlatModel(vtkTubularModelNode* flat)
 {
   d->flatModel = flat;
@@ -1526,7 +1521,6 @@ void DisplayManager::update()
   {
     slice->render();
   }
-  emit volumeShown(background);
 }
 
 } // namespace tubular::workbench

@@ -118,9 +118,6 @@ public:
   /// The slice's RAS point under a widget pixel.
   void rasOfPixel(int x, int y, double ras[3]) const;
 
-signals:
-  void crosshairChanged(double r, double a, double s);
-
 protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
 
@@ -199,10 +196,6 @@ public:
   void setMarker(const double ras[3], const double* flat);
   bool marker(double ras[3]) const;
   vtkTubularVolumeNode* backgroundVolume() const;
-  void updateAll();
-
-signals:
-  void volumeShown(vtkTubularVolumeNode* volume);
 
 private:
   void nodeAdded(vtkTubularNode* node);

@@ -37,7 +37,8 @@ public:
   /// Any thread, while execute() runs: asks the logic to stop.
   virtual void cancel() = 0;
   /// GUI thread, after a successful execute(): fills the given output nodes or adds new ones;
-  /// returns the output nodes, the main one first.
+  /// returns the output nodes, the main one first. It cannot fail: execute() has read and
+  /// checked everything.
   virtual std::vector<vtkTubularNode*> commit(vtkTubularScene* scene) = 0;
 
   std::string error;

@@ -9,6 +9,7 @@
 
 #include "IO/MeshConversion.h"
 #include "Phantoms/TubePhantoms.h"
+#include "Rendering/DisplayCheck.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularScene.h"
@@ -63,6 +64,13 @@ double framesPerSecond(wb::ThreeDView* view, int frames)
 
 int main(int argc, char** argv)
 {
+  const std::string reason = tubular::renderingUnavailableReason();
+  if (!reason.empty())
+  {
+    std::fprintf(stderr, "WorkbenchBenchmark: %s\n",
+                 tubular::renderingHint(reason, tubular::currentCommandLine()).c_str());
+    return 1;
+  }
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication application(argc, argv);
   const QString bin = QCoreApplication::applicationDirPath();
