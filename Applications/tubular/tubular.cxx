@@ -82,6 +82,11 @@ Usage:
   tubular phantom clavicles <folder> [count] [voxel mm]
                                              a population of clavicle-like label maps with
                                              subjects.csv (default 12 subjects, 1 mm voxels)
+  tubular phantom tubes <folder> [count] [vertices] [seed]
+                                             open tubes in random poses with a known
+                                             correspondence (a bump near one end, a sliding
+                                             swelling), subjects.csv and features.csv
+                                             (default 16 tubes of 5,808 vertices)
   tubular demo [folder]                      run the demo on built-in data (default:
                                              demo-output)
   tubular --help | --version
@@ -155,11 +160,62 @@ int clavicles(const std::vector<std::string>& args)
   }
 }
 
+int featureTubes(const std::vector<std::string>& args)
+{
+  if (args.size() < 2 || args.size() > 5)
+  {
+    std::cerr << "tubular phantom tubes: expects <folder> [count] [vertices] [seed]\n";
+    return 2;
+  }
+  char* end = nullptr;
+  const long count = args.size() > 2 ? std::strtol(args[2].c_str(), &end, 10) : 16;
+  if (args.size() > 2 && (*end != '\0' || count < 3 || count > 1000))
+  {
+    std::cerr << "tubular phantom tubes: the count must be a whole number from 3 to 1000\n";
+    return 2;
+  }
+  const long vertices = args.size() > 3 ? std::strtol(args[3].c_str(), &end, 10) : 48 * 121;
+  if (args.size() > 3 && (*end != '\0' || vertices < 500 || vertices > 2000000))
+  {
+    std::cerr << "tubular phantom tubes: the vertex count must be a whole number from 500 to "
+                 "2000000\n";
+    return 2;
+  }
+  const long seed = args.size() > 4 ? std::strtol(args[4].c_str(), &end, 10) : 21;
+  if (args.size() > 4 && (*end != '\0' || seed < 0))
+  {
+    std::cerr << "tubular phantom tubes: the seed must be a whole number from 0\n";
+    return 2;
+  }
+  tubular::phantoms::FeatureTubeSpec spec;
+  spec.count = static_cast<int>(count);
+  spec.seed = static_cast<std::uint64_t>(seed);
+  // Rings of about square cells on a tube about 15 radii long.
+  spec.around = std::max(12, static_cast<int>(std::lround(std::sqrt(vertices / 2.5))));
+  spec.along = std::max(8, static_cast<int>(vertices / spec.around));
+  try
+  {
+    tubular::writeFeatureTubePopulation(args[1], spec);
+    std::cout << "wrote " << count << " tubes of " << spec.around * spec.along
+              << " vertices, subjects.csv and features.csv to " << args[1] << "\n";
+    return 0;
+  }
+  catch (const tubular::Error& error)
+  {
+    std::cerr << "tubular phantom tubes: " << error.what() << "\n";
+    return 1;
+  }
+}
+
 int phantom(const std::vector<std::string>& args)
 {
   if (!args.empty() && args[0] == "clavicles")
   {
     return clavicles(args);
+  }
+  if (!args.empty() && args[0] == "tubes")
+  {
+    return featureTubes(args);
   }
   if (args.size() < 2 || args.size() > 3)
   {

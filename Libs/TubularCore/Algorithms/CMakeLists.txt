@@ -34,6 +34,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Shape/CorrespondenceObjective.cpp
   Shape/Minimizer.cpp
   Shape/ParameterLocator.cpp
+  Shape/Procrustes.cpp
   Shape/ShapeModel.cpp
   Spline/CubicBSpline.cpp
   Statistics/GroupTests.cpp
@@ -43,6 +44,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Phantoms/ColonPhantom.cpp
   Phantoms/CTPhantoms.cpp
   Phantoms/DefectPhantoms.cpp
+  Phantoms/FeatureTubes.cpp
   Phantoms/SweptTube.cpp
   Phantoms/TubePhantoms.cpp
   Unfolding/Centreline.cpp

@@ -193,7 +193,7 @@ std::string checkFileNames(const CliModule& cli, const std::vector<std::string>&
 CommandRun::CommandRun(const CliModule& cli, const std::string& program, OutputStyle style,
                        std::ostream& out, std::ostream& err, const std::string& name,
                        const std::string& comment, vtkTubularParameterNode* parameters)
-    : cli_(cli), program_(program), style_(style),
+    : cli_(cli), program_(program), style_(style), err_(err),
       progress_(std::make_unique<CommandProgress>(style, out, err, name, comment)),
       scene_(vtkSmartPointer<vtkTubularScene>::New()),
       parameters_(parameters ? vtkSmartPointer<vtkTubularParameterNode>(parameters)
@@ -285,6 +285,11 @@ void CommandRun::result(const std::string& name, const std::string& value)
 void CommandRun::report(const std::string& text)
 {
   report_ += text;
+}
+
+void CommandRun::warn(const std::string& text)
+{
+  err_ << program_ << ": warning: " << text << std::endl;
 }
 
 void CommandRun::finish()

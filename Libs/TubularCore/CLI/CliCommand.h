@@ -78,6 +78,9 @@ public:
   void result(const std::string& name, const std::string& value);
   /// Text for the report of a shell run.
   void report(const std::string& text);
+  /// Something the user should know although the run succeeds: "<program>: warning: <text>" on
+  /// the error stream at once (where Slicer shows a CLI's warnings).
+  void warn(const std::string& text);
 
   /// Commits the outputs and the return parameters (used by runCommand).
   void finish();
@@ -94,6 +97,7 @@ private:
   const CliModule& cli_;
   std::string program_;
   OutputStyle style_;
+  std::ostream& err_;
   std::unique_ptr<CommandProgress> progress_;
   vtkSmartPointer<vtkTubularScene> scene_;
   vtkSmartPointer<vtkTubularParameterNode> parameters_;

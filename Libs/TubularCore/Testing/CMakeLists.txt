@@ -17,6 +17,8 @@ tubular_add_gtest(NAME TubularShapeAlgorithmsTests
     ShapeModelTest.cpp
     CorrespondenceObjectiveTest.cpp
     CorrespondenceQualityTest.cpp
+    CorrespondenceOrientationTest.cpp
+    CorrespondenceStagesTest.cpp
     PlatesTest.cpp
     GroupTestsTest.cpp
     ModelQualityTest.cpp

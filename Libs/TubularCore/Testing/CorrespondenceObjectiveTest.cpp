@@ -7,6 +7,7 @@
 #include "Shape/Correspondence.h"
 #include "Shape/Minimizer.h"
 #include "Spline/CylindricalSurface.h"
+#include "TestSupport.h"
 
 #include <gtest/gtest.h>
 
@@ -24,14 +25,7 @@ using SurfaceFunction = std::function<Eigen::Vector3d(double angle, double axial
 
 spline::CylindricalSurface fitted(const SurfaceFunction& f, double h, int around)
 {
-  const auto samples = spline::uniformParameterSamples(3000, h);
-  Eigen::Matrix<double, Eigen::Dynamic, 3> points(samples.rows(), 3);
-  for (Eigen::Index k = 0; k < samples.rows(); ++k)
-  {
-    points.row(k) = f(samples(k, 0), samples(k, 1)).transpose();
-  }
-  return spline::fitCylindricalSurface(samples, points, around, spline::alongKnotCount(around, h),
-                                       h);
+  return test::fittedSubject(f, h, 3000, around).surface;
 }
 
 // Bent tubes with elliptic sections of varying size: a small generic population.
@@ -240,7 +234,10 @@ TEST(UniformSampling, LowersTheStretchOfTheMeanWithTheCalibratedWeight)
   const std::vector<SubjectPose> poses(3);
   const auto gain = [&](double weight)
   {
-    UniformityObjective f(subjects, landmarks, nullptr, grid, poses, weight, 2);
+    CorrespondenceSettings settings;
+    settings.uniformityWeight = weight;
+    settings.threads = 2;
+    UniformityObjective f(subjects, landmarks, nullptr, grid, poses, settings);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(grid.parameterCount());
     const double before = f.meanStretch(x);
     minimize(f, x);
@@ -252,7 +249,9 @@ TEST(UniformSampling, LowersTheStretchOfTheMeanWithTheCalibratedWeight)
   // The control: the printed weight 10^3 freezes the step.
   EXPECT_LT(printed, 0.05 * free);
   // Its gradient is the differences'.
-  UniformityObjective f(subjects, landmarks, nullptr, grid, poses, 1e-3, 2);
+  CorrespondenceSettings settings;
+  settings.threads = 2;
+  UniformityObjective f(subjects, landmarks, nullptr, grid, poses, settings);
   Random random(1);
   Eigen::VectorXd x(grid.parameterCount()), g, unused;
   for (int p = 0; p < x.size(); ++p)

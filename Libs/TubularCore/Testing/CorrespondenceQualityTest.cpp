@@ -8,6 +8,7 @@
 #include "Parameterization/CylindricalMap.h"
 #include "Shape/Correspondence.h"
 #include "Spline/CylindricalSurface.h"
+#include "TestSupport.h"
 
 #include <gtest/gtest.h>
 
@@ -91,20 +92,6 @@ CorrespondenceSubject subjectOf(const Revolution& shape, double h, double seamAn
   return s;
 }
 
-// A subject from its parameterization x(angle, axial) on [0, 2 pi) x [0, h].
-CorrespondenceSubject subjectFrom(const std::function<Eigen::Vector3d(double, double)>& x, double h)
-{
-  const auto samples = spline::uniformParameterSamples(10000, h);
-  Eigen::Matrix<double, Eigen::Dynamic, 3> points(samples.rows(), 3);
-  for (Eigen::Index k = 0; k < samples.rows(); ++k)
-  {
-    points.row(k) = x(samples(k, 0), samples(k, 1)).transpose();
-  }
-  CorrespondenceSubject s;
-  s.surface = spline::fitCylindricalSurface(samples, points, 16, spline::alongKnotCount(16, h), h);
-  return s;
-}
-
 // The inverse of the normalized arc length of a closed planar curve c(t), t in [0, 2 pi): the
 // curve parameter at arc-length fraction u / 2 pi, as a distortion-minimizing map places it.
 struct ArcLength
@@ -129,6 +116,16 @@ struct ArcLength
   }
 };
 
+// The populations of Table 3.1 come with their ends known (the disks' tubes are symmetric, so
+// either order fits them alike): the end order is not part of what these tests measure.
+void knownEnds(std::vector<CorrespondenceSubject>& subjects)
+{
+  for (auto& s : subjects)
+  {
+    s.orientationFixed = true;
+  }
+}
+
 struct PopulationResult
 {
   double ideal = 0.0, rigid = 0.0, final = 0.0;
@@ -146,7 +143,8 @@ double firstModeShare(const CorrespondenceResult& result,
   const LandmarkGrid grid = landmarkGrid(landmarks, subjects.front().surface.length);
   const auto& state = result.final();
   const auto g = stateGrid(state, grid.length);
-  CorrespondenceObjective f(subjects, grid, g ? &*g : nullptr, g ? &*g : nullptr, settings, 0);
+  const std::vector<CorrespondenceSubject> used = subjectsAsUsed(subjects, state);
+  CorrespondenceObjective f(used, grid, g ? &*g : nullptr, g ? &*g : nullptr, settings, 0);
   const Eigen::VectorXd variances = modeVariances(f.landmarks(state.poses, state.global));
   return variances(0) / variances.sum();
 }
@@ -158,7 +156,8 @@ double finalDescriptionLength(const CorrespondenceResult& result,
   const LandmarkGrid grid = landmarkGrid(landmarks, subjects.front().surface.length);
   const auto& state = result.final();
   const auto g = stateGrid(state, grid.length);
-  CorrespondenceObjective f(subjects, grid, g ? &*g : nullptr, g ? &*g : nullptr, settings, 0);
+  const std::vector<CorrespondenceSubject> used = subjectsAsUsed(subjects, state);
+  CorrespondenceObjective f(used, grid, g ? &*g : nullptr, g ? &*g : nullptr, settings, 0);
   return f.descriptionLength(state.poses, state.global);
 }
 
@@ -209,6 +208,8 @@ PopulationResult describe(std::vector<CorrespondenceSubject> subjects,
 {
   prepareSubjects(subjects);
   prepareSubjects(ideal);
+  knownEnds(subjects);
+  knownEnds(ideal);
   CorrespondenceSettings rigidOnly = settings;
   rigidOnly.levels = 0;
   PopulationResult r;
@@ -242,6 +243,8 @@ TEST(CorrespondenceQuality, DisksOnATubeAreBroughtIntoCorrespondence)
   }
   prepareSubjects(subjects);
   prepareSubjects(ideal);
+  knownEnds(subjects);
+  knownEnds(ideal);
   CorrespondenceSettings settings;
   settings.threads = 2;
   CorrespondenceSettings rigidOnly = settings;
@@ -318,10 +321,10 @@ TEST(CorrespondenceQuality, BeamsAndBentEllipticCylindersKeepTheirRigidQuality)
         return Eigen::Vector3d(q(0) + bend * z * z, q(1), z);
       };
       const ArcLength arc(section);
-      subjects.push_back(subjectFrom(
+      subjects.push_back(test::fittedSubject(
           [&](double u0, double u1) { return point(arc.parameterAt(u0 + seam), u1, h); }, h));
       ideal.push_back(
-          subjectFrom([&](double u0, double u1) { return point(u0 + seam, u1, h); }, h));
+          test::fittedSubject([&](double u0, double u1) { return point(u0 + seam, u1, h); }, h));
     }
     const PopulationResult r = describe(subjects, ideal, settings, 4000);
     std::cout << population << ": mu ideal " << r.ideal << ", rigid " << r.rigid << ", non-rigid "

@@ -2,15 +2,37 @@
 
 #include "Mesh/TriangleMesh.h"
 #include "Parameterization/CylindricalMap.h"
+#include "Shape/Correspondence.h"
+#include "Spline/CylindricalSurface.h"
 
 #include <Eigen/Core>
 
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <vector>
 
 namespace tubular::test
 {
+
+/// A subject of the correspondence from its parameterization x(angle, axial) on
+/// [0, 2 pi) x [0, h]: the B-spline fit of `samples` points with `around` control points around,
+/// as TubularSSM fits its subjects.
+inline shape::CorrespondenceSubject
+fittedSubject(const std::function<Eigen::Vector3d(double, double)>& x, double h,
+              int samples = 10000, int around = 16)
+{
+  const auto parameters = spline::uniformParameterSamples(samples, h);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> points(parameters.rows(), 3);
+  for (Eigen::Index k = 0; k < parameters.rows(); ++k)
+  {
+    points.row(k) = x(parameters(k, 0), parameters(k, 1)).transpose();
+  }
+  shape::CorrespondenceSubject s;
+  s.surface = spline::fitCylindricalSurface(parameters, points, around,
+                                            spline::alongKnotCount(around, h), h);
+  return s;
+}
 
 /// Largest circular difference between two angle vectors after removing their mean rotation.
 inline double maxAngleDeviation(const Eigen::VectorXd& a, const Eigen::VectorXd& b)

@@ -10,6 +10,7 @@
 #include <vtkNew.h>
 
 #include <sstream>
+#include <vector>
 
 namespace
 {
@@ -20,6 +21,20 @@ std::string number(double value)
   out.precision(10);
   out << value;
   return out.str();
+}
+
+std::vector<std::string> lines(const char* text)
+{
+  std::vector<std::string> out;
+  std::istringstream in(text ? text : "");
+  for (std::string line; std::getline(in, line);)
+  {
+    if (!line.empty())
+    {
+      out.push_back(line);
+    }
+  }
+  return out;
 }
 
 std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParameterNode* p)
@@ -61,6 +76,14 @@ std::string execute(tubular::cli::CommandRun& run)
   if (!built)
   {
     return logic->GetErrorMessage();
+  }
+  for (const std::string& line : lines(logic->GetSkippedSubjects()))
+  {
+    run.warn("subject skipped: " + line);
+  }
+  for (const std::string& line : lines(logic->GetWarnings()))
+  {
+    run.warn(line);
   }
   run.result("subjectsModelled", std::to_string(logic->GetNumberOfModelledSubjects()));
   run.result("subjectsSkipped", std::to_string(logic->GetNumberOfSkippedSubjects()));

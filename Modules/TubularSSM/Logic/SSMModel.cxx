@@ -99,65 +99,27 @@ void swapEnds(CylindricalMap& map)
   }
 }
 
-// One first end for the population: subjects without a table end point are aligned by their
-// principal axes to the first subject (the best of the four proper sign choices by closest-point
-// error), and take as first end the end nearer the first subject's first end.
-void unifyFirstEnds(const std::vector<SubjectRecord>& records,
-                    std::vector<PreparedSubject>& prepared, int threads)
+const SubjectRecord* recordOf(const std::vector<SubjectRecord>& records, const std::string& id)
 {
-  if (prepared.empty())
+  const auto it = std::find_if(records.begin(), records.end(),
+                               [&](const SubjectRecord& r) { return r.id == id; });
+  return it == records.end() ? nullptr : &*it;
+}
+
+nlohmann::json vectorJson(const Eigen::Vector3d& v)
+{
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
+
+// The centroid of a prepared subject's first end (axial 0) in its input coordinates, LPS.
+Eigen::Vector3d firstEndInInput(const PreparedSubject& s)
+{
+  Eigen::Vector3d p = endCentroid(s, false);
+  if (s.mirrored)
   {
-    return;
+    p.x() = -p.x();
   }
-  const PreparedSubject& reference = prepared.front();
-  Eigen::Vector3d cr;
-  Eigen::Matrix3d covariance;
-  shape::areaMoments(reference.mesh, cr, covariance);
-  const Eigen::Matrix3d Ur = shape::principalRotation(covariance);
-  const TriangleTree tree(reference.mesh.V, reference.mesh.F);
-  const Eigen::Vector3d referenceEnd = endCentroid(reference, false);
-  parallelFor(
-      static_cast<int>(prepared.size()) - 1, threads,
-      [&](int index)
-      {
-        PreparedSubject& s = prepared[index + 1];
-        const auto record = std::find_if(records.begin(), records.end(),
-                                         [&](const SubjectRecord& r) { return r.id == s.id; });
-        if (record != records.end() && record->firstEnd)
-        {
-          return;
-        }
-        Eigen::Vector3d c;
-        Eigen::Matrix3d cov;
-        shape::areaMoments(s.mesh, c, cov);
-        const Eigen::Matrix3d U = shape::principalRotation(cov);
-        const int step = std::max(1, s.mesh.vertexCount() / 1500);
-        double best = std::numeric_limits<double>::infinity();
-        Eigen::Matrix3d bestR = Eigen::Matrix3d::Identity();
-        for (const Eigen::Vector3d signs : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, -1, -1),
-                                            Eigen::Vector3d(-1, 1, -1), Eigen::Vector3d(-1, -1, 1)})
-        {
-          const Eigen::Matrix3d R = Ur.transpose() * signs.asDiagonal() * U;
-          double error = 0.0;
-          for (int v = 0; v < s.mesh.vertexCount(); v += step)
-          {
-            const double d = tree.closestPoint(R * (s.mesh.V.row(v).transpose() - c) + cr).distance;
-            error += d * d;
-          }
-          if (error < best)
-          {
-            best = error;
-            bestR = R;
-          }
-        }
-        const Eigen::Vector3d e0 = bestR * (endCentroid(s, false) - c) + cr;
-        const Eigen::Vector3d e1 = bestR * (endCentroid(s, true) - c) + cr;
-        if ((e1 - referenceEnd).norm() < (e0 - referenceEnd).norm())
-        {
-          swapEnds(s.map);
-          s.report["firstEndSwapped"] = true;
-        }
-      });
+  return Eigen::Vector3d(-p.x(), -p.y(), p.z());
 }
 
 vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name,
@@ -259,9 +221,8 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   nlohmann::json timing;
   auto start = std::chrono::steady_clock::now();
 
-  // One first end, then every domain rescaled to the mean length (§5.6.1).
-  say(0.0, "choosing one first end for the population");
-  unifyFirstEnds(records, prepared, threads);
+  // Every domain rescaled to the mean length (§5.6.1); the end orders are decided with the
+  // correspondence (a table's end point fixes a subject's).
   double meanLength = 0.0;
   for (const auto& s : prepared)
   {
@@ -273,7 +234,7 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
     s.map.uv.col(1) *= meanLength / s.map.length;
     s.map.length = meanLength;
   }
-  timing["first end and mean length"] = seconds(start);
+  timing["mean length"] = seconds(start);
 
   // B-spline fits (§3.3.2, errata E7, E20).
   start = std::chrono::steady_clock::now();
@@ -299,6 +260,8 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
                   .squaredNorm();
         }
         fitRms[i] = std::sqrt(sum / samples.rows());
+        const SubjectRecord* record = recordOf(records, prepared[i].id);
+        subjects[i].orientationFixed = record && record->firstEnd.has_value();
       });
   shape::prepareSubjects(subjects);
   timing["B-spline fits"] = seconds(start);
@@ -314,6 +277,41 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
     throw SolverError("the run was cancelled");
   }
   timing["correspondence"] = seconds(start);
+  std::vector<std::string> warnings = result.warnings;
+  std::vector<nlohmann::json> endOrders(ns);
+  for (int i = 0; i < ns; ++i)
+  {
+    const shape::OrientationReport& o = result.orientations.at(i);
+    PreparedSubject ends = prepared[i];
+    if (o.reversed)
+    {
+      swapEnds(ends.map);
+    }
+    nlohmann::json e = {
+        {"firstEndLPS", vectorJson(firstEndInInput(ends))},
+        {"turned", o.reversed},
+        {"givenByTable", o.fixed},
+        {"margin", std::isfinite(o.margin) ? nlohmann::json(o.margin) : nlohmann::json(nullptr)},
+        {"clear", o.clear}};
+    const std::string& id = prepared[i].id;
+    if (o.fixed && o.margin < 0.0)
+    {
+      warnings.push_back("subject " + id +
+                         ": its end order is given by the table's first_end, "
+                         "but the other order would lower the description length by " +
+                         fixed(-o.margin, 3) + "; check its first_end");
+    }
+    else if (!o.fixed && !o.clear)
+    {
+      warnings.push_back(
+          "subject " + id + ": which end comes first cannot be told (the two orders differ by " +
+          (std::isfinite(o.margin) ? fixed(o.margin, 3) : std::string("an unknown amount")) +
+          " in description length, less than " +
+          fixed(settings.correspondence.orientationMargin, 2) +
+          "); give its first end in the subject table's first_end column");
+    }
+    endOrders[i] = e;
+  }
 
   // Every subject's own mesh sampled through its maps (errata E22), after every stage.
   start = std::chrono::steady_clock::now();
@@ -443,7 +441,12 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
                   fs::create_directories(folder, error);
                   writeCorresponded(folder, state, i, true);
                 }
-                // The prepared input surface with its own map.
+                // The prepared input surface with its own map, its ends in the model's order.
+                CylindricalMap map = prepared[i].map;
+                if (final.isReversed(i))
+                {
+                  swapEnds(map);
+                }
                 TriangleMesh mesh = inputCoordinates(prepared[i]);
                 vtkSmartPointer<vtkPolyData> poly = toPolyData(mesh);
                 vtkNew<vtkDoubleArray> uv;
@@ -452,7 +455,7 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
                 uv->SetNumberOfTuples(mesh.vertexCount());
                 for (int v = 0; v < mesh.vertexCount(); ++v)
                 {
-                  uv->SetTuple2(v, prepared[i].map.uv(v, 0), prepared[i].map.uv(v, 1));
+                  uv->SetTuple2(v, map.uv(v, 0), map.uv(v, 1));
                 }
                 poly->GetPointData()->AddArray(uv);
                 vtkNew<vtkDoubleArray> length;
@@ -496,6 +499,7 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   {
     summary["note"] = result.note;
   }
+  summary["warnings"] = warnings;
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& stage : result.stages)
   {
@@ -512,6 +516,8 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
                       {"meanStretchBefore", stage.meanStretchBefore},
                       {"meanStretch", stage.meanStretch},
                       {"stop", stage.stop},
+                      {"failed", stage.failed},
+                      {"barrier", stage.barrier},
                       {"kept", std::any_of(result.states.begin(), result.states.end(),
                                            [&](const CorrespondenceState& s)
                                            { return s.stage == stage.name; })}});
@@ -522,6 +528,7 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   {
     nlohmann::json r = prepared[i].report;
     r["fitRms"] = fitRms[i];
+    r["endOrder"] = endOrders[i];
     r["fromCache"] = prepared[i].fromCache;
     subjectReports[ids[i]] = r;
   }
@@ -541,6 +548,7 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   r.descriptionLength = mu;
   r.meanLength = meanLength;
   r.note = result.note;
+  r.warnings = warnings;
   std::ostringstream text;
   text << "Model of " << ns << " subjects, " << np << " landmarks, " << modes
        << " modes, mean length h = " << fixed(meanLength, 3) << "\n";
@@ -552,9 +560,9 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
          << " s, min det J " << fixed(stage.minimumDeterminant, 3)
          << (stage.stop == "converged" ? std::string() : ", stopped by " + stage.stop) << "\n";
   }
-  if (!result.note.empty())
+  for (const std::string& w : warnings)
   {
-    text << "  " << result.note << "\n";
+    text << "  warning: " << w << "\n";
   }
   double worstFit = 0.0;
   for (double f : fitRms)

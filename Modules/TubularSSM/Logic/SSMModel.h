@@ -43,6 +43,9 @@ struct ModelResult
   double descriptionLength = 0.0;
   double meanLength = 0.0;
   std::string note;
+  /// What the user should be told on stderr as well: stages that failed or ran with a lower
+  /// barrier, end orders too close to call or contradicting the table.
+  std::vector<std::string> warnings;
   std::string report; // a readable summary
 };
 

@@ -272,6 +272,7 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
   this->ErrorMessage.clear();
   this->Report.clear();
   this->Skipped.clear();
+  this->Warnings.clear();
   this->NumberOfModelledSubjects = this->NumberOfSkippedSubjects = this->NumberOfCachedSubjects = 0;
   const tubular::ClearOnExit clearCancel(this->CancelRequested);
   const std::string input = text(inputFolder), output = text(outputFolder);
@@ -367,6 +368,10 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
     const tubular::ssm::ModelResult result =
         tubular::ssm::buildModel(list.subjects, usable, skipped, settings.model, output, run);
     this->NumberOfModelledSubjects = result.modelled;
+    for (const std::string& warning : result.warnings)
+    {
+      this->Warnings += warning + "\n";
+    }
     this->DescriptionLength = result.descriptionLength;
     this->MeanLength = result.meanLength;
     report << result.report;

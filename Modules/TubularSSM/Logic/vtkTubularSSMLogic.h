@@ -80,6 +80,9 @@ public:
   const char* GetReport() const { return this->Report.c_str(); }
   /// "id: reason" lines for the subjects of the last run that were skipped.
   const char* GetSkippedSubjects() const { return this->Skipped.c_str(); }
+  /// One line for each thing the last run's user should know although a model was written: a
+  /// stage that failed or ran with a lower fold barrier, an end order too close to call.
+  const char* GetWarnings() const { return this->Warnings.c_str(); }
   const char* GetSubjectList() const { return this->SubjectList.c_str(); }
   double GetProgress() const { return this->Progress; }
   const char* GetProgressText() const { return this->ProgressText.c_str(); }
@@ -100,6 +103,7 @@ private:
   std::string ErrorMessage;
   std::string Report;
   std::string Skipped;
+  std::string Warnings;
   std::string SubjectList;
   std::string ProgressText;
   double Progress = 0.0;

@@ -6,6 +6,7 @@
 // the subject's plate; the k-th smallest with k = ceil(q n_v / 100)).
 
 #include "Core/Progress.h"
+#include "Shape/Procrustes.h"
 
 #include <Eigen/Core>
 
@@ -19,18 +20,8 @@ namespace tubular::plates
 /// The landmarks of one ROC, n_v x 3, in a fixed landmark order.
 using Patch = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
-/// x -> R x + t.
-struct RigidMotion
-{
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  Patch apply(const Patch& points) const;
-};
-
-/// The rotation (det +1) and translation that move `source` onto `target` in the least-squares
-/// sense (Kabsch, with the reflection removed). Throws InvalidInputError for patches of different
-/// sizes or fewer than 3 landmarks.
-RigidMotion procrustes(const Patch& source, const Patch& target);
+using shape::procrustes;
+using shape::RigidMotion;
 
 /// Generalized Procrustes without scaling: every patch aligned to the mean of the others' until
 /// the mean stops moving, then all moved together so that their mean lies on `frame` (the ROC on

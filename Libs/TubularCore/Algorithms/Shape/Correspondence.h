@@ -34,7 +34,13 @@ struct CorrespondenceSubject
   spline::CylindricalSurface surface;
   /// The area-weighted centroid the rotation turns about (set by prepareSubjects()).
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  /// The end order is given (a table's end point): the correspondence never reverses it.
+  bool orientationFixed = false;
 };
+
+/// The same surface with its ends swapped: x'(u0, u1) = x(-u0, h - u1), which keeps the frame
+/// right-handed. Exact: the control points are permuted (i -> -i, j -> along - 1 - j).
+spline::CylindricalSurface reversedSurface(const spline::CylindricalSurface& surface);
 
 /// The transformation of one subject.
 struct SubjectPose
@@ -86,8 +92,12 @@ struct CorrespondenceSettings
   int rigidLandmarks = 1000;
   /// A level whose maps reach a smaller det J on the check grid is undone (errata E5).
   double minimumDeterminant = 0.05;
-  /// The fold check grid has this many points per landmark in each direction.
+  /// The fold check grid has this many points per landmark of the run's densest landmark grid
+  /// in each direction, at the same positions at every level (see foldCheckGrid()).
   int checkDensity = 2;
+  /// An end order whose description length is within this of the other one's is reported as
+  /// too close to call: 0.1 is what mu changes by when one mode's variance changes by 10 %.
+  double orientationMargin = 0.1;
   int maxIterations = 400;
   /// Gradient-norm tolerance of the rigid stages; level L uses it times 2^-L (§3.7.3).
   double gradientTolerance = 0.01;
@@ -104,7 +114,25 @@ struct CorrespondenceState
   int level = 0;     // 0 for the rigid stage
   std::vector<SubjectPose> poses;
   Eigen::VectorXd global; // rhobar's free parameters on the level's grid (empty: identity)
+  /// Per subject: 1 when its surface is used with its ends swapped (reversedSurface()); empty
+  /// means none. The poses refer to the surfaces as used.
+  std::vector<char> reversed;
+  bool isReversed(int subject) const
+  {
+    return subject < static_cast<int>(reversed.size()) && reversed[subject];
+  }
 };
+
+/// The sample counts of the fold check (det J of the maps): `checkDensity` times the landmark
+/// grid of the run's finest stage in each direction. The samples sit at fixed positions of the
+/// domain, the same at every level, so a map accepted at one level is checked at the same
+/// points after its (exact) refinement to the next.
+struct FoldCheckGrid
+{
+  int around = 0;
+  int along = 0;
+};
+FoldCheckGrid foldCheckGrid(const CorrespondenceSettings& settings, double length);
 
 struct StageReport
 {
@@ -123,6 +151,25 @@ struct StageReport
   double meanStretchBefore = 0.0;
   double meanStretch = 0.0;
   std::string stop;
+  /// The stage could not proceed (the error is in `stop`); the state before it was kept.
+  bool failed = false;
+  /// The det J barrier the stage used: settings.minimumDeterminant, lower when the stage's
+  /// start was already closer to a fold (then said in the result's warnings).
+  double barrier = 0.0;
+};
+
+/// How a subject's end order was decided: by the description length of the population with the
+/// subject either way round, its rigid pose optimized for each.
+struct OrientationReport
+{
+  bool reversed = false; // its ends swapped with respect to its prepared map
+  bool fixed = false;    // given (a table's end point): measured, never turned
+  /// mu with the other end order minus mu with the chosen one: >= 0 unless the order is given
+  /// (negative then when the other order fits the population better); NaN when not measured
+  /// (the rigid stage failed first).
+  double margin = 0.0;
+  /// margin >= settings.orientationMargin.
+  bool clear = true;
 };
 
 struct CorrespondenceResult
@@ -132,8 +179,13 @@ struct CorrespondenceResult
   std::vector<StageReport> stages;
   /// Index of the subject the axes' signs were chosen against (errata E17).
   int reference = -1;
-  /// Said when a level was undone by the fold safeguard (errata E5).
+  /// Said when a level was undone by the fold safeguard (errata E5) or could not proceed.
   std::string note;
+  /// Per subject, in the order of the subjects.
+  std::vector<OrientationReport> orientations;
+  /// What the user should know: a stage that failed or ran with a lower barrier, end orders
+  /// too close to call.
+  std::vector<std::string> warnings;
   bool cancelled = false;
   const CorrespondenceState& final() const { return states.back(); }
 };
@@ -157,10 +209,16 @@ CorrespondenceResult optimizeCorrespondence(const std::vector<CorrespondenceSubj
 std::optional<spline::ReparameterizationGrid> stateGrid(const CorrespondenceState& state,
                                                         double length);
 
-/// Where landmark k of subject i lands in that subject's own domain: rho_i(rhobar(u_k)), angle
-/// wrapped into [0, 2 pi).
+/// Where landmark k of subject i lands in that subject's own domain (its surface as given, i.e.
+/// with a reversal undone): rho_i(rhobar(u_k)), angle wrapped into [0, 2 pi).
 Eigen::Matrix<double, Eigen::Dynamic, 2> subjectParameters(const CorrespondenceState& state,
                                                            int subject, const LandmarkGrid& grid);
+
+/// The subjects the way round a state uses them (those it reverses with their ends swapped): a
+/// state's poses refer to these, e.g. for CorrespondenceObjective::landmarks().
+std::vector<CorrespondenceSubject>
+subjectsAsUsed(const std::vector<CorrespondenceSubject>& subjects,
+               const CorrespondenceState& state);
 
 /// The rigid map x -> R (x - c) + t of a pose (4 x 4, row-major meaning: rows of the matrix).
 Eigen::Matrix4d poseMatrix(const SubjectPose& pose, const Eigen::Vector3d& centre);
@@ -211,6 +269,8 @@ public:
                            const Eigen::VectorXd& global) const;
   /// The smallest det J of the subjects' deformations on the check grid.
   double minimumDeterminant(const std::vector<SubjectPose>& poses) const;
+  /// The det J barrier (settings.minimumDeterminant unless set).
+  void setBarrier(double barrier) { barrier_ = barrier; }
 
   ~CorrespondenceObjective();
 
@@ -227,6 +287,53 @@ private:
   std::vector<SubjectPose> poses_;
   Eigen::VectorXd globalParameters_;
   int perSubject_ = 0;
+  FoldCheckGrid check_;
+  double barrier_ = 0.0;
+};
+
+/// mu of a population in which one subject's pose (rotation, translation, parameter rotation
+/// and, on a level's grid, its deformation) is free and every other subject's landmarks are
+/// fixed, with its gradient, in O(n_p n_s) per evaluation (the Gram matrix is updated, not
+/// rebuilt): Eq. 3.27 or 3.29 for one subject. For the end-order decision, where each subject is
+/// tried both ways round against the others.
+class SubjectPoseObjective
+{
+public:
+  /// `population`: the landmark matrix (3 n_p x n_s) on `landmarks`; column `subject` is
+  /// replaced by the free subject's landmarks. `grid`: the level's reparameterization grid
+  /// (null: rigid only); `global`, `globalParameters`: rhobar (null: identity). Keeps references
+  /// to its arguments.
+  SubjectPoseObjective(const LandmarkMatrix& population, int subject,
+                       const CorrespondenceSubject& surface, const LandmarkGrid& landmarks,
+                       const CorrespondenceSettings& settings, double translationScale,
+                       const spline::ReparameterizationGrid* grid = nullptr,
+                       const spline::ReparameterizationGrid* global = nullptr,
+                       const Eigen::VectorXd& globalParameters = Eigen::VectorXd());
+  /// quaternion, translation / scale, angle, then the deformation's parameters.
+  int parameterCount() const;
+  Eigen::VectorXd pack(const SubjectPose& pose) const;
+  SubjectPose unpack(const Eigen::VectorXd& x) const;
+  /// mu + (alpha_tau / n_s) (1 - |q|)^2 + (alpha_rho / n_s) eta(delta); +infinity when the
+  /// deformation's det J falls below the barrier on the fold check grid.
+  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& gradient);
+  /// The free subject's landmarks (3 n_p) at a pose.
+  Eigen::VectorXd landmarks(const SubjectPose& pose) const;
+  void setBarrier(double barrier) { barrier_ = barrier; }
+
+private:
+  const LandmarkMatrix& population_;
+  int subject_;
+  const CorrespondenceSubject& surface_;
+  const LandmarkGrid& landmarks_;
+  const CorrespondenceSettings& settings_;
+  double scale_;
+  const spline::ReparameterizationGrid* grid_;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> at_; // rhobar(u_k)
+  FoldCheckGrid check_;
+  double barrier_;
+  Eigen::VectorXd offset_;  // the fixed subjects' mean, subtracted for a well-conditioned Gram
+  Eigen::MatrixXd centred_; // population - offset, column `subject` unused
+  Eigen::MatrixXd gram_;    // centred_^T centred_, row and column `subject` filled per call
 };
 
 /// The uniformity objective of Eq. 5.13: xi_S of the mean landmark grid + alpha * eta(rhobar),
@@ -234,13 +341,17 @@ private:
 class UniformityObjective
 {
 public:
+  /// The weight alpha_rhobar, the threads, the fold check grid and barrier come from
+  /// `settings` (settings.uniformityWeight, threads, foldCheckGrid(), minimumDeterminant).
   UniformityObjective(const std::vector<CorrespondenceSubject>& subjects,
                       const LandmarkGrid& landmarks, const spline::ReparameterizationGrid* grid,
                       const spline::ReparameterizationGrid& global,
-                      const std::vector<SubjectPose>& poses, double weight, int threads);
+                      const std::vector<SubjectPose>& poses,
+                      const CorrespondenceSettings& settings);
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& gradient);
-  /// rhobar's det J below this on the check grid makes the objective +infinity.
-  void setMinimumDeterminant(double value) { minimumDeterminant_ = value; }
+  /// rhobar's det J below this on the check grid makes the objective +infinity
+  /// (settings.minimumDeterminant unless set).
+  void setBarrier(double value) { minimumDeterminant_ = value; }
   /// xi_S of the mean alone.
   double meanStretch(const Eigen::VectorXd& x) const;
 
@@ -252,7 +363,8 @@ private:
   const std::vector<SubjectPose>& poses_;
   double weight_;
   int threads_;
-  double minimumDeterminant_ = 0.05;
+  FoldCheckGrid check_;
+  double minimumDeterminant_;
 };
 
 } // namespace tubular::shape

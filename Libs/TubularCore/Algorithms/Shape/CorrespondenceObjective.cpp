@@ -7,6 +7,7 @@
 #include "Parameterization/CylindricalMap.h"
 #include "Shape/Correspondence.h"
 #include "Shape/RigidTransform.h"
+#include "Spline/CubicBSpline.h"
 
 #include <Eigen/LU>
 
@@ -249,14 +250,13 @@ SubjectSamples subjectSamples(const CorrespondenceSubject& subject, const Subjec
 }
 
 double deformationDeterminant(const ReparameterizationGrid& grid, const SubjectPose& pose,
-                              const LandmarkGrid& landmarks, int density)
+                              const FoldCheckGrid& check)
 {
   if (pose.deformation.size() != grid.parameterCount())
   {
     return 1.0;
   }
-  return grid.minimumJacobianDeterminant(grid.expand(pose.deformation), density * landmarks.around,
-                                         density * landmarks.along);
+  return grid.minimumJacobianDeterminant(grid.expand(pose.deformation), check.around, check.along);
 }
 
 } // namespace
@@ -273,13 +273,42 @@ struct CorrespondenceObjective::Workspace
 
 CorrespondenceObjective::~CorrespondenceObjective() = default;
 
+FoldCheckGrid foldCheckGrid(const CorrespondenceSettings& settings, double length)
+{
+  const int finest =
+      settings.levels > 0
+          ? std::max(settings.rigidLandmarks, settings.landmarks << (2 * (settings.levels - 1)))
+          : settings.rigidLandmarks;
+  const LandmarkGrid grid = landmarkGrid(finest, length);
+  const int density = std::max(1, settings.checkDensity);
+  return {density * grid.around, density * grid.along};
+}
+
+spline::CylindricalSurface reversedSurface(const spline::CylindricalSurface& surface)
+{
+  // beta(-u0 / D0 - i) = beta(u0 / D0 - (-i)) and beta((h - u1) / D1 - j) =
+  // beta(u1 / D1 - (along - 1 - j)): the control point (i, j) moves to (-i, along - 1 - j).
+  spline::CylindricalSurface out = surface;
+  for (int i = 0; i < surface.around; ++i)
+  {
+    for (int j = -1; j <= surface.along; ++j)
+    {
+      out.control.row(
+          out.controlIndex(spline::wrapIndex(-i, surface.around), surface.along - 1 - j)) =
+          surface.control.row(surface.controlIndex(i, j));
+    }
+  }
+  return out;
+}
+
 CorrespondenceObjective::CorrespondenceObjective(const std::vector<CorrespondenceSubject>& subjects,
                                                  const LandmarkGrid& landmarks,
                                                  const ReparameterizationGrid* grid,
                                                  const ReparameterizationGrid* global,
                                                  const CorrespondenceSettings& settings, int blocks)
     : subjects_(subjects), landmarks_(landmarks), grid_(grid), global_(global), settings_(settings),
-      blocks_(blocks), work_(std::make_unique<Workspace>())
+      blocks_(blocks), work_(std::make_unique<Workspace>()),
+      check_(foldCheckGrid(settings, landmarks.length)), barrier_(settings.minimumDeterminant)
 {
   if (!grid_)
   {
@@ -419,10 +448,7 @@ double CorrespondenceObjective::minimumDeterminant(const std::vector<SubjectPose
   const int ns = static_cast<int>(poses.size());
   std::vector<double> smallest(ns, 1.0);
   parallelFor(ns, settings_.threads,
-              [&](int i) {
-                smallest[i] =
-                    deformationDeterminant(*grid_, poses[i], landmarks_, settings_.checkDensity);
-              });
+              [&](int i) { smallest[i] = deformationDeterminant(*grid_, poses[i], check_); });
   return *std::min_element(smallest.begin(), smallest.end());
 }
 
@@ -435,10 +461,8 @@ double CorrespondenceObjective::operator()(const Eigen::VectorXd& x, Eigen::Vect
   unpack(x, poses, global);
   const int ns = static_cast<int>(subjects_.size());
   const int np = landmarks_.count();
-  const int density = settings_.checkDensity;
   if ((blocks_ & Global) && global_->minimumJacobianDeterminant(
-                                global_->expand(global), density * landmarks_.around,
-                                density * landmarks_.along) < settings_.minimumDeterminant)
+                                global_->expand(global), check_.around, check_.along) < barrier_)
   {
     return infinity;
   }
@@ -454,8 +478,7 @@ double CorrespondenceObjective::operator()(const Eigen::VectorXd& x, Eigen::Vect
               [&](int i)
               {
                 if ((blocks_ & Deformation) &&
-                    deformationDeterminant(*grid_, poses[i], landmarks_, density) <
-                        settings_.minimumDeterminant)
+                    deformationDeterminant(*grid_, poses[i], check_) < barrier_)
                 {
                   folded[i] = 1;
                   return;
@@ -573,10 +596,12 @@ UniformityObjective::UniformityObjective(const std::vector<CorrespondenceSubject
                                          const LandmarkGrid& landmarks,
                                          const ReparameterizationGrid* grid,
                                          const ReparameterizationGrid& global,
-                                         const std::vector<SubjectPose>& poses, double weight,
-                                         int threads)
+                                         const std::vector<SubjectPose>& poses,
+                                         const CorrespondenceSettings& settings)
     : subjects_(subjects), landmarks_(landmarks), grid_(grid), global_(global), poses_(poses),
-      weight_(weight), threads_(threads)
+      weight_(settings.uniformityWeight), threads_(settings.threads),
+      check_(foldCheckGrid(settings, landmarks.length)),
+      minimumDeterminant_(settings.minimumDeterminant)
 {
 }
 
@@ -586,8 +611,8 @@ double UniformityObjective::operator()(const Eigen::VectorXd& x, Eigen::VectorXd
   gradient.setZero(x.size());
   const int np = landmarks_.count();
   const int ns = static_cast<int>(subjects_.size());
-  if (global_.minimumJacobianDeterminant(global_.expand(x), 2 * landmarks_.around,
-                                         2 * landmarks_.along) < minimumDeterminant_)
+  if (global_.minimumJacobianDeterminant(global_.expand(x), check_.around, check_.along) <
+      minimumDeterminant_)
   {
     return infinity;
   }
@@ -671,6 +696,20 @@ std::optional<ReparameterizationGrid> stateGrid(const CorrespondenceState& state
   return ReparameterizationGrid::forLevel(state.level, length);
 }
 
+std::vector<CorrespondenceSubject>
+subjectsAsUsed(const std::vector<CorrespondenceSubject>& subjects, const CorrespondenceState& state)
+{
+  std::vector<CorrespondenceSubject> out = subjects;
+  for (size_t i = 0; i < out.size(); ++i)
+  {
+    if (state.isReversed(static_cast<int>(i)))
+    {
+      out[i].surface = reversedSurface(out[i].surface);
+    }
+  }
+  return out;
+}
+
 Eigen::Matrix<double, Eigen::Dynamic, 2> subjectParameters(const CorrespondenceState& state,
                                                            int subject, const LandmarkGrid& grid)
 {
@@ -684,6 +723,7 @@ Eigen::Matrix<double, Eigen::Dynamic, 2> subjectParameters(const CorrespondenceS
   {
     d = g->expand(pose.deformation);
   }
+  const bool reversed = state.isReversed(subject);
   Eigen::Matrix<double, Eigen::Dynamic, 2> out(grid.count(), 2);
   for (int k = 0; k < grid.count(); ++k)
   {
@@ -692,10 +732,154 @@ Eigen::Matrix<double, Eigen::Dynamic, 2> subjectParameters(const CorrespondenceS
     {
       v = g->map(d, v(0), v(1)).value;
     }
-    out(k, 0) = wrapAngle(v(0) + pose.angle);
-    out(k, 1) = std::clamp(v(1), 0.0, grid.length);
+    const double angle = v(0) + pose.angle;
+    const double axial = std::clamp(v(1), 0.0, grid.length);
+    // The reversed surface at (a, z) is the given one at (-a, h - z).
+    out(k, 0) = wrapAngle(reversed ? -angle : angle);
+    out(k, 1) = reversed ? grid.length - axial : axial;
   }
   return out;
+}
+
+SubjectPoseObjective::SubjectPoseObjective(
+    const LandmarkMatrix& population, int subject, const CorrespondenceSubject& surface,
+    const LandmarkGrid& landmarks, const CorrespondenceSettings& settings, double translationScale,
+    const ReparameterizationGrid* grid, const ReparameterizationGrid* global,
+    const Eigen::VectorXd& globalParameters)
+    : population_(population), subject_(subject), surface_(surface), landmarks_(landmarks),
+      settings_(settings), scale_(translationScale), grid_(grid),
+      check_(foldCheckGrid(settings, landmarks.length)), barrier_(settings.minimumDeterminant)
+{
+  const Eigen::Index ns = population.cols();
+  if (ns < 3 || subject < 0 || subject >= ns || population.rows() != 3 * landmarks.count())
+  {
+    throw InvalidInputError("the pose of one subject needs a population of at least 3 subjects "
+                            "on the same landmarks");
+  }
+  at_ = globalSamples(landmarks, global, globalParameters).value;
+  offset_ = (population.rowwise().sum() - population.col(subject)) / static_cast<double>(ns - 1);
+  centred_ = population.colwise() - offset_;
+  gram_ = centred_.transpose() * centred_;
+}
+
+int SubjectPoseObjective::parameterCount() const
+{
+  return 8 + (grid_ ? grid_->parameterCount() : 0);
+}
+
+Eigen::VectorXd SubjectPoseObjective::pack(const SubjectPose& pose) const
+{
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(parameterCount());
+  x.head<4>() = pose.quaternion;
+  x.segment<3>(4) = pose.translation / scale_;
+  x(7) = pose.angle;
+  if (grid_ && pose.deformation.size() == grid_->parameterCount())
+  {
+    x.tail(grid_->parameterCount()) = pose.deformation;
+  }
+  return x;
+}
+
+SubjectPose SubjectPoseObjective::unpack(const Eigen::VectorXd& x) const
+{
+  SubjectPose pose;
+  pose.quaternion = x.head<4>();
+  pose.translation = x.segment<3>(4) * scale_;
+  pose.angle = x(7);
+  if (grid_)
+  {
+    pose.deformation = x.tail(grid_->parameterCount());
+  }
+  return pose;
+}
+
+Eigen::VectorXd SubjectPoseObjective::landmarks(const SubjectPose& pose) const
+{
+  GlobalSamples at;
+  at.value = at_;
+  const SubjectSamples s = subjectSamples(surface_, pose, grid_, at, false);
+  const Eigen::Matrix3d R = rotationOfQuaternion(pose.quaternion);
+  Eigen::VectorXd y(3 * landmarks_.count());
+  for (int k = 0; k < landmarks_.count(); ++k)
+  {
+    y.segment<3>(3 * k) = R * s.centred.row(k).transpose() + pose.translation;
+  }
+  return y;
+}
+
+double SubjectPoseObjective::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& gradient)
+{
+  const double infinity = std::numeric_limits<double>::infinity();
+  gradient.setZero(parameterCount());
+  const SubjectPose pose = unpack(x);
+  if (grid_ && deformationDeterminant(*grid_, pose, check_) < barrier_)
+  {
+    return infinity;
+  }
+  const int np = landmarks_.count();
+  const int ns = static_cast<int>(population_.cols());
+  GlobalSamples at;
+  at.value = at_;
+  const SubjectSamples s = subjectSamples(surface_, pose, grid_, at, true);
+  const Eigen::Matrix3d R = rotationOfQuaternion(pose.quaternion);
+  Eigen::VectorXd y(3 * np);
+  for (int k = 0; k < np; ++k)
+  {
+    y.segment<3>(3 * k) = R * s.centred.row(k).transpose() + pose.translation;
+  }
+  if (!y.allFinite())
+  {
+    return infinity;
+  }
+  const Eigen::VectorXd z = y - offset_;
+  centred_.col(subject_) = z;
+  const Eigen::VectorXd products = centred_.transpose() * z;
+  gram_.col(subject_) = products;
+  gram_.row(subject_) = products.transpose();
+  Eigen::MatrixXd M;
+  const DescriptionLength dl = descriptionLengthOfGram(gram_, np, settings_.cutoff, &M);
+  // d mu / d y = X M e_i; the offset drops out because M = H (...) and 1^T H = 0.
+  const Eigen::VectorXd g = centred_ * M.col(subject_);
+  const double norm = pose.quaternion.norm();
+  const double penaltyWeight = settings_.rotationPenalty / ns;
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d gt = Eigen::Vector3d::Zero();
+  double gAngle = 0.0;
+  Eigen::VectorXd gDeformation;
+  if (grid_)
+  {
+    gDeformation = Eigen::VectorXd::Zero(grid_->parameterCount());
+  }
+  for (int k = 0; k < np; ++k)
+  {
+    const Eigen::Vector3d gk = g.segment<3>(3 * k);
+    S += gk * s.centred.row(k);
+    gt += gk;
+    const Eigen::Vector3d h = R.transpose() * gk;
+    const Eigen::Vector2d gv(h.dot(s.dAngle.row(k)), h.dot(s.dAxial.row(k)));
+    gAngle += gv(0);
+    if (grid_)
+    {
+      grid_->addParameterGradient(at_(k, 0), at_(k, 1), gv, gDeformation);
+    }
+  }
+  const auto dR = rotationDerivatives(pose.quaternion);
+  for (int m = 0; m < 4; ++m)
+  {
+    gradient(m) = (dR[m].array() * S.array()).sum() +
+                  penaltyWeight * 2.0 * (norm - 1.0) * pose.quaternion(m) / norm;
+  }
+  gradient.segment<3>(4) = gt * scale_;
+  gradient(7) = gAngle;
+  double value = dl.value + penaltyWeight * (1.0 - norm) * (1.0 - norm);
+  if (grid_)
+  {
+    const double weight = settings_.deformationWeight / ns;
+    Eigen::VectorXd gEta;
+    value += weight * grid_->dirichletEnergy(pose.deformation, &gEta);
+    gradient.tail(gDeformation.size()) = gDeformation + weight * gEta;
+  }
+  return value;
 }
 
 } // namespace tubular::shape

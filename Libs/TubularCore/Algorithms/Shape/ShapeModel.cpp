@@ -64,35 +64,34 @@ Eigen::VectorXd modeVariances(const LandmarkMatrix& X)
   return centredEigen(X).values;
 }
 
-DescriptionLength descriptionLength(const LandmarkMatrix& X, double cutoff,
-                                    Eigen::MatrixXd* gradient,
-                                    DescriptionLengthWorkspace* workspace)
+namespace
+{
+
+void checkCutoff(double cutoff)
 {
   if (!(cutoff > 0.0) || !std::isfinite(cutoff))
   {
     throw InvalidInputError("the description length's cut-off must be a positive variance in "
                             "mm^2");
   }
-  CentredEigen e;
-  if (workspace)
-  {
-    e.workspace = &workspace->centred;
-  }
-  centredEigen(X, e);
-  const double landmarks = static_cast<double>(X.rows() / 3);
-  const double ns = static_cast<double>(X.cols());
+}
+
+// Eq. 3.15 on the eigenvalues (errata E2), and the weights w_k of errata E1.
+DescriptionLength descriptionLengthOfVariances(const Eigen::VectorXd& values, double landmarks,
+                                               double cutoff, Eigen::VectorXd& weights)
+{
   DescriptionLength out;
-  out.variances = e.values;
-  out.variancesPerLandmark = e.values / landmarks;
-  Eigen::VectorXd weights(e.values.size());
+  out.variances = values;
+  out.variancesPerLandmark = values / landmarks;
+  weights.resize(values.size());
   const double lambdaCut = cutoff * landmarks;
-  for (Eigen::Index k = 0; k < e.values.size(); ++k)
+  for (Eigen::Index k = 0; k < values.size(); ++k)
   {
     const double perLandmark = out.variancesPerLandmark(k);
     if (perLandmark >= cutoff)
     {
       out.value += 1.0 + std::log(perLandmark / cutoff);
-      weights(k) = 1.0 / e.values(k);
+      weights(k) = 1.0 / values(k);
       ++out.modesAboveCutoff;
     }
     else
@@ -101,6 +100,26 @@ DescriptionLength descriptionLength(const LandmarkMatrix& X, double cutoff,
       weights(k) = 1.0 / lambdaCut;
     }
   }
+  return out;
+}
+
+} // namespace
+
+DescriptionLength descriptionLength(const LandmarkMatrix& X, double cutoff,
+                                    Eigen::MatrixXd* gradient,
+                                    DescriptionLengthWorkspace* workspace)
+{
+  checkCutoff(cutoff);
+  CentredEigen e;
+  if (workspace)
+  {
+    e.workspace = &workspace->centred;
+  }
+  centredEigen(X, e);
+  const double ns = static_cast<double>(X.cols());
+  Eigen::VectorXd weights;
+  DescriptionLength out =
+      descriptionLengthOfVariances(e.values, static_cast<double>(X.rows() / 3), cutoff, weights);
   if (gradient)
   {
     // Errata E1: d mu / dX = (2 / (n_s - 1)) Xc Q_r W Q_r^T (the centring is already included).
@@ -108,6 +127,43 @@ DescriptionLength descriptionLength(const LandmarkMatrix& X, double cutoff,
         (2.0 / (ns - 1.0)) * (e.vectors * weights.asDiagonal() * e.vectors.transpose());
     gradient->resize(X.rows(), X.cols());
     gradient->noalias() = e.Xc() * M;
+  }
+  return out;
+}
+
+DescriptionLength descriptionLengthOfGram(const Eigen::MatrixXd& gram, int landmarks, double cutoff,
+                                          Eigen::MatrixXd* weights)
+{
+  checkCutoff(cutoff);
+  const Eigen::Index ns = gram.rows();
+  if (ns < 2 || gram.cols() != ns || landmarks < 1)
+  {
+    throw InvalidInputError("a description length needs at least 2 subjects and 1 landmark");
+  }
+  if (!gram.allFinite())
+  {
+    throw InvalidInputError("the landmark matrix holds non-finite coordinates");
+  }
+  // D = H G H / (n_s - 1), H = I - 1 1^T / n_s: the Gram matrix of the centred columns.
+  const Eigen::MatrixXd H = Eigen::MatrixXd::Identity(ns, ns) -
+                            Eigen::MatrixXd::Constant(ns, ns, 1.0 / static_cast<double>(ns));
+  const Eigen::MatrixXd D = H * gram * H / static_cast<double>(ns - 1);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(D);
+  Eigen::VectorXd values(ns - 1);
+  Eigen::MatrixXd vectors(ns, ns - 1);
+  for (Eigen::Index k = 0; k < ns - 1; ++k)
+  {
+    values(k) = std::max(0.0, eigen.eigenvalues()(ns - 1 - k));
+    vectors.col(k) = eigen.eigenvectors().col(ns - 1 - k);
+  }
+  Eigen::VectorXd w;
+  DescriptionLength out =
+      descriptionLengthOfVariances(values, static_cast<double>(landmarks), cutoff, w);
+  if (weights)
+  {
+    // Errata E1 with Xc = X H: d mu / dX = X H (2 / (n_s - 1)) Q_r W Q_r^T.
+    *weights = H * ((2.0 / static_cast<double>(ns - 1)) *
+                    (vectors * w.asDiagonal() * vectors.transpose()));
   }
   return out;
 }

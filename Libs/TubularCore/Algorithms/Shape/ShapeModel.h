@@ -39,6 +39,13 @@ DescriptionLength descriptionLength(const LandmarkMatrix& X, double cutoff,
                                     Eigen::MatrixXd* gradient = nullptr,
                                     DescriptionLengthWorkspace* workspace = nullptr);
 
+/// mu of a landmark matrix X from its Gram matrix X^T X (n_s x n_s, X need not be centred) and
+/// its landmark count n_p, as descriptionLength(). With `weights`, the n_s x n_s matrix M with
+/// d mu / d X = X M. For a population where one column moves and the others are fixed, the Gram
+/// matrix is updated in O(n_p n_s) per evaluation instead of O(n_p n_s^2).
+DescriptionLength descriptionLengthOfGram(const Eigen::MatrixXd& gram, int landmarks, double cutoff,
+                                          Eigen::MatrixXd* weights = nullptr);
+
 /// The model of Eqs. 3.8-3.13: mean, modes P_m = Xc Q_m S_m^-1 / sqrt(n_s - 1) (errata E3) for the
 /// modes with a variance above `relativeTolerance` times the largest, and each subject's
 /// coefficients b = P_m^T (x - mean).

@@ -4,7 +4,7 @@
 #include "Core/Parallel.h"
 #include "Core/Random.h"
 #include "Mesh/TriangleTree.h"
-#include "Plates/PlateClustering.h"
+#include "Shape/Procrustes.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -121,7 +121,7 @@ double fitDistance(const Pca& model, int m, const TriangleMesh& surface, const T
 {
   const Eigen::MatrixXd P = model.modes.leftCols(m);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(m);
-  plates::RigidMotion tau;
+  shape::RigidMotion tau;
   Points instance = unstacked(model.mean);
   for (int it = 0; it < iterations; ++it)
   {
@@ -132,7 +132,7 @@ double fitDistance(const Pca& model, int m, const TriangleMesh& surface, const T
     {
       y.row(k) = tree.closestPoint(moved.row(k).transpose()).point.transpose();
     }
-    tau = plates::procrustes(instance, y);
+    tau = shape::procrustes(instance, y);
     // z = tau^-1(y) in the model's frame, projected on the modes.
     const Points z = (y.rowwise() - tau.translation.transpose()) * tau.rotation;
     b = P.transpose() * (stacked(z) - model.mean);
