@@ -33,6 +33,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -340,6 +341,11 @@ int fitSubject(const std::vector<std::string>& args)
     return 1;
   }
   std::cout << logic->GetReport();
+  std::istringstream warnings(logic->GetWarnings());
+  for (std::string line; std::getline(warnings, line);)
+  {
+    std::cerr << "tubular ssm fit: warning: " << line << "\n";
+  }
   std::cout << "Written: " << positional[2] << "/fit.vtp (Residual per landmark), fit.json, "
             << "coefficients.csv\n";
   return 0;

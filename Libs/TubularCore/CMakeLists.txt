@@ -26,6 +26,7 @@ set(TUBULAR_BOUNDARY_SOURCES
   CLI/CommandProgress.cxx
   IO/AtomicFile.cxx
   IO/ByteCursor.cxx
+  IO/Digest.cxx
   IO/ImageConversion.cxx
   IO/ImageFileCheck.cxx
   IO/ImageIO.cxx
@@ -49,6 +50,7 @@ set(TUBULAR_BOUNDARY_SOURCES
   Rendering/ChartRenderer.cxx
   Rendering/DisplayCheck.cxx
   Rendering/DissectionRenderer.cxx
+  Rendering/IsolatedDrawing.cxx
   Rendering/ParameterizationDisplay.cxx
   Rendering/RenderingSupport.cxx
   Rendering/SliceRenderer.cxx

@@ -10,6 +10,7 @@
 #include "Core/Random.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "IO/OutputFolder.h"
 #include "Plates/PlateClustering.h"
 #include "RunProcess.h"
 #include "Scene/ArrayNames.h"
@@ -109,7 +110,6 @@ void writeModelFolder(const std::string& folder, const Grid& g,
   namespace fs = std::filesystem;
   const double h = 23.8;
   fs::create_directories(fs::path(folder) / "corresponded");
-  std::ofstream(fs::path(folder) / ".tubularssm") << "{}\n";
   vtkNew<vtkStringArray> ids;
   ids->SetName(arrays::SubjectIds);
   Eigen::Matrix<double, Eigen::Dynamic, 3> mean =
@@ -146,6 +146,7 @@ void writeModelFolder(const std::string& folder, const Grid& g,
   model->GetFieldData()->AddArray(coefficients);
   model->GetFieldData()->AddArray(variances);
   writeSurface(model, folder + "/model.vtp");
+  writeFolderManifest(folder, ".tubularssm", describeFolder(folder, ".tubularssm", "TubularSSM"));
 }
 
 } // namespace

@@ -39,6 +39,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Spline/CubicBSpline.cpp
   Statistics/GroupTests.cpp
   Statistics/ModelQuality.cpp
+  Statistics/Outliers.cpp
   Spline/CylindricalSurface.cpp
   Spline/Reparameterization.cpp
   Phantoms/ColonPhantom.cpp

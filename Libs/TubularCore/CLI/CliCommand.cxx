@@ -4,6 +4,7 @@
 #include "IO/AtomicFile.h"
 #include "IO/ImageIO.h"
 #include "IO/MeshIO.h"
+#include "IO/OutputFolder.h"
 #include "Rendering/DisplayCheck.h"
 #include "Scene/SceneStorage.h"
 #include "Scene/vtkTubularModelNode.h"
@@ -82,6 +83,7 @@ struct NamedPath
 {
   std::string role; // "input 'x'" / "output 'y'" for messages
   std::string path;
+  bool folder = false; // a <directory> parameter
 };
 
 std::string checkOutputLocation(const NamedPath& output)
@@ -103,7 +105,7 @@ std::string checkOutputLocation(const NamedPath& output)
 
 std::string checkFileNames(const CliModule& cli, const std::vector<std::string>& extraOutputs)
 {
-  std::vector<NamedPath> inputs, outputs;
+  std::vector<NamedPath> inputs, outputs, outputFolders;
   for (const CliParameter& p : cli.parameters())
   {
     if (!p.isPath() || p.channel.empty() || !cli.has(p.name))
@@ -114,16 +116,23 @@ std::string checkFileNames(const CliModule& cli, const std::vector<std::string>&
     if (p.channel == "input")
     {
       std::error_code error;
+      if (!fs::exists(path, error) && p.tag == "directory")
+      {
+        // A folder that a killed run had moved aside (between its two renames) comes back.
+        removeDeadRunsDebris(path);
+      }
       if (!fs::exists(path, error))
       {
         return "input '" + path + "': no such file or folder";
       }
-      inputs.push_back({"input file '" + path + "'", path});
+      inputs.push_back({(p.tag == "directory" ? "input folder '" : "input file '") + path + "'",
+                        path, p.tag == "directory"});
       continue;
     }
     const NamedPath output{"output '" + path + "' (" + p.name + ")", path};
     if (p.tag == "directory")
     {
+      outputFolders.push_back({output.role, path, true});
       // An output folder may exist (the command decides whether it may write into it); its
       // parent must.
       std::error_code error;
@@ -176,6 +185,19 @@ std::string checkFileNames(const CliModule& cli, const std::vector<std::string>&
       if (namesSameFile(outputs[i].path, input.path))
       {
         return outputs[i].role + " is the " + input.role + "; choose another name";
+      }
+      if (input.folder && isInsideFolder(outputs[i].path, input.path))
+      {
+        return outputs[i].role + " lies in the " + input.role +
+               " (writing it would change an input); choose a place outside it";
+      }
+    }
+    for (const NamedPath& folder : outputFolders)
+    {
+      if (isInsideFolder(outputs[i].path, folder.path))
+      {
+        return outputs[i].role + " lies in the " + folder.role +
+               ", which the run replaces whole; choose a place outside it";
       }
     }
     for (size_t k = 0; k < i; ++k)

@@ -341,6 +341,9 @@ void removePartialFilesOnInterrupt(const std::string& program)
   {
     ::sigaction(signal, &action, nullptr);
   }
+  // A file size limit (ulimit -f) then fails the write that passes it (EFBIG), which the
+  // writers report and clean up after, instead of killing the process in the middle of it.
+  ::signal(SIGXFSZ, SIG_IGN);
 }
 
 bool isSameFile(const std::string& a, const std::string& b)

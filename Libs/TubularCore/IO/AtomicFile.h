@@ -106,7 +106,8 @@ bool namesSameFile(const std::string& a, const std::string& b);
 
 /// From now on an interruption (SIGINT, SIGTERM, SIGHUP) removes the temporary files of every
 /// unfinished AtomicFile, prints "<program>: interrupted; no output was written" on stderr and
-/// exits with 128 + the signal's number, so that a cancelled run leaves nothing half-written.
+/// exits with 128 + the signal's number, so that a cancelled run leaves nothing half-written. A
+/// file size limit no longer kills the process (SIGXFSZ is ignored): the write fails instead.
 void removePartialFilesOnInterrupt(const std::string& program);
 
 } // namespace tubular

@@ -1,23 +1,73 @@
 #pragma once
 
-// An output folder that a command fills as a whole: it is new, empty, or marked as written by
-// the same module before (never someone else's files), and its content is assembled in a
-// temporary folder beside it that takes its name only when complete.
+// An output folder that a command fills as a whole. Its marker file (".<module>") says who
+// wrote it, whether it is complete, and lists every file written with its digest, so that:
+// - a folder is replaced only when it holds nothing but what the module itself wrote, and never
+//   when an input lies in it;
+// - a reader can tell a complete folder from one a killed run left, and find damaged files;
+// - the content is assembled in a temporary folder beside it that takes its name only when
+//   complete; debris of killed runs (the temporary folders, a folder moved aside) is cleared, or
+//   put back, by the next run.
 
+#include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace tubular
 {
 
+/// What a marker file says.
+struct FolderManifest
+{
+  std::string module;
+  int format = 0; // 2 lists the files; 1 (earlier versions) lists none
+  bool complete = false;
+  /// Each file written, relative path -> digest (IO/Digest.h).
+  std::map<std::string, std::string> files;
+  /// Sub-folders that are the module's as a whole (their own files are not listed).
+  std::vector<std::string> folders;
+};
+
+/// The manifest of `folder`'s marker, or nothing when it has none. Throws InvalidInputError when
+/// the marker cannot be read or is not a manifest.
+std::optional<FolderManifest> readFolderManifest(const std::string& folder,
+                                                 const std::string& marker);
+
+/// The complete manifest of what `folder` holds now: every file but the marker with its digest,
+/// and `folders` (the module's as a whole) listed without their files.
+FolderManifest describeFolder(const std::string& folder, const std::string& marker,
+                              const std::string& module,
+                              const std::vector<std::string>& folders = {});
+
+/// Writes `manifest` as `folder`'s marker (atomically).
+void writeFolderManifest(const std::string& folder, const std::string& marker,
+                         const FolderManifest& manifest);
+
+/// Checks every file the manifest lists against its digest; throws InvalidInputError naming the
+/// folder and the first file that is missing or damaged. `only`: these files alone.
+void verifyFolder(const std::string& folder, const FolderManifest& manifest,
+                  const std::vector<std::string>& only = {});
+
+/// True when `path` is `folder` or lies inside it (links and ".." resolved; neither need exist).
+bool isInsideFolder(const std::string& path, const std::string& folder);
+
 /// Throws InvalidInputError unless `folder` may receive `module`'s output: it does not exist
-/// (its parent does), is empty, or carries `marker`; and it is not `inputFolder`.
+/// (its parent does), is empty, or carries `marker` and holds only the files that marker lists;
+/// and neither it nor anything in it is one of `inputs`. First clears the debris of killed runs
+/// beside it (see removeDeadRunsDebris()).
 void checkOutputFolder(const std::string& folder, const std::string& marker,
-                       const std::string& module, const std::string& inputFolder);
+                       const std::string& module, const std::vector<std::string>& inputs);
+
+/// Removes `folder`.partial-<pid> folders and hidden .partial-<pid>-* files inside `folder` of
+/// processes that no longer run, and puts back `folder`.old-<pid> when `folder` itself is
+/// missing (a run killed between its two renames); removes it otherwise.
+void removeDeadRunsDebris(const std::string& folder);
 
 class StagedFolder
 {
 public:
-  /// Creates the temporary folder beside `folder` and writes the marker into it.
+  /// Creates the temporary folder beside `folder`.
   StagedFolder(const std::string& folder, const std::string& marker, const std::string& module);
   /// Removes the temporary folder unless commit() succeeded.
   ~StagedFolder();
@@ -28,11 +78,16 @@ public:
   const std::string& path() const { return staging_; }
   /// `name` inside it.
   std::string file(const std::string& name) const;
-  /// Replaces `folder` (its previous content, written by the module, goes) by the staged one.
+  /// Moves the folder `from`, when it exists, into the staged folder as `name` at commit(); its
+  /// content counts as the module's own.
+  void adopt(const std::string& from, const std::string& name);
+  /// Writes the marker (complete, every file with its digest), then replaces `folder` (its
+  /// previous content, written by the module, goes) by the staged one.
   void commit();
 
 private:
-  std::string folder_, staging_;
+  std::string folder_, staging_, marker_, module_;
+  std::vector<std::pair<std::string, std::string>> adopted_; // from, name
   bool committed_ = false;
 };
 

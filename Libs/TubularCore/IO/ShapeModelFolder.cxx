@@ -3,6 +3,7 @@
 #include "Core/Errors.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "IO/OutputFolder.h"
 #include "Scene/ArrayNames.h"
 
 #include <vtkDataArray.h>
@@ -11,7 +12,11 @@
 #include <vtkPolyData.h>
 #include <vtkStringArray.h>
 
+#include <Eigen/LU>
+
+#include <cmath>
 #include <filesystem>
+#include <optional>
 
 namespace fs = std::filesystem;
 
@@ -34,6 +39,25 @@ std::vector<std::string> strings(vtkPolyData* poly, const char* name, size_t cou
   return values;
 }
 
+// A subject id names files of the folder: a plain name, nothing that leaves it.
+bool plainName(const std::string& id)
+{
+  return !id.empty() && id != "." && id != ".." && id.find('/') == std::string::npos &&
+         id.find('\\') == std::string::npos && id.find('\0') == std::string::npos;
+}
+
+// A rotation, or a rotation with a mirror (left subjects), and a finite translation.
+bool rigidOrMirrored(const Eigen::Matrix4d& m)
+{
+  if (!m.allFinite() || (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+  {
+    return false;
+  }
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  return (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+         std::abs(std::abs(R.determinant()) - 1.0) < 1e-6;
+}
+
 } // namespace
 
 bool isShapeModelFolder(const std::string& folder)
@@ -44,6 +68,8 @@ bool isShapeModelFolder(const std::string& folder)
 
 ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjects)
 {
+  // A model folder that a killed TubularSSM run had moved aside comes back first.
+  removeDeadRunsDebris(folder);
   const fs::path path(folder);
   std::error_code error;
   if (!fs::is_directory(path, error))
@@ -55,6 +81,23 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
     throw InvalidInputError("model folder '" + folder + "' is not a TubularSSM output (it has no " +
                             (fs::exists(path / kMarker, error) ? "model.vtp" : kMarker) +
                             "); build a model with TubularSSM first");
+  }
+  // A folder of this version says whether it is complete and what its files hold.
+  const std::optional<FolderManifest> manifest = readFolderManifest(folder, kMarker);
+  if (manifest && manifest->format >= 2)
+  {
+    if (!manifest->complete)
+    {
+      throw InvalidInputError("model folder '" + folder +
+                              "' is incomplete: its TubularSSM run did not finish (run it again)");
+    }
+    verifyFolder(folder, *manifest, {"model.vtp"});
+  }
+  else if (!fs::exists(path / "summary.json", error))
+  {
+    throw InvalidInputError("model folder '" + folder +
+                            "' is incomplete (it has no summary.json): its TubularSSM run did "
+                            "not finish (run it again)");
   }
   ShapeModelFolder m;
   m.folder = folder;
@@ -85,6 +128,18 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
   }
   const size_t ns = static_cast<size_t>(idArray->GetNumberOfValues());
   m.ids = strings(m.model, arrays::SubjectIds, ns);
+  for (const std::string& id : m.ids)
+  {
+    if (!plainName(id))
+    {
+      throw InvalidInputError("'" + modelFile + "': its array " + arrays::SubjectIds + " holds '" +
+                              id + "', which is not a plain file name");
+    }
+  }
+  if (!m.mean.V.allFinite())
+  {
+    throw InvalidInputError("'" + modelFile + "': the mean holds non-finite points");
+  }
   m.groups = strings(m.model, arrays::Groups, ns);
   m.sides = strings(m.model, arrays::Sides, ns);
   m.pairs = strings(m.model, arrays::Pairs, ns);
@@ -94,6 +149,17 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
     m.variances(j) =
         variances->GetComponent(j / variances->GetNumberOfComponents(),
                                 static_cast<int>(j % variances->GetNumberOfComponents()));
+  }
+  for (Eigen::Index j = 0; j < m.variances.size(); ++j)
+  {
+    if (!std::isfinite(m.variances(j)) || !(m.variances(j) > 0.0) ||
+        (j > 0 && m.variances(j) > m.variances(j - 1) * (1.0 + 1e-9)))
+    {
+      throw InvalidInputError("'" + modelFile + "': its array " + arrays::Variances +
+                              " is not positive and non-increasing (value " +
+                              std::to_string(j + 1) + " is " + std::to_string(m.variances(j)) +
+                              ")");
+    }
   }
   if (coefficients->GetNumberOfTuples() != static_cast<vtkIdType>(ns))
   {
@@ -110,6 +176,11 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
           coefficients->GetComponent(static_cast<vtkIdType>(i), j);
     }
   }
+  if (!m.coefficients.allFinite())
+  {
+    throw InvalidInputError("'" + modelFile + "': its array " + arrays::SubjectCoefficients +
+                            " holds non-finite values");
+  }
   if (!withSubjects)
   {
     return m;
@@ -121,6 +192,10 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
     {
       throw InvalidInputError("model folder '" + folder + "' lacks corresponded/" + id +
                               ".vtp (subject " + id + " of model.vtp)");
+    }
+    if (manifest && manifest->format >= 2)
+    {
+      verifyFolder(folder, *manifest, {"corresponded/" + id + ".vtp"});
     }
     vtkSmartPointer<vtkPolyData> poly = readSurface(file);
     if (poly->GetNumberOfPoints() != np)
@@ -144,6 +219,12 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
         lps(r, c) = matrix->GetComponent(0, 4 * r + c);
       }
     }
+    if (!rigidOrMirrored(lps))
+    {
+      throw InvalidInputError("'" + file + "': its " + std::string(arrays::SubjectToModel) +
+                              " matrix is not a rotation (with or without a mirror) and a "
+                              "translation");
+    }
     const Eigen::Matrix4d flip = Eigen::Vector4d(-1, -1, 1, 1).asDiagonal();
     const Eigen::Matrix4d ras = flip * lps * flip;
     Eigen::Matrix<double, Eigen::Dynamic, 3> points(np, 3);
@@ -154,6 +235,10 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
       points.row(k) = (ras.topLeftCorner<3, 3>() * Eigen::Vector3d(p[0], p[1], p[2]) +
                        ras.topRightCorner<3, 1>())
                           .transpose();
+    }
+    if (!points.allFinite())
+    {
+      throw InvalidInputError("'" + file + "' holds non-finite landmarks");
     }
     m.subjects.push_back(std::move(points));
     m.toModel.push_back(ras);
@@ -170,6 +255,11 @@ TriangleMesh subjectSurface(const ShapeModelFolder& model, int i)
   {
     throw InvalidInputError("model folder '" + model.folder + "' lacks subjects/" +
                             model.ids.at(i) + ".vtp (the subject's surface)");
+  }
+  const std::optional<FolderManifest> manifest = readFolderManifest(model.folder, kMarker);
+  if (manifest && manifest->format >= 2)
+  {
+    verifyFolder(model.folder, *manifest, {"subjects/" + model.ids.at(i) + ".vtp"});
   }
   TriangleMesh mesh = toTriangleMesh(readSurface(file));
   const Eigen::Matrix4d& T = model.toModel.at(i);

@@ -334,7 +334,7 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     throw InvalidInputError("plates = " + std::to_string(settings.plates) + " is more than the " +
                             std::to_string(ns) + " subjects of the model in '" + modelFolder + "'");
   }
-  checkOutputFolder(outputFolder, kMarker, "PlateDesign", modelFolder);
+  checkOutputFolder(outputFolder, kMarker, "PlateDesign", {modelFolder, settings.region.curvePath});
   DesignResult result;
   result.ids = model.ids;
   result.region = selectRegion(model, settings.region);

@@ -5,6 +5,7 @@
 #include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "IO/OutputFolder.h"
 #include "IO/ReportText.h"
 #include "Mesh/MeshTopology.h"
 #include "Plates/PlateClustering.h"
@@ -140,7 +141,6 @@ Population writeModelFolder(const std::string& name, int perSize = 6)
   population.folder = freshFolder(name);
   const fs::path folder(population.folder);
   fs::create_directories(folder / "corresponded");
-  std::ofstream(folder / ".tubularssm") << "{\"writtenBy\": \"TubularSSM\"}\n";
   Random random(17);
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> subjects;
   for (int group = 0; group < 3; ++group)
@@ -227,6 +227,8 @@ Population writeModelFolder(const std::string& name, int perSize = 6)
   }
   model->GetPointData()->AddArray(mask);
   writeSurface(model, (folder / "model.vtp").string());
+  writeFolderManifest(population.folder, ".tubularssm",
+                      describeFolder(population.folder, ".tubularssm", "TubularSSM"));
   return population;
 }
 

@@ -7,6 +7,8 @@
 
 #include <vtkNew.h>
 
+#include <sstream>
+
 namespace
 {
 
@@ -43,6 +45,11 @@ std::string execute(tubular::cli::CommandRun& run)
   if (!done)
   {
     return logic->GetErrorMessage();
+  }
+  std::istringstream warnings(logic->GetWarnings());
+  for (std::string line; std::getline(warnings, line);)
+  {
+    run.warn(line);
   }
   run.result("comparisons", std::to_string(logic->GetNumberOfComparisons()));
   run.result("discoveries", std::to_string(logic->GetNumberOfDiscoveries()));

@@ -11,6 +11,7 @@
 #include "Rendering/ChartRenderer.h"
 #include "Rendering/DisplayCheck.h"
 #include "Rendering/DissectionRenderer.h"
+#include "Rendering/IsolatedDrawing.h"
 #include "Rendering/ParameterizationDisplay.h"
 #include "Rendering/SurfaceRenderer.h"
 #include "Scene/ArrayNames.h"
@@ -38,6 +39,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <map>
 #include <set>
@@ -186,7 +188,8 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     throw InvalidInputError("test '" + settings.test + "' is not one of auto, unpaired, paired");
   }
   const ShapeModelFolder model = readShapeModelFolder(modelFolder);
-  checkOutputFolder(outputFolder, kMarker, "TubularSSMAnalysis", modelFolder);
+  checkOutputFolder(outputFolder, kMarker, "TubularSSMAnalysis",
+                    {modelFolder, settings.subjectTable});
   const int ns = model.subjectCount();
   const Labels labels = labelsFor(model, settings.subjectTable);
 
@@ -464,6 +467,21 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     }
   }
 
+  // Each picture is drawn in a child process: a renderer that aborts (VTK does when the display
+  // goes away) loses that picture, never the tables and fields above.
+  std::vector<std::string> failedPictures;
+  const auto drawPicture = [&](const std::string& name, const std::function<void()>& draw)
+  {
+    const std::string why = drawInChildProcess(draw);
+    if (why.empty())
+    {
+      pictures.push_back(name);
+    }
+    else
+    {
+      failedPictures.push_back(name + ": " + why);
+    }
+  };
   if (settings.pictures)
   {
     say(0.9, "drawing the pictures");
@@ -478,16 +496,22 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
         spec.push_back(r.specificity);
         frac.push_back(100.0 * r.compactnessFraction);
       }
-      renderLineChart({{"reconstruction", m, rec, paletteColour(0), false, true},
-                       {"generalization", m, gen, paletteColour(1), false, true},
-                       {"specificity", m, spec, paletteColour(2), true, true}},
-                      "Model quality (mean surface distance)", "modes", "mm", 900, 560,
-                      staged.file("quality.png"));
-      renderLineChart({{"compactness", m, frac, paletteColour(5), false, true}},
-                      "Compactness (cumulative variance)", "modes", "% of the variance", 900, 480,
-                      staged.file("compactness.png"));
-      pictures.push_back("quality.png");
-      pictures.push_back("compactness.png");
+      drawPicture("quality.png",
+                  [&]
+                  {
+                    renderLineChart({{"reconstruction", m, rec, paletteColour(0), false, true},
+                                     {"generalization", m, gen, paletteColour(1), false, true},
+                                     {"specificity", m, spec, paletteColour(2), true, true}},
+                                    "Model quality (mean surface distance)", "modes", "mm", 900,
+                                    560, staged.file("quality.png"));
+                  });
+      drawPicture("compactness.png",
+                  [&]
+                  {
+                    renderLineChart({{"compactness", m, frac, paletteColour(5), false, true}},
+                                    "Compactness (cumulative variance)", "modes",
+                                    "% of the variance", 900, 480, staged.file("compactness.png"));
+                  });
     }
     const int pairModes = std::min<int>(5, static_cast<int>(model.coefficients.cols()));
     if (pairModes >= 2)
@@ -514,9 +538,12 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       {
         axes.push_back("mode " + std::to_string(j + 1) + " (SD)");
       }
-      renderPairPlots(groups, axes, "Subjects in the shape space", 1100, 1100,
-                      staged.file("shape-space.png"));
-      pictures.push_back("shape-space.png");
+      drawPicture("shape-space.png",
+                  [&]
+                  {
+                    renderPairPlots(groups, axes, "Subjects in the shape space", 1100, 1100,
+                                    staged.file("shape-space.png"));
+                  });
     }
     SurfaceCamera camera; // anterior view
     for (int j = 1; j <= shapeModes; ++j)
@@ -537,8 +564,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
         panels.push_back(panel);
       }
       const std::string name = "mode-" + std::to_string(j) + ".png";
-      renderSurfacePanels(panels, 1800, 520, staged.file(name), camera);
-      pictures.push_back(name);
+      drawPicture(name, [&] { renderSurfacePanels(panels, 1800, 520, staged.file(name), camera); });
     }
     {
       vtkSmartPointer<vtkPolyData> poly = toPolyData(model.mean);
@@ -555,7 +581,9 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       const int stride = std::max(4, np / 150); // about 150 ellipsoids
       for (int k = 0; k < np; k += stride)
       {
-        const Eigen::Matrix3d C = Eigen::Map<const Eigen::Matrix3d>(covariance.row(k).data());
+        // Row k of the column-major n_p x 9 matrix is not contiguous: copy it first.
+        const Eigen::Matrix<double, 1, 9> entries = covariance.row(k);
+        const Eigen::Matrix3d C = Eigen::Map<const Eigen::Matrix3d>(entries.data());
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
         const Eigen::Matrix3d root = eig.eigenvectors() *
                                      eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
@@ -596,8 +624,11 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       std::ostringstream factor;
       factor << std::setprecision(2) << exaggeration;
       tensorPanel.title = "Landmark covariance: 1 SD ellipsoids, scaled x" + factor.str();
-      renderSurfacePanels({panel, tensorPanel}, 1800, 620, staged.file("covariance.png"), camera);
-      pictures.push_back("covariance.png");
+      drawPicture("covariance.png",
+                  [&] {
+                    renderSurfacePanels({panel, tensorPanel}, 1800, 620,
+                                        staged.file("covariance.png"), camera);
+                  });
     }
     for (int ci = 0; ci < nc; ++ci)
     {
@@ -638,8 +669,11 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       meansPanel.directColours = true;
       meansPanel.title = "group means: " + c.a + " (blue), " + c.b + " (orange)";
       const std::string name = "pvalues-" + fileSafe(c.a) + "-vs-" + fileSafe(c.b) + ".png";
-      renderSurfacePanels({qPanel, sPanel, meansPanel}, 1800, 560, staged.file(name), camera);
-      pictures.push_back(name);
+      drawPicture(
+          name,
+          [&] {
+            renderSurfacePanels({qPanel, sPanel, meansPanel}, 1800, 560, staged.file(name), camera);
+          });
       // The same maps on the flat 2 pi x h view of the mean (the virtual dissection's
       // rendering of the cylinder domain).
       CylindricalMap map;
@@ -664,8 +698,10 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       sFlat.title = sPanel.title;
       const std::string flatName =
           "pvalues-" + fileSafe(c.a) + "-vs-" + fileSafe(c.b) + "-flat.png";
-      renderFlatViews({qFlat, sFlat}, 500, 700, staged.file(flatName));
-      pictures.push_back(flatName);
+      drawPicture(flatName,
+                  [&] {
+                    renderFlatViews({qFlat, sFlat}, 500, 700, staged.file(flatName));
+                  });
     }
   }
 
@@ -693,6 +729,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
                            {"file", c.file}});
   }
   summary["comparisons"] = comparisons;
+  summary["picturesNotDrawn"] = failedPictures;
   writeFileAtomically(staged.file("summary.json"), {summary.dump(2) + "\n"});
 
   std::ostringstream html;
@@ -734,7 +771,10 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   }
   for (const Comparison& c : result.comparisons)
   {
-    const double floorP = c.test.exact ? 1.0 / c.test.labellings : 1.0 / (c.test.labellings + 1.0);
+    // Exact: with groups of one size a labelling and its complement give the same T², so no
+    // p can be below 2 / L (the paired enumeration already leaves out the global swap).
+    const double floorP = c.test.exact ? (!c.paired && c.na == c.nb ? 2.0 : 1.0) / c.test.labellings
+                                       : 1.0 / (c.test.labellings + 1.0);
     html << "<p><b>" << htmlEscaped(c.a) << " vs " << htmlEscaped(c.b) << "</b>: "
          << (c.paired ? "paired Hotelling T&sup2; on " + std::to_string(c.na) + " pairs"
                       : "Hotelling T&sup2;, " + std::to_string(c.na) + " vs " +
@@ -753,6 +793,16 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   for (const std::string& p : pictures)
   {
     html << "<p><img src=\"" << p << "\" alt=\"" << p << "\"></p>\n";
+  }
+  if (!failedPictures.empty())
+  {
+    html << "<p><b>Pictures that could not be drawn</b> (the tables and fields above are "
+         << "complete):</p><ul>";
+    for (const std::string& f : failedPictures)
+    {
+      html << "<li>" << htmlEscaped(f) << "</li>";
+    }
+    html << "</ul>\n";
   }
   html << "<h2>Files</h2><ul><li><a href=\"covariance.vtp\">covariance.vtp</a> (landmark "
        << "covariance, its Frobenius norm)</li>";
@@ -790,6 +840,10 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     report << "  no groups to compare\n";
   }
   result.report = report.str();
+  for (const std::string& f : failedPictures)
+  {
+    result.warnings.push_back("picture " + f + " (the tables and fields are written)");
+  }
   say(1.0, "done");
   return result;
 }

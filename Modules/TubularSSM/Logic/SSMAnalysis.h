@@ -52,6 +52,8 @@ struct AnalysisResult
   std::vector<Comparison> comparisons;
   int subjects = 0;
   std::string report;
+  /// Pictures that could not be drawn, and why (the rest of the report is written).
+  std::vector<std::string> warnings;
 };
 
 /// Checks the model folder, the table, the groups and the output folder (new, empty or written

@@ -111,7 +111,7 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
   };
   say(0.0, "reading the model");
   const ShapeModelFolder model = readShapeModelFolder(modelFolder);
-  checkOutputFolder(outputFolder, kMarker, "TubularSSM fit", modelFolder);
+  checkOutputFolder(outputFolder, kMarker, "TubularSSM fit", {modelFolder, surfacePath});
   const SubjectRecord record = subjectFromPath(surfacePath, settings.side);
   const nlohmann::json stored = modelSettings(model);
   PreparationSettings prep;
@@ -173,6 +173,8 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
   const Eigen::Matrix3d newAxes = shape::principalRotation(newCovariance);
   const double scale = std::sqrt(std::max(meanCovariance.trace(), 1e-12));
   const shape::LandmarkGrid rigidGrid = shape::landmarkGrid(cs.rigidLandmarks, h);
+  // The model's tolerance for the true gradient of n_s + 1 subjects (errata E1, as the build).
+  const double tolerance = cs.gradientTolerance / std::sqrt(static_cast<double>(ns));
 
   struct Candidate
   {
@@ -235,11 +237,11 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
     {
       muBefore = startMu;
     }
-    const double mu = optimizeLast(
-        subjects, rigidGrid, nullptr, cs,
-        shape::CorrespondenceObjective::Rotation | shape::CorrespondenceObjective::Translation |
-            shape::CorrespondenceObjective::Angle,
-        poses, scale, cs.maxIterations, cs.gradientTolerance, settings.keepGoing);
+    const double mu = optimizeLast(subjects, rigidGrid, nullptr, cs,
+                                   shape::CorrespondenceObjective::Rotation |
+                                       shape::CorrespondenceObjective::Translation |
+                                       shape::CorrespondenceObjective::Angle,
+                                   poses, scale, cs.maxIterations, tolerance, settings.keepGoing);
     if (mu < best.mu)
     {
       best = {swapped, poses, mu, map, subjects[ns].surface};
@@ -250,26 +252,47 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
   shape::prepareSubjects(subjects);
   std::vector<shape::SubjectPose> poses = best.poses;
 
-  // The model's levels, the new subject's reparameterization alone.
+  // The model's levels, the new subject's reparameterization alone. The fold check looks at the
+  // same points at every level (shape::foldCheckGrid), so a level starts where the last one was
+  // accepted; one that cannot proceed keeps the level before it and says so.
   std::optional<spline::ReparameterizationGrid> previous;
   double mu = best.mu;
+  int levelReached = 0;
+  std::vector<std::string> warnings;
   for (int L = 1; L <= cs.levels; ++L)
   {
     say(0.4 + 0.5 * (L - 1) / std::max(1, cs.levels), "level " + std::to_string(L));
     const spline::ReparameterizationGrid grid = spline::ReparameterizationGrid::forLevel(L, h);
-    for (auto& pose : poses)
+    std::vector<shape::SubjectPose> levelPoses = poses;
+    for (auto& pose : levelPoses)
     {
       pose.deformation = previous ? previous->refine(pose.deformation)
                                   : Eigen::VectorXd::Zero(grid.parameterCount());
     }
     const shape::LandmarkGrid landmarks = shape::landmarkGrid(cs.landmarks << (2 * (L - 1)), h);
-    mu = optimizeLast(
-        subjects, landmarks, &grid, cs,
-        shape::CorrespondenceObjective::Rotation | shape::CorrespondenceObjective::Translation |
-            shape::CorrespondenceObjective::Angle | shape::CorrespondenceObjective::Deformation,
-        poses, scale, cs.maxIterations, cs.gradientTolerance * std::ldexp(1.0, -L),
-        settings.keepGoing);
+    try
+    {
+      mu = optimizeLast(
+          subjects, landmarks, &grid, cs,
+          shape::CorrespondenceObjective::Rotation | shape::CorrespondenceObjective::Translation |
+              shape::CorrespondenceObjective::Angle | shape::CorrespondenceObjective::Deformation,
+          levelPoses, scale, cs.maxIterations, tolerance * std::ldexp(1.0, -L), settings.keepGoing);
+    }
+    catch (const Error& error)
+    {
+      if (settings.keepGoing && !settings.keepGoing())
+      {
+        throw CancelledError("the fit was cancelled");
+      }
+      warnings.push_back("level " + std::to_string(L) + " could not proceed (" + error.what() +
+                         "); the fit uses " +
+                         (levelReached ? "level " + std::to_string(levelReached)
+                                       : std::string("the rigid alignment")));
+      break;
+    }
+    poses = levelPoses;
     previous = grid;
+    levelReached = L;
   }
 
   // The subject's own mesh sampled at the model's landmarks through its maps (errata E22).
@@ -291,7 +314,7 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
                             "': its landmarks are not a regular grid of the cylinder");
   }
   shape::CorrespondenceState state;
-  state.level = cs.levels;
+  state.level = levelReached;
   state.poses = poses;
   const shape::ParameterLocator locator(prepared.mesh, best.map);
   const Points own = locator.sample(shape::subjectParameters(state, ns, modelGrid));
@@ -347,6 +370,7 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
   r.descriptionLengthBefore = muBefore;
   r.descriptionLength = mu;
   r.endsSwapped = best.swapped;
+  r.warnings = warnings;
 
   // The files.
   StagedFolder staged(outputFolder, kMarker, "TubularSSM fit");
@@ -377,6 +401,8 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
       {"descriptionLengthRigidStart", r.descriptionLengthBefore},
       {"descriptionLength", r.descriptionLength},
       {"endsSwapped", r.endsSwapped},
+      {"levels", levelReached},
+      {"warnings", r.warnings},
       {"preparation", prepared.report}};
   writeFileAtomically(staged.file("fit.json"), {summary.dump(2) + "\n"});
   if (settings.keepGoing && !settings.keepGoing())
@@ -398,6 +424,10 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
        << " subjects lie farther)\n";
   text << "  residual to the model: mean " << fixedNumber(r.residualMean, 3) << " mm, largest "
        << fixedNumber(r.residualMax, 3) << " mm\n";
+  for (const std::string& w : r.warnings)
+  {
+    text << "  warning: " << w << "\n";
+  }
   r.report = text.str();
   say(1.0, "done");
   return r;

@@ -37,6 +37,8 @@ struct FitResult
   double residualMean = 0.0, residualMax = 0.0; // mm, landmarks to the reconstruction
   double descriptionLengthBefore = 0.0, descriptionLength = 0.0; // of the model with the subject
   bool endsSwapped = false;
+  /// A level that could not proceed (the fit then keeps the level before it).
+  std::vector<std::string> warnings;
   std::string report;
 };
 

@@ -14,6 +14,7 @@
 #include "Shape/RigidTransform.h"
 #include "Shape/ShapeModel.h"
 #include "Spline/CylindricalSurface.h"
+#include "Statistics/Outliers.h"
 
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
@@ -28,6 +29,7 @@
 #include <fstream>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -38,9 +40,9 @@ namespace tubular::ssm
 using shape::CorrespondenceState;
 using shape::LandmarkGrid;
 
-void claimOutputFolder(const std::string& folder, const std::string& inputFolder)
+void claimOutputFolder(const std::string& folder, const std::vector<std::string>& inputs)
 {
-  checkOutputFolder(folder, kMarkerFile, "TubularSSM", inputFolder);
+  checkOutputFolder(folder, kMarkerFile, "TubularSSM", inputs);
   std::error_code error;
   const fs::path path(folder);
   if (fs::exists(path / kMarkerFile, error))
@@ -52,9 +54,11 @@ void claimOutputFolder(const std::string& folder, const std::string& inputFolder
     throw InvalidInputError("output folder '" + folder + "' cannot be created (" + error.message() +
                             ")");
   }
-  const std::string marker =
-      nlohmann::json({{"writtenBy", "TubularSSM"}, {"format", 1}}).dump() + "\n";
-  writeFileAtomically((path / kMarkerFile).string(), {marker});
+  FolderManifest incomplete;
+  incomplete.module = "TubularSSM";
+  incomplete.complete = false;
+  incomplete.folders = {kCacheFolder};
+  writeFolderManifest(folder, kMarkerFile, incomplete);
 }
 
 namespace
@@ -146,13 +150,20 @@ void addStrings(vtkPolyData* poly, const char* name, const std::vector<std::stri
   poly->GetFieldData()->AddArray(stringArray(name, values));
 }
 
-// A triangulated landmark grid with the points given and its cylindrical coordinates.
+// A triangulated landmark grid with the points given and its cylindrical coordinates; `mirrored`
+// (points mirrored back into a left subject's coordinates) turns the triangles round with them so
+// that they face outward.
 vtkSmartPointer<vtkPolyData> gridSurface(const LandmarkGrid& grid,
-                                         const Eigen::Matrix<double, Eigen::Dynamic, 3>& points)
+                                         const Eigen::Matrix<double, Eigen::Dynamic, 3>& points,
+                                         bool mirrored = false)
 {
   TriangleMesh mesh;
   mesh.V = points;
   mesh.F = grid.faces();
+  if (mirrored)
+  {
+    mesh.F.col(1).swap(mesh.F.col(2));
+  }
   vtkSmartPointer<vtkPolyData> poly = toPolyData(mesh);
   vtkNew<vtkDoubleArray> uv;
   uv->SetName(arrays::CylindricalCoordinates);
@@ -277,7 +288,8 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
     throw SolverError("the run was cancelled");
   }
   timing["correspondence"] = seconds(start);
-  std::vector<std::string> warnings = result.warnings;
+  std::vector<std::string> warnings = runInformation.value("warnings", std::vector<std::string>());
+  warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
   std::vector<nlohmann::json> endOrders(ns);
   for (int i = 0; i < ns; ++i)
   {
@@ -347,12 +359,54 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   }
   const shape::PointDistributionModel pdm = shape::buildPointDistributionModel(Y);
   const double mu = shape::descriptionLength(Y, settings.correspondence.cutoff).value;
+  // Subjects far outside the others (a wrong side, a wrong bone, a bad segmentation).
+  std::optional<stats::OutlierReport> outliers;
+  if (ns >= 4)
+  {
+    outliers = stats::leaveOneOutOutliers(Y);
+  }
+  for (int i = 0; i < ns; ++i)
+  {
+    const nlohmann::json& report = prepared[i].report;
+    if (report.contains("warnings"))
+    {
+      for (const auto& w : report["warnings"])
+      {
+        warnings.push_back("subject " + prepared[i].id + ": " + w.get<std::string>());
+      }
+    }
+    // The correspondence sees each subject through its B-spline surface (errata E20): one that
+    // lies farther from its mesh than half a millimetre (half a voxel of a 1 mm CT) smooths away
+    // what the model is about.
+    if (fitRms[i] > 0.5)
+    {
+      warnings.push_back("subject " + prepared[i].id + ": its B-spline surface (" +
+                         std::to_string(settings.controlPoints) + " control points around) lies " +
+                         fixed(fitRms[i], 2) +
+                         " mm (RMS) from its mesh, so details of that size are lost to the "
+                         "correspondence (a finer grid, the ControlPoints setting, follows it "
+                         "closer)");
+    }
+    if (outliers && outliers->outlier(i))
+    {
+      warnings.push_back(
+          "subject " + prepared[i].id + " lies far outside the others: its Mahalanobis distance " +
+          "from the model of the other subjects is " + fixed(outliers->distance(i), 1) +
+          " SD over " + std::to_string(outliers->modes(i)) + " modes, where 99.9 % of subjects " +
+          "of such a population lie within " + fixed(outliers->threshold(i), 1) +
+          " (check its segmentation, its side and that it is the same bone)");
+    }
+  }
   timing["sampling and model"] = seconds(start);
 
   // The files.
   start = std::chrono::steady_clock::now();
   say(0.95, "writing the model");
-  const fs::path out(outputFolder);
+  // Assembled beside the output folder and put in its place whole, so that the folder is always
+  // one run's: a rebuild leaves no file of a subject that is gone, and a run killed while writing
+  // leaves the previous model as it was.
+  StagedFolder staged(outputFolder, kMarkerFile, "TubularSSM");
+  const fs::path out(staged.path());
   std::error_code error;
   for (const char* sub : {"subjects", "corresponded", "stages"})
   {
@@ -412,7 +466,7 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
     {
       p.col(0) = -p.col(0);
     }
-    vtkSmartPointer<vtkPolyData> poly = gridSurface(grid, p);
+    vtkSmartPointer<vtkPolyData> poly = gridSurface(grid, p, prepared[i].mirrored);
     const Eigen::Matrix4d toModelRas =
         shape::poseMatrix(result.states[state].poses[i], subjects[i].centre) *
         (prepared[i].mirrored ? kMirror : Eigen::Matrix4d::Identity());
@@ -529,6 +583,13 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
     nlohmann::json r = prepared[i].report;
     r["fitRms"] = fitRms[i];
     r["endOrder"] = endOrders[i];
+    if (outliers)
+    {
+      r["outlier"] = {{"mahalanobisLeaveOneOut", outliers->distance(i)},
+                      {"modes", outliers->modes(i)},
+                      {"limit", outliers->threshold(i)},
+                      {"outlier", static_cast<bool>(outliers->outlier(i))}};
+    }
     r["fromCache"] = prepared[i].fromCache;
     subjectReports[ids[i]] = r;
   }
@@ -541,6 +602,12 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   summary["skipped"] = skippedList;
   summary["times"] = timing;
   writeFileAtomically((out / "summary.json").string(), {summary.dump(2) + "\n"});
+  if (correspondence.keepGoing && !correspondence.keepGoing())
+  {
+    throw SolverError("the run was cancelled");
+  }
+  staged.adopt((fs::path(outputFolder) / kCacheFolder).string(), kCacheFolder);
+  staged.commit();
 
   ModelResult r;
   r.model = model;

@@ -20,14 +20,17 @@ class vtkPolyData;
 namespace tubular::ssm
 {
 
-/// The file that marks a folder as written by TubularSSM (written first, so that an interrupted
-/// run may resume in it).
+/// The file that marks a folder as written by TubularSSM and lists its files (IO/OutputFolder.h).
 inline constexpr const char* kMarkerFile = ".tubularssm";
+/// The prepared subjects' cache inside the output folder.
+inline constexpr const char* kCacheFolder = "cache";
 
-/// Makes `folder` ready for output: creates it (its parent must exist) or accepts it when it is
-/// empty or carries the marker, then writes the marker. Throws InvalidInputError otherwise; a
-/// folder of other files is never emptied.
-void claimOutputFolder(const std::string& folder, const std::string& inputFolder);
+/// Makes `folder` ready for output: accepts it when it is empty or holds only what TubularSSM
+/// wrote and none of `inputs` (the input folder, the table), or creates it (its parent must
+/// exist) marked as incomplete, so that the cache of prepared subjects can live in it until a
+/// model is written. Throws InvalidInputError otherwise; a folder of other files is never
+/// emptied.
+void claimOutputFolder(const std::string& folder, const std::vector<std::string>& inputs);
 
 struct ModelSettings
 {
@@ -49,9 +52,10 @@ struct ModelResult
   std::string report; // a readable summary
 };
 
-/// Runs the groupwise stage on the prepared subjects (all `ok`), writes the output folder and
-/// returns the model. `skipped` lists the subjects left out and why (for summary.json).
-/// `preparationSeconds` is reported. Throws InvalidInputError for fewer than 3 subjects.
+/// Runs the groupwise stage on the prepared subjects (all `ok`), writes the output folder (staged
+/// beside it and put in place whole, its cache/ kept) and returns the model. `skipped` lists the
+/// subjects left out and why (for summary.json). `preparationSeconds` is reported. Throws
+/// InvalidInputError for fewer than 3 subjects.
 ModelResult buildModel(const std::vector<SubjectRecord>& records,
                        std::vector<PreparedSubject>& prepared,
                        const std::vector<std::pair<std::string, std::string>>& skipped,

@@ -2,9 +2,11 @@
 
 #include "Core/Errors.h"
 #include "IO/CoordinateSystem.h"
+#include "IO/Digest.h"
 #include "IO/ImageIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "IO/ReportText.h"
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
 #include "Mesh/TriangleTree.h"
@@ -32,7 +34,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <map>
+#include <numeric>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -58,6 +62,40 @@ std::string number(double v)
 double round3(double v)
 {
   return std::round(v * 1000.0) / 1000.0;
+}
+
+// The connected component of each vertex (through shared faces), numbered from 0.
+std::vector<int> vertexComponents(const TriangleMesh& mesh)
+{
+  std::vector<int> parent(mesh.vertexCount());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int v)
+  {
+    while (parent[v] != v)
+    {
+      v = parent[v] = parent[parent[v]];
+    }
+    return v;
+  };
+  for (int f = 0; f < mesh.faceCount(); ++f)
+  {
+    for (int k = 1; k < 3; ++k)
+    {
+      parent[find(mesh.F(f, k))] = find(mesh.F(f, 0));
+    }
+  }
+  std::vector<int> label(mesh.vertexCount(), -1), out(mesh.vertexCount());
+  int next = 0;
+  for (int v = 0; v < mesh.vertexCount(); ++v)
+  {
+    const int root = find(v);
+    if (label[root] < 0)
+    {
+      label[root] = next++;
+    }
+    out[v] = label[root];
+  }
+  return out;
 }
 
 TriangleMesh mirrored(const TriangleMesh& mesh)
@@ -210,7 +248,9 @@ TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
   settings.fillCavities = true;
   const SegmentationResult result = segmentImage(image, ijkToRas, settings);
   TriangleMesh out = toTriangleMesh(trianglesOnly(result.surface));
-  // How far the repaired surface lies from the input.
+  // How far the repaired surface lies from the input, and the input from it: a part of the
+  // input that the repair dropped (the re-extraction keeps one component) lies far from the
+  // repaired surface, however close the repaired surface lies to the input.
   const TriangleTree tree(mesh.V, mesh.F);
   double sum = 0.0, largest = 0.0;
   for (int v = 0; v < out.vertexCount(); ++v)
@@ -219,10 +259,52 @@ TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
     sum += d;
     largest = std::max(largest, d);
   }
-  report["repair"] = {{"voxelSize", round3(spacing)},
-                      {"meanDistance", round3(sum / std::max(1, out.vertexCount()))},
-                      {"maxDistance", round3(largest)},
-                      {"vertices", out.vertexCount()}};
+  const TriangleTree repairedTree(out.V, out.F);
+  const std::vector<int> component = vertexComponents(mesh);
+  const int components =
+      component.empty() ? 0 : 1 + *std::max_element(component.begin(), component.end());
+  std::vector<double> componentNearest(components, std::numeric_limits<double>::infinity());
+  std::vector<int> componentVertices(components, 0);
+  double back = 0.0, backLargest = 0.0;
+  for (int v = 0; v < mesh.vertexCount(); ++v)
+  {
+    const double d = repairedTree.closestPoint(mesh.V.row(v).transpose()).distance;
+    back += d;
+    backLargest = std::max(backLargest, d);
+    componentNearest[component[v]] = std::min(componentNearest[component[v]], d);
+    ++componentVertices[component[v]];
+  }
+  // A component none of whose vertices comes within a few voxels of the repaired surface is
+  // not in it (the closing and the voxel grid move a surface by about one voxel).
+  const double far = std::max(2.0, 4.0 * spacing);
+  int dropped = 0, droppedVertices = 0;
+  double nearestDropped = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < components; ++c)
+  {
+    if (componentNearest[c] > far)
+    {
+      ++dropped;
+      droppedVertices += componentVertices[c];
+      nearestDropped = std::min(nearestDropped, componentNearest[c]);
+    }
+  }
+  report["repair"] = {
+      {"voxelSize", round3(spacing)},
+      {"meanDistance", round3(sum / std::max(1, out.vertexCount()))},
+      {"maxDistance", round3(largest)},
+      {"inputToRepairedMeanDistance", round3(back / std::max(1, mesh.vertexCount()))},
+      {"inputToRepairedMaxDistance", round3(backLargest)},
+      {"inputComponents", components},
+      {"droppedComponents", dropped},
+      {"vertices", out.vertexCount()}};
+  if (dropped > 0)
+  {
+    report["warnings"].push_back("the repair kept one surface and dropped " +
+                                 std::to_string(dropped) + " of its " + std::to_string(components) +
+                                 " components (" + std::to_string(droppedVertices) +
+                                 " vertices, the nearest " + fixedNumber(nearestDropped, 1) +
+                                 " mm from the repaired surface): that part is not in the model");
+  }
   return out;
 }
 

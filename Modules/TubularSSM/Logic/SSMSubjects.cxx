@@ -279,6 +279,8 @@ SubjectList discoverSubjects(const std::string& folder, const std::string& table
   std::sort(entries.begin(), entries.end(),
             [](const auto& a, const auto& b) { return a.path().filename() < b.path().filename(); });
   const std::string tableName = table.empty() ? "" : fs::path(table).filename().string();
+  const std::string skipName =
+      skipFolder.empty() ? "" : fs::absolute(skipFolder).lexically_normal().filename().string();
   for (const auto& entry : entries)
   {
     const std::string name = entry.path().filename().string();
@@ -289,12 +291,21 @@ SubjectList discoverSubjects(const std::string& folder, const std::string& table
     SubjectRecord s;
     if (entry.is_directory(error))
     {
-      if (!skipFolder.empty() && fs::equivalent(entry.path(), skipFolder, error))
+      // The output folder, and what its runs stage beside it, are no subjects.
+      if (!skipFolder.empty() &&
+          (fs::equivalent(entry.path(), skipFolder, error) ||
+           name.rfind(skipName + ".partial-", 0) == 0 || name.rfind(skipName + ".old-", 0) == 0))
       {
         continue;
       }
       s.id = name;
       s.image = true;
+    }
+    else if (!entry.is_regular_file(error))
+    {
+      // A FIFO, a device, a dangling link or a link loop: never read (it could block for ever).
+      list.unreadable.push_back(name);
+      continue;
     }
     else
     {
@@ -325,7 +336,8 @@ SubjectList discoverSubjects(const std::string& folder, const std::string& table
   }
   if (!list.tablePath.empty())
   {
-    for (const auto& [id, row] : readTable(list.tablePath))
+    const std::map<std::string, TableRow> rows = readTable(list.tablePath);
+    for (const auto& [id, row] : rows)
     {
       auto it = found.find(id);
       if (it == found.end())
@@ -335,86 +347,26 @@ SubjectList discoverSubjects(const std::string& folder, const std::string& table
       }
       applyRow(it->second, row, list.tablePath);
     }
+    // The table is the list of subjects: a file it does not name is left out (and named), so
+    // that a left bone is never modelled unmirrored for a missing row.
+    for (auto it = found.begin(); it != found.end();)
+    {
+      if (!rows.count(it->first))
+      {
+        list.notInTable.push_back(fs::path(it->second.path).filename().string());
+        it = found.erase(it);
+      }
+      else
+      {
+        ++it;
+      }
+    }
   }
   for (auto& [id, s] : found)
   {
     list.subjects.push_back(s);
   }
   return list;
-}
-
-namespace
-{
-
-struct Fnv
-{
-  std::uint64_t h = 1469598103934665603ull;
-  void add(const char* data, size_t n)
-  {
-    for (size_t i = 0; i < n; ++i)
-    {
-      h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ull;
-    }
-  }
-  std::string hex() const
-  {
-    char out[17];
-    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-    return out;
-  }
-};
-
-void addFile(Fnv& fnv, const fs::path& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-  {
-    throw InvalidInputError("'" + path.string() + "': cannot be read");
-  }
-  std::vector<char> buffer(1 << 20);
-  while (in)
-  {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    fnv.add(buffer.data(), static_cast<size_t>(in.gcount()));
-  }
-}
-
-} // namespace
-
-std::string contentDigest(const std::string& path)
-{
-  Fnv fnv;
-  std::error_code error;
-  if (fs::is_directory(path, error))
-  {
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(path, error))
-    {
-      if (entry.is_regular_file(error))
-      {
-        files.push_back(entry.path());
-      }
-    }
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files)
-    {
-      const std::string name = f.filename().string();
-      fnv.add(name.data(), name.size());
-      addFile(fnv, f);
-    }
-  }
-  else
-  {
-    addFile(fnv, path);
-  }
-  return fnv.hex();
-}
-
-std::string textDigest(const std::string& text)
-{
-  Fnv fnv;
-  fnv.add(text.data(), text.size());
-  return fnv.hex();
 }
 
 SubjectRecord subjectFromPath(const std::string& path, char side)
@@ -427,6 +379,12 @@ SubjectRecord subjectFromPath(const std::string& path, char side)
   if (side != 'L' && side != 'R')
   {
     throw InvalidInputError("side must be L or R");
+  }
+  if (!fs::is_directory(path, error) && !fs::is_regular_file(path, error))
+  {
+    throw InvalidInputError("'" + path +
+                            "' is not a regular file (a FIFO, a device or a link to one): give "
+                            "a file or a DICOM series folder");
   }
   SubjectRecord s;
   s.path = path;

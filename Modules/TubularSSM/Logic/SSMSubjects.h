@@ -33,6 +33,11 @@ struct SubjectList
   /// subject has no file.
   std::vector<std::string> ignored;
   std::vector<std::string> missing;
+  /// Files of the folder that would be subjects but are not in the table: left out.
+  std::vector<std::string> notInTable;
+  /// Entries that are neither regular files nor folders (FIFOs, devices, dangling links): left
+  /// out unread.
+  std::vector<std::string> unreadable;
 };
 
 /// One subject from a file (or a DICOM series folder) outside any subject folder, with its side.
@@ -47,12 +52,5 @@ SubjectRecord subjectFromPath(const std::string& path, char side = 'R');
 /// rows for one id).
 SubjectList discoverSubjects(const std::string& folder, const std::string& table = "",
                              const std::string& skipFolder = "");
-
-/// A 64-bit FNV-1a digest of a subject's bytes (every file of a series folder, in name order),
-/// as 16 hex digits.
-std::string contentDigest(const std::string& path);
-
-/// FNV-1a of a string, as 16 hex digits.
-std::string textDigest(const std::string& text);
 
 } // namespace tubular::ssm

@@ -106,6 +106,11 @@ bool vtkTubularSSMAnalysisLogic::Analyze(const char* modelFolder, const char* su
     this->NumberOfDiscoveries =
         result.comparisons.empty() ? 0 : result.comparisons.front().fdr.discoveries;
     this->Report = result.report;
+    this->Warnings.clear();
+    for (const std::string& w : result.warnings)
+    {
+      this->Warnings += w + "\n";
+    }
     return true;
   }
   catch (const tubular::CancelledError&)
@@ -159,6 +164,11 @@ bool vtkTubularSSMAnalysisLogic::FitSubject(const char* modelFolder, const char*
     this->Mahalanobis = r.mahalanobis;
     this->ResidualMean = r.residualMean;
     this->Report = r.report;
+    this->Warnings.clear();
+    for (const std::string& w : r.warnings)
+    {
+      this->Warnings += w + "\n";
+    }
     return true;
   }
   catch (const tubular::CancelledError&)

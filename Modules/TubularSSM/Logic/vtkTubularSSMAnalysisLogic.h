@@ -64,6 +64,9 @@ public:
   void Cancel() { this->CancelRequested = true; }
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
   const char* GetReport() const { return this->Report.c_str(); }
+  /// One line for each thing the last run's user should know although it succeeded (a picture
+  /// that could not be drawn, a level of a fit that could not proceed).
+  const char* GetWarnings() const { return this->Warnings.c_str(); }
   const char* GetProgressText() const { return this->ProgressText.c_str(); }
   vtkGetMacro(NumberOfComparisons, int);
   /// Significant landmarks of the first comparison.
@@ -74,7 +77,7 @@ protected:
   ~vtkTubularSSMAnalysisLogic() override = default;
 
 private:
-  std::string ErrorMessage, Report, ProgressText;
+  std::string ErrorMessage, Report, Warnings, ProgressText;
   int NumberOfComparisons = 0, NumberOfDiscoveries = 0;
   double Mahalanobis = 0.0, ResidualMean = 0.0;
   std::atomic<bool> CancelRequested{false};

@@ -103,7 +103,7 @@ Settings settingsFrom(vtkTubularParameterNode* p)
 
 std::string cacheFolderOf(const std::string& outputFolder)
 {
-  return (fs::path(outputFolder) / "cache").string();
+  return (fs::path(outputFolder) / tubular::ssm::kCacheFolder).string();
 }
 
 std::string text(const char* s)
@@ -199,7 +199,7 @@ bool vtkTubularSSMLogic::PrepareOutputFolder(const char* outputFolder, const cha
   this->ErrorMessage.clear();
   try
   {
-    tubular::ssm::claimOutputFolder(text(outputFolder), text(inputFolder));
+    tubular::ssm::claimOutputFolder(text(outputFolder), {text(inputFolder)});
     return true;
   }
   catch (const tubular::Error& error)
@@ -238,6 +238,7 @@ bool vtkTubularSSMLogic::PrepareSubject(const char* inputFolder, const char* sub
   try
   {
     const Settings settings = settingsFrom(parameters);
+    tubular::ssm::claimOutputFolder(text(outputFolder), {text(inputFolder), text(subjectTable)});
     const auto list =
         tubular::ssm::discoverSubjects(text(inputFolder), text(subjectTable),
                                        skipFolderFor(text(inputFolder), text(outputFolder)));
@@ -249,7 +250,6 @@ bool vtkTubularSSMLogic::PrepareSubject(const char* inputFolder, const char* sub
       return this->Fail("input folder '" + text(inputFolder) + "' has no subject '" + text(id) +
                         "'");
     }
-    tubular::ssm::claimOutputFolder(text(outputFolder), text(inputFolder));
     const auto prepared =
         tubular::ssm::prepareSubject(*it, settings.preparation, cacheFolderOf(text(outputFolder)));
     this->NumberOfCachedSubjects = prepared.fromCache ? 1 : 0;
@@ -279,15 +279,33 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
   try
   {
     Settings settings = settingsFrom(parameters);
+    // The output folder first: it clears what killed runs left beside it, which could otherwise
+    // look like subjects when it lies in the input folder.
+    tubular::ssm::claimOutputFolder(output, {input, text(subjectTable)});
     const auto list =
         tubular::ssm::discoverSubjects(input, text(subjectTable), skipFolderFor(input, output));
+    std::vector<std::string> warnings;
+    for (const std::string& file : list.notInTable)
+    {
+      warnings.push_back("file '" + file + "' of the input folder is not in the subject table '" +
+                         list.tablePath + "': left out (add a row for it to model it)");
+    }
+    for (const std::string& file : list.unreadable)
+    {
+      warnings.push_back("'" + file +
+                         "' in the input folder is not a regular file (a FIFO, a device or a "
+                         "dangling link): left out unread");
+    }
+    for (const std::string& warning : warnings)
+    {
+      this->Warnings += warning + "\n";
+    }
     if (list.subjects.empty())
     {
       return this->Fail("input folder '" + input +
                         "' holds no segmentation (images .nrrd .nii .nii.gz .mha .mhd, "
                         "DICOM folders, or surfaces .vtk .vtp .stl .ply .obj)");
     }
-    tubular::ssm::claimOutputFolder(output, input);
     // The per-subject stage, in parallel, each result cached as it is made.
     const int n = static_cast<int>(list.subjects.size());
     std::vector<tubular::ssm::PreparedSubject> prepared(n);
@@ -363,11 +381,15 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
                           {"inputFolder", input},
                           {"subjectTable", list.tablePath},
                           {"ignoredFiles", list.ignored},
+                          {"notInTable", list.notInTable},
+                          {"unreadableEntries", list.unreadable},
+                          {"warnings", warnings},
                           {"preparationSeconds", preparationSeconds},
                           {"preparedFromCache", this->NumberOfCachedSubjects}};
     const tubular::ssm::ModelResult result =
         tubular::ssm::buildModel(list.subjects, usable, skipped, settings.model, output, run);
     this->NumberOfModelledSubjects = result.modelled;
+    this->Warnings.clear(); // the model's warnings begin with those above
     for (const std::string& warning : result.warnings)
     {
       this->Warnings += warning + "\n";

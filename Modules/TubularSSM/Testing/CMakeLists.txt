@@ -1,6 +1,6 @@
 tubular_add_gtest(NAME TubularSSMTests
   SOURCES TubularSSMPipelineTest.cpp TubularSSMCliTest.cpp TubularSSMAnalysisTest.cpp
-    TubularSSMCorrespondenceTest.cpp
+    TubularSSMCorrespondenceTest.cpp TubularSSMFoldersTest.cpp
   LIBRARIES TubularSSMLogic)
 target_compile_definitions(TubularSSMTests PRIVATE TUBULARSSM_EXECUTABLE="$<TARGET_FILE:TubularSSM>"
   TUBULARSSMANALYSIS_EXECUTABLE="$<TARGET_FILE:TubularSSMAnalysis>"

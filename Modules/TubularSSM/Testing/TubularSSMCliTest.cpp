@@ -29,6 +29,7 @@ std::string smallPopulation(const std::string& name, bool withBroken)
     writeText(
         in + "/broken.vtk",
         "# vtk DataFile Version 3.0\nbroken\nASCII\nDATASET POLYDATA\nPOINTS 9000000 float\n");
+    writeText(in + "/subjects.csv", slurp(in + "/subjects.csv") + "broken,R,female,9\n");
   }
   return in;
 }
@@ -109,7 +110,7 @@ TEST(TubularSSMCli, ExitCodesSayWhatWasModelled)
   fs::remove(some + "/clavicle-02.nrrd");
   const std::string out3 = freshFolder("cli-none-out") + "/model";
   r = runProcess(TUBULAR_EXECUTABLE, withQuick({"ssm", "build", some, out3}));
-  EXPECT_GE(r.exitCode, 2);
+  EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("at least 3 usable subjects"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("broken"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out3 + "/model.vtp"));
@@ -122,12 +123,12 @@ TEST(TubularSSMCli, RefusesBadFoldersAndOptionsBeforeAnyWork)
   const std::string other = freshFolder("cli-other");
   writeText(other + "/keep.txt", "mine\n");
   ProcessResult r = runProcess(TUBULARSSM_EXECUTABLE, withQuick({in, other}));
-  EXPECT_GE(r.exitCode, 2);
+  EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("did not write"), std::string::npos) << r.err;
   EXPECT_EQ(std::distance(fs::directory_iterator(other), fs::directory_iterator()), 1);
   // The output is the input folder.
   r = runProcess(TUBULARSSM_EXECUTABLE, withQuick({in, in}));
-  EXPECT_GE(r.exitCode, 2);
+  EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("input"), std::string::npos) << r.err;
   // A missing input folder, an output whose parent is missing, a file as output folder.
   r = runProcess(TUBULARSSM_EXECUTABLE, {in + "/nowhere", freshFolder("cli-x") + "/m"});
@@ -148,7 +149,7 @@ TEST(TubularSSMCli, RefusesBadFoldersAndOptionsBeforeAnyWork)
   writeText(table, "id,first_end\nclavicle-01,\"1 2\"\n");
   const std::string out = freshFolder("cli-z") + "/m";
   r = runProcess(TUBULARSSM_EXECUTABLE, withQuick({in, out, "--subjectTable", table}));
-  EXPECT_GE(r.exitCode, 2);
+  EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("line 2, column first_end"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out + "/model.vtp"));
   // The input files are as they were.

@@ -91,8 +91,8 @@ TEST(TubularSSMPipeline, RigidStageRecoversPosesOfCopiesAndAMirroredOne)
     if (i == 20)
     {
       copy = mirroredMesh(copy);
-      table += id + ",L\n";
     }
+    table += id + (i == 20 ? ",L\n" : ",R\n");
     writeSurface(toPolyData(copy), in + "/" + id + (i % 2 ? ".vtk" : ".vtp"));
   }
   writeText(in + "/subjects.csv", table);
@@ -161,6 +161,7 @@ TEST(TubularSSMPipeline, ClavicleLabelMapsCacheDeterminismAndLeftRight)
   const std::string modelBefore = fileText(out + "/model.vtp"),
                     scoresBefore = fileText(out + "/scores.csv");
   fs::copy_file(in + "/clavicle-02.nrrd", in + "/clavicle-07.nrrd");
+  writeText(in + "/subjects.csv", table + "clavicle-07,R,female,7\n");
   ASSERT_TRUE(logic->BuildModel(in.c_str(), nullptr, p, out.c_str())) << logic->GetErrorMessage();
   EXPECT_EQ(logic->GetNumberOfModelledSubjects(), 7);
   EXPECT_EQ(logic->GetNumberOfCachedSubjects(), 6);
@@ -168,6 +169,7 @@ TEST(TubularSSMPipeline, ClavicleLabelMapsCacheDeterminismAndLeftRight)
   EXPECT_FALSE(summary["subjects"]["clavicle-07"]["fromCache"].get<bool>());
   EXPECT_TRUE(summary["subjects"]["clavicle-03"]["fromCache"].get<bool>());
   fs::remove(in + "/clavicle-07.nrrd");
+  writeText(in + "/subjects.csv", table);
   // Determinism: the same model bit for bit with one thread and with two, from a fresh folder.
   const std::string single = freshFolder("clavicles-single") + "/model";
   auto p1 = settings({{vtkTubularSSMLogic::LevelsParameter, "2"},

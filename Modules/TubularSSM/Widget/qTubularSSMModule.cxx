@@ -335,10 +335,23 @@ private:
       }
       const double lambda =
           variances && j < variances->GetNumberOfTuples() ? variances->GetTuple1(j) : 0.0;
-      labels_[j]->setText(tr("Mode %1 (%2 %, \u221a\u03bb %3 mm): %4 SD")
+      // lambda is the variance of the whole 3 n_p-vector: one SD moves the landmarks by
+      // sqrt(lambda / n_p) mm in the root mean square, and the mode array says how far at most.
+      double largest = 0.0;
+      for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
+      {
+        double d[3];
+        mode->GetTuple(i, d);
+        largest = std::max(largest, std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+      }
+      const double perLandmark =
+          std::sqrt(std::max(0.0, lambda) / std::max<vtkIdType>(1, points->GetNumberOfPoints()));
+      labels_[j]->setText(tr("Mode %1 (%2 %; 1 SD moves the landmarks %3 mm RMS, %4 mm at "
+                             "most): %5 SD")
                               .arg(j + 1)
                               .arg(total > 0 ? 100.0 * lambda / total : 0.0, 0, 'f', 1)
-                              .arg(std::sqrt(std::max(0.0, lambda)), 0, 'f', 2)
+                              .arg(perLandmark, 0, 'f', 2)
+                              .arg(largest, 0, 'f', 2)
                               .arg(b, 0, 'f', 2));
       if (b == 0.0)
       {

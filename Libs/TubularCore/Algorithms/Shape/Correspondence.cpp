@@ -373,7 +373,7 @@ double bestSubjectPose(const LandmarkMatrix& X, int i, const CorrespondenceSubje
   Eigen::VectorXd x = objective.pack(pose);
   MinimizerSettings m;
   m.maxIterations = std::min(maps.grid ? 1000 : 200, settings.maxIterations);
-  m.gradientTolerance = settings.gradientTolerance;
+  m.gradientTolerance = settings.gradientTolerance / std::sqrt(X.cols() - 1.0); // errata E1
   m.keepGoing = settings.keepGoing;
   const MinimizerResult r = minimize(std::ref(objective), x, m);
   if (r.cancelled)
@@ -760,7 +760,7 @@ bool Run::level(int L)
     Eigen::VectorXd x = objective.pack(levelPoses, levelGlobal);
     MinimizerSettings m = minimizer;
     m.maxIterations = iterations;
-    m.gradientTolerance = settings.gradientTolerance * std::pow(2.0, -L);
+    m.gradientTolerance = minimizer.gradientTolerance * std::pow(2.0, -L);
     const MinimizerResult r = minimize(std::ref(objective), x, m);
     objective.unpack(x, levelPoses, levelGlobal);
     for (auto& pose : levelPoses)
@@ -995,7 +995,10 @@ CorrespondenceResult optimizeCorrespondence(const std::vector<CorrespondenceSubj
   run.scale = populationScale(subjects);
   run.minimizer.maxIterations = settings.maxIterations;
   run.minimizer.keepGoing = settings.keepGoing;
-  run.minimizer.gradientTolerance = settings.gradientTolerance;
+  // The tolerances of §3.7.3 (0.01, 0.01 2^-L) were met by the printed gradient, which errata E1
+  // finds sqrt(n_s - 1) too large: the same stopping points for the true gradient are the
+  // tolerances divided by sqrt(n_s - 1).
+  run.minimizer.gradientTolerance = settings.gradientTolerance / std::sqrt(ns - 1.0);
   try
   {
     if (!run.rigidStage())

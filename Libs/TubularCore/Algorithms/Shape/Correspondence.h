@@ -99,7 +99,9 @@ struct CorrespondenceSettings
   /// too close to call: 0.1 is what mu changes by when one mode's variance changes by 10 %.
   double orientationMargin = 0.1;
   int maxIterations = 400;
-  /// Gradient-norm tolerance of the rigid stages; level L uses it times 2^-L (§3.7.3).
+  /// Gradient-norm tolerance of the rigid stages as §3.7.3 gives it; level L uses it times
+  /// 2^-L. Both are divided by sqrt(n_s - 1) before use (the printed gradient was that much too
+  /// large, errata E1).
   double gradientTolerance = 0.01;
   int threads = 0;
   ProgressCallback progress;

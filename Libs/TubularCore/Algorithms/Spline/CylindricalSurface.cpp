@@ -152,7 +152,9 @@ Eigen::Matrix<double, Eigen::Dynamic, 2> uniformParameterSamples(int count, doub
 
 int alongKnotCount(int around, double length)
 {
-  return std::max(4, static_cast<int>(std::lround(around * length / kTwoPi)));
+  // along - 1 intervals of h / (along - 1) against around intervals of 2 pi / around: square
+  // cells (errata E20; "around x around h / 2 pi" counted the knots, not the intervals).
+  return std::max(4, static_cast<int>(std::lround(around * length / kTwoPi)) + 1);
 }
 
 } // namespace tubular::spline

@@ -38,8 +38,9 @@ CylindricalSurface fitCylindricalSurface(const Eigen::Matrix<double, Eigen::Dyna
 /// centres, about square in the cylinder's metric.
 Eigen::Matrix<double, Eigen::Dynamic, 2> uniformParameterSamples(int count, double length);
 
-/// Knot counts of the surface grid "around x around * h / 2 pi" (errata E20): `around` and
-/// max(4, round(around * h / 2 pi)).
+/// Knot counts of the surface grid "around x around * h / 2 pi" (errata E20) with square cells:
+/// `around` knots around and max(4, round(around * h / 2 pi) + 1) along, so that the spacing
+/// h / (along - 1) along equals 2 pi / around around (to rounding).
 int alongKnotCount(int around, double length);
 
 } // namespace tubular::spline

@@ -4,8 +4,11 @@
 #include "Core/Parallel.h"
 #include "Core/Random.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -15,8 +18,36 @@ namespace tubular::stats
 namespace
 {
 
-// x^T A^-1 x for a symmetric 3 x 3 A given by its six entries (xx, xy, xz, yy, yz, zz); 0 when
-// A is singular (no variation at the landmark: no evidence either way).
+// x^T A^+ x for a singular (or nearly singular) symmetric A, from its eigen decomposition: in
+// the directions where A has no variance, a non-zero x is infinitely unlikely (+infinity: the
+// groups differ where neither varies), a zero x no evidence at all.
+double quadraticWithPseudoInverse(const Eigen::Matrix3d& A, const Eigen::Vector3d& x)
+{
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(A);
+  const double largest = std::max(0.0, eigen.eigenvalues().maxCoeff());
+  const double tolerance = 1e-10 * largest;
+  // A difference counts where A has no variance when it is more than rounding: 1e-9 mm, or a
+  // millionth of the standard deviation in the other directions.
+  const double negligible = 1e-9 + 1e-6 * std::sqrt(largest);
+  double q = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double along = eigen.eigenvectors().col(k).dot(x);
+    if (eigen.eigenvalues()(k) > tolerance && eigen.eigenvalues()(k) > 0.0)
+    {
+      q += along * along / eigen.eigenvalues()(k);
+    }
+    else if (std::abs(along) > negligible)
+    {
+      return std::numeric_limits<double>::infinity();
+    }
+  }
+  return q;
+}
+
+// x^T A^-1 x for a symmetric 3 x 3 A given by its six entries (xx, xy, xz, yy, yz, zz); where A
+// is singular, quadraticWithPseudoInverse().
 double quadraticWithInverse(double a, double b, double c, double d, double e, double f,
                             const double x[3])
 {
@@ -27,7 +58,9 @@ double quadraticWithInverse(double a, double b, double c, double d, double e, do
   const double scale = std::max({std::abs(a), std::abs(d), std::abs(f), 1e-300});
   if (!(det > 1e-14 * scale * scale * scale))
   {
-    return 0.0;
+    Eigen::Matrix3d A;
+    A << a, b, c, b, d, e, c, e, f;
+    return quadraticWithPseudoInverse(A, Eigen::Vector3d(x[0], x[1], x[2]));
   }
   const double q = x[0] * (A00 * x[0] + A01 * x[1] + A02 * x[2]) +
                    x[1] * (A01 * x[0] + A11 * x[1] + A12 * x[2]) +
@@ -176,7 +209,8 @@ Counter countReaching(int labellings, int width, Eigen::Index landmarks, int col
                       }
                       // Ties count as reaching (numerically equal labellings included).
                       const double ref = counter.reference(k);
-                      if (t >= ref - 1e-10 * std::max(1.0, std::abs(ref)))
+                      if (t >= ref ||
+                          (std::isfinite(ref) && t >= ref - 1e-10 * std::max(1.0, std::abs(ref))))
                       {
                         ++counter.reached[k];
                       }

@@ -114,8 +114,11 @@ double meanDistanceToTree(const TriangleMesh& from, const TriangleTree& to)
   return area.sum() > 0.0 ? sum / area.sum() : 0.0;
 }
 
-// The model of `m` modes fitted to a surface (errata E23), and the area-weighted mean distance
-// from the surface to the fitted instance.
+// The model of `m` modes fitted to a surface (errata E23): closest points from the instance to
+// the surface, the instance's pose to them (Procrustes), its coefficients from them in the model's
+// frame, until the mean squared distance stops falling (or `iterations`); the pose is always
+// the one fitted to the instance it is returned with. Then the area-weighted mean distance from
+// the surface to the fitted instance.
 double fitDistance(const Pca& model, int m, const TriangleMesh& surface, const TriangleTree& tree,
                    const Faces& faces, int iterations)
 {
@@ -123,6 +126,7 @@ double fitDistance(const Pca& model, int m, const TriangleMesh& surface, const T
   Eigen::VectorXd b = Eigen::VectorXd::Zero(m);
   shape::RigidMotion tau;
   Points instance = unstacked(model.mean);
+  double previous = std::numeric_limits<double>::infinity();
   for (int it = 0; it < iterations; ++it)
   {
     instance = unstacked(model.mean + P * b);
@@ -133,12 +137,18 @@ double fitDistance(const Pca& model, int m, const TriangleMesh& surface, const T
       y.row(k) = tree.closestPoint(moved.row(k).transpose()).point.transpose();
     }
     tau = shape::procrustes(instance, y);
+    const double error =
+        (tau.apply(instance) - y).squaredNorm() / std::max<Eigen::Index>(1, y.rows());
+    if (std::abs(previous - error) <= 1e-6 * std::max(error, 1e-12))
+    {
+      break;
+    }
+    previous = error;
     // z = tau^-1(y) in the model's frame, projected on the modes.
     const Points z = (y.rowwise() - tau.translation.transpose()) * tau.rotation;
     b = P.transpose() * (stacked(z) - model.mean);
   }
-  instance = tau.apply(unstacked(model.mean + P * b));
-  const TriangleMesh fitted = meshOf(instance, faces);
+  const TriangleMesh fitted = meshOf(tau.apply(instance), faces);
   const TriangleTree fittedTree(fitted.V, fitted.F);
   return meanDistanceToTree(surface, fittedTree);
 }

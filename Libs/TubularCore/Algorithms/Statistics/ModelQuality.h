@@ -44,7 +44,7 @@ struct QualitySettings
   int maxModes = 0;  // 0: the modes that hold 99 % of the variance
   int samples = 200; // n_t for specificity
   std::uint64_t seed = 1;
-  int fitIterations = 10;
+  int fitIterations = 100; // at most, for each fit (it stops when its error stops falling)
   int threads = 0;
   ProgressCallback progress;
   std::function<bool()> keepGoing; // return false to cancel (throws CancelledError)

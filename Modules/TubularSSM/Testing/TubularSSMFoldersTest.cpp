@@ -1,0 +1,315 @@
+// What TubularSSM, its analysis and PlateDesign do with the folders a researcher's files make:
+// an output folder is replaced only when it holds nothing but what the command wrote and no
+// input; a model folder is one run's, whole, and says when it is not; outputs never land in an
+// input; only regular files are read; the subject table selects; a repair that drops a part
+// and a subject far outside the others are named; a file size limit is an error, not a signal.
+
+#include "IO/Digest.h"
+#include "IO/OutputFolder.h"
+#include "IO/PhantomFiles.h"
+#include "Phantoms/TubePhantoms.h"
+#include "RunProcess.h"
+#include "TubularSSMTestSupport.h"
+
+#include <vtkPolyData.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+using namespace tubular;
+using namespace tubular::test;
+namespace fs = std::filesystem;
+
+namespace
+{
+
+const std::vector<std::string> kQuick = {"--levels", "1",         "--maxIterations",
+                                         "30",       "--threads", "2"};
+
+ProcessResult build(const std::vector<std::string>& arguments)
+{
+  std::vector<std::string> all = {"ssm", "build"};
+  all.insert(all.end(), arguments.begin(), arguments.end());
+  all.insert(all.end(), kQuick.begin(), kQuick.end());
+  return runProcess(TUBULAR_EXECUTABLE, all);
+}
+
+// `count` small feature tubes (1,200 vertices).
+std::string tubes(const std::string& name, int count, std::uint64_t seed = 3)
+{
+  const std::string in = freshFolder(name);
+  phantoms::FeatureTubeSpec spec;
+  spec.count = count;
+  spec.around = 20;
+  spec.along = 60;
+  spec.seed = seed;
+  writeFeatureTubePopulation(in, spec);
+  return in;
+}
+
+nlohmann::json json(const std::string& path)
+{
+  return nlohmann::json::parse(slurp(path));
+}
+
+// A process id that no process has: a child's, after it ended.
+long deadProcessId()
+{
+  const pid_t child = ::fork();
+  if (child == 0)
+  {
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
+}
+
+} // namespace
+
+TEST(TubularSSMFolders, AnOutputFolderIsReplacedOnlyWhenItHoldsNothingButTheCommandsOwnFiles)
+{
+  const std::string in = tubes("own-in", 5);
+  const std::string base = freshFolder("own-out"), model = base + "/model";
+  ASSERT_EQ(build({in, model}).exitCode, 0);
+  const auto manifest = readFolderManifest(model, ".tubularssm");
+  ASSERT_TRUE(manifest);
+  EXPECT_TRUE(manifest->complete);
+  EXPECT_EQ(manifest->files.count("model.vtp"), 1u);
+  EXPECT_EQ(manifest->files.count("corresponded/tube-05.vtp"), 1u);
+  // A note of the user's in it: the rebuild is refused, naming it, and changes nothing.
+  const std::string modelBefore = slurp(model + "/model.vtp");
+  writeText(model + "/notes.txt", "my notes\n");
+  ProcessResult r = build({in, model});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("notes.txt"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(model + "/notes.txt"), "my notes\n");
+  EXPECT_EQ(slurp(model + "/model.vtp"), modelBefore);
+  fs::remove(model + "/notes.txt");
+  // A subject removed and the model rebuilt: nothing of it stays; the cache stays.
+  fs::remove(in + "/tube-05.vtp");
+  writeText(in + "/subjects.csv", "id,group\ntube-01,A\ntube-02,A\ntube-03,A\ntube-04,A\n");
+  ASSERT_EQ(build({in, model}).exitCode, 0);
+  for (const std::string& file : {"corresponded/tube-05.vtp", "subjects/tube-05.vtp",
+                                  "stages/rigid/tube-05.vtp", "stages/level-1/tube-05.vtp"})
+  {
+    EXPECT_FALSE(fs::exists(model + "/" + file)) << file;
+  }
+  EXPECT_TRUE(fs::exists(model + "/corresponded/tube-04.vtp"));
+  EXPECT_TRUE(fs::exists(model + "/cache/tube-01.vtp"));
+  EXPECT_EQ(json(model + "/summary.json")["subjectsModelled"].get<int>(), 4);
+  // A model inside an earlier report folder is an input of the analysis and of the plates: the
+  // folder holding it is never replaced.
+  const std::string report = base + "/report";
+  fs::create_directory(report);
+  fs::copy(model, report + "/model", fs::copy_options::recursive);
+  r = runProcess(TUBULAR_EXECUTABLE,
+                 {"ssm", "analyze", report + "/model", report, "--noPictures", "--noQuality"});
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("holds the input"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(report + "/model/model.vtp"));
+  r = runProcess(TUBULAR_EXECUTABLE, {"plates", report + "/model", report, "--regionBox",
+                                      "0,3,0.3,0.6", "--noPictures"});
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("holds the input"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(report + "/model/model.vtp"));
+  // A report folder with a note of the user's is not replaced by a rerun either.
+  const std::string analysis = base + "/analysis";
+  ASSERT_EQ(runProcess(TUBULAR_EXECUTABLE,
+                       {"ssm", "analyze", model, analysis, "--noPictures", "--noQuality"})
+                .exitCode,
+            0);
+  writeText(analysis + "/notes.txt", "mine\n");
+  r = runProcess(TUBULAR_EXECUTABLE,
+                 {"ssm", "analyze", model, analysis, "--noPictures", "--noQuality"});
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("notes.txt"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(analysis + "/notes.txt"), "mine\n");
+}
+
+TEST(TubularSSMFolders, AReturnParameterFileIsNeverWrittenIntoAnInput)
+{
+  const std::string in = tubes("rpf-in", 4);
+  const std::string base = freshFolder("rpf-out"), model = base + "/model";
+  ASSERT_EQ(build({in, model}).exitCode, 0);
+  const std::string modelBefore = slurp(model + "/model.vtp");
+  const std::string subjectBefore = slurp(in + "/tube-01.vtp");
+  const std::string tableBefore = slurp(in + "/subjects.csv");
+  // Into the model folder (an input of the analysis), onto a subject file of the input folder,
+  // onto the subject table, and into the output folder that the run replaces.
+  ProcessResult r = runProcess(TUBULARSSMANALYSIS_EXECUTABLE,
+                               {model, base + "/report", "--noPictures", "--noQuality",
+                                "--returnparameterfile", model + "/model.vtp"});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("lies in the input folder"), std::string::npos) << r.err;
+  for (const std::string& target : {in + "/tube-01.vtp", in + "/subjects.csv"})
+  {
+    r = runProcess(TUBULARSSM_EXECUTABLE,
+                   {in, base + "/model2", "--levels", "0", "--returnparameterfile", target});
+    EXPECT_EQ(r.exitCode, 2) << target;
+    EXPECT_NE(r.err.find("lies in the input folder"), std::string::npos) << r.err;
+  }
+  fs::create_directory(base + "/model3");
+  r = runProcess(TUBULARSSM_EXECUTABLE, {in, base + "/model3", "--levels", "0",
+                                         "--returnparameterfile", base + "/model3/r.txt"});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("replaces whole"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(model + "/model.vtp"), modelBefore);
+  EXPECT_EQ(slurp(in + "/tube-01.vtp"), subjectBefore);
+  EXPECT_EQ(slurp(in + "/subjects.csv"), tableBefore);
+}
+
+TEST(TubularSSMFolders, AModelFolderIsWholeOrSaysItIsNotAndKilledRunsLeaveNothingBehind)
+{
+  const std::string in = tubes("whole-in", 4);
+  const std::string base = freshFolder("whole-out"), model = base + "/model";
+  ASSERT_EQ(build({in, model}).exitCode, 0);
+  const auto analyze = [&](const std::string& folder)
+  {
+    return runProcess(TUBULAR_EXECUTABLE,
+                      {"ssm", "analyze", folder, base + "/report", "--noPictures", "--noQuality"});
+  };
+  // A damaged corresponded file: found by its digest, named.
+  const std::string corresponded = model + "/corresponded/tube-02.vtp";
+  const std::string good = slurp(corresponded);
+  std::string damaged = good;
+  damaged[damaged.size() / 2] ^= 0x5a;
+  writeText(corresponded, damaged);
+  ProcessResult r = analyze(model);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("tube-02.vtp' is damaged"), std::string::npos) << r.err;
+  writeText(corresponded, good);
+  // A matrix that is no rigid motion (NaN), its digest made to match: refused, no signal.
+  {
+    vtkSmartPointer<vtkPolyData> poly = readSurface(corresponded);
+    vtkDataArray* m = poly->GetFieldData()->GetArray(arrays::SubjectToModel);
+    ASSERT_NE(m, nullptr);
+    m->SetComponent(0, 5, std::nan(""));
+    writeSurface(poly, corresponded);
+    auto manifest = *readFolderManifest(model, ".tubularssm");
+    manifest.files["corresponded/tube-02.vtp"] = contentDigest(corresponded);
+    writeFolderManifest(model, ".tubularssm", manifest);
+    r = analyze(model);
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("is not a rotation"), std::string::npos) << r.err;
+    r = runProcess(TUBULAR_EXECUTABLE, {"plates", model, base + "/plates", "--regionBox",
+                                        "0,3,0.3,0.6", "--noPictures"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("is not a rotation"), std::string::npos) << r.err;
+    writeText(corresponded, good);
+    manifest.files["corresponded/tube-02.vtp"] = contentDigest(corresponded);
+    writeFolderManifest(model, ".tubularssm", manifest);
+  }
+  // A folder whose run did not finish says so to every reader.
+  {
+    auto manifest = *readFolderManifest(model, ".tubularssm");
+    manifest.complete = false;
+    writeFolderManifest(model, ".tubularssm", manifest);
+    r = analyze(model);
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("is incomplete"), std::string::npos) << r.err;
+    manifest.complete = true;
+    writeFolderManifest(model, ".tubularssm", manifest);
+  }
+  // A run killed between its two renames: the model moved aside comes back at the next run,
+  // and what killed runs staged is cleared.
+  const long dead = deadProcessId();
+  fs::rename(model, model + ".old-" + std::to_string(dead));
+  fs::create_directory(model + ".partial-" + std::to_string(dead));
+  writeText(model + ".partial-" + std::to_string(dead) + "/model.vtp", "half\n");
+  r = analyze(model);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(model + "/model.vtp"));
+  EXPECT_FALSE(fs::exists(model + ".old-" + std::to_string(dead)));
+  EXPECT_FALSE(fs::exists(model + ".partial-" + std::to_string(dead)));
+  // A file size limit: an error naming the cause, exit 2, no signal, nothing left behind.
+  const std::string limited = base + "/limited";
+  r = runProcess("bash", {"-c", "ulimit -f 8; exec '" + std::string(TUBULAR_EXECUTABLE) +
+                                    "' ssm build '" + in + "' '" + limited + "' --levels 0"});
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  for (const auto& entry : fs::recursive_directory_iterator(base))
+  {
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(name.find(".partial-"), std::string::npos) << entry.path();
+  }
+  EXPECT_FALSE(fs::exists(limited + "/model.vtp"));
+}
+
+TEST(TubularSSMFolders, OnlyRegularFilesAreReadAndTheTableSelectsTheSubjects)
+{
+  const std::string in = tubes("regular-in", 5);
+  ASSERT_EQ(::mkfifo((in + "/tube-09.vtp").c_str(), 0600), 0);
+  fs::create_symlink("/dev/zero", in + "/zeros.stl");
+  // The table leaves tube-05 out.
+  writeText(in + "/subjects.csv", "id,group\ntube-01,A\ntube-02,B\ntube-03,A\ntube-04,B\n");
+  const std::string out = freshFolder("regular-out") + "/model";
+  const ProcessResult r =
+      runProcess("timeout", {"120", TUBULAR_EXECUTABLE, "ssm", "build", in, out, "--levels", "0"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const nlohmann::json summary = json(out + "/summary.json");
+  EXPECT_EQ(summary["subjectsModelled"].get<int>(), 4);
+  EXPECT_EQ(summary["notInTable"], nlohmann::json::array({"tube-05.vtp"}));
+  EXPECT_EQ(summary["unreadableEntries"], nlohmann::json::array({"tube-09.vtp", "zeros.stl"}));
+  EXPECT_NE(r.err.find("'tube-05.vtp' of the input folder is not in the subject table"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("'tube-09.vtp' in the input folder is not a regular file"),
+            std::string::npos)
+      << r.err;
+  // A FIFO given to the fit: refused at once.
+  const ProcessResult fit =
+      runProcess("timeout", {"60", TUBULAR_EXECUTABLE, "ssm", "fit", out, in + "/tube-09.vtp",
+                             freshFolder("regular-fit") + "/fit"});
+  EXPECT_EQ(fit.exitCode, 1) << fit.err;
+  EXPECT_NE(fit.err.find("not a regular file"), std::string::npos) << fit.err;
+}
+
+TEST(TubularSSMFolders, ARepairThatDropsAPartAndASubjectFarOutsideTheOthersAreNamed)
+{
+  // Closed bone-like surfaces of 140-160 mm; one with a separate ball 40 mm away (the repair
+  // keeps one component), and one that is half again as large as the others.
+  const std::string in = freshFolder("drop-in");
+  for (int i = 0; i < 8; ++i)
+  {
+    TriangleMesh bone = phantoms::boneLikeSurface(140.0 + 2.7 * i, 3000);
+    if (i == 7)
+    {
+      bone.V *= 1.5;
+    }
+    if (i == 2)
+    {
+      TriangleMesh ball = phantoms::boneLikeSurface(20.0, 400);
+      ball.V.col(0).array() += 60.0;
+      TriangleMesh both;
+      both.V.resize(bone.vertexCount() + ball.vertexCount(), 3);
+      both.V << bone.V, ball.V;
+      both.F.resize(bone.faceCount() + ball.faceCount(), 3);
+      both.F << bone.F, (ball.F.array() + bone.vertexCount()).matrix();
+      bone = both;
+    }
+    writeSurface(toPolyData(bone), in + "/bone-" + std::to_string(i + 1) + ".vtp");
+  }
+  const std::string out = freshFolder("drop-out") + "/model";
+  const ProcessResult r = build({in, out});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const nlohmann::json summary = json(out + "/summary.json");
+  const nlohmann::json& repair = summary["subjects"]["bone-3"]["repair"];
+  EXPECT_EQ(repair["droppedComponents"].get<int>(), 1) << repair.dump();
+  EXPECT_GT(repair["inputToRepairedMaxDistance"].get<double>(), 20.0);
+  EXPECT_NE(r.err.find("subject bone-3: the repair kept one surface and dropped 1 of its 2"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(summary["subjects"]["bone-8"]["outlier"]["outlier"].get<bool>())
+      << summary["subjects"]["bone-8"].dump();
+  EXPECT_NE(r.err.find("subject bone-8 lies far outside the others"), std::string::npos) << r.err;
+  for (int i : {1, 2, 4, 5, 6, 7})
+  {
+    const std::string id = "bone-" + std::to_string(i);
+    EXPECT_FALSE(summary["subjects"][id]["outlier"]["outlier"].get<bool>()) << id;
+  }
+}
