@@ -1,6 +1,7 @@
 # Helpers for the project's tests.
 #
-# tubular_add_gtest(NAME <name> SOURCES <files...> LIBRARIES <targets...> [LABELS <labels...>])
+# tubular_add_gtest(NAME <name> SOURCES <files...> LIBRARIES <targets...> [LABELS <labels...>]
+#                   [TIMEOUT <seconds per test, default 300>])
 # builds one GoogleTest executable and registers each of its tests with CTest.
 
 if(TUBULAR_BUILD_TESTING)
@@ -12,7 +13,7 @@ endif()
 get_filename_component(TUBULAR_REAL_DATA_DIR "${CMAKE_CURRENT_LIST_DIR}/../../shared/data/real" ABSOLUTE)
 
 function(tubular_add_gtest)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_include_directories(${ARG_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Support)
@@ -24,7 +25,13 @@ function(tubular_add_gtest)
   if(NOT labels)
     set(labels unit)
   endif()
+  # Every test ends: one that hangs fails after its timeout (default 300 s) instead of holding
+  # the run.
+  set(timeout ${ARG_TIMEOUT})
+  if(NOT timeout)
+    set(timeout 300)
+  endif()
   gtest_discover_tests(${ARG_NAME}
-    PROPERTIES LABELS "${labels}"
+    PROPERTIES LABELS "${labels}" TIMEOUT ${timeout}
     DISCOVERY_TIMEOUT 60)
 endfunction()

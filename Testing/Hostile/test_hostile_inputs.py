@@ -165,6 +165,18 @@ def limit_memory():
     resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
 
 
+NOBODY = 65534
+
+
+def limit_memory_as_nobody():
+    # A permission case run by root: the command runs as the user nobody, for whom a file
+    # without read permission is unreadable, as it is for any user but root.
+    limit_memory()
+    os.setgroups([])
+    os.setgid(NOBODY)
+    os.setuid(NOBODY)
+
+
 def tree_state(path):
     """Everything at and under `path`, without following links: relative name -> what it is
     (kind, permissions, and the content's hash or the link's target)."""
@@ -242,19 +254,30 @@ class Case:
         return names
 
 
+def runs_as_nobody(case):
+    """A permission case means nothing to root, who reads any file: run by root, it runs as
+    nobody."""
+    return bool(case.entry.get("unless_root")) and os.geteuid() == 0
+
+
 def run_pair(command, case, scratch):
     relative_input = os.path.relpath(case.input, case.folder)
     with tempfile.TemporaryDirectory(dir=scratch) as cwd:
         before = tree_state(case.folder)
         started = time.monotonic()
         environment = dict(os.environ)
+        as_nobody = runs_as_nobody(case)
+        if as_nobody:
+            os.chmod(cwd, 0o777)
+            environment["HOME"] = cwd
         if command.loader:
             environment["PYTHONPATH"] = os.pathsep.join(
                 filter(None, [str(PYTHON_DIR), os.environ.get("PYTHONPATH")]))
         try:
             completed = subprocess.run(command.argv(case.input), cwd=cwd, env=environment,
                                        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                       stderr=subprocess.PIPE, timeout=TIMEOUT, preexec_fn=limit_memory)
+                                       stderr=subprocess.PIPE, timeout=TIMEOUT,
+                                       preexec_fn=limit_memory_as_nobody if as_nobody else limit_memory)
             returncode, stderr = completed.returncode, completed.stderr
         except subprocess.TimeoutExpired as timeout:
             returncode, stderr = None, timeout.stderr or b""
@@ -403,6 +426,7 @@ class HostileInputs(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.work = tempfile.TemporaryDirectory(prefix="tubular-hostile-")
+        os.chmod(cls.work.name, 0o755)  # the permission cases run as nobody when root runs them
         cls.root = Path(cls.work.name) / "corpus"
         cls.scratch = Path(cls.work.name) / "runs"
         cls.scratch.mkdir()
@@ -420,7 +444,7 @@ class HostileInputs(unittest.TestCase):
 
     def run_and_judge(self, seeds, judge):
         pairs = self.pairs(seeds)
-        runnable = [(c, k) for c, k in pairs if not c.missing() and not self.skipped_case(k)]
+        runnable = [(c, k) for c, k in pairs if not c.missing()]
         started = time.monotonic()
         outcomes = {(c.name, k.id): outcome for (c, k), outcome in zip(runnable, run_all(runnable, self.scratch))}
         log_outcomes(outcomes, "valid seeds" if seeds else "hostile inputs")
@@ -429,8 +453,6 @@ class HostileInputs(unittest.TestCase):
             with self.subTest("%s | %s" % (command.name, case.id)):
                 if command.missing():
                     self.skipTest(command.missing())
-                if self.skipped_case(case):
-                    self.skipTest("the permission case means nothing to root")
                 problems = judge(command, case, outcomes[(command.name, case.id)])
                 if problems:
                     failed += 1
@@ -442,10 +464,6 @@ class HostileInputs(unittest.TestCase):
             time.monotonic() - started,
             "; slowest %s on %s, %.1f s" % (*slowest[0], slowest[1].seconds) if slowest else ""),
             file=sys.stderr)
-
-    @staticmethod
-    def skipped_case(case):
-        return case.entry.get("unless_root") and os.geteuid() == 0
 
     def test_1_every_command_accepts_the_valid_seeds(self):
         self.assertTrue(self.pairs(seeds=True))

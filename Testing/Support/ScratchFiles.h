@@ -56,6 +56,49 @@ std::string refusalOf(Work&& work)
   return "";
 }
 
+/// The message of the refusal of `work` run in a child process whose address space may not
+/// grow beyond `bytes`: a reader that believed a header claiming billions of elements and tried
+/// to allocate or read them fails there ("not enough memory", or a crash) instead of refusing
+/// the file for what it is. "crashed" when the child died; "" when `work` refused nothing.
+template <typename Work>
+std::string refusalUnderMemoryLimit(rlim_t bytes, Work&& work)
+{
+  int channel[2];
+  if (::pipe(channel) != 0)
+  {
+    return "no pipe";
+  }
+  const pid_t child = fork();
+  if (child == 0)
+  {
+    ::close(channel[0]);
+    const rlimit limit{bytes, bytes};
+    setrlimit(RLIMIT_AS, &limit);
+    std::string message;
+    try
+    {
+      message = refusalOf(work);
+    }
+    catch (const std::bad_alloc&)
+    {
+      message = "not enough memory";
+    }
+    const ssize_t written = ::write(channel[1], message.data(), message.size());
+    _exit(written == static_cast<ssize_t>(message.size()) ? 0 : 1);
+  }
+  ::close(channel[1]);
+  std::string message;
+  char buffer[512];
+  for (ssize_t n; (n = ::read(channel[0], buffer, sizeof buffer)) > 0;)
+  {
+    message.append(buffer, static_cast<size_t>(n));
+  }
+  ::close(channel[0]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? message : "crashed";
+}
+
 /// How a write run under a file size limit ended (see writeUnderSizeLimit).
 enum class LimitedWrite
 {

@@ -26,13 +26,10 @@ made = wb.scene().GetFirstNodeByName("Parameterized model")
 check(made is not None and made.GetPolyData().GetPointData().GetArray("CylindricalCoordinates")
       is not None, "the CLI's output model is in the scene with its coordinates")
 # A CLI run cancelled from its panel: the process is stopped, the scene stays as it was.
-import time  # noqa: E402
 names_before = sorted(wb.scene().GetNthNode(i).GetName() for i in range(wb.scene().GetNumberOfNodes()))
 app.setPanelParameter("method", "stretch")
 app.pressButton("Apply")
-start = time.time()
-while time.time() - start < 0.8:
-    wb.processEvents()
+# Cancelled at once, whatever the machine's speed: the panel is busy until the process ends.
 check(app.isBusy(), "the CLI is running")
 app.pressButton("Cancel")
 app.waitForIdle(60)

@@ -3,7 +3,6 @@ cancelled from the panel leaves the scene as it was."""
 
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from wbtest import check, finish  # noqa: E402
@@ -59,14 +58,12 @@ before = colon.GetPolyData().GetMTime()
 app.setPanelNode("Input model", colon)
 app.setPanelParameter("Method", "stretch")
 app.pressButton("Apply")
-start = time.time()
-while time.time() - start < 1.0:
-    wb.processEvents()
-check(app.isBusy(), "the stretch map is still running after a second")
+# Cancelled at once, whatever the machine's speed (a Cancel before the worker reaches the logic
+# is kept for it).
+check(app.isBusy(), "the stretch map is running")
 app.pressButton("Cancel")
 app.waitForIdle(120)
-elapsed = time.time() - start
-check(not app.isBusy(), "the run stopped %.1f s after it started" % elapsed)
+check(not app.isBusy(), "the run stopped")
 check(app.panelStatus().startswith("Cancelled"), "status: " + app.panelStatus())
 after = sorted(scene.GetNthNode(i).GetName() for i in range(scene.GetNumberOfNodes()))
 check(after == names, "the scene holds the same nodes: %s" % after)

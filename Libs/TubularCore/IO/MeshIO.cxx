@@ -74,8 +74,11 @@ long fileSize(const std::string& path)
   return ::stat(path.c_str(), &info) == 0 ? static_cast<long>(info.st_size) : -1;
 }
 
-// Negates x and y of points and of normal vectors: LPS <-> RAS (a rotation, so windings and
-// outward normals are kept).
+// LPS <-> RAS (a rotation by pi about the superior axis, so windings and outward normals are
+// kept): negates x and y of the points and of every vector array (floating-point, 3 components:
+// normals, modes, surface positions, mean differences), and turns every tensor array
+// (floating-point, 9 components: T' = S T S with S = diag(-1, -1, 1)), point and cell data alike,
+// so that a file's arrays follow its SPACE as its points do.
 void flipLeftRight(vtkPolyData* polyData)
 {
   vtkPoints* points = polyData->GetPoints();
@@ -89,25 +92,35 @@ void flipLeftRight(vtkPolyData* polyData)
     }
     points->Modified();
   }
-  std::vector<vtkDataArray*> directions{polyData->GetPointData()->GetNormals(),
-                                        polyData->GetCellData()->GetNormals()};
-  for (int a = 0; a < polyData->GetPointData()->GetNumberOfArrays(); ++a)
+  constexpr double sign[3] = {-1.0, -1.0, 1.0};
+  for (vtkDataSetAttributes* data : {static_cast<vtkDataSetAttributes*>(polyData->GetPointData()),
+                                     static_cast<vtkDataSetAttributes*>(polyData->GetCellData())})
   {
-    vtkDataArray* array = polyData->GetPointData()->GetArray(a);
-    if (array && arrays::isModeArray(array->GetName()))
+    for (int a = 0; a < data->GetNumberOfArrays(); ++a)
     {
-      directions.push_back(array);
-    }
-  }
-  for (vtkDataArray* normals : directions)
-  {
-    if (normals && normals->GetNumberOfComponents() == 3)
-    {
-      for (vtkIdType i = 0; i < normals->GetNumberOfTuples(); ++i)
+      vtkDataArray* array = data->GetArray(a);
+      if (!array || !(array->GetDataType() == VTK_FLOAT || array->GetDataType() == VTK_DOUBLE))
       {
-        double* n = normals->GetTuple3(i);
-        normals->SetTuple3(i, -n[0], -n[1], n[2]);
+        continue;
       }
+      const int components = array->GetNumberOfComponents();
+      if (components != 3 && components != 9)
+      {
+        continue;
+      }
+      for (vtkIdType i = 0; i < array->GetNumberOfTuples(); ++i)
+      {
+        for (int c = 0; c < components; ++c)
+        {
+          // Component c of a tensor is its entry (c / 3, c % 3).
+          const double s = components == 3 ? sign[c] : sign[c / 3] * sign[c % 3];
+          if (s < 0.0)
+          {
+            array->SetComponent(i, c, -array->GetComponent(i, c));
+          }
+        }
+      }
+      array->Modified();
     }
   }
 }

@@ -2,7 +2,6 @@
 
 /// Names of the arrays and field values one module leaves on a node for the next. Defined here
 /// once; modules use these constants, never the literals.
-#include <cstring>
 
 namespace tubular::arrays
 {
@@ -27,32 +26,17 @@ inline constexpr const char* FlippedEarCount = "FlippedEarCount";
 /// tile covers one turn by the same axial distance.
 inline constexpr const char* TextureCoordinates = "TextureCoordinates";
 
-/// Point arrays of a flat (unfolded) model: the surface point each flat vertex stands for (RAS
-/// mm) and the surface's outward normal there.
+/// Point arrays of a flat (unfolded) model: the surface point each flat vertex stands for (mm,
+/// RAS in the scene, the file's SPACE in a file) and the surface's outward normal there.
 inline constexpr const char* SurfacePosition = "SurfacePosition";
 inline constexpr const char* SurfaceNormal = "SurfaceNormal";
 /// Field data of a flat model: millimetres per parameter unit (1 when not scaled).
 inline constexpr const char* FlatScale = "FlatScale";
 
 /// Point arrays of a shape model (TubularSSM's model.vtp): mode j as a displacement of each
-/// landmark, in mm at one standard deviation, named "Mode1", "Mode2", ... Like normals, they
-/// turn with the points between RAS and LPS.
+/// landmark, in mm at one standard deviation, named "Mode1", "Mode2", ... Like every vector
+/// array, they turn with the points between RAS and LPS in files (IO/MeshIO).
 inline constexpr const char* ModePrefix = "Mode";
-inline bool isModeArray(const char* name)
-{
-  if (!name || std::strncmp(name, ModePrefix, 4) != 0 || name[4] == '\0')
-  {
-    return false;
-  }
-  for (const char* c = name + 4; *c; ++c)
-  {
-    if (*c < '0' || *c > '9')
-    {
-      return false;
-    }
-  }
-  return true;
-}
 /// Field data of a shape model: mode variances (mm^2 of the 3 n_p-vector) and per landmark,
 /// the subjects' coefficients (units of sqrt(lambda)), their ids, groups, sides and pairs.
 inline constexpr const char* Variances = "Variances";

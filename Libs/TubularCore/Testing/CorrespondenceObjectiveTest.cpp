@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 
 using namespace tubular;
 using namespace tubular::shape;
@@ -51,7 +52,9 @@ std::vector<CorrespondenceSubject> bentTubes(int count, double h, std::uint64_t 
   return subjects;
 }
 
-// max over the block of |analytic - central difference|, relative to the block's largest entry.
+// max over the block of |analytic - central difference|, relative to the block's largest
+// central difference; +infinity when the block has no gradient to check (all differences below
+// 1e-8: a block whose analytic gradient were identically zero would otherwise pass).
 double blockError(CorrespondenceObjective& f, const Eigen::VectorXd& x,
                   const std::vector<int>& indices)
 {
@@ -66,9 +69,9 @@ double blockError(CorrespondenceObjective& f, const Eigen::VectorXd& x,
     minus(p) -= step;
     const double fd = (f(plus, unused) - f(minus, unused)) / (2.0 * step);
     worst = std::max(worst, std::abs(fd - g(p)));
-    scale = std::max(scale, std::abs(g(p)));
+    scale = std::max(scale, std::abs(fd));
   }
-  return worst / std::max(scale, 1e-300);
+  return scale > 1e-8 ? worst / scale : std::numeric_limits<double>::infinity();
 }
 
 } // namespace

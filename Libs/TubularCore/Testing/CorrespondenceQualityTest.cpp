@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <vector>
 
 using namespace tubular;
@@ -337,17 +338,27 @@ TEST(CorrespondenceQuality, BeamsAndBentEllipticCylindersKeepTheirRigidQuality)
 TEST(CorrespondenceQuality, FoldSafeguardHoldsWithWeakRegularization)
 {
   // alpha_rho = 0.05, a quarter of the default: the maps stay one-to-one (errata E5), checked on
-  // a grid twice as dense as the safeguard's own.
+  // a grid twice as dense as the safeguard's own. Tubes of 40 to 80 mm, each with a tall disk
+  // and a low one, in one order on half of them and in the other order on the rest: mu pulls
+  // the maps hard (and, unguarded, into folds: the control below).
   const double h = kTwoPi;
   Random random(77);
   std::vector<CorrespondenceSubject> subjects;
   for (int i = 0; i < 12; ++i)
   {
-    const double centre = random.uniform(20.0, 40.0);
-    subjects.push_back(subjectOf(Revolution([centre](double z) { return diskProfile(z, centre); }),
-                                 h, random.uniform(0.0, kTwoPi)));
+    const double length = random.uniform(40.0, 80.0), seam = random.uniform(0.0, kTwoPi);
+    const double tall = (i % 2 ? 0.3 : 0.7) * length, low = (i % 2 ? 0.7 : 0.3) * length;
+    subjects.push_back(test::fittedSubject(
+        [&](double u0, double u1)
+        {
+          const double z = length * u1 / h;
+          const double r = diskProfile(z, tall) + 0.4 * (diskProfile(z, low) - kRadius);
+          return Eigen::Vector3d(r * std::cos(u0 + seam), r * std::sin(u0 + seam), z);
+        },
+        h));
   }
   prepareSubjects(subjects);
+  knownEnds(subjects);
   CorrespondenceSettings settings;
   settings.threads = 2;
   settings.deformationWeight = 0.05;
@@ -379,4 +390,28 @@ TEST(CorrespondenceQuality, FoldSafeguardHoldsWithWeakRegularization)
       EXPECT_GE(stage.minimumDeterminant, settings.minimumDeterminant) << stage.name;
     }
   }
+  // The control: without the safeguard (and without the regularizer that only discourages
+  // folds) the same optimization folds some map.
+  CorrespondenceSettings unguarded = settings;
+  unguarded.minimumDeterminant = -std::numeric_limits<double>::infinity();
+  unguarded.deformationWeight = 0.0;
+  unguarded.maxIterations = 1000;
+  const CorrespondenceResult folded = optimizeCorrespondence(subjects, unguarded);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const auto& state : folded.states)
+  {
+    const auto grid = stateGrid(state, h);
+    if (!grid)
+    {
+      continue;
+    }
+    const LandmarkGrid landmarks = landmarkGrid(settings.landmarks << (2 * (state.level - 1)), h);
+    for (const auto& pose : state.poses)
+    {
+      smallest = std::min(smallest, grid->minimumJacobianDeterminant(grid->expand(pose.deformation),
+                                                                     4 * landmarks.around,
+                                                                     4 * landmarks.along));
+    }
+  }
+  EXPECT_LE(smallest, 0.0) << "no map folded without the safeguard: the test shows nothing";
 }

@@ -281,3 +281,64 @@ TEST(GroupTests, SeededRunsRepeat)
   EXPECT_EQ(unpairedTest(subjects, firstAreX(8, 8), a).p,
             unpairedTest(subjects, firstAreX(8, 8), b).p);
 }
+
+TEST(GroupTests, FourAgainstSevenIsTheWelchFormByHandAndExactlyEnumerated)
+{
+  // Landmark 0: group X = (1,0,1), (-1,0,1), (0,1,-1), (0,-1,-1): mean 0, covariance
+  // diag(2/3, 2/3, 4/3); group Y = (2,0,0) + (+-1,0,0), (0,+-1,0), (0,0,+-1), 0: mean (2,0,0),
+  // covariance diag(1/3, 1/3, 1/3). Welch: M = Cx / 4 + Cy / 7 = diag(3/14, 3/14, 8/21),
+  // d = (-2, 0, 0), T^2 = 4 / (3/14) = 56/3. (Pooled: 252/11; n_x and n_y swapped: 112/5.)
+  // Landmark 1: every X at 0, every Y at (1, 1, 1): no variance within the groups, but a
+  // difference: T^2 = infinity, and only the true labelling reaches it.
+  const std::vector<Eigen::RowVector3d> x = {{1, 0, 1}, {-1, 0, 1}, {0, 1, -1}, {0, -1, -1}};
+  const std::vector<Eigen::RowVector3d> y = {{3, 0, 0}, {1, 0, 0},  {2, 1, 0}, {2, -1, 0},
+                                             {2, 0, 1}, {2, 0, -1}, {2, 0, 0}};
+  std::vector<LandmarkSet> subjects;
+  for (const auto& p : x)
+  {
+    LandmarkSet s(2, 3);
+    s.row(0) = p;
+    s.row(1).setZero();
+    subjects.push_back(s);
+  }
+  for (const auto& p : y)
+  {
+    LandmarkSet s(2, 3);
+    s.row(0) = p;
+    s.row(1).setConstant(1.0);
+    subjects.push_back(s);
+  }
+  const std::vector<char> inX = firstAreX(4, 7);
+  const Eigen::VectorXd t = hotellingUnpaired(subjects, inX);
+  EXPECT_NEAR(t(0), 56.0 / 3.0, 1e-12);
+  EXPECT_TRUE(std::isinf(t(1)) && t(1) > 0.0) << t(1);
+  PermutationSettings settings;
+  settings.permutations = 1000; // C(11, 4) = 330 labellings: enumerated
+  const GroupTest test = unpairedTest(subjects, inX, settings);
+  ASSERT_TRUE(test.exact);
+  EXPECT_EQ(test.labellings, 330);
+  // Landmark 0: p = #{labellings with T^2 >= 56/3} / 330, counted here independently.
+  int reaching = 0;
+  std::vector<char> pick(11, 0);
+  std::fill(pick.begin(), pick.begin() + 4, 1);
+  std::sort(pick.begin(), pick.end());
+  do
+  {
+    Eigen::Vector3d mx = Eigen::Vector3d::Zero(), my = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 11; ++i)
+    {
+      (pick[i] ? mx : my) += subjects[i].row(0).transpose() / (pick[i] ? 4.0 : 7.0);
+    }
+    Eigen::Matrix3d cx = Eigen::Matrix3d::Zero(), cy = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 11; ++i)
+    {
+      const Eigen::Vector3d d = subjects[i].row(0).transpose() - (pick[i] ? mx : my);
+      (pick[i] ? cx : cy) += d * d.transpose() / (pick[i] ? 3.0 : 6.0);
+    }
+    const Eigen::Matrix3d M = cx / 4.0 + cy / 7.0;
+    const double value = (mx - my).dot(M.ldlt().solve(mx - my));
+    reaching += value >= 56.0 / 3.0 - 1e-9;
+  } while (std::next_permutation(pick.begin(), pick.end()));
+  EXPECT_NEAR(test.p(0), reaching / 330.0, 1e-12) << reaching << " labellings reach it";
+  EXPECT_NEAR(test.p(1), 1.0 / 330.0, 1e-12);
+}

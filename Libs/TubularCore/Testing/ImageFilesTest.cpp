@@ -12,7 +12,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <zlib.h>
@@ -76,7 +75,8 @@ std::string nrrdHeader(const std::string& sizes = "12 10 8", const std::string& 
 }
 
 // A whole image written by the project's writer (through ITK) in `extension`.
-std::string writtenImage(const std::string& name)
+// Writes the test image to `path`.
+void writeTestImage(const std::string& path)
 {
   vtkNew<vtkImageData> image;
   image->SetDimensions(kNx, kNy, kNz);
@@ -95,8 +95,13 @@ std::string writtenImage(const std::string& name)
   ijkToRas->SetElement(0, 0, -0.5);
   ijkToRas->SetElement(1, 1, -0.5);
   ijkToRas->SetElement(2, 2, 2.0);
-  const std::string path = scratch(name);
   writeImage(image, ijkToRas, path);
+}
+
+std::string writtenImage(const std::string& name)
+{
+  const std::string path = scratch(name);
+  writeTestImage(path);
   return path;
 }
 
@@ -125,15 +130,18 @@ void expectReadsWhole(const std::string& path)
   EXPECT_NEAR(std::abs(ijkToRas->GetElement(2, 2)), 2.0, 1e-9) << path;
 }
 
+// Refused with the reason, naming the file, also under a 2 GB address space (a reader that
+// believed a damaged header and allocated what it claims would fail there first).
 void expectRefused(const std::string& path, const std::string& reason)
 {
-  const auto start = std::chrono::steady_clock::now();
-  const std::string message = refusal(path);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string message = test::refusalUnderMemoryLimit(2ull << 30,
+                                                            [&]
+                                                            {
+                                                              vtkNew<vtkMatrix4x4> ijkToRas;
+                                                              readImage(path, ijkToRas);
+                                                            });
   EXPECT_NE(message.find(path), std::string::npos) << message;
   EXPECT_NE(message.find(reason), std::string::npos) << message;
-  EXPECT_LT(seconds, 2.0) << path << " was refused only after " << seconds << " s";
 }
 
 } // namespace
@@ -245,7 +253,9 @@ TEST(ImageFiles, AnImageWriterThatFailsHalfWayKeepsThePreviousFile)
     const std::string path = writtenImage(name);
     const std::string before = test::fileBytes(path);
     // ITK's writers may not say why they fail; the file's check after writing catches them.
-    const test::LimitedWrite outcome = test::writeUnderSizeLimit(512, [&] { writtenImage(name); });
+    // The same path in the child (whose process id, and so whose scratch names, differ).
+    const test::LimitedWrite outcome =
+        test::writeUnderSizeLimit(512, [&] { writeTestImage(path); });
     EXPECT_TRUE(outcome == test::LimitedWrite::FailedWithCause ||
                 outcome == test::LimitedWrite::FailedWithoutCause)
         << name << " was written or crashed under the size limit";

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -68,20 +69,40 @@ TEST(Plates, FittingErrorsAreUnsquaredQuantilesOfTheDistances)
   EXPECT_DOUBLE_EQ(quantileDistance(d, 51.0), 6.0); // k = ceil(5.1) = 6
   // All landmarks 2 mm away: E90 = 2 mm (the printed square would give 4).
   EXPECT_DOUBLE_EQ(quantileDistance(std::vector<double>(40, 2.0), 90.0), 2.0);
-  // Through a fit: a patch whose landmarks sit 1 .. 10 mm from the plate along the plate's
-  // normal, arranged so that no rigid motion can reduce them (mirror-symmetric about zero).
+  // Through a fit: a region whose landmarks sit 0.5 .. 4.5 mm off a flat plate (four of each),
+  // along its normal, odd in both plate directions so that no rigid motion brings it closer,
+  // then moved rigidly: the fit aligns it and measures 0.5 .. 4.5 mm, unsquared.
   Patch plate(20, 3), roc(20, 3);
   for (int k = 0; k < 10; ++k)
   {
-    const double x = 10.0 * k;
-    plate.row(2 * k) << x, 0, 0;
-    plate.row(2 * k + 1) << x, 5, 0;
-    roc.row(2 * k) << x, 0, 0;
-    roc.row(2 * k + 1) << x, 5, 0;
+    const double x = 10.0 * k - 45.0, magnitude = std::abs(x) / 10.0; // 0.5 .. 4.5
+    for (int side = 0; side < 2; ++side)
+    {
+      const double y = side ? 2.5 : -2.5;
+      plate.row(2 * k + side) << x, y, 0.0;
+      roc.row(2 * k + side) << x, y, magnitude * (x > 0 ? 1.0 : -1.0) * (y > 0 ? 1.0 : -1.0);
+    }
   }
-  const SubjectFit same = subjectFit(roc, plate);
-  EXPECT_NEAR(same.e100, 0.0, 1e-9);
-  EXPECT_DOUBLE_EQ(same.within1mm, 1.0);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Patch moved = (roc * R.transpose()).rowwise() + Eigen::RowVector3d(12, -30, 7);
+  const SubjectFit fit = subjectFit(moved, plate);
+  EXPECT_NEAR(fit.e50, 2.5, 1e-6); // k = 10 of 20
+  EXPECT_NEAR(fit.e90, 4.5, 1e-6); // k = 18
+  EXPECT_NEAR(fit.e100, 4.5, 1e-6);
+  EXPECT_NEAR(fit.within1mm, 0.2, 1e-12);
+  EXPECT_NEAR(fit.within2mm, 0.4, 1e-12);
+  const std::vector<double> distances = fitDistances(moved, plate);
+  std::vector<double> sorted = distances;
+  std::sort(sorted.begin(), sorted.end());
+  for (int k = 0; k < 20; ++k)
+  {
+    EXPECT_NEAR(sorted[k], 0.5 + k / 4, 1e-6) << k;
+  }
+  // A region identical to its plate, moved: nothing off.
+  EXPECT_NEAR(
+      subjectFit((plate * R.transpose()).rowwise() + Eigen::RowVector3d(1, 2, 3), plate).e100, 0.0,
+      1e-9);
   EXPECT_THROW(quantileDistance({}, 50.0), InvalidInputError);
   EXPECT_THROW(quantileDistance(d, 0.0), InvalidInputError);
 }

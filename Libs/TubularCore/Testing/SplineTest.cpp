@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 using namespace tubular;
 using namespace tubular::spline;
@@ -263,6 +265,34 @@ TEST(Reparameterization, FoldCheckSeesFolds)
                                               24, 28) <= 0.0;
   }
   EXPECT_GE(folded, 8);
+}
+
+TEST(Reparameterization, FoldCheckIsTheDeterminantOfTheMapOnGridsOfUnequalSpacing)
+{
+  // Knot spacings of 0.52 around and 10 along (a missing 1 / spacing in a derivative would show
+  // a factor of 20 between the two): the check's smallest det J equals the smallest det J of
+  // the map's own central differences at the same points.
+  const ReparameterizationGrid grid(12, 5, 40.0);
+  const Eigen::VectorXd parameters = randomParameters(grid, 0.35, 17);
+  const Displacement d = grid.expand(parameters);
+  const int around = 36, along = 21;
+  double smallest = std::numeric_limits<double>::infinity();
+  const double step = 1e-6;
+  for (int i = 0; i < around; ++i)
+  {
+    for (int j = 0; j < along; ++j)
+    {
+      const double u0 = (i + 0.5) * kTwoPi / around;
+      const double u1 = std::clamp(40.0 * j / (along - 1), step, 40.0 - step);
+      const Eigen::Vector2d a =
+          (grid.map(d, u0 + step, u1).value - grid.map(d, u0 - step, u1).value) / (2 * step);
+      const Eigen::Vector2d b =
+          (grid.map(d, u0, u1 + step).value - grid.map(d, u0, u1 - step).value) / (2 * step);
+      smallest = std::min(smallest, a(0) * b(1) - a(1) * b(0));
+    }
+  }
+  EXPECT_NEAR(grid.minimumJacobianDeterminant(d, around, along), smallest, 1e-5);
+  EXPECT_LT(smallest, 0.9) << "the map must be far enough from the identity to tell";
 }
 
 TEST(CylindricalSurface, FitRecoversASplineAndApproximatesACylinder)

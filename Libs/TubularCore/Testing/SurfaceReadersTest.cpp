@@ -24,7 +24,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -95,6 +94,8 @@ struct WriterCase
   std::string extension;
   Writer write;
   bool keepsArrays;
+  /// What the file says it is: the writer's SPACE tag, or LPS, Slicer's default, without one.
+  CoordinateSystem space;
 };
 
 std::vector<WriterCase> writerCases()
@@ -121,7 +122,7 @@ std::vector<WriterCase> writerCases()
                          }
                          ASSERT_TRUE(writer->Write());
                        },
-                       true});
+                       true, CoordinateSystem::RAS});
     }
   }
   const std::pair<const char*, int> modes[] = {
@@ -163,7 +164,7 @@ std::vector<WriterCase> writerCases()
                          }
                          ASSERT_TRUE(writer->Write());
                        },
-                       true});
+                       true, CoordinateSystem::LPS});
     }
   }
   for (bool binary : {false, true})
@@ -185,7 +186,7 @@ std::vector<WriterCase> writerCases()
                        }
                        ASSERT_TRUE(writer->Write());
                      },
-                     false});
+                     false, CoordinateSystem::RAS});
   }
   return cases;
 }
@@ -212,10 +213,12 @@ TEST_P(SurfaceReaders, ReadWhatVtksOwnWriterWrote)
   vtkSmartPointer<vtkPolyData> original = decoratedSphere();
   const std::string path = scratch(writerCase.name + writerCase.extension);
   writerCase.write(original, path);
-  // VTK's XML writer writes no SPACE tag, so the reader assumes LPS and flips x and y.
+  // VTK's XML writer writes no SPACE tag, so the reader assumes LPS and flips x and y; the
+  // others say RAS, and nothing is flipped.
   SurfaceFileInfo info;
   vtkSmartPointer<vtkPolyData> read = readSurface(path, &info);
-  const double sign = info.space == CoordinateSystem::RAS ? 1.0 : -1.0;
+  EXPECT_EQ(info.space, writerCase.space);
+  const double sign = writerCase.space == CoordinateSystem::RAS ? 1.0 : -1.0;
   EXPECT_EQ(info.spaceTagFound, writerCase.extension != ".vtp");
   ASSERT_EQ(read->GetNumberOfPoints(), original->GetNumberOfPoints());
   ASSERT_EQ(read->GetNumberOfPolys(), original->GetNumberOfPolys());
@@ -322,14 +325,12 @@ TEST(SurfaceReaders, RefuseHeadersClaimingBillionsOfElementsAtOnce)
                  "POINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1000000000 4000000000\n3 0 1 2\n");
   for (const std::string& path : {plyPath, vtkPath, asciiPath})
   {
-    const auto start = std::chrono::steady_clock::now();
-    const std::string message = refusal(path);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // Refused from the header, not after trying to allocate or read gigabytes: under a 2 GB
+    // address space (the claims need 24 GB and more), the refusal is the same.
+    const std::string message =
+        test::refusalUnderMemoryLimit(2ull << 30, [&] { readSurface(path); });
     EXPECT_NE(message.find("truncated"), std::string::npos) << message;
     EXPECT_NE(message.find(path), std::string::npos) << message;
-    // Refused from the header, not after trying to allocate or read gigabytes.
-    EXPECT_LT(seconds, 1.0) << path;
   }
 }
 

@@ -456,7 +456,7 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   addStrings(model, arrays::Pairs, pairs);
   addStrings(model, "Settings",
              {runInformation.value("settings", nlohmann::json::object()).dump()});
-  // The mode arrays turn to LPS with the points (arrays::isModeArray).
+  // The mode arrays turn to LPS with the points (as every vector array does).
   writeSurface(model, (out / "model.vtp").string(), CoordinateSystem::LPS);
 
   const auto writeCorresponded = [&](const fs::path& folder, int state, int i, bool withMatrix)

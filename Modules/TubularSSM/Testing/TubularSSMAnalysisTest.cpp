@@ -11,8 +11,11 @@
 #include "vtkTubularSSMLogic.h"
 
 #include <vtkDataArray.h>
+#include <vtkFieldData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -159,6 +162,112 @@ TEST(TubularSSMAnalysis, GroupsDifferingInRadiusAreToldApartAndTheReportIsComple
               groups->GetPointData()->GetArray("PValue")->GetComponent(k, 0));
   }
   EXPECT_FALSE(fs::exists(again + "/quality.csv"));
+}
+
+namespace
+{
+
+// A file's points and one of its point arrays as stored (VTK's reader alone: no conversion).
+struct Stored
+{
+  Eigen::Matrix<double, Eigen::Dynamic, 3> points;
+  Eigen::MatrixXd values;
+};
+
+Stored stored(const std::string& path, const char* array, const char* field = nullptr)
+{
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* poly = reader->GetOutput();
+  Stored s;
+  s.points.resize(poly->GetNumberOfPoints(), 3);
+  for (vtkIdType k = 0; k < poly->GetNumberOfPoints(); ++k)
+  {
+    double p[3];
+    poly->GetPoint(k, p);
+    s.points.row(k) << p[0], p[1], p[2];
+  }
+  vtkDataArray* a =
+      field ? poly->GetFieldData()->GetArray(field) : poly->GetPointData()->GetArray(array);
+  if (a)
+  {
+    s.values.resize(a->GetNumberOfTuples(), a->GetNumberOfComponents());
+    for (vtkIdType k = 0; k < a->GetNumberOfTuples(); ++k)
+    {
+      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+      {
+        s.values(k, c) = a->GetComponent(k, c);
+      }
+    }
+  }
+  return s;
+}
+
+} // namespace
+
+TEST(TubularSSMAnalysis, EveryVectorAndTensorArrayFollowsItsFilesSpace)
+{
+  // Read back with VTK alone, the files are LPS: the group mean difference and the landmark
+  // covariance computed from the corresponded files as stored (LPS points, LPS SubjectToModel)
+  // equal the MeanDifference and Covariance arrays as stored.
+  const std::string model = twoGroupModel(false);
+  const std::string out = freshFolder("analysis-lps") + "/report";
+  vtkNew<vtkTubularSSMAnalysisLogic> logic;
+  ASSERT_TRUE(logic->Analyze(model.c_str(), "",
+                             settings({{vtkTubularSSMAnalysisLogic::QualityParameter, "false"},
+                                       {vtkTubularSSMAnalysisLogic::PicturesParameter, "false"}}),
+                             out.c_str()))
+      << logic->GetErrorMessage();
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> subjects;
+  for (int i = 0; i < 12; ++i)
+  {
+    const std::string file = model + "/corresponded/tube-" + std::to_string(10 + i) + ".vtp";
+    const Stored points = stored(file, nullptr, arrays::SubjectToModel);
+    ASSERT_EQ(points.values.cols(), 16);
+    Eigen::Matrix4d m;
+    for (int r = 0; r < 4; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        m(r, c) = points.values(0, 4 * r + c);
+      }
+    }
+    subjects.push_back((points.points * m.topLeftCorner<3, 3>().transpose()).rowwise() +
+                       m.topRightCorner<3, 1>().transpose());
+  }
+  const Eigen::Index np = subjects.front().rows();
+  Eigen::Matrix<double, Eigen::Dynamic, 3> narrow = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(
+                                               np, 3),
+                                           wide = narrow, all = narrow;
+  for (int i = 0; i < 12; ++i)
+  {
+    (i < 6 ? narrow : wide) += subjects[i] / 6.0;
+    all += subjects[i] / 12.0;
+  }
+  const Stored difference = stored(out + "/groups.vtp", "MeanDifference");
+  ASSERT_EQ(difference.values.rows(), np);
+  EXPECT_LT((difference.values - (narrow - wide)).cwiseAbs().maxCoeff(), 1e-6);
+  // The mean the arrays sit on is the LPS mean too.
+  EXPECT_LT((difference.points - all).cwiseAbs().maxCoeff(), 1e-6);
+  const Stored covariance = stored(out + "/covariance.vtp", "Covariance");
+  ASSERT_EQ(covariance.values.cols(), 9);
+  double worst = 0.0, scale = 0.0;
+  for (Eigen::Index k = 0; k < np; k += 7)
+  {
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 12; ++i)
+    {
+      const Eigen::Vector3d d = (subjects[i].row(k) - all.row(k)).transpose();
+      C += d * d.transpose() / 11.0;
+    }
+    for (int c = 0; c < 9; ++c)
+    {
+      worst = std::max(worst, std::abs(covariance.values(k, c) - C(c / 3, c % 3)));
+      scale = std::max(scale, std::abs(C(c / 3, c % 3)));
+    }
+  }
+  EXPECT_LT(worst, 1e-6 * scale) << "largest entry " << scale;
 }
 
 TEST(TubularSSMAnalysis, RefusesWhatItCannotAnalyzeAndWritesNothing)

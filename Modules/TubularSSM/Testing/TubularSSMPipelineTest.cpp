@@ -11,7 +11,10 @@
 
 #include "IO/ImageConversion.h"
 #include "IO/ImageIO.h"
+#include "Mesh/MeshConnectivity.h"
+#include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
+#include "Mesh/TriangleTree.h"
 #include "SSMPreparation.h"
 #include "Segmentation/SegmentationPipeline.h"
 
@@ -112,9 +115,31 @@ TEST(TubularSSMPipeline, RigidStageRecoversPosesOfCopiesAndAMirroredOne)
   }
   std::cout << "largest landmark distance after the rigid stage: " << worst << " mm\n";
   EXPECT_LT(worst, 1e-3 * length) << "largest landmark distance after the rigid stage, mm";
-  // The corresponded subjects lie on their own input surfaces (they sample the meshes).
-  const Corresponded mirrored = readCorresponded(out + "/corresponded/copy-120.vtp");
-  EXPECT_GT(mirrored.input.col(0).cwiseAbs().maxCoeff(), 1.0);
+  // The corresponded subjects lie on their own input surfaces (they sample the meshes), which
+  // are moved copies: in input coordinates no two subjects' landmarks coincide, and a left
+  // subject's grid faces outward like a right one's.
+  for (int i = 0; i < 21; ++i)
+  {
+    const std::string id = "copy-" + std::to_string(100 + i);
+    const Corresponded c = readCorresponded(out + "/corresponded/" + id + ".vtp");
+    const TriangleMesh surface =
+        toTriangleMesh(readSurface(in + "/" + id + (i % 2 ? ".vtk" : ".vtp")));
+    const TriangleTree tree(surface.V, surface.F);
+    double off = 0.0;
+    for (Eigen::Index k = 0; k < c.input.rows(); ++k)
+    {
+      off = std::max(off, tree.closestPoint(c.input.row(k).transpose()).distance);
+    }
+    EXPECT_LT(off, 1e-6) << id << ": a landmark lies this far off its own input surface, mm";
+    if (i > 0)
+    {
+      EXPECT_GT((c.input - first.input).rowwise().norm().mean(), 5.0) << id;
+    }
+    const TriangleMesh grid = toTriangleMesh(readSurface(out + "/corresponded/" + id + ".vtp"));
+    const MeshConnectivity connectivity = buildConnectivity(grid);
+    EXPECT_GT(cappedSignedVolume(grid, boundaryLoops(grid, connectivity)), 0.0)
+        << id << ": its grid faces inward";
+  }
 }
 
 TEST(TubularSSMPipeline, ClavicleLabelMapsCacheDeterminismAndLeftRight)

@@ -21,12 +21,12 @@ namespace
 // x^T A^+ x for a singular (or nearly singular) symmetric A, from its eigen decomposition: in
 // the directions where A has no variance, a non-zero x is infinitely unlikely (+infinity: the
 // groups differ where neither varies), a zero x no evidence at all.
-double quadraticWithPseudoInverse(const Eigen::Matrix3d& A, const Eigen::Vector3d& x)
+double quadraticWithPseudoInverse(const Eigen::Matrix3d& A, const Eigen::Vector3d& x, double empty)
 {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
   eigen.computeDirect(A);
   const double largest = std::max(0.0, eigen.eigenvalues().maxCoeff());
-  const double tolerance = 1e-10 * largest;
+  const double tolerance = std::max(1e-10 * largest, empty);
   // A difference counts where A has no variance when it is more than rounding: 1e-9 mm, or a
   // millionth of the standard deviation in the other directions.
   const double negligible = 1e-9 + 1e-6 * std::sqrt(largest);
@@ -47,20 +47,23 @@ double quadraticWithPseudoInverse(const Eigen::Matrix3d& A, const Eigen::Vector3
 }
 
 // x^T A^-1 x for a symmetric 3 x 3 A given by its six entries (xx, xy, xz, yy, yz, zz); where A
-// is singular, quadraticWithPseudoInverse().
+// is singular, or has a direction of variance below `empty` (the rounding of second moments
+// computed from sums: a tiny fraction of the landmark's own variation),
+// quadraticWithPseudoInverse().
 double quadraticWithInverse(double a, double b, double c, double d, double e, double f,
-                            const double x[3])
+                            const double x[3], double empty)
 {
   // A = [a b c; b d e; c e f]; adjugate / det.
   const double A00 = d * f - e * e, A01 = c * e - b * f, A02 = b * e - c * d;
   const double A11 = a * f - c * c, A12 = b * c - a * e, A22 = a * d - b * b;
   const double det = a * A00 + b * A01 + c * A02;
   const double scale = std::max({std::abs(a), std::abs(d), std::abs(f), 1e-300});
-  if (!(det > 1e-14 * scale * scale * scale))
+  // det / scale^2 bounds the smallest eigenvalue from below (up to a factor 3).
+  if (!(det > 1e-14 * scale * scale * scale) || det < 3.0 * empty * scale * scale)
   {
     Eigen::Matrix3d A;
     A << a, b, c, b, d, e, c, e, f;
-    return quadraticWithPseudoInverse(A, Eigen::Vector3d(x[0], x[1], x[2]));
+    return quadraticWithPseudoInverse(A, Eigen::Vector3d(x[0], x[1], x[2]), empty);
   }
   const double q = x[0] * (A00 * x[0] + A01 * x[1] + A02 * x[2]) +
                    x[1] * (A01 * x[0] + A11 * x[1] + A12 * x[2]) +
@@ -136,7 +139,9 @@ double unpairedStatistic(const double* sx, const double* total, double nx, doubl
     const double cy = (syy - ny * my[a] * my[b]) / (ny - 1.0);
     M[e] = cx / nx + cy / ny;
   }
-  return quadraticWithInverse(M[0], M[1], M[2], M[3], M[4], M[5], d);
+  // The landmark's variance about the pooled mean (the data are centred on it).
+  const double spread = (total[3] + total[6] + total[8]) / (nx + ny);
+  return quadraticWithInverse(M[0], M[1], M[2], M[3], M[4], M[5], d, 1e-12 * spread);
 }
 
 // T² of Eq. 5.24 from the signed sum of the differences and their (sign-free) second moments.
@@ -153,7 +158,8 @@ double pairedStatistic(const double* sum, const double* second, double n)
   {
     C[e] = (second[e] - n * zbar[pairs[e][0]] * zbar[pairs[e][1]]) / (n - 1.0);
   }
-  return n * quadraticWithInverse(C[0], C[1], C[2], C[3], C[4], C[5], zbar);
+  const double spread = (second[0] + second[3] + second[5]) / n;
+  return n * quadraticWithInverse(C[0], C[1], C[2], C[3], C[4], C[5], zbar, 1e-12 * spread);
 }
 
 // Runs `labellings` rows (made by `fill`, one row per labelling, block by block) through
