@@ -9,16 +9,22 @@
 // <= 8 GB peak memory; the four quality measures <= 120 s.
 //
 // Usage: SSMBenchmark [subjects = 25] [voxel mm = 0.45]
+//        SSMBenchmark tubes [subjects = 16] [vertices = 5808]   (see tubesBenchmark)
 #include "BenchmarkSupport.h"
 #include "Core/Random.h"
+#include "FeatureTransfer.h"
 #include "IO/PhantomFiles.h"
 #include "RunProcess.h"
 #include "SSMPreparation.h"
 #include "SSMSubjects.h"
+#include "Scene/ArrayNames.h"
 #include "Shape/Correspondence.h"
 #include "Shape/ShapeModel.h"
 #include "Spline/CylindricalSurface.h"
 #include "Spline/Reparameterization.h"
+
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
 
 #include <nlohmann/json.hpp>
 
@@ -141,8 +147,113 @@ EvaluationTiming timeEvaluation(int count, double h)
 
 } // namespace
 
+// The known-correspondence tubes (Phantoms/FeatureTubes.h) as a user builds their model, file to
+// file: the command's stages, each stage's transfer error of the two features and the subjects
+// whose ends came out the wrong way round, and the preparation against one subject prepared in
+// this process. Target at 100 subjects of 30,000 vertices: the whole command <= 15 min.
+int tubesBenchmark(int count, int vertices)
+{
+  const std::string folder = "/tmp/tubular-ssm-tubes-benchmark-" + std::to_string(::getpid());
+  const std::string input = folder + "/tubes", output = folder + "/model";
+  std::system(("rm -rf '" + folder + "' && mkdir -p '" + folder + "'").c_str());
+  phantoms::FeatureTubeSpec spec;
+  spec.count = count;
+  spec.around = std::max(12, static_cast<int>(std::lround(std::sqrt(vertices / 2.5))));
+  spec.along = std::max(8, vertices / spec.around);
+  Stopwatch writing;
+  const std::vector<phantoms::FeatureTube> tubes = writeFeatureTubePopulation(input, spec);
+  std::printf("input: %d tubes of %d vertices in random poses (half of them the other end "
+              "first), written in %.1f s to %s\n",
+              count, spec.around * spec.along, writing.seconds(), input.c_str());
+  const ssm::SubjectList list = ssm::discoverSubjects(input);
+  Stopwatch one;
+  const ssm::PreparedSubject reference = ssm::prepareSubject(list.subjects.front(), {}, "");
+  const double perSubject = one.seconds();
+  if (!reference.ok)
+  {
+    std::printf("the reference subject could not be prepared: %s\n", reference.problem.c_str());
+    return 1;
+  }
+  std::printf("reference: %s prepared in this process in %.2f s\n", reference.id.c_str(),
+              perSubject);
+  const int threads = 2;
+  Stopwatch wall;
+  const test::ProcessResult run = test::runProcess(
+      TUBULAR_COMMAND, {"ssm", "build", input, output, "--threads", std::to_string(threads)});
+  const double seconds = wall.seconds();
+  const double memory = childPeakMemoryGB();
+  if (run.exitCode != 0)
+  {
+    std::printf("the command failed (exit %d): %s\n", run.exitCode, run.err.c_str());
+    return 1;
+  }
+  std::printf("\ntubular ssm build (%d threads): %.1f s wall, peak memory %.2f GB\n", threads,
+              seconds, memory);
+  for (const auto& [name, stageSeconds] : stageTimes(run.out))
+  {
+    std::printf("    %-52s %8.2f\n", name.c_str(), stageSeconds);
+  }
+  std::ifstream summaryFile(output + "/summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summaryFile);
+  std::printf("    %-8s %9s %9s %10s %6s %8s %10s %9s %9s  %s\n", "stage", "landmarks", "mu before",
+              "mu after", "iter", "seconds", "min det J", "bump mm", "swell mm", "stop");
+  for (const auto& stage : summary["stages"])
+  {
+    const std::string name = stage["name"].get<std::string>();
+    const bool kept = stage["kept"].get<bool>();
+    const test::FeatureErrors e =
+        kept ? test::featureErrors(output, name, tubes) : test::FeatureErrors{-1.0, -1.0};
+    std::printf("    %-8s %9d %9.2f %10.2f %6d %8.1f %10.3f %9.2f %9.2f  %s\n", name.c_str(),
+                stage["landmarks"].get<int>(), stage["descriptionLengthBefore"].get<double>(),
+                stage["descriptionLength"].get<double>(), stage["iterations"].get<int>(),
+                stage["seconds"].get<double>(), stage["minimumDeterminant"].get<double>(), e.bump,
+                e.swelling, stage["stop"].get<std::string>().c_str());
+  }
+  int unclear = 0;
+  for (const auto& [id, subject] : summary["subjects"].items())
+  {
+    unclear += subject["endOrder"]["clear"].get<bool>() ? 0 : 1;
+  }
+  // Reversed: the bump's landmark in the other half of the domain than most subjects'.
+  const std::vector<std::string> ids = [&]
+  {
+    std::vector<std::string> v;
+    for (int i = 0; i < count; ++i)
+    {
+      v.push_back(featureTubeId(i, count));
+    }
+    return v;
+  }();
+  const auto landmarks = test::stageLandmarks(output, "", ids);
+  const double h = summary["meanLength"].get<double>();
+  vtkSmartPointer<vtkPolyData> grid = readSurface(output + "/corresponded/" + ids[0] + ".vtp");
+  vtkDataArray* uv = grid->GetPointData()->GetArray(arrays::CylindricalCoordinates);
+  int bumpFirst = 0;
+  for (int i = 0; i < count; ++i)
+  {
+    Eigen::Index k = 0;
+    (landmarks[i].rowwise() - tubes[i].bumpTop.transpose()).rowwise().squaredNorm().minCoeff(&k);
+    bumpFirst += uv->GetComponent(k, 1) < 0.5 * h ? 1 : 0;
+  }
+  const int reversed = std::min(bumpFirst, count - bumpFirst);
+  const double preparation = summary["preparationSeconds"].get<double>();
+  std::printf("subjects the wrong way round: %d of %d; end orders too close to call: %d\n",
+              reversed, count, unclear);
+  std::printf("preparation %.1f s: ratio to %d x the in-process reference / %d threads: %.2f\n",
+              preparation, count, threads, preparation / (count * perSubject / threads));
+  std::system(("rm -rf '" + folder + "'").c_str());
+  const bool met = seconds <= 15 * 60.0 && reversed == 0;
+  std::printf("whole command %.1f min (target <= 15 at 100 subjects), %.2f GB: %s\n",
+              seconds / 60.0, memory, met ? "targets met" : "TARGETS MISSED");
+  return met ? 0 : 1;
+}
+
 int main(int argc, char** argv)
 {
+  if (argc > 1 && std::string(argv[1]) == "tubes")
+  {
+    return tubesBenchmark(argc > 2 ? std::atoi(argv[2]) : 16, argc > 3 ? std::atoi(argv[3]) : 5808);
+  }
   const int count = argc > 1 ? std::atoi(argv[1]) : 25;
   const double voxel = argc > 2 ? std::atof(argv[2]) : 0.45;
   const std::string folder = "/tmp/tubular-ssm-benchmark-" + std::to_string(::getpid());

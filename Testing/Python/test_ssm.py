@@ -20,6 +20,23 @@ except ImportError as error:  # the package is not built
 QUICK = {"Levels": 1, "MaxIterations": 60, "Threads": 2}
 
 
+def read_surface_arrays(path):
+    """A surface file's points, faces and point arrays as stored."""
+    import vtk
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    reader = vtk.vtkXMLPolyDataReader()
+    reader.SetFileName(path)
+    reader.Update()
+    data = reader.GetOutput()
+    arrays = {"points": vtk_to_numpy(data.GetPoints().GetData()),
+              "faces": vtk_to_numpy(data.GetPolys().GetConnectivityArray())}
+    for i in range(data.GetPointData().GetNumberOfArrays()):
+        array = data.GetPointData().GetArray(i)
+        arrays[array.GetName()] = vtk_to_numpy(array)
+    return arrays
+
+
 def read_model(path):
     import vtk
     from vtkmodules.util.numpy_support import vtk_to_numpy
@@ -119,6 +136,19 @@ class ShapeModelFromPython(unittest.TestCase):
         self.assertEqual(sorted(a), sorted(b))
         for name in a:
             self.assertTrue((a[name] == b[name]).all(), name)
+        # What each worker prepared is, value by value, what the process prepared itself: the
+        # cached surfaces with their maps, and every subject's corresponded landmarks.
+        for folder in ("cache", "corresponded"):
+            names = sorted(n for n in os.listdir(os.path.join(local, folder)) if n.endswith(".vtp"))
+            self.assertEqual(len(names), 4, folder)
+            self.assertEqual(names, sorted(n for n in os.listdir(os.path.join(distributed, folder))
+                                           if n.endswith(".vtp")))
+            for name in names:
+                x = read_surface_arrays(os.path.join(local, folder, name))
+                y = read_surface_arrays(os.path.join(distributed, folder, name))
+                self.assertEqual(sorted(x), sorted(y), name)
+                for array in x:
+                    self.assertTrue((x[array] == y[array]).all(), "%s/%s %s" % (folder, name, array))
 
 
     def test_plates_for_the_model(self):

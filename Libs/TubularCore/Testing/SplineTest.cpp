@@ -295,6 +295,17 @@ TEST(Reparameterization, FoldCheckIsTheDeterminantOfTheMapOnGridsOfUnequalSpacin
   EXPECT_LT(smallest, 0.9) << "the map must be far enough from the identity to tell";
 }
 
+TEST(CylindricalSurface, KnotCellsAreSquare)
+{
+  // Errata E20: 16 intervals around, and along as many intervals of the same size as h holds.
+  for (const double h : {6.3, 14.0, 23.81, 40.0})
+  {
+    const int along = alongKnotCount(16, h);
+    const double around = kTwoPi / 16.0, axial = h / (along - 1);
+    EXPECT_LE(std::abs(axial - around), 0.5 * around / (along - 1) + 1e-12) << "h = " << h;
+  }
+}
+
 TEST(CylindricalSurface, FitRecoversASplineAndApproximatesACylinder)
 {
   const double h = 20.0;

@@ -14,6 +14,7 @@
 #include "Plates/SolidPlate.h"
 #include "Rendering/ChartRenderer.h"
 #include "Rendering/DisplayCheck.h"
+#include "Rendering/IsolatedDrawing.h"
 #include "Rendering/SurfaceRenderer.h"
 #include "Scene/vtkTubularMarkupsNode.h"
 
@@ -32,6 +33,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <unistd.h>
@@ -427,7 +429,14 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     writeSurface(result.plateSet, (staging / "plates.vtp").string());
     lap("writing the plates");
 
-    std::vector<std::string> pictures;
+    std::vector<std::string> pictures, failedPictures;
+    // Each picture in a child process: a renderer that aborts loses that picture, never the
+    // plates and tables written above.
+    const auto drawPicture = [&](const std::string& name, const std::function<void()>& draw)
+    {
+      const std::string why = drawInChildProcess(draw);
+      (why.empty() ? pictures : failedPictures).push_back(why.empty() ? name : name + ": " + why);
+    };
     if (settings.pictures)
     {
       say(0.8, "drawing the pictures");
@@ -439,12 +448,15 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
         e90.push_back(c.e90);
         e100.push_back(c.e100);
       }
-      renderLineChart({{"E50 (median)", nt, e50, {0, 114, 178}, true, true},
-                       {"E90", nt, e90, {0, 158, 115}, true, true},
-                       {"E100 (largest)", nt, e100, {213, 94, 0}, false, true}},
-                      "Fitting error of the plate sets", "number of plates", "error (mm)", 900, 600,
-                      (staging / "fit-errors.png").string());
-      pictures.push_back("fit-errors.png");
+      drawPicture("fit-errors.png",
+                  [&]
+                  {
+                    renderLineChart({{"E50 (median)", nt, e50, {0, 114, 178}, true, true},
+                                     {"E90", nt, e90, {0, 158, 115}, true, true},
+                                     {"E100 (largest)", nt, e100, {213, 94, 0}, false, true}},
+                                    "Fitting error of the plate sets", "number of plates",
+                                    "error (mm)", 900, 600, (staging / "fit-errors.png").string());
+                  });
       // Each plate on the mean, in its colour, side by side.
       std::vector<SurfacePanel> panels;
       for (int k = 0; k < chosen.plates; ++k)
@@ -490,10 +502,16 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
       side.direction = {across(0), across(1), across(2)};
       side.up = {normal(0), normal(1), normal(2)};
       const int width = std::min(2400, 400 * chosen.plates);
-      renderSurfacePanels(panels, width, 420, (staging / "plates-facing.png").string(), facing);
-      renderSurfacePanels(panels, width, 420, (staging / "plates-side.png").string(), side);
-      pictures.push_back("plates-facing.png");
-      pictures.push_back("plates-side.png");
+      drawPicture("plates-facing.png",
+                  [&] {
+                    renderSurfacePanels(panels, width, 420,
+                                        (staging / "plates-facing.png").string(), facing);
+                  });
+      drawPicture("plates-side.png",
+                  [&] {
+                    renderSurfacePanels(panels, width, 420, (staging / "plates-side.png").string(),
+                                        side);
+                  });
       const int modes = std::min<int>(5, static_cast<int>(model.coefficients.cols()));
       if (modes >= 2)
       {
@@ -517,9 +535,12 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
         {
           axes.push_back("mode " + std::to_string(j + 1) + " (SD)");
         }
-        renderPairPlots(groups, axes, "Clusters in the shape space", 1100, 1100,
-                        (staging / "clusters-shape-space.png").string());
-        pictures.push_back("clusters-shape-space.png");
+        drawPicture("clusters-shape-space.png",
+                    [&]
+                    {
+                      renderPairPlots(groups, axes, "Clusters in the shape space", 1100, 1100,
+                                      (staging / "clusters-shape-space.png").string());
+                    });
       }
       lap("drawing the pictures");
     }
@@ -536,7 +557,9 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
                               {"seed", settings.seed},
                               {"thickness", settings.thickness},
                               {"gap", settings.gap},
+                              {"picturesNotDrawn", failedPictures},
                               {"command", commandLine}};
+    result.picturesNotDrawn = failedPictures;
     if (settings.region.box)
     {
       summary["regionBox"] = *settings.region.box;
@@ -575,6 +598,10 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     for (const std::string& p : pictures)
     {
       html << "<p><img src=\"" << p << "\" alt=\"" << p << "\"></p>\n";
+    }
+    for (const std::string& f : failedPictures)
+    {
+      html << "<p>Not drawn: " << htmlEscaped(f) << "</p>\n";
     }
     html << "<h2>Fit per number of plates (<a href=\"fit.csv\">fit.csv</a>)</h2>\n<table>"
          << "<tr><th>plates</th><th>objective (mm&sup2;)</th><th>E50</th><th>E90</th>"
@@ -637,6 +664,10 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
   report << "With " << settings.plates << " plates, on average " << fixedNumber(100.0 * within1, 1)
          << " % of a subject's region lies within 1 mm of its plate and "
          << fixedNumber(100.0 * within2, 1) << " % within 2 mm\n";
+  for (const std::string& f : result.picturesNotDrawn)
+  {
+    report << "Picture not drawn: " << f << " (the plates and tables are written)\n";
+  }
   report << "Stage times:";
   for (size_t i = 0; i < times.size(); ++i)
   {

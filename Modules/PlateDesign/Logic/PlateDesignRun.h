@@ -57,6 +57,8 @@ struct DesignSettings
 
 struct DesignResult
 {
+  /// Pictures that could not be drawn, and why.
+  std::vector<std::string> picturesNotDrawn;
   std::vector<int> region;
   std::vector<plates::Clustering> clusterings; // n_t = 1 .. max
   int chosen = 0;                              // index into clusterings (plates - 1)

@@ -369,18 +369,48 @@ TEST(PlateDesign, ABoxAcrossTheSeamWraps)
   std::ostringstream box;
   box.precision(17);
   box << (kAround - 2.5) * da << "," << 2.5 * da << ",0.25,0.75"; // columns 30, 31, 0, 1, 2
+  const std::string base = freshFolder("seam-out");
   ASSERT_TRUE(logic->DesignPlates(population.folder.c_str(),
                                   settings({{vtkPlateDesignLogic::RegionBoxParameter, box.str()},
                                             {vtkPlateDesignLogic::PlatesParameter, "2"}}),
-                                  (freshFolder("seam-out") + "/plates").c_str()))
+                                  (base + "/box").c_str()))
       << logic->GetErrorMessage();
-  int rows = 0;
+  int rows = 0, first = kAlong, last = -1;
   for (int j = 0; j < kAlong; ++j)
   {
     const double t = static_cast<double>(j) / (kAlong - 1);
-    rows += t >= 0.25 && t <= 0.75;
+    if (t >= 0.25 && t <= 0.75)
+    {
+      ++rows;
+      first = std::min(first, j);
+      last = std::max(last, j);
+    }
   }
   EXPECT_EQ(logic->GetNumberOfRegionLandmarks(), 5 * rows);
+  // The same region drawn as a closed curve on the mean that crosses the seam: through the
+  // centres of the cells around it (columns 29-30 and 2-3, rows first - 1 and last).
+  const TriangleMesh mean = toTriangleMesh(readSurface(population.folder + "/model.vtp"));
+  vtkNew<vtkTubularMarkupsNode> curve;
+  curve->SetMarkupType("ClosedCurve");
+  for (const auto& [i, j] :
+       std::vector<std::pair<int, int>>{{29, first - 1}, {2, first - 1}, {2, last}, {29, last}})
+  {
+    const Eigen::Vector3d p =
+        0.5 * (mean.V.row(landmark(i, j)) + mean.V.row(landmark(i + 1, j + 1))).transpose();
+    curve->AddControlPoint(p(0), p(1), p(2));
+  }
+  const std::string curvePath = base + "/region.mrk.json";
+  writeMarkups(curve, curvePath);
+  ASSERT_TRUE(logic->DesignPlates(population.folder.c_str(),
+                                  settings({{vtkPlateDesignLogic::RegionCurveParameter, curvePath},
+                                            {vtkPlateDesignLogic::PlatesParameter, "2"}}),
+                                  (base + "/curve").c_str()))
+      << logic->GetErrorMessage();
+  EXPECT_EQ(logic->GetNumberOfRegionLandmarks(), 5 * rows);
+  for (const char* file : {"/clusters.csv", "/fit.csv", "/plate-1.vtp"})
+  {
+    EXPECT_EQ(fileText(base + "/box" + file), fileText(base + "/curve" + file)) << file;
+  }
 }
 
 TEST(PlateDesign, BadInputIsRefusedByNameAndNothingIsWritten)

@@ -39,11 +39,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iomanip>
 #include <map>
 #include <set>
 #include <sstream>
+
+namespace fs = std::filesystem;
 
 namespace tubular::ssm
 {
@@ -162,6 +166,16 @@ Labels labelsFor(const ShapeModelFolder& model, const std::string& table)
 }
 
 } // namespace
+
+Eigen::Matrix3d covarianceGlyph(const Eigen::MatrixXd& covariances, int k)
+{
+  // Row k of the column-major n_p x 9 matrix is not contiguous: copy it first.
+  const Eigen::Matrix<double, 1, 9> entries = covariances.row(k);
+  const Eigen::Matrix3d C = Eigen::Map<const Eigen::Matrix3d>(entries.data());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
+         eig.eigenvectors().transpose();
+}
 
 AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettings& settings,
                             const std::string& outputFolder, const std::string& commandLine)
@@ -581,13 +595,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       const int stride = std::max(4, np / 150); // about 150 ellipsoids
       for (int k = 0; k < np; k += stride)
       {
-        // Row k of the column-major n_p x 9 matrix is not contiguous: copy it first.
-        const Eigen::Matrix<double, 1, 9> entries = covariance.row(k);
-        const Eigen::Matrix3d C = Eigen::Map<const Eigen::Matrix3d>(entries.data());
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
-        const Eigen::Matrix3d root = eig.eigenvectors() *
-                                     eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
-                                     eig.eigenvectors().transpose();
+        const Eigen::Matrix3d root = covarianceGlyph(covariance, k);
         centres->InsertNextPoint(model.mean.V(k, 0), model.mean.V(k, 1), model.mean.V(k, 2));
         tensors->InsertNextTuple(root.data());
       }
@@ -743,6 +751,25 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   if (!commandLine.empty())
   {
     html << "<p>Command: <code>" << htmlEscaped(commandLine) << "</code></p>\n";
+  }
+  // What the model's own run warned about (end orders too close to call, levels that did not
+  // proceed, outliers, repairs that dropped a part): whoever reads the report should know.
+  {
+    std::ifstream in((fs::path(modelFolder) / "summary.json").string());
+    const nlohmann::json built = nlohmann::json::parse(in, nullptr, false);
+    if (built.is_object() && built.contains("warnings") && built["warnings"].is_array() &&
+        !built["warnings"].empty())
+    {
+      html << "<h2>About the model</h2>\n<p>Its TubularSSM run warned:</p><ul>\n";
+      for (const auto& w : built["warnings"])
+      {
+        if (w.is_string())
+        {
+          html << "<li>" << htmlEscaped(w.get<std::string>()) << "</li>\n";
+        }
+      }
+      html << "</ul>\n";
+    }
   }
   if (settings.quality)
   {

@@ -56,6 +56,10 @@ struct AnalysisResult
   std::vector<std::string> warnings;
 };
 
+/// The 1 SD ellipsoid of landmark k as a tensor (the square root of its covariance), from the
+/// n_p x 9 matrix of the landmarks' covariances (row k: the 3 x 3 covariance, column-major).
+Eigen::Matrix3d covarianceGlyph(const Eigen::MatrixXd& covariances, int k);
+
 /// Checks the model folder, the table, the groups and the output folder (new, empty or written
 /// by this command) first, then analyzes and writes the report folder through a temporary
 /// folder renamed at the end. Throws InvalidInputError naming the input.

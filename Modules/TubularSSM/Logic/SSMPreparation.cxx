@@ -51,6 +51,7 @@ constexpr const char* kCacheFormat = "TubularSSM preparation 2";
 constexpr const char* kKeyArray = "TubularSSMPreparationKey";
 constexpr const char* kReportArray = "TubularSSMPreparationReport";
 constexpr const char* kMirroredArray = "TubularSSMMirrored";
+constexpr const char* kDigestArray = "TubularSSMPreparationDigest";
 
 std::string number(double v)
 {
@@ -339,6 +340,34 @@ std::string repairReason(const TopologyReport& t)
   return text.empty() ? "not a clean manifold" : text;
 }
 
+// A digest of what a cache entry holds (the mesh, the map, the key, the report, the side), so that
+// damage the file format cannot see (VTK's compressed blocks carry no checksum) is found.
+std::string entryDigest(const PreparedSubject& s)
+{
+  std::ostringstream text;
+  text << std::setprecision(17) << s.key << "|" << s.report.dump() << "|" << s.mirrored << "|"
+       << s.map.length << "|";
+  for (Eigen::Index k = 0; k < s.mesh.V.size(); ++k)
+  {
+    text << s.mesh.V.data()[k] << ",";
+  }
+  for (Eigen::Index k = 0; k < s.mesh.F.size(); ++k)
+  {
+    text << s.mesh.F.data()[k] << ",";
+  }
+  for (Eigen::Index k = 0; k < s.map.uv.size(); ++k)
+  {
+    text << s.map.uv.data()[k] << ",";
+  }
+  return textDigest(text.str());
+}
+
+std::string failureDigest(const std::string& key, const std::string& problem,
+                          const nlohmann::json& report)
+{
+  return textDigest(key + "|" + problem + "|" + report.dump());
+}
+
 std::string cachePath(const std::string& folder, const std::string& id, bool failed)
 {
   return (fs::path(folder) / (id + (failed ? ".failed.json" : ".vtp"))).string();
@@ -354,7 +383,9 @@ bool readCache(const std::string& folder, const std::string& key, PreparedSubjec
     {
       std::ifstream in(failed);
       const nlohmann::json j = nlohmann::json::parse(in);
-      if (j.value("key", "") == key)
+      if (j.value("key", "") == key &&
+          j.value("digest", "") == failureDigest(key, j.value("problem", ""),
+                                                 j.value("report", nlohmann::json::object())))
       {
         out.ok = false;
         out.problem = j.value("problem", "");
@@ -381,8 +412,10 @@ bool readCache(const std::string& folder, const std::string& key, PreparedSubjec
     auto* uv = poly->GetPointData()->GetArray(arrays::CylindricalCoordinates);
     auto* length = field->GetArray(arrays::CylinderLength);
     auto* mirror = field->GetArray(kMirroredArray);
+    auto* digest = vtkStringArray::SafeDownCast(field->GetAbstractArray(kDigestArray));
     if (!keys || keys->GetNumberOfValues() != 1 || keys->GetValue(0) != key || !reports || !uv ||
-        uv->GetNumberOfComponents() != 2 || !length || !mirror)
+        uv->GetNumberOfComponents() != 2 || !length || !mirror || !digest ||
+        digest->GetNumberOfValues() != 1 || uv->GetNumberOfTuples() != poly->GetNumberOfPoints())
     {
       return false;
     }
@@ -397,6 +430,11 @@ bool readCache(const std::string& folder, const std::string& key, PreparedSubjec
     out.mirrored = mirror->GetComponent(0, 0) != 0.0;
     out.report = nlohmann::json::parse(reports->GetValue(0));
     out.map.method = out.report.value("method", "");
+    out.key = key;
+    if (entryDigest(out) != digest->GetValue(0))
+    {
+      return false; // damaged: prepared again
+    }
     out.ok = true;
     out.fromCache = true;
     return true;
@@ -413,8 +451,11 @@ void writeCache(const std::string& folder, const PreparedSubject& s)
   fs::create_directories(folder, error);
   if (!s.ok)
   {
-    const nlohmann::json j = {
-        {"format", kCacheFormat}, {"key", s.key}, {"problem", s.problem}, {"report", s.report}};
+    const nlohmann::json j = {{"format", kCacheFormat},
+                              {"key", s.key},
+                              {"problem", s.problem},
+                              {"report", s.report},
+                              {"digest", failureDigest(s.key, s.problem, s.report)}};
     const std::string path = cachePath(folder, s.id, true);
     const std::string temporary = path + ".partial";
     {
@@ -444,6 +485,7 @@ void writeCache(const std::string& folder, const PreparedSubject& s)
   };
   addString(kKeyArray, s.key);
   addString(kReportArray, s.report.dump());
+  addString(kDigestArray, entryDigest(s));
   vtkNew<vtkDoubleArray> length;
   length->SetName(arrays::CylinderLength);
   length->InsertNextValue(s.map.length);

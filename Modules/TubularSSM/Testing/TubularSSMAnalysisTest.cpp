@@ -4,6 +4,7 @@
 #include "Core/Random.h"
 #include "Rendering/DisplayCheck.h"
 #include "RunProcess.h"
+#include "SSMAnalysis.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularShapeModelNode.h"
 #include "TubularSSMTestSupport.h"
@@ -149,6 +150,9 @@ TEST(TubularSSMAnalysis, GroupsDifferingInRadiusAreToldApartAndTheReportIsComple
     EXPECT_TRUE(fs::exists(out + "/" + (*it)[1].str())) << (*it)[1];
   }
   EXPECT_GE(references, 4);
+  // 6 against 6: all C(12, 6) = 924 labellings, and a labelling and its complement give the same
+  // T^2, so no p is below 2 / 924.
+  EXPECT_NE(html.find("the smallest possible p is 0.00216"), std::string::npos);
   // Seeded: the same p-values again.
   const std::string again = freshFolder("analysis-again") + "/report";
   ASSERT_TRUE(logic->Analyze(model.c_str(), "",
@@ -268,6 +272,27 @@ TEST(TubularSSMAnalysis, EveryVectorAndTensorArrayFollowsItsFilesSpace)
     }
   }
   EXPECT_LT(worst, 1e-6 * scale) << "largest entry " << scale;
+}
+
+TEST(TubularSSMAnalysis, EachCovarianceGlyphIsItsOwnLandmarksOneSdEllipsoid)
+{
+  // Five landmarks with covariances of their own: glyph k squared is landmark k's covariance,
+  // not a mixture of its neighbours' rows of the n_p x 9 matrix.
+  Random random(3);
+  Eigen::MatrixXd covariances(5, 9);
+  std::vector<Eigen::Matrix3d> truth;
+  for (int k = 0; k < 5; ++k)
+  {
+    Eigen::Matrix3d A = Eigen::Matrix3d::NullaryExpr([&] { return random.uniform(-1.0, 1.0); });
+    const Eigen::Matrix3d C = A * A.transpose() + (k + 1) * Eigen::Matrix3d::Identity();
+    truth.push_back(C);
+    covariances.row(k) = Eigen::Map<const Eigen::Matrix<double, 1, 9>>(C.data());
+  }
+  for (int k = 0; k < 5; ++k)
+  {
+    const Eigen::Matrix3d root = ssm::covarianceGlyph(covariances, k);
+    EXPECT_LT((root * root - truth[k]).norm(), 1e-10 * truth[k].norm()) << k;
+  }
 }
 
 TEST(TubularSSMAnalysis, RefusesWhatItCannotAnalyzeAndWritesNothing)

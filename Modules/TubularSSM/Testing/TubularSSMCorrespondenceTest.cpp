@@ -5,6 +5,7 @@
 // orders are reported, no stage makes a feature's correspondence worse, and the final transfer
 // error of each feature is at most 3 mm.
 
+#include "FeatureTransfer.h"
 #include "IO/PhantomFiles.h"
 #include "RunProcess.h"
 #include "TubularSSMTestSupport.h"
@@ -29,29 +30,6 @@ namespace
 Eigen::Vector3d lpsToRas(const Eigen::Vector3d& p)
 {
   return Eigen::Vector3d(-p.x(), -p.y(), p.z());
-}
-
-// The landmark of subject i nearest its feature, looked up on subject j: the distance to j's
-// feature, mean over the ordered pairs (mm).
-double transferError(const std::vector<Corresponded>& subjects,
-                     const std::vector<Eigen::Vector3d>& features)
-{
-  double sum = 0.0;
-  int pairs = 0;
-  for (size_t i = 0; i < subjects.size(); ++i)
-  {
-    Eigen::Index k = 0;
-    (subjects[i].input.rowwise() - features[i].transpose()).rowwise().squaredNorm().minCoeff(&k);
-    for (size_t j = 0; j < subjects.size(); ++j)
-    {
-      if (j != i)
-      {
-        sum += (subjects[j].input.row(k).transpose() - features[j]).norm();
-        ++pairs;
-      }
-    }
-  }
-  return sum / pairs;
 }
 
 } // namespace
@@ -121,10 +99,9 @@ TEST(TubularSSMCorrespondence, KnownFeaturesMeetWhateverThePosesAndEndOrders)
   std::map<std::string, std::pair<double, double>> errors;
   for (const std::string& stage : stages)
   {
-    const std::vector<Corresponded> subjects = stageFiles(stage);
-    errors[stage] = {transferError(subjects, bumps), transferError(subjects, swellings)};
-    std::cout << stage << ": bump " << errors[stage].first << " mm, swelling "
-              << errors[stage].second << " mm\n";
+    const FeatureErrors e = featureErrors(out, stage, tubes);
+    errors[stage] = {e.bump, e.swelling};
+    std::cout << stage << ": bump " << e.bump << " mm, swelling " << e.swelling << " mm\n";
   }
   // The rigid correspondence (arc length) cannot bring the swellings together: the control.
   EXPECT_GT(errors["rigid"].second, 3.0);

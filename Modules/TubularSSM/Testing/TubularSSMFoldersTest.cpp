@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <set>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -312,4 +313,57 @@ TEST(TubularSSMFolders, ARepairThatDropsAPartAndASubjectFarOutsideTheOthersAreNa
     const std::string id = "bone-" + std::to_string(i);
     EXPECT_FALSE(summary["subjects"][id]["outlier"]["outlier"].get<bool>()) << id;
   }
+}
+
+TEST(TubularSSMFolders, TheCacheServesOnlyWhatItHoldsAndADamagedEntryIsPreparedAgain)
+{
+  const std::string in = tubes("cache-in", 5);
+  const std::string out = freshFolder("cache-out") + "/model";
+  const auto fromCache = [&]()
+  {
+    const nlohmann::json summary = json(out + "/summary.json");
+    std::set<std::string> cached;
+    for (const auto& [id, report] : summary["subjects"].items())
+    {
+      if (report["fromCache"].get<bool>())
+      {
+        cached.insert(id);
+      }
+    }
+    return cached;
+  };
+  const std::set<std::string> all = {"tube-01", "tube-02", "tube-03", "tube-04", "tube-05"};
+  ASSERT_EQ(build({in, out}).exitCode, 0);
+  EXPECT_TRUE(fromCache().empty());
+  ASSERT_EQ(build({in, out}).exitCode, 0);
+  EXPECT_EQ(fromCache(), all);
+  // A file's content, a side, an end point and a setting each make their subjects new.
+  {
+    TriangleMesh moved = toTriangleMesh(readSurface(in + "/tube-01.vtp")); // the same tube,
+    moved.V.col(2).array() += 5.0;                                         // moved 5 mm
+    writeSurface(toPolyData(moved), in + "/tube-01.vtp");
+  }
+  writeText(in + "/subjects.csv", "id,side,group,first_end\ntube-01,R,A,\ntube-02,L,A,\n"
+                                  "tube-03,R,A,\"" +
+                                      std::string("0 0 0") + "\"\ntube-04,R,A,\ntube-05,R,A,\n");
+  ASSERT_EQ(build({in, out}).exitCode, 0);
+  EXPECT_EQ(fromCache(), (std::set<std::string>{"tube-04", "tube-05"}));
+  // A damaged entry (bytes changed where the format cannot tell, or cut short) is prepared
+  // again, and the model is the one a fresh run makes.
+  const std::string entry = out + "/cache/tube-05.vtp";
+  std::string bytes = slurp(entry);
+  bytes[bytes.size() - bytes.size() / 3] ^= 0x20;
+  writeText(entry, bytes);
+  writeText(out + "/cache/tube-04.vtp", slurp(out + "/cache/tube-04.vtp").substr(0, 900));
+  ASSERT_EQ(build({in, out}).exitCode, 0);
+  EXPECT_EQ(fromCache(), (std::set<std::string>{"tube-01", "tube-02", "tube-03"}));
+  const std::string fresh = freshFolder("cache-fresh") + "/model";
+  ASSERT_EQ(build({in, fresh}).exitCode, 0);
+  EXPECT_EQ(slurp(out + "/model.vtp"), slurp(fresh + "/model.vtp"));
+  // A setting: every subject new.
+  ASSERT_EQ(runProcess(TUBULAR_EXECUTABLE, {"ssm", "build", in, out, "--levels", "0", "--method",
+                                            "conformal", "--threads", "2"})
+                .exitCode,
+            0);
+  EXPECT_TRUE(fromCache().empty());
 }

@@ -165,3 +165,35 @@ TEST(TubularSSMRealData, AFemurAndItsDecimatedCopyCorrespond)
             << gFinal << " mm\n";
   EXPECT_LE(gFinal, gRigid + 1e-9);
 }
+
+TEST(TubularSSMRealData, ARealFemurAndItsMirrorImageAsALeftOneCorrespond)
+{
+  // VSD001 as a right femur, its mirror image (x -> -x, as a left femur is) marked L, and VSD002:
+  // the mirrored copy, mirrored back for the model, is the right one's shape: its landmarks in
+  // the model frame lie within 0.1 mm of the right one's.
+  REQUIRE_FEMURS();
+  const std::string in = freshFolder("mirror-in"), out = freshFolder("mirror-out") + "/model";
+  fs::copy_file(femur("VSD001"), in + "/VSD001.vtk");
+  fs::copy_file(femur("VSD002"), in + "/VSD002.vtk");
+  TriangleMesh left = toTriangleMesh(readSurface(femur("VSD001")));
+  left.V.col(0) = -left.V.col(0);
+  left.F.col(1).swap(left.F.col(2));
+  writeSurface(toPolyData(left), in + "/VSD001-left.vtp");
+  writeText(in + "/subjects.csv", "id,side\nVSD001,R\nVSD001-left,L\nVSD002,R\n");
+  auto p = vtkSmartPointer<vtkTubularParameterNode>::New();
+  vtkNew<vtkTubularSSMLogic> logic;
+  logic->SetDefaultParameters(p);
+  p->SetParameter(vtkTubularSSMLogic::ThreadsParameter, "2");
+  p->SetParameter(vtkTubularSSMLogic::LevelsParameter, "2");
+  ASSERT_TRUE(logic->BuildModel(in.c_str(), "", p, out.c_str())) << logic->GetErrorMessage();
+  const Corresponded right = readCorresponded(out + "/corresponded/VSD001.vtp");
+  const Corresponded mirrored = readCorresponded(out + "/corresponded/VSD001-left.vtp");
+  const double distance = (right.points - mirrored.points).rowwise().norm().mean();
+  std::cout << "the right femur and its mirror image as a left one: " << distance
+            << " mm (mean landmark distance in the model frame)\n";
+  EXPECT_LE(distance, 0.1);
+  // In their own coordinates they are each other's mirror images, landmark by landmark.
+  Eigen::Matrix<double, Eigen::Dynamic, 3> back = mirrored.input;
+  back.col(0) = -back.col(0);
+  EXPECT_LE((back - right.input).rowwise().norm().mean(), 0.1);
+}
