@@ -97,8 +97,54 @@ LPS with the SPACE tag, as 3D Slicer does. Images: .nrrd .nii .nii.gz .mha, a DI
 folder holding a DICOM series. Points on the command line are LPS millimetres.
 )";
 
+// True when the arguments ask for help (-h, --help).
+bool asksForHelp(const std::vector<std::string>& args)
+{
+  return std::any_of(args.begin(), args.end(),
+                     [](const std::string& a) { return a == "--help" || a == "-h"; });
+}
+
+constexpr const char* kTopologyHelp = R"(usage: tubular topology <surface>
+
+Prints the topology of a surface (.vtk .vtp .stl .ply .obj): its components, boundary loops and
+their sizes, genus, non-manifold edges and vertices, degenerate triangles, orientability, and
+whether it is a valid tube (one component, two boundary loops, genus 0, manifold). Exit 0 when
+the file was read, 1 when it cannot be.
+)";
+
+constexpr const char* kPhantomHelp = R"(usage:
+  tubular phantom <name> <output> [vertices]
+      a built-in surface (about `vertices` vertices, default 20,000): cylinder, annulus, cone,
+      vessel, colon, bone; or a CT volume: ct-colon, ct-bone (.nrrd .nii.gz .nii .mha)
+  tubular phantom clavicles <folder> [count] [voxel mm]
+      clavicle-like label maps of two groups and both sides with subjects.csv (default 12, 1 mm)
+  tubular phantom tubes <folder> [count] [vertices] [seed]
+      open tubes in random poses with a known correspondence: a bump near one end at a fixed
+      angle and a swelling further along, both placed independently of the tube's length, half
+      of them with the other end first; subjects.csv and features.csv (the features, LPS)
+      (default 16 tubes of 5,808 vertices, seed 21)
+)";
+
+constexpr const char* kFitHelp =
+    R"(usage: tubular ssm fit <model folder> <subject> <output folder> [--side L|R] [--threads N]
+
+Fits a new subject (a surface, label map, CT volume or DICOM folder) to a TubularSSM model: it is
+prepared as the model's subjects were, corresponded to the model (rigid, then the model's levels,
+the model's subjects held fixed), and described by its coefficients along the modes (in standard
+deviations), its Mahalanobis distance over the modes that hold 99 % of the variance and the
+distance of each landmark to the model's best reconstruction. Writes fit.vtp (the subject at the
+model's landmarks, point array Residual), fit.json and coefficients.csv into the output folder
+(new, empty or written by this command before). --side L mirrors a left subject as the model's
+left subjects were. Exit 0 when fitted, 1 when the inputs are refused, 2 for a bad command line.
+)";
+
 int topology(const std::vector<std::string>& args)
 {
+  if (asksForHelp(args))
+  {
+    std::cout << kTopologyHelp;
+    return 0;
+  }
   if (args.size() != 1)
   {
     std::cerr << "tubular topology: expects one surface file\n";
@@ -210,6 +256,11 @@ int featureTubes(const std::vector<std::string>& args)
 
 int phantom(const std::vector<std::string>& args)
 {
+  if (asksForHelp(args))
+  {
+    std::cout << kPhantomHelp;
+    return 0;
+  }
   if (!args.empty() && args[0] == "clavicles")
   {
     return clavicles(args);
@@ -292,6 +343,11 @@ int phantom(const std::vector<std::string>& args)
 // tubular ssm fit MODEL SUBJECT OUT [--side L|R] [--threads N]
 int fitSubject(const std::vector<std::string>& args)
 {
+  if (asksForHelp(args))
+  {
+    std::cout << kFitHelp;
+    return 0;
+  }
   std::vector<std::string> positional;
   std::string side = "R";
   int threads = 0;

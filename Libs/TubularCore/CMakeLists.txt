@@ -27,6 +27,7 @@ set(TUBULAR_BOUNDARY_SOURCES
   IO/AtomicFile.cxx
   IO/ByteCursor.cxx
   IO/Digest.cxx
+  IO/FileProblem.cxx
   IO/ImageConversion.cxx
   IO/ImageFileCheck.cxx
   IO/ImageIO.cxx

@@ -6,6 +6,7 @@
 #include "Views.h"
 #include "vtkTubularWorkbenchBridge.h"
 
+#include "IO/FileProblem.h"
 #include "IO/ImageConversion.h"
 #include "IO/ImageIO.h"
 #include "IO/MarkupsIO.h"
@@ -1268,9 +1269,10 @@ vtkTubularNode* MainWindow::loadData(const std::string& path, const std::string&
 {
   namespace fs = std::filesystem;
   std::error_code code;
-  if (path.empty() || !fs::exists(path, code))
+  const std::string problem = tubular::fileProblem(path, tubular::PathKind::FileOrFolder);
+  if (!problem.empty())
   {
-    error = "'" + path + "': no such file or folder";
+    error = "'" + path + "': " + problem;
     return nullptr;
   }
   const QString lower = QString::fromStdString(path).toLower();

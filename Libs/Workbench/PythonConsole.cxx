@@ -202,7 +202,14 @@ int PythonConsole::runScript(const QString& path, const QStringList& arguments, 
   PyDict_SetItemString(globals, "__file__", file_);
   Py_DECREF(file_);
   int status = 0;
-  PyObject* code = Py_CompileString(source.constData(), path.toUtf8().constData(), Py_file_input);
+  // Compiled as Python compiles a file: from its bytes (a C string would end at the first NUL
+  // byte and run what comes before it), so that what Python refuses is refused.
+  PyObject* bytes = PyBytes_FromStringAndSize(source.constData(), source.size());
+  PyObject* compile = PyDict_GetItemString(PyEval_GetBuiltins(), "compile"); // borrowed
+  PyObject* code = bytes && compile ? PyObject_CallFunction(compile, "Oss", bytes,
+                                                            path.toUtf8().constData(), "exec")
+                                    : nullptr;
+  Py_XDECREF(bytes);
   PyObject* result = code ? PyEval_EvalCode(code, globals, globals) : nullptr;
   Py_XDECREF(code);
   if (result)

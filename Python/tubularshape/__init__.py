@@ -66,6 +66,16 @@ def _path(path, what):
     return text
 
 
+def _node(node, kind, what, with_data=True):
+    """A node of the scene's `kind` (a class), with its data when `with_data`; anything else is
+    refused naming the argument, instead of failing inside with an AttributeError."""
+    if not isinstance(node, kind):
+        raise TubularShapeError("%s needs a %s, not %r" % (what, kind.__name__, node))
+    if with_data and hasattr(node, "GetPolyData") and node.GetPolyData() is None:
+        raise TubularShapeError("%s: the node '%s' holds no surface" % (what, node.GetName()))
+    return node
+
+
 def _apply_settings(parameters, logic_class, settings, module):
     """Puts keyword settings on a parameter node; a name the module does not know is refused,
     so that a misspelled setting does not silently fall back to its default."""
@@ -109,6 +119,7 @@ def segment(scene, volume, preset=None, **settings):
     """Segments a volume or label map node into a new model node. `preset` is "colon", "bone"
     or "labels" (default: "labels" for a label map node, else "colon"); other settings go to the
     parameter node by name, e.g. Labels="20", SeedPoint="10,-40,25", Opening="none"."""
+    _node(volume, vtkTubularVolumeNode, "segment", with_data=False)
     logic = vtkTubularSegmentationLogic()
     parameters = vtkTubularParameterNode()
     if preset is not None:
@@ -143,6 +154,7 @@ def parameterize(scene, model, method="stretch", display=False, **settings):
     """Maps `model` onto a cylinder with CylParam; returns the parameterized model node (and the
     textured display node when display=True). Extra settings go to the parameter node by name,
     e.g. OpenEnds="true", FirstEndPoint="0,0,-100"."""
+    _node(model, vtkTubularModelNode, "parameterize")
     logic = vtkCylParamLogic()
     parameters = vtkTubularParameterNode()
     logic.SetDefaultParameters(parameters)
@@ -164,6 +176,7 @@ def parameterize(scene, model, method="stretch", display=False, **settings):
 def unfold(scene, model, method="stretch", millimetres=False):
     """Unfolds `model` with VirtualDissection; returns (flat model node, centreline node) and
     the logic, whose QueryPixel/QueryPoint navigate between the flat view and 3D."""
+    _node(model, vtkTubularModelNode, "unfold")
     logic = vtkVirtualDissectionLogic()
     parameters = vtkTubularParameterNode()
     logic.SetDefaultParameters(parameters)
@@ -181,6 +194,7 @@ def coordinates(model):
     """The (angle, axial) coordinates of a parameterized model as a numpy array (#V x 2)."""
     from vtkmodules.util.numpy_support import vtk_to_numpy
 
+    _node(model, vtkTubularModelNode, "coordinates")
     array = model.GetPolyData().GetPointData().GetArray(CYLINDRICAL_COORDINATES)
     if array is None:
         raise TubularShapeError("the model '%s' has no %s" % (model.GetName(), CYLINDRICAL_COORDINATES))
@@ -189,6 +203,7 @@ def coordinates(model):
 
 def field_value(model, name):
     """A one-value field of a model (CylinderLength, the distortion totals, ...)."""
+    _node(model, vtkTubularModelNode, "field_value")
     array = model.GetPolyData().GetFieldData().GetArray(name)
     if array is None:
         raise TubularShapeError("the model '%s' has no field %s" % (model.GetName(), name))

@@ -147,6 +147,57 @@ EvaluationTiming timeEvaluation(int count, double h)
 
 } // namespace
 
+// The reference in this process: the first subject of `input` prepared (segmented, opened,
+// parameterized), in seconds; -1 when it cannot be.
+double referenceSeconds(const std::string& input)
+{
+  const ssm::SubjectList list = ssm::discoverSubjects(input);
+  Stopwatch one;
+  const ssm::PreparedSubject reference = ssm::prepareSubject(list.subjects.front(), {}, "");
+  const double seconds = one.seconds();
+  if (!reference.ok)
+  {
+    std::printf("the reference subject could not be prepared: %s\n", reference.problem.c_str());
+    return -1.0;
+  }
+  std::printf("reference: %s prepared in this process in %.2f s (%d vertices)\n",
+              reference.id.c_str(), seconds, reference.mesh.vertexCount());
+  return seconds;
+}
+
+struct Build
+{
+  bool ok = false;
+  double seconds = 0.0, memory = 0.0; // wall, peak GB
+  nlohmann::json summary;
+};
+
+// `tubular ssm build` as a user runs it, with its stage times printed.
+Build buildModel(const std::string& input, const std::string& output, int threads)
+{
+  Build build;
+  Stopwatch wall;
+  const test::ProcessResult run = test::runProcess(
+      TUBULAR_COMMAND, {"ssm", "build", input, output, "--threads", std::to_string(threads)});
+  build.seconds = wall.seconds();
+  build.memory = childPeakMemoryGB();
+  if (run.exitCode != 0)
+  {
+    std::printf("the command failed (exit %d): %s\n", run.exitCode, run.err.c_str());
+    return build;
+  }
+  std::printf("\ntubular ssm build (%d threads): %.1f s wall, peak memory %.2f GB\n", threads,
+              build.seconds, build.memory);
+  for (const auto& [name, stageSeconds] : stageTimes(run.out))
+  {
+    std::printf("    %-52s %8.2f\n", name.c_str(), stageSeconds);
+  }
+  std::ifstream summaryFile(output + "/summary.json");
+  build.summary = nlohmann::json::parse(summaryFile);
+  build.ok = true;
+  return build;
+}
+
 // The known-correspondence tubes (Phantoms/FeatureTubes.h) as a user builds their model, file to
 // file: the command's stages, each stage's transfer error of the two features and the subjects
 // whose ends came out the wrong way round, and the preparation against one subject prepared in
@@ -165,36 +216,19 @@ int tubesBenchmark(int count, int vertices)
   std::printf("input: %d tubes of %d vertices in random poses (half of them the other end "
               "first), written in %.1f s to %s\n",
               count, spec.around * spec.along, writing.seconds(), input.c_str());
-  const ssm::SubjectList list = ssm::discoverSubjects(input);
-  Stopwatch one;
-  const ssm::PreparedSubject reference = ssm::prepareSubject(list.subjects.front(), {}, "");
-  const double perSubject = one.seconds();
-  if (!reference.ok)
+  const double perSubject = referenceSeconds(input);
+  if (perSubject < 0.0)
   {
-    std::printf("the reference subject could not be prepared: %s\n", reference.problem.c_str());
     return 1;
   }
-  std::printf("reference: %s prepared in this process in %.2f s\n", reference.id.c_str(),
-              perSubject);
   const int threads = 2;
-  Stopwatch wall;
-  const test::ProcessResult run = test::runProcess(
-      TUBULAR_COMMAND, {"ssm", "build", input, output, "--threads", std::to_string(threads)});
-  const double seconds = wall.seconds();
-  const double memory = childPeakMemoryGB();
-  if (run.exitCode != 0)
+  const Build build = buildModel(input, output, threads);
+  if (!build.ok)
   {
-    std::printf("the command failed (exit %d): %s\n", run.exitCode, run.err.c_str());
     return 1;
   }
-  std::printf("\ntubular ssm build (%d threads): %.1f s wall, peak memory %.2f GB\n", threads,
-              seconds, memory);
-  for (const auto& [name, stageSeconds] : stageTimes(run.out))
-  {
-    std::printf("    %-52s %8.2f\n", name.c_str(), stageSeconds);
-  }
-  std::ifstream summaryFile(output + "/summary.json");
-  const nlohmann::json summary = nlohmann::json::parse(summaryFile);
+  const double seconds = build.seconds, memory = build.memory;
+  const nlohmann::json& summary = build.summary;
   std::printf("    %-8s %9s %9s %10s %6s %8s %10s %9s %9s  %s\n", "stage", "landmarks", "mu before",
               "mu after", "iter", "seconds", "min det J", "bump mm", "swell mm", "stop");
   for (const auto& stage : summary["stages"])
@@ -265,38 +299,21 @@ int main(int argc, char** argv)
               count, voxel, writing.seconds(), input.c_str());
 
   // Reference in this process: one subject prepared (segmented, opened, parameterized).
-  const ssm::SubjectList list = ssm::discoverSubjects(input);
-  Stopwatch one;
-  const ssm::PreparedSubject reference = ssm::prepareSubject(list.subjects.front(), {}, "");
-  const double perSubject = one.seconds();
-  if (!reference.ok)
+  const double perSubject = referenceSeconds(input);
+  if (perSubject < 0.0)
   {
-    std::printf("the reference subject could not be prepared: %s\n", reference.problem.c_str());
     return 1;
   }
-  std::printf("reference: %s prepared in this process in %.2f s (%d vertices)\n",
-              reference.id.c_str(), perSubject, reference.mesh.vertexCount());
 
   // The command as a user runs it.
   const int threads = 2;
-  Stopwatch wall;
-  const test::ProcessResult run = test::runProcess(
-      TUBULAR_COMMAND, {"ssm", "build", input, output, "--threads", std::to_string(threads)});
-  const double seconds = wall.seconds();
-  const double memory = childPeakMemoryGB();
-  if (run.exitCode != 0)
+  const Build build = buildModel(input, output, threads);
+  if (!build.ok)
   {
-    std::printf("the command failed (exit %d): %s\n", run.exitCode, run.err.c_str());
     return 1;
   }
-  std::printf("\ntubular ssm build (%d threads): %.1f s wall, peak memory %.2f GB\n", threads,
-              seconds, memory);
-  for (const auto& [name, stageSeconds] : stageTimes(run.out))
-  {
-    std::printf("    %-52s %8.2f\n", name.c_str(), stageSeconds);
-  }
-  std::ifstream summaryFile(output + "/summary.json");
-  const nlohmann::json summary = nlohmann::json::parse(summaryFile);
+  const double seconds = build.seconds, memory = build.memory;
+  const nlohmann::json& summary = build.summary;
   double vertices = 0.0, worstFit = 0.0, meanFit = 0.0;
   for (const auto& [id, subject] : summary["subjects"].items())
   {

@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """Writes a corpus of hostile (malformed) input files for TubularShape's readers and commands.
 
-    make_hostile_inputs.py FOLDER
+    make_hostile_inputs.py FOLDER [TUBULAR_EXECUTABLE]
+
+With the `tubular` executable, populations (input folders of `tubular ssm build`) and model
+folders are written too, their seeds made by that executable.
 
 Every case is derived from a small valid seed written here first (surfaces with VTK's own
 writers, images, DICOM files and scenes by hand), so that each damaged file differs from a file
@@ -9,13 +12,16 @@ the project accepts by one defect. Each case lives in a folder of its own, FOLDE
 (surfaces, images, markups, tables, scenes), so that a command writing beside its input is
 caught on that case alone.
 FOLDER/manifest.json lists the cases: {"id", "path" (relative to FOLDER), "format", "defect",
-"kind": surface | image | markups | table | scene} and, where they apply:
+"kind": surface | image | markups | table | scene | population | model} and, where they apply:
   "seed": true          a valid file, the control the damaged ones are measured against
   "volume": ct|labels   images: a CT volume (segmented with the colon preset) or a label map
                         (segmented with --labels 1)
   "scene": "<folder>"   markups and tables: the scene folder that holds the file (the project
                         reads markups and tables only as part of a scene)
   "unless_root": true   a permission case, meaningless for root
+  "expect": "<words>"   what the refusal must say (case-insensitive), besides naming the input
+  "segmented_only": true  images: a readable file that only segmenting it refuses (the Python
+                        loader accepts it)
 
 The corpus is the same on every run (but for the one scene that names a data file by its absolute
 path): random bytes come from fixed seeds, compressed data carries no time stamp. Needs
@@ -43,7 +49,7 @@ UNICODE_NAME = "tube with spaces \u00fc\u00df \u7ba1.vtk"
 
 
 FOLDERS = {"surface": "surfaces", "image": "images", "markups": "markups", "table": "tables",
-           "scene": "scenes"}
+           "scene": "scenes", "population": "populations", "model": "models"}
 
 
 class Corpus:
@@ -102,6 +108,15 @@ def offset_after(data, pattern):
     if not match:
         raise RuntimeError("pattern %r not found in the seed" % pattern)
     return match.end()
+
+
+def damaged(data, start, count, seed):
+    """`data` with `count` bytes from `start` changed (each to another value), from a fixed seed."""
+    generator = random.Random(seed)
+    data = bytearray(data)
+    for k in range(start, min(len(data), start + count)):
+        data[k] ^= generator.randrange(1, 256)
+    return bytes(data)
 
 
 def random_bytes(seed, count):
@@ -421,6 +436,9 @@ def write_file_system_oddities(corpus, seeds):
     dangling = corpus.add("surface", "symlink-dangling", "dangling.stl", "stl",
                           "a symbolic link to a file that does not exist")
     os.symlink("no-such-file.stl", dangling)
+    fifo = corpus.add("surface", "fifo", "tube.vtp", "vtp", "a named pipe (FIFO) named like a surface",
+                      expect="pipe")
+    os.mkfifo(fifo)
     unreadable = corpus.add("surface", "no-read-permission", "tube.vtp", "vtp-appended-raw-zlib",
                             "a valid file without read permission", seeds["vtp-appended-raw-zlib"],
                             unless_root=True)
@@ -646,6 +664,29 @@ def write_image_cases(corpus, volume, kind):
     add("nrrd-gzip-cut", "volume.nrrd", "nrrd-gzip", "the gzip stream is cut in half", truncated(gz_nrrd, 50))
     add("nii-gz-cut", "volume.nii.gz", "nii.gz", "the gzip stream is cut in half",
         truncated(nifti(volume, gzipped=True), 50))
+    # Damage a gzip stream survives: bytes changed inside the deflate data still decode (to
+    # other voxels, often of the right count); only the CRC-32 at the stream's end tells.
+    gz_nii = nifti(volume, gzipped=True)
+    nrrd_head = len(nrrd_header(nrrd_fields("gzip")))
+    add("nrrd-gzip-damaged", "volume.nrrd", "nrrd-gzip", "60 bytes of the gzip stream changed",
+        damaged(gz_nrrd, nrrd_head + (len(gz_nrrd) - nrrd_head) // 3, 60, kind + "nrrd"),
+        expect="damaged")
+    add("nii-gz-damaged", "volume.nii.gz", "nii.gz", "60 bytes of the gzip stream changed",
+        damaged(gz_nii, len(gz_nii) // 2, 60, kind + "nii"), expect="damaged")
+    add("nii-gz-checksum", "volume.nii.gz", "nii.gz",
+        "the gzip stream's CRC-32 does not match (every voxel decodes)",
+        gz_nii[:-8] + bytes(b ^ 0x5A for b in gz_nii[-8:-4]) + gz_nii[-4:], expect="damaged")
+    add("nii-huge-spacing", "volume.nii", "nii", "pixdim[1] is -1e30",
+        nifti(volume, pixdim=(-1e30,) + SPACING[1:]), expect="voxel size")
+    flat = {"type": "int16", "dimension": "2", "sizes": "%d %d" % SIZE[:2], "spacings": "%g %g" % SPACING[:2],
+            "kinds": "domain domain", "endian": "little", "encoding": "raw"}
+    add("nrrd-2d", "volume.nrrd", "nrrd", "a 2D image (one slice)",
+        nrrd_header(flat) + volume[len(volume) // 2].tobytes(), expect="2D", segmented_only=True)
+    nan_fields = nrrd_fields()
+    nan_fields["type"] = "float"
+    add("nrrd-all-nan", "volume.nrrd", "nrrd", "a float image whose every voxel is NaN",
+        nrrd_header(nan_fields) + numpy.full(volume.shape, numpy.nan, dtype="<f4").tobytes(),
+        expect="not a number", segmented_only=True)
     add("nrrd-empty", "volume.nrrd", "nrrd", "an empty file (0 bytes)", b"")
     add("nii-random-bytes", "volume.nii", "nii", "4096 random bytes", random_bytes("volume.nii", 4096))
 
@@ -664,6 +705,20 @@ def write_image_cases(corpus, volume, kind):
     folder = add("dicom-series-odd-slice-size", kind + "-dicom-series-odd-slice-size", "dicom-series",
                  "one slice is 23 x 23 pixels, the others 24 x 24")
     write_dicom_series(folder, volume, series, odd_slice=10)
+    folder = add("dicom-series-cut-slice", kind + "-dicom-series-cut-slice", "dicom-series",
+                 "one slice file lost the last half of its pixel data", expect="truncated")
+    write_dicom_series(folder, volume, series)
+    cut = folder / "slice010.dcm"
+    cut.write_bytes(cut.read_bytes()[: -volume[0].nbytes // 2])
+
+    # What a file system holds besides files.
+    dangling = add("symlink-dangling", "volume.nrrd", "nrrd", "a symbolic link to a file that does not exist",
+                   expect="does not exist")
+    os.symlink("no-such-volume.nrrd", dangling)
+    loop = add("symlink-loop", "volume.nii", "nii", "a symbolic link to itself", expect="loop")
+    os.symlink("volume.nii", loop)
+    fifo = add("fifo", "volume.nrrd", "nrrd", "a named pipe (FIFO) named like an image", expect="pipe")
+    os.mkfifo(fifo)
 
 
 def write_images(corpus):
@@ -820,22 +875,112 @@ def write_scenes(corpus, surface_seeds):
     write_markups_and_table_cases(corpus, surface, volume)
 
 
-def write_corpus(folder):
-    """Writes every case and the manifest into `folder` (created; must not hold a corpus)."""
+# --------------------------------------------------------------------------------------------
+# Populations (the input folders of `tubular ssm build`) and model folders (what it writes, the
+# input of the analysis, the fit and PlateDesign). The seeds are made by the project's own
+# `tubular phantom tubes` and `tubular ssm build`; the cases damage copies of them.
+
+POPULATION_COUNT = 4
+POPULATION_VERTICES = 800
+FIT_SUBJECT = "populations/population-seed/population-seed/tube-01.vtp"  # for `ssm fit`
+
+
+def run_tubular(tubular, *arguments):
+    import subprocess
+    completed = subprocess.run([str(tubular)] + [str(a) for a in arguments], stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, timeout=600)
+    if completed.returncode != 0:
+        raise RuntimeError("tubular %s failed: %s" % (" ".join(map(str, arguments)),
+                                                    completed.stderr.decode(errors="replace")))
+
+
+def write_population_and_model_cases(corpus, tubular):
+    import shutil
+
+    def population(case_id, defect, **extra):
+        folder = corpus.add("population", case_id, case_id, "population", defect, **extra)
+        shutil.copytree(seed, folder, symlinks=True)
+        return folder
+
+    def model(case_id, defect, **extra):
+        folder = corpus.add("model", case_id, case_id, "model", defect, **extra)
+        shutil.copytree(seed_model, folder, symlinks=True)
+        return folder
+
+    seed = corpus.add("population", "population-seed", "population-seed", "population",
+                      "none: %d open tubes and their subject table (control)" % POPULATION_COUNT, seed=True)
+    run_tubular(tubular, "phantom", "tubes", seed, POPULATION_COUNT, POPULATION_VERTICES)
+    (seed / "features.csv").unlink()
+    ids = sorted(p.stem for p in seed.glob("*.vtp"))
+    table = (seed / "subjects.csv").read_text(encoding="utf-8")
+    rows = table.splitlines()
+
+    folder = population("population-table-bom-tsv",
+                        "none: the subject table is tab-separated with a UTF-8 byte order mark", seed=True)
+    (folder / "subjects.csv").write_bytes(b"\xef\xbb\xbf" + "\n".join(r.replace(",", "\t") for r in rows).encode())
+    folder = population("population-table-duplicate-id", "the subject table names one subject twice",
+                        expect=ids[1])
+    (folder / "subjects.csv").write_text("\n".join(rows + [rows[2]]) + "\n", encoding="utf-8")
+    folder = population("population-table-binary", "the subject table is 2048 random bytes")
+    (folder / "subjects.csv").write_bytes(random_bytes("subjects.csv", 2048))
+    folder = population("population-every-subject-cut", "every subject's surface is cut in half")
+    for name in ids:
+        path = folder / (name + ".vtp")
+        path.write_bytes(truncated(path.read_bytes(), 50))
+    folder = population("population-one-subject", "one subject only")
+    for name in ids[1:]:
+        (folder / (name + ".vtp")).unlink()
+    (folder / "subjects.csv").write_text("\n".join(rows[:2]) + "\n", encoding="utf-8")
+    folder = corpus.add("population", "population-empty", "population-empty", "population", "an empty folder")
+    folder.mkdir()
+
+    seed_model = corpus.add("model", "model-seed", "model-seed", "model",
+                            "none: the model of the seed population (control)", seed=True)
+    run_tubular(tubular, "ssm", "build", seed, seed_model, "--levels", "1", "--maxIterations", "30",
+                "--threads", "1")
+    folder = model("model-vtp-random-bytes", "300 random bytes written over the middle of model.vtp",
+                   expect="damaged")
+    data = (folder / "model.vtp").read_bytes()
+    middle = len(data) // 2
+    (folder / "model.vtp").write_bytes(data[:middle] + random_bytes("model.vtp", 300) + data[middle + 300:])
+    folder = model("model-incomplete", "its marker says the run that wrote it did not finish",
+                   expect="incomplete")
+    marker = json.loads((folder / ".tubularssm").read_text())
+    marker["complete"] = False
+    (folder / ".tubularssm").write_text(json.dumps(marker, indent=1))
+    folder = model("model-marker-random-bytes", "its marker file is 512 random bytes")
+    (folder / ".tubularssm").write_bytes(random_bytes(".tubularssm", 512))
+    folder = model("model-no-summary", "summary.json was deleted")
+    (folder / "summary.json").unlink()
+    folder = model("model-corresponded-missing", "one corresponded subject was deleted",
+                   expect="corresponded/" + ids[2])
+    (folder / "corresponded" / (ids[2] + ".vtp")).unlink()
+    folder = model("model-corresponded-cut", "one corresponded subject is cut in half")
+    path = folder / "corresponded" / (ids[1] + ".vtp")
+    path.write_bytes(truncated(path.read_bytes(), 50))
+    folder = corpus.add("model", "model-empty", "model-empty", "model", "an empty folder")
+    folder.mkdir()
+
+
+def write_corpus(folder, tubular=None):
+    """Writes every case and the manifest into `folder` (created; must not hold a corpus). With
+    `tubular` (the command's executable), also the populations and model folders."""
     corpus = Corpus(folder)
     corpus.root.mkdir(parents=True, exist_ok=True)
     seeds = write_surfaces(corpus)
     write_images(corpus)
     write_scenes(corpus, seeds)
+    if tubular:
+        write_population_and_model_cases(corpus, tubular)
     corpus.write_manifest()
     return corpus.entries
 
 
 def main(argv):
-    if len(argv) != 2:
-        print("usage: make_hostile_inputs.py FOLDER", file=sys.stderr)
+    if len(argv) not in (2, 3):
+        print("usage: make_hostile_inputs.py FOLDER [TUBULAR_EXECUTABLE]", file=sys.stderr)
         return 2
-    entries = write_corpus(argv[1])
+    entries = write_corpus(argv[1], argv[2] if len(argv) == 3 else None)
     print("%d cases written to %s" % (len(entries), argv[1]))
     return 0
 

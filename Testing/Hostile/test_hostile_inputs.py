@@ -7,7 +7,8 @@ command failing. Then every applicable (command, damaged input) pair is run in a
 own, with 4 GiB of address space, 30 s and a fresh empty folder as working directory, and must:
   (a) not be killed by a signal nor time out,
   (b) exit non-zero (the Python loaders: exit 1 after a TubularShapeError),
-  (c) end stderr with a line that names the input (its path or name) and says what is wrong,
+  (c) end stderr with a line that names the input (its path or name) and says what is wrong
+      (for a case with "expect", in those words), with no message of VTK's or ITK's own,
   (d) write nothing: the working folder stays empty and nothing beside the input appears or
       changes,
   (e) leave the input byte for byte as it was.
@@ -15,7 +16,7 @@ Each failing pair is reported on one line: the command, the case, its defect and
 
     /usr/bin/python3 test_hostile_inputs.py
 
-Executables come from TUBULAR_COMMAND, TUBULAR_CYLPARAM, TUBULAR_VIRTUALDISSECTION and
+Executables come from TUBULAR_COMMAND, TUBULAR_CYLPARAM, TUBULAR_VIRTUALDISSECTION, TUBULAR_SSM and
 TUBULAR_SEGMENT, the Python package from TUBULAR_PYTHON_DIR; the defaults are in the build folder
 TUBULAR_BUILD_DIR (default: build/ at the top of the source tree). A command whose executable is missing is skipped,
 never passed. With TUBULAR_HOSTILE_LOG=FILE, every run (passed or not) is also listed in FILE
@@ -98,11 +99,14 @@ class Command:
     every_case: bool = True  # False: surfaces only from REPRESENTATIVE_SURFACE_CASES
     loader: bool = False
 
-    def argv(self, path):
-        return [str(self.program)] + [str(path) if a == "{input}" else a for a in self.arguments]
+    def argv(self, path, root):
+        given = {"{input}": str(path), "{subject}": str(root / make_hostile_inputs.FIT_SUBJECT)}
+        return [str(self.program)] + [given.get(a, a) for a in self.arguments]
 
     def applies_to(self, entry):
         if entry["kind"] not in self.kinds or (self.volume and entry.get("volume") != self.volume):
+            return False
+        if entry.get("segmented_only") and self.loader:
             return False
         return self.every_case or entry.get("seed") or entry["id"] in REPRESENTATIVE_SURFACE_CASES
 
@@ -124,7 +128,10 @@ def make_commands():
     segment = executable("TUBULAR_SEGMENT", modules / "TubularSegment")
     python = Path(sys.executable)
     ret = ("--returnparameterfile", "ret.txt")
+    ssm = executable("TUBULAR_SSM", modules / "TubularSSM")
     surface, image, scene = ("surface",), ("image",), ("scene", "markups", "table")
+    population, model = ("population",), ("model",)
+    quick = ("--levels", "1", "--maxIterations", "30", "--threads", "1")
     return [
         Command("tubular topology", tubular, ("topology", "{input}"), surface),
         Command("tubular param", tubular, ("param", "{input}", "out.vtp"), surface, ("out.vtp",),
@@ -150,6 +157,15 @@ def make_commands():
                 loader=True),
         Command("python load_scene", python, ("-c", LOADER_SCRIPT, "load_scene", "{input}"), scene,
                 loader=True),
+        Command("tubular ssm build", tubular, ("ssm", "build", "{input}", "model") + quick, population,
+                ("model",)),
+        Command("TubularSSM", ssm, ("{input}", "model") + quick + ret, population, ("model", "ret.txt")),
+        Command("tubular ssm analyze", tubular,
+                ("ssm", "analyze", "{input}", "report", "--noPictures", "--noQuality"), model, ("report",)),
+        Command("tubular ssm fit", tubular, ("ssm", "fit", "{input}", "{subject}", "fit"), model, ("fit",)),
+        Command("tubular plates", tubular,
+                ("plates", "{input}", "plates", "--regionBox", "0,3,0.3,0.6", "--noPictures"), model,
+                ("plates",)),
     ]
 
 
@@ -194,6 +210,8 @@ def tree_state(path):
             state[name] = ("folder", mode)
             for child in sorted(os.listdir(current)):
                 visit(os.path.join(current, child), os.path.join(name, child) if name else child)
+        elif not stat.S_ISREG(info.st_mode):
+            state[name] = ("special", stat.S_IFMT(info.st_mode), mode)  # a FIFO: never opened
         else:
             try:
                 digest = hashlib.sha256(Path(current).read_bytes()).hexdigest()
@@ -274,7 +292,7 @@ def run_pair(command, case, scratch):
             environment["PYTHONPATH"] = os.pathsep.join(
                 filter(None, [str(PYTHON_DIR), os.environ.get("PYTHONPATH")]))
         try:
-            completed = subprocess.run(command.argv(case.input), cwd=cwd, env=environment,
+            completed = subprocess.run(command.argv(case.input, case.root), cwd=cwd, env=environment,
                                        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                        stderr=subprocess.PIPE, timeout=TIMEOUT,
                                        preexec_fn=limit_memory_as_nobody if as_nobody else limit_memory)
@@ -362,6 +380,13 @@ def refusal_problems(command, case, outcome):
         line = outcome.last_line
         if not names_input(line, case) or not says_what_is_wrong(line, case):
             problems.append("stderr's last line: %r" % shortened(line))
+        elif case.entry.get("expect") and case.entry["expect"].lower() not in line.lower():
+            problems.append("stderr's last line does not say %r: %r" % (case.entry["expect"], shortened(line)))
+    # VTK's logger ("... vtkXMLParser.cxx:379  ERR| ...") and its older output window.
+    library_lines = re.findall(r"^.*(?:\b(?:ERR|WARN)\| |^(?:ERROR|Warning|Generic Warning): In .*, line \d+$).*$",
+                               outcome.stderr, re.M)
+    if library_lines:
+        problems.append("a library's own message on stderr: %r" % shortened(library_lines[0]))
     if outcome.written:
         problems.append("files written: " + ", ".join(outcome.written))
     if outcome.beside_changed:
@@ -430,7 +455,9 @@ class HostileInputs(unittest.TestCase):
         cls.root = Path(cls.work.name) / "corpus"
         cls.scratch = Path(cls.work.name) / "runs"
         cls.scratch.mkdir()
-        make_hostile_inputs.write_corpus(cls.root)
+        tubular = executable("TUBULAR_COMMAND", "bin/tubular")
+        # Populations and model folders need the project's own command to make their seeds.
+        make_hostile_inputs.write_corpus(cls.root, tubular if os.access(tubular, os.X_OK) else None)
         entries = json.loads((cls.root / "manifest.json").read_text(encoding="utf-8"))
         cls.cases = [Case(entry, cls.root) for entry in entries]
 

@@ -2,6 +2,7 @@
 
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
+#include "IO/FileProblem.h"
 #include "IO/ImageIO.h"
 #include "IO/MeshIO.h"
 #include "IO/OutputFolder.h"
@@ -121,9 +122,11 @@ std::string checkFileNames(const CliModule& cli, const std::vector<std::string>&
         // A folder that a killed run had moved aside (between its two renames) comes back.
         removeDeadRunsDebris(path);
       }
-      if (!fs::exists(path, error))
+      // A folder may be an input where a file is asked for (a DICOM series): its reader says.
+      const std::string problem = fileProblem(path, PathKind::FileOrFolder);
+      if (!problem.empty())
       {
-        return "input '" + path + "': no such file or folder";
+        return "input '" + path + "': " + problem;
       }
       inputs.push_back({(p.tag == "directory" ? "input folder '" : "input file '") + path + "'",
                         path, p.tag == "directory"});

@@ -28,6 +28,18 @@ namespace fs = std::filesystem;
 // zlib's deflate reaches at most about 1032:1.
 constexpr double kMaximumCompressionRatio = 1032.0;
 
+// Voxel sizes outside 0.0001 to 10,000 (mm, or the file's units: micrometres and metres fall
+// inside) are damage, not a scan: -1e30 from a broken writer gives a surface 1e31 mm across.
+constexpr double kSmallestVoxelSize = 1e-4;
+constexpr double kLargestVoxelSize = 1e4;
+constexpr const char* kVoxelSizeRange = "a voxel size is a number from 0.0001 to 10000 mm";
+
+bool plausibleVoxelSize(double size)
+{
+  return std::isfinite(size) && std::abs(size) >= kSmallestVoxelSize &&
+         std::abs(size) <= kLargestVoxelSize;
+}
+
 std::string lower(std::string text)
 {
   std::transform(text.begin(), text.end(), text.begin(),
@@ -150,11 +162,15 @@ void checkDataLength(const std::string& path, std::uint64_t offset, std::uint64_
     throw InvalidInputError("the " + what + " data are truncated: " + announced + " but " +
                             std::to_string(stored) + " compressed bytes cannot hold that much");
   }
-  const std::uint64_t inflated = inflatedSize(path, offset, needed);
+  bool whole = false;
+  const std::uint64_t inflated = inflatedSize(path, offset, needed, &whole);
   if (inflated < needed)
   {
-    throw InvalidInputError("the " + what + " data are truncated: " + announced +
-                            " but the compressed data hold " + std::to_string(inflated) + " bytes");
+    // A stream that ended properly was written short; one without its end was cut or damaged.
+    throw InvalidInputError("the " + what + " data are " +
+                            (whole ? "truncated" : "truncated or damaged") + ": " + announced +
+                            " but the compressed data hold " + std::to_string(inflated) + " bytes" +
+                            (whole ? "" : " and stop before their end mark"));
   }
 }
 
@@ -262,6 +278,12 @@ void checkVectors(const std::string& text, const std::string& what, bool nonZero
       throw InvalidInputError("the NRRD " + what + " '" + body.substr(0, 60) +
                               "' has an empty or zero-length vector");
     }
+    if (nonZero && !plausibleVoxelSize(std::sqrt(norm)))
+    {
+      throw InvalidInputError("the NRRD " + what + " '" + body.substr(0, 60) +
+                              "' give a voxel size of " + std::to_string(std::sqrt(norm)) + "; " +
+                              kVoxelSizeRange);
+    }
     ++vectors;
     position = close + 1;
   }
@@ -352,6 +374,11 @@ void checkNrrd(const std::string& path)
       {
         throw InvalidInputError("the NRRD spacings '" + fields["spacings"] +
                                 "' are not positive numbers");
+      }
+      if (word != "nan" && word != "NaN" && !plausibleVoxelSize(spacing))
+      {
+        throw InvalidInputError("the NRRD spacings '" + fields["spacings"] + "' are implausible; " +
+                                kVoxelSizeRange);
       }
     }
   }
@@ -452,6 +479,21 @@ std::string niftiHeader(const std::string& path, bool compressed)
   }
   std::string bytes(544, '\0');
   const int read = gzread(file.get(), bytes.data(), 544);
+  if (read < 544)
+  {
+    // A small file is inflated whole at the first read, its checksum checked on the way.
+    int code = Z_OK;
+    const char* message = gzerror(file.get(), &code);
+    if (code == Z_DATA_ERROR || code == Z_ERRNO)
+    {
+      std::string reason = message && *message ? message : "a decoding error";
+      if (reason.compare(0, path.size() + 2, path + ": ") == 0)
+      {
+        reason.erase(0, path.size() + 2); // zlib puts the file name first
+      }
+      throw InvalidInputError("the compressed data are damaged (" + reason + ")");
+    }
+  }
   bytes.resize(read > 0 ? static_cast<size_t>(read) : 0);
   return bytes;
 }
@@ -505,12 +547,12 @@ void checkNifti(const std::string& path)
   {
     const double spacing =
         two ? fieldAt<double>(header, 104 + 8 * k, swap) : fieldAt<float>(header, 76 + 4 * k, swap);
-    if (!std::isfinite(spacing) || spacing == 0.0)
+    if (!plausibleVoxelSize(spacing))
     {
       std::ostringstream value;
       value << spacing;
       throw InvalidInputError("the NIfTI voxel size of axis " + std::to_string(k) + " is " +
-                              value.str() + " (pixdim); a voxel size is a non-zero number");
+                              value.str() + " (pixdim); " + kVoxelSizeRange);
     }
   }
   const int datatype =
@@ -619,6 +661,11 @@ void checkMetaImage(const std::string& path)
         throw InvalidInputError(std::string("the MetaImage ") + name + " '" + fields[name] +
                                 "' are not non-zero numbers");
       }
+      if (!plausibleVoxelSize(spacing))
+      {
+        throw InvalidInputError(std::string("the MetaImage ") + name + " '" + fields[name] +
+                                "' are implausible; " + kVoxelSizeRange);
+      }
     }
   }
   if (fields.count("Offset") || fields.count("Position") || fields.count("Origin"))
@@ -688,7 +735,8 @@ void checkMetaImage(const std::string& path)
 
 } // namespace
 
-std::uint64_t inflatedSize(const std::string& path, std::uint64_t offset, std::uint64_t limit)
+std::uint64_t inflatedSize(const std::string& path, std::uint64_t offset, std::uint64_t limit,
+                           bool* whole)
 {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                        &std::fclose);
@@ -698,15 +746,19 @@ std::uint64_t inflatedSize(const std::string& path, std::uint64_t offset, std::u
   }
   z_stream stream;
   std::memset(&stream, 0, sizeof(stream));
-  // 15 + 32: a zlib or a gzip header, detected.
+  // 15 + 32: a zlib or a gzip header, detected. zlib checks each member's checksum (CRC-32 of
+  // gzip, Adler-32 of zlib) when it reaches the member's end, so the whole stream is inflated:
+  // damage that still decodes is found only there.
   if (inflateInit2(&stream, 15 + 32) != Z_OK)
   {
     throw InvalidInputError("the decompressor could not start");
   }
   std::vector<unsigned char> in(1 << 16), out(1 << 18);
   std::uint64_t total = 0;
-  bool damaged = false;
-  while (total < limit)
+  std::uint64_t memberStart = 0; // bytes inflated before the current member
+  bool ended = false;            // the last member reached its end and its checksum matched
+  std::string damage;
+  while (damage.empty())
   {
     stream.avail_in = static_cast<uInt>(std::fread(in.data(), 1, in.size(), file.get()));
     if (stream.avail_in == 0)
@@ -714,39 +766,70 @@ std::uint64_t inflatedSize(const std::string& path, std::uint64_t offset, std::u
       break;
     }
     stream.next_in = in.data();
-    while (stream.avail_in > 0 && total < limit)
+    while (stream.avail_in > 0)
     {
       stream.next_out = out.data();
       stream.avail_out = static_cast<uInt>(out.size());
       const int status = inflate(&stream, Z_NO_FLUSH);
       total += out.size() - stream.avail_out;
+      if (total > 4 * limit + (std::uint64_t{1} << 26))
+      {
+        damage = "they decompress to far more than the header announces";
+        break;
+      }
       if (status == Z_STREAM_END)
       {
         // A gzip file may hold several members, one after the other.
+        ended = true;
+        memberStart = total;
         if (inflateReset(&stream) != Z_OK)
         {
-          damaged = true;
+          damage = "the decompressor could not go on";
           break;
         }
       }
-      else if (status != Z_OK && status != Z_BUF_ERROR)
+      else if (status == Z_OK || status == Z_BUF_ERROR)
       {
-        damaged = true;
+        if (total > memberStart)
+        {
+          ended = false;
+        }
+      }
+      else if (ended && total == memberStart)
+      {
+        // Bytes after a whole member that are no member: ignored, as gzip ignores them.
+        stream.avail_in = 0;
+        damage = "-";
+        break;
+      }
+      else
+      {
+        damage = stream.msg ? stream.msg : "a decoding error";
         break;
       }
     }
-    if (damaged)
-    {
-      break;
-    }
   }
   inflateEnd(&stream);
-  if (damaged && total < limit)
+  if (damage == "-")
   {
-    throw InvalidInputError("the compressed data are damaged (after " + std::to_string(total) +
-                            " bytes)");
+    damage.clear();
   }
-  return std::min(total, limit);
+  if (!damage.empty())
+  {
+    throw InvalidInputError("the compressed data are damaged (" + damage + ", after " +
+                            std::to_string(total) + " decompressed bytes)");
+  }
+  if (whole)
+  {
+    *whole = ended;
+  }
+  if (!ended && total >= limit)
+  {
+    throw InvalidInputError("the compressed data are cut short: they end before their checksum "
+                            "(after " +
+                            std::to_string(total) + " decompressed bytes)");
+  }
+  return total;
 }
 
 void checkImageFile(const std::string& path)

@@ -17,9 +17,13 @@ namespace tubular::detail
 /// Throws InvalidInputError (without the file name; naming a missing data file).
 void checkImageFile(const std::string& path);
 
-/// The number of bytes the zlib or gzip stream starting at `offset` in `path` decompresses to,
-/// counted up to `limit` (the count stops there). Throws InvalidInputError when the stream is
-/// damaged; a stream cut short gives the bytes it held.
-std::uint64_t inflatedSize(const std::string& path, std::uint64_t offset, std::uint64_t limit);
+/// The number of bytes the zlib or gzip stream (one or more members) starting at `offset` in
+/// `path` decompresses to. The whole stream is inflated and each member's checksum checked.
+/// Throws InvalidInputError when the stream is damaged (a checksum that does not match, data
+/// that do not decode) or holds `limit` bytes or more but ends before its checksum; a stream
+/// cut short before `limit` gives the bytes it held. `whole`, when given, tells whether the
+/// stream reached its end (a stream cut short, or damaged in a block header, does not).
+std::uint64_t inflatedSize(const std::string& path, std::uint64_t offset, std::uint64_t limit,
+                           bool* whole = nullptr);
 
 } // namespace tubular::detail

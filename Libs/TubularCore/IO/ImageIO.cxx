@@ -4,6 +4,7 @@
 
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
+#include "IO/FileProblem.h"
 #include "IO/ImageFileCheck.h"
 
 #include <gdcmAttribute.h>
@@ -35,6 +36,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <sstream>
 
@@ -200,6 +202,60 @@ bool hasElement(const gdcm::DataSet& data)
 
 // Reads one DICOM file's header and checks that its pixel data hold its rows x columns x
 // frames; throws InvalidInputError naming the file.
+// The bytes of the pixel data element (7FE0,0010) of at least `needed` bytes that `file` holds:
+// gdcm reads a file cut inside its pixel data as whole, its declared length kept. Found by its
+// tag with an explicit OW/OB value representation, or an implicit length of the image's size
+// (so that an icon's pixel data, or bytes inside other values, do not count). Encapsulated
+// (compressed) pixel data and files where the element is not found give `needed`: the decoder
+// checks those.
+std::uint64_t pixelBytesInFile(const std::string& file, std::uint64_t needed)
+{
+  // The element starts after the header, within the first MiB of any file seen in practice.
+  std::error_code error;
+  const std::uint64_t size = fs::file_size(file, error);
+  if (error)
+  {
+    return needed;
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::string bytes(static_cast<size_t>(std::min<std::uint64_t>(size, 1 << 20)), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<size_t>(std::max<std::streamsize>(0, in.gcount())));
+  const std::string tag("\xE0\x7F\x10\x00", 4);
+  const auto u32 = [&](size_t at)
+  {
+    return static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[at])) |
+           static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[at + 1])) << 8 |
+           static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[at + 2])) << 16 |
+           static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[at + 3])) << 24;
+  };
+  for (size_t at = bytes.find(tag, 128); at != std::string::npos; at = bytes.find(tag, at + 1))
+  {
+    if (at + 12 <= bytes.size() &&
+        (bytes.compare(at + 4, 2, "OW") == 0 || bytes.compare(at + 4, 2, "OB") == 0))
+    {
+      const std::uint64_t length = u32(at + 8);
+      if (length == 0xFFFFFFFFu)
+      {
+        return needed;
+      }
+      if (length >= needed)
+      {
+        return std::min<std::uint64_t>(length, size - (at + 12));
+      }
+    }
+    else if (at + 8 <= bytes.size())
+    {
+      const std::uint64_t length = u32(at + 4);
+      if (length == needed || length == needed + 1)
+      {
+        return std::min<std::uint64_t>(length, size - (at + 8));
+      }
+    }
+  }
+  return needed;
+}
+
 DicomSlice readDicomSlice(const std::string& file)
 {
   gdcm::Reader reader;
@@ -254,12 +310,14 @@ DicomSlice readDicomSlice(const std::string& file)
   {
     const std::uint64_t needed = static_cast<std::uint64_t>(slice.rows) * slice.columns * frames *
                                  samples * ((bits + 7) / 8);
-    if (raw->GetLength() < needed)
+    const std::uint64_t stored =
+        std::min<std::uint64_t>(raw->GetLength(), pixelBytesInFile(file, needed));
+    if (stored < needed)
     {
       throw InvalidInputError(
           "'" + file + "': the DICOM pixel data are truncated: " + std::to_string(slice.rows) +
           " x " + std::to_string(slice.columns) + " pixels need " + std::to_string(needed) +
-          " bytes but " + std::to_string(raw->GetLength()) + " are there");
+          " bytes but " + std::to_string(stored) + " are there");
     }
   }
   if (hasElement<0x0020, 0x0032>(data))
@@ -463,10 +521,7 @@ vtkSmartPointer<vtkImageData> readImage(const std::string& path, vtkMatrix4x4* i
 {
   registerImageFormats();
   std::error_code error;
-  if (!fs::exists(path, error))
-  {
-    throw InvalidInputError("'" + path + "': no such file or folder");
-  }
+  requireReadable(path, PathKind::FileOrFolder);
   try
   {
     std::vector<std::string> files;
@@ -674,11 +729,12 @@ std::vector<DicomSeriesInfo> listDicomSeries(const std::string& folder)
   }
   catch (const itk::ExceptionObject& e)
   {
-    throw InvalidInputError("'" + folder + "': the DICOM files cannot be listed: " +
-                            e.GetDescription());
+    throw InvalidInputError("'" + folder +
+                            "': the DICOM files cannot be listed: " + e.GetDescription());
   }
   std::stable_sort(series.begin(), series.end(),
-                   [](const DicomSeriesInfo& a, const DicomSeriesInfo& b) { return a.files > b.files; });
+                   [](const DicomSeriesInfo& a, const DicomSeriesInfo& b)
+                   { return a.files > b.files; });
   return series;
 }
 

@@ -2,6 +2,7 @@
 
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
+#include "IO/FileProblem.h"
 #include "Scene/vtkTubularMarkupsNode.h"
 
 #include <nlohmann/json.hpp>
@@ -56,10 +57,11 @@ namespace
 // id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID per point.
 vtkSmartPointer<vtkTubularMarkupsNode> readFcsv(const std::string& path)
 {
+  requireReadable(path);
   std::ifstream in(path);
   if (!in)
   {
-    throw InvalidInputError("'" + path + "': no such file");
+    throw InvalidInputError("'" + path + "': cannot be read");
   }
   auto node = vtkSmartPointer<vtkTubularMarkupsNode>::New();
   node->SetMarkupType("Fiducial");
@@ -139,8 +141,8 @@ vtkSmartPointer<vtkTubularMarkupsNode> readFcsv(const std::string& path)
     const double flip = lps ? -1.0 : 1.0;
     const std::string name =
         label >= 0 && label < static_cast<int>(cells.size()) ? cells[label] : "";
-    const int added =
-        node->AddControlPoint(flip * p[0], flip * p[1], p[2], name.empty() ? nullptr : name.c_str());
+    const int added = node->AddControlPoint(flip * p[0], flip * p[1], p[2],
+                                            name.empty() ? nullptr : name.c_str());
     if (description >= 0 && description < static_cast<int>(cells.size()))
     {
       node->SetNthControlPointDescription(added, cells[description].c_str());
@@ -158,10 +160,11 @@ vtkSmartPointer<vtkTubularMarkupsNode> readMarkups(const std::string& path)
   {
     return readFcsv(path);
   }
+  requireReadable(path);
   std::ifstream in(path);
   if (!in)
   {
-    throw InvalidInputError("'" + path + "': no such file");
+    throw InvalidInputError("'" + path + "': cannot be read");
   }
   json document;
   try
@@ -239,7 +242,8 @@ vtkSmartPointer<vtkTubularMarkupsNode> readMarkups(const std::string& path)
     {
       throw fail(where + " has a position that is not finite");
     }
-    const int added = node->AddControlPoint(flip * x, flip * y, z, text(point, "label", "").c_str());
+    const int added =
+        node->AddControlPoint(flip * x, flip * y, z, text(point, "label", "").c_str());
     node->SetNthControlPointDescription(added, text(point, "description", "").c_str());
   }
   return node;

@@ -5,6 +5,7 @@
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
 #include "IO/ByteCursor.h"
+#include "IO/FileProblem.h"
 #include "IO/LegacyVtkFormat.h"
 #include "IO/MeshConversion.h"
 #include "IO/PlyFormat.h"
@@ -61,12 +62,6 @@ public:
   void SetOutputStream(std::ostream* stream) { this->Stream = stream; }
 };
 vtkStandardNewMacro(XmlPolyDataStreamWriter);
-
-bool fileExists(const std::string& path)
-{
-  struct stat info;
-  return ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode);
-}
 
 long fileSize(const std::string& path)
 {
@@ -366,10 +361,7 @@ vtkSmartPointer<vtkPolyData> readSurface(const std::string& path, SurfaceFileInf
 {
   const std::string extension = fileExtension(path);
   checkExtension(path, extension);
-  if (!fileExists(path))
-  {
-    throw InvalidInputError("'" + path + "': no such file");
-  }
+  requireReadable(path);
   if (fileSize(path) == 0)
   {
     throw InvalidInputError("'" + path + "': the file is empty");

@@ -9,9 +9,11 @@
 #include <algorithm>
 #include <cerrno>
 #include <csignal>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/file.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -165,6 +167,19 @@ void writeFolderManifest(const std::string& folder, const std::string& marker,
                       {"files", manifest.files},
                       {"folders", manifest.folders}};
   writeFileAtomically((fs::path(folder) / marker).string(), {j.dump(1) + "\n"});
+}
+
+void requireListedFiles(const std::string& folder, const FolderManifest& manifest)
+{
+  for (const auto& entry : manifest.files)
+  {
+    std::error_code error;
+    if (!fs::is_regular_file(fs::path(folder) / entry.first, error))
+    {
+      throw InvalidInputError("'" + folder + "' is incomplete: " + entry.first +
+                              " is missing; write the folder again");
+    }
+  }
 }
 
 void verifyFolder(const std::string& folder, const FolderManifest& manifest,
@@ -349,6 +364,45 @@ void checkOutputFolder(const std::string& folder, const std::string& marker,
     }
     throw InvalidInputError(refusal + " (" + named + (foreign.size() > 3 ? ", ..." : "") + ")" +
                             advice);
+  }
+}
+
+FolderLock::FolderLock(const std::string& folder, const std::string& module)
+{
+  std::error_code error;
+  const fs::path out = fs::absolute(fs::path(folder).lexically_normal(), error);
+  path_ = (out.parent_path() / ("." + out.filename().string() + ".lock")).string();
+  descriptor_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (descriptor_ < 0)
+  {
+    // A folder that cannot hold the lock cannot hold the output either: said when it is written.
+    return;
+  }
+  if (::flock(descriptor_, LOCK_EX | LOCK_NB) != 0)
+  {
+    char holder[128] = {0};
+    const ssize_t n = ::pread(descriptor_, holder, sizeof holder - 1, 0);
+    ::close(descriptor_);
+    descriptor_ = -1;
+    throw InvalidInputError("output folder '" + folder + "' is being written by another run (" +
+                            (n > 0 ? std::string(holder, static_cast<size_t>(n)) : "") +
+                            "); wait for it to finish or choose another folder (nothing was "
+                            "changed)");
+  }
+  const std::string text = module + ", process " + std::to_string(::getpid());
+  if (::ftruncate(descriptor_, 0) == 0)
+  {
+    const ssize_t written = ::pwrite(descriptor_, text.data(), text.size(), 0);
+    (void)written;
+  }
+}
+
+FolderLock::~FolderLock()
+{
+  if (descriptor_ >= 0)
+  {
+    ::unlink(path_.c_str());
+    ::close(descriptor_);
   }
 }
 

@@ -49,6 +49,10 @@ void writeFolderManifest(const std::string& folder, const std::string& marker,
 void verifyFolder(const std::string& folder, const FolderManifest& manifest,
                   const std::vector<std::string>& only = {});
 
+/// Throws InvalidInputError naming the first file the manifest lists that is not in `folder`
+/// (a cheap check of the whole folder; the digests are checked as files are read).
+void requireListedFiles(const std::string& folder, const FolderManifest& manifest);
+
 /// True when `path` is `folder` or lies inside it (links and ".." resolved; neither need exist).
 bool isInsideFolder(const std::string& path, const std::string& folder);
 
@@ -63,6 +67,22 @@ void checkOutputFolder(const std::string& folder, const std::string& marker,
 /// processes that no longer run, and puts back `folder`.old-<pid> when `folder` itself is
 /// missing (a run killed between its two renames); removes it otherwise.
 void removeDeadRunsDebris(const std::string& folder);
+
+/// Keeps other runs out of an output folder while this one writes it: a lock (flock) on a
+/// hidden file beside the folder, released when the object goes or the process ends (killed
+/// too). Throws InvalidInputError naming the process that holds it.
+class FolderLock
+{
+public:
+  FolderLock(const std::string& folder, const std::string& module);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+private:
+  std::string path_;
+  int descriptor_ = -1;
+};
 
 class StagedFolder
 {

@@ -91,6 +91,7 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
       throw InvalidInputError("model folder '" + folder +
                               "' is incomplete: its TubularSSM run did not finish (run it again)");
     }
+    requireListedFiles(folder, *manifest);
     verifyFolder(folder, *manifest, {"model.vtp"});
   }
   else if (!fs::exists(path / "summary.json", error))
@@ -159,6 +160,46 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
                               " is not positive and non-increasing (value " +
                               std::to_string(j + 1) + " is " + std::to_string(m.variances(j)) +
                               ")");
+    }
+  }
+  // Mode<j> is sqrt(variance j) times a unit vector: finite, one 3-vector per landmark, and of
+  // squared length variance j (the model is written in single precision).
+  for (Eigen::Index j = 0; j < m.variances.size(); ++j)
+  {
+    const std::string name = std::string(arrays::ModePrefix) + std::to_string(j + 1);
+    vtkDataArray* mode = m.model->GetPointData()->GetArray(name.c_str());
+    if (!mode || mode->GetNumberOfComponents() != 3 || mode->GetNumberOfTuples() != np)
+    {
+      throw InvalidInputError("'" + modelFile + "': its array " + name +
+                              " is missing or does not hold one 3-vector per landmark");
+    }
+    double squared = 0.0;
+    for (vtkIdType k = 0; k < np; ++k)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        const double v = mode->GetComponent(k, c);
+        if (!std::isfinite(v))
+        {
+          throw InvalidInputError("'" + modelFile + "': its array " + name +
+                                  " holds non-finite values");
+        }
+        squared += v * v;
+      }
+    }
+    if (std::abs(squared - m.variances(j)) > 1e-3 * m.variances(j))
+    {
+      throw InvalidInputError("'" + modelFile + "': its array " + name + " has squared length " +
+                              std::to_string(squared) + " but " + arrays::Variances + " says " +
+                              std::to_string(m.variances(j)) + " (the file is damaged)");
+    }
+  }
+  for (int k = 0; k < np; ++k)
+  {
+    if (!std::isfinite(m.parameters(k, 0)) || !std::isfinite(m.parameters(k, 1)))
+    {
+      throw InvalidInputError("'" + modelFile + "': its array " + arrays::CylindricalCoordinates +
+                              " holds non-finite values");
     }
   }
   if (coefficients->GetNumberOfTuples() != static_cast<vtkIdType>(ns))

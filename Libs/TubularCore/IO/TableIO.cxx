@@ -2,6 +2,7 @@
 
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
+#include "IO/FileProblem.h"
 
 #include <vtkAbstractArray.h>
 #include <vtkDataArray.h>
@@ -151,10 +152,11 @@ void writeCsv(vtkTable* table, const std::string& path)
 vtkSmartPointer<vtkTable> readCsv(const std::string& path,
                                   const std::vector<std::string>& columnTypes)
 {
+  requireReadable(path);
   std::ifstream in(path);
   if (!in)
   {
-    throw InvalidInputError("'" + path + "': no such file");
+    throw InvalidInputError("'" + path + "': cannot be read");
   }
   std::string line;
   if (!std::getline(in, line))

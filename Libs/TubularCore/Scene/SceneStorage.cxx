@@ -5,6 +5,7 @@
 #include "IO/MeshIO.h"
 #include "IO/NrrdIO.h"
 #include "IO/TableIO.h"
+#include "IO/VtkErrorCollector.h"
 #include "Scene/vtkTubularLabelMapNode.h"
 #include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularModelNode.h"
@@ -21,6 +22,7 @@
 #include <vtkPolyData.h>
 #include <vtkTable.h>
 #include <vtkXMLDataElement.h>
+#include <vtkXMLDataParser.h>
 #include <vtkXMLUtilities.h>
 
 #include <algorithm>
@@ -254,6 +256,24 @@ std::function<void()>& afterFirstRenameHook()
   return hook;
 }
 
+// The root element of an XML file, or null with the parser's reason in `problem`; the parser's
+// errors are collected, not printed.
+vtkSmartPointer<vtkXMLDataElement> readXmlFile(const fs::path& file, std::string* problem = nullptr)
+{
+  vtkNew<vtkXMLDataParser> parser;
+  const detail::VtkErrorCollector errors(parser);
+  parser->SetFileName(file.string().c_str());
+  if (!parser->Parse() || !parser->GetRootElement())
+  {
+    if (problem)
+    {
+      *problem = errors.message();
+    }
+    return nullptr;
+  }
+  return vtkSmartPointer<vtkXMLDataElement>(parser->GetRootElement());
+}
+
 // Whether `folder` holds a scene file written by this project.
 bool isSceneFolder(const fs::path& folder)
 {
@@ -262,8 +282,7 @@ bool isSceneFolder(const fs::path& folder)
   {
     return false;
   }
-  vtkSmartPointer<vtkXMLDataElement> root;
-  root.TakeReference(vtkXMLUtilities::ReadElementFromFile((folder / kSceneFileName).c_str()));
+  const vtkSmartPointer<vtkXMLDataElement> root = readXmlFile(folder / kSceneFileName);
   return root && root->GetName() && std::string(root->GetName()) == "TubularScene";
 }
 
@@ -509,12 +528,13 @@ void loadScene(vtkTubularScene* scene, const std::string& folder)
         where + (error ? error.message() : "no " + std::string(kSceneFileName) + " in it"));
   }
   const fs::path realBase = fs::canonical(base, error);
-  vtkSmartPointer<vtkXMLDataElement> root;
-  root.TakeReference(vtkXMLUtilities::ReadElementFromFile(sceneFile.string().c_str()));
+  std::string parseProblem;
+  const vtkSmartPointer<vtkXMLDataElement> root = readXmlFile(sceneFile, &parseProblem);
   if (!root || std::string(root->GetName() ? root->GetName() : "") != "TubularScene")
   {
     throw InvalidInputError(where + kSceneFileName +
-                            " is not a TubularShape scene file (or it is damaged)");
+                            " is not a TubularShape scene file (or it is damaged)" +
+                            (parseProblem.empty() ? "" : ": " + parseProblem));
   }
   int version = 0;
   if (!root->GetScalarAttribute("version", version) || version < 1)

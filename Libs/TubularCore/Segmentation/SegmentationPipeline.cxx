@@ -148,12 +148,20 @@ std::array<int, 6> workingBox(const ImageGrid& grid, const SegmentationSettings&
   return box;
 }
 
+// What the selection saw: the range of the finite values, and the voxels that are no number.
+struct SelectionScan
+{
+  double range[2] = {std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity()};
+  size_t scanned = 0;
+  size_t nonFinite = 0;                               // NaN or infinite, never selected
+  std::array<int, 3> nonFiniteLow{}, nonFiniteHigh{}; // their index box
+};
+
 template <typename T>
 void selectVoxels(const T* data, const int dims[3], const std::array<int, 6>& box,
-                  const SegmentationSettings& settings, VoxelMask& mask, double range[2])
+                  const SegmentationSettings& settings, VoxelMask& mask, SelectionScan& scan)
 {
-  range[0] = std::numeric_limits<double>::infinity();
-  range[1] = -std::numeric_limits<double>::infinity();
   const bool byLabel = !settings.labels.empty();
   for (int k = box[4]; k <= box[5]; ++k)
   {
@@ -164,8 +172,21 @@ void selectVoxels(const T* data, const int dims[3], const std::array<int, 6>& bo
       for (int i = box[0]; i <= box[1]; ++i)
       {
         const double value = static_cast<double>(row[i]);
-        range[0] = std::min(range[0], value);
-        range[1] = std::max(range[1], value);
+        ++scan.scanned;
+        if (!std::isfinite(value))
+        {
+          const std::array<int, 3> at = {i, j, k};
+          for (int d = 0; d < 3; ++d)
+          {
+            scan.nonFiniteLow[d] = scan.nonFinite ? std::min(scan.nonFiniteLow[d], at[d]) : at[d];
+            scan.nonFiniteHigh[d] = scan.nonFinite ? std::max(scan.nonFiniteHigh[d], at[d]) : at[d];
+          }
+          ++scan.nonFinite;
+          out[i - box[0]] = 0;
+          continue;
+        }
+        scan.range[0] = std::min(scan.range[0], value);
+        scan.range[1] = std::max(scan.range[1], value);
         bool selected;
         if (byLabel)
         {
@@ -190,6 +211,10 @@ std::set<long long> presentLabels(const T* data, size_t count)
   std::set<long long> labels;
   for (size_t v = 0; v < count && labels.size() <= 40; ++v)
   {
+    if (!std::isfinite(static_cast<double>(data[v])))
+    {
+      continue;
+    }
     labels.insert(std::llround(static_cast<double>(data[v])));
   }
   return labels;
@@ -398,6 +423,10 @@ std::string SegmentationResult::report() const
     out << "\n";
   }
   out << topology.toString();
+  for (const std::string& warning : warnings)
+  {
+    out << "warning: " << warning << "\n";
+  }
   if (!handles.empty())
   {
     out << handles.size() << (handles.size() == 1 ? " handle: " : " handles: ")
@@ -461,13 +490,50 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
   }
   VoxelMask mask({box[1] - box[0] + 1, box[3] - box[2] + 1, box[5] - box[4] + 1},
                  {box[0], box[2], box[4]});
-  double range[2];
+  SelectionScan scan;
   switch (image->GetScalarType())
   {
     vtkTemplateMacro(selectVoxels(static_cast<const VTK_TT*>(image->GetScalarPointer()), grid.dims,
-                                  box, settings, mask, range));
+                                  box, settings, mask, scan));
   default:
     throw InvalidInputError("the volume's voxel type is not supported");
+  }
+  const double* range = scan.range;
+  if (scan.nonFinite == scan.scanned)
+  {
+    throw InvalidInputError(std::string("every voxel of the ") +
+                            (settings.clipBox ? "clipped " : "") +
+                            "image is not a number (NaN or infinite): there is nothing to select");
+  }
+  if (scan.nonFinite > 0)
+  {
+    // Where they are, in RAS: the corners of their index box.
+    RasPoint corners[2];
+    for (int c = 0; c < 2; ++c)
+    {
+      const std::array<int, 3>& ijk = c == 0 ? scan.nonFiniteLow : scan.nonFiniteHigh;
+      const double in[4] = {double(ijk[0]), double(ijk[1]), double(ijk[2]), 1.0};
+      double out[4];
+      grid.ijkToRas->MultiplyPoint(in, out);
+      corners[c] = {out[0], out[1], out[2]};
+    }
+    std::ostringstream where;
+    where << grouped(scan.nonFinite) << " voxel" << (scan.nonFinite == 1 ? " is" : "s are")
+          << " not a number (NaN or infinite) and counted as not selected";
+    if (scan.nonFinite == 1)
+    {
+      where << ": voxel (" << scan.nonFiniteLow[0] << ", " << scan.nonFiniteLow[1] << ", "
+            << scan.nonFiniteLow[2] << ") at " << point(corners[0]) << " RAS";
+    }
+    else
+    {
+      where << ", within voxels (" << scan.nonFiniteLow[0] << ", " << scan.nonFiniteLow[1] << ", "
+            << scan.nonFiniteLow[2] << ") to (" << scan.nonFiniteHigh[0] << ", "
+            << scan.nonFiniteHigh[1] << ", " << scan.nonFiniteHigh[2] << "), " << point(corners[0])
+            << " to " << point(corners[1]) << " RAS";
+    }
+    result.nonFiniteVoxels = scan.nonFinite;
+    result.warnings.push_back(where.str());
   }
   result.selectedVoxels = mask.count();
   if (result.selectedVoxels == 0)
@@ -641,6 +707,22 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
       const auto& p = *settings.openingPoints;
       options.centres = std::array<Eigen::Vector3d, 2>{Eigen::Vector3d(p[0][0], p[0][1], p[0][2]),
                                                        Eigen::Vector3d(p[1][0], p[1][1], p[1][2])};
+      // An opening point farther from the surface than the surface is large belongs to another
+      // object (or another scan's coordinates): refused, not snapped to the nearest wall.
+      const double size = (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).norm();
+      for (int e = 0; e < 2; ++e)
+      {
+        const double distance =
+            (mesh.V.rowwise() - (*options.centres)[e].transpose()).rowwise().norm().minCoeff();
+        if (!(distance <= size))
+        {
+          throw InvalidInputError(
+              "opening point " + std::to_string(e + 1) + " " + point((*options.centres)[e]) +
+              " RAS lies " + number(std::round(distance * 10.0) / 10.0) +
+              " mm from the surface, farther than the surface's size (" +
+              number(std::round(size * 10.0) / 10.0) + " mm); place it at an end of the tube");
+        }
+      }
     }
     else if (settings.opening == Opening::FarthestEnds)
     {

@@ -102,6 +102,9 @@ struct SegmentationResult
   bool opened = false;
   std::array<RasPoint, 2> openingCentres{};
   double openingRadius = 0.0;
+  size_t nonFiniteVoxels = 0; // NaN or infinite voxels of the image (never selected)
+  /// What the user should know about the input: NaN voxels (how many, where).
+  std::vector<std::string> warnings;
 
   /// Steps with their times, the topology, and where handles or extra boundaries are.
   std::string report() const;

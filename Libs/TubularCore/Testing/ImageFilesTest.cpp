@@ -230,6 +230,69 @@ TEST(ImageFiles, NiftiVoxelSizesThatAreNotNumbersAreRefused)
   }
 }
 
+TEST(ImageFiles, NiftiAndMetaImageVoxelSizesFarOutsideAnyScanAreRefused)
+{
+  for (const float spacing : {-1e30f, 3e5f, 2e-6f})
+  {
+    const std::string path = writtenImage("implausible.nii");
+    std::string bytes = test::fileBytes(path);
+    std::memcpy(bytes.data() + 84, &spacing, 4); // pixdim[2]
+    test::writeFileBytes(path, bytes);
+    expectRefused(path, "the NIfTI voxel size of axis 2 is");
+    expectRefused(path, "a voxel size is a number from 0.0001 to 10000 mm");
+  }
+  const std::string meta = scratch("implausible.mha");
+  test::writeFileBytes(meta, "ObjectType = Image\nNDims = 3\nDimSize = 12 10 8\n"
+                             "ElementSpacing = 0.5 1e30 2\nElementType = MET_SHORT\n"
+                             "ElementDataFile = LOCAL\n" +
+                                 voxelBytes());
+  expectRefused(meta, "the MetaImage ElementSpacing '0.5 1e30 2' are implausible");
+  const std::string nrrd = scratch("implausible.nrrd");
+  std::string header = nrrdHeader();
+  header.replace(header.find("(0,0,2)"), 7, "(0,0,-2e12)");
+  test::writeFileBytes(nrrd, header + voxelBytes());
+  expectRefused(nrrd, "give a voxel size of");
+}
+
+// A gzip stream whose bytes were damaged still decodes, often to data of the right length;
+// only its checksum, at the end, tells. Each damaged file is refused as damaged, and a whole
+// file of two gzip members (as concatenating tools write) still reads.
+TEST(ImageFiles, DamagedGzipStreamsAreFoundByTheirChecksum)
+{
+  const std::string good = gzipped(voxelBytes());
+  const auto checksumDamaged = [](std::string bytes)
+  {
+    bytes[bytes.size() - 6] ^= 0x21; // inside the CRC-32 of the trailer
+    return bytes;
+  };
+  const auto middleDamaged = [](std::string bytes)
+  {
+    for (size_t k = bytes.size() / 3; k < bytes.size() / 3 + 40; k += 7)
+    {
+      bytes[k] ^= 0x5a;
+    }
+    return bytes;
+  };
+  const std::string nrrd = scratch("damaged-gzip.nrrd");
+  test::writeFileBytes(nrrd, nrrdHeader("12 10 8", "gzip") + checksumDamaged(good));
+  expectRefused(nrrd, "the compressed data are damaged");
+  test::writeFileBytes(nrrd, nrrdHeader("12 10 8", "gzip") + middleDamaged(good));
+  expectRefused(nrrd, "the compressed data are damaged");
+  const std::string nifti = writtenImage("damaged.nii.gz");
+  const std::string whole = test::fileBytes(nifti);
+  test::writeFileBytes(nifti, checksumDamaged(whole));
+  expectRefused(nifti, "the compressed data are damaged (incorrect data check");
+  test::writeFileBytes(nifti, middleDamaged(whole));
+  expectRefused(nifti, "the compressed data are damaged");
+  // Cut just before the 8-byte trailer: every voxel is there, the checksum is not.
+  test::writeFileBytes(nrrd, nrrdHeader("12 10 8", "gzip") + good.substr(0, good.size() - 8));
+  expectRefused(nrrd, "end before their checksum");
+  const std::string bytes = voxelBytes();
+  const std::string twoMembers = gzipped(bytes.substr(0, 1000)) + gzipped(bytes.substr(1000));
+  test::writeFileBytes(nrrd, nrrdHeader("12 10 8", "gzip") + twoMembers);
+  expectReadsWhole(nrrd);
+}
+
 TEST(ImageFiles, AMetaImageHeaderWithoutItsDataSaysSo)
 {
   const std::string header = scratch("split.mhd");

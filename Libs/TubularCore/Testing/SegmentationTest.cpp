@@ -35,6 +35,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <unistd.h>
 
@@ -560,6 +561,52 @@ TEST(Segmentation, BadInputsAreRefusedWithClearMessages)
   EXPECT_NE(
       thrownMessage([&] { writeImage(image, ijkToRas, scratch("labels.png")); }).find(".nrrd"),
       std::string::npos);
+}
+
+// NaN voxels (a float volume a tool wrote with holes) are never selected and are named: how many
+// and where, in voxels and RAS (the corners computed by hand from the placement). An image of
+// NaN only is refused as such, not as "values from inf to -inf".
+TEST(Segmentation, VoxelsThatAreNotNumbersAreCountedAndPlaced)
+{
+  vtkNew<vtkMatrix4x4> ijkToRas;
+  vtkSmartPointer<vtkImageData> labels = labelledBall(ijkToRas, false);
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(labels->GetDimensions());
+  image->AllocateScalars(VTK_FLOAT, 1);
+  auto* v = static_cast<float*>(image->GetScalarPointer());
+  const auto* l = static_cast<const short*>(labels->GetScalarPointer());
+  for (vtkIdType n = 0; n < labels->GetNumberOfPoints(); ++n)
+  {
+    v[n] = l[n] ? 300.0f : -50.0f;
+  }
+  const auto at = [&](int i, int j, int k) -> float& { return v[i + 40 * (j + 36 * k)]; };
+  at(18, 17, 15) = std::nanf("");
+  at(20, 17, 15) = std::numeric_limits<float>::infinity();
+  at(2, 3, 4) = std::nanf("");
+  SegmentationSettings threshold;
+  threshold.lower = 100.0;
+  threshold.opening = SegmentationSettings::Opening::None;
+  const SegmentationResult result = segmentImage(image, ijkToRas, threshold);
+  EXPECT_EQ(result.nonFiniteVoxels, 3u);
+  ASSERT_EQ(result.warnings.size(), 1u);
+  // x = -0.9 i + 12, y = 1.1 j - 7, z = 1.3 k + 30.
+  EXPECT_NE(result.warnings[0].find("3 voxels are not a number (NaN or infinite)"),
+            std::string::npos)
+      << result.warnings[0];
+  EXPECT_NE(result.warnings[0].find("within voxels (2, 3, 4) to (20, 17, 15), (10.2, -3.7, 35.2) "
+                                    "to (-6.0, 11.7, 49.5) RAS"),
+            std::string::npos)
+      << result.warnings[0];
+  EXPECT_NE(result.report().find("warning: 3 voxels"), std::string::npos);
+  EXPECT_EQ(result.topology.componentCount, 1);
+
+  for (vtkIdType n = 0; n < image->GetNumberOfPoints(); ++n)
+  {
+    v[n] = std::nanf("");
+  }
+  const std::string message = thrownMessage([&] { segmentImage(image, ijkToRas, threshold); });
+  EXPECT_NE(message.find("every voxel of the image is not a number"), std::string::npos) << message;
+  EXPECT_EQ(message.find("from inf"), std::string::npos) << message;
 }
 
 TEST(Segmentation, AHandleIsLocatedAndOpeningIsRefused)

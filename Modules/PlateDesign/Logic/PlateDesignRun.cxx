@@ -336,6 +336,7 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     throw InvalidInputError("plates = " + std::to_string(settings.plates) + " is more than the " +
                             std::to_string(ns) + " subjects of the model in '" + modelFolder + "'");
   }
+  const FolderLock lock(outputFolder, "PlateDesign");
   checkOutputFolder(outputFolder, kMarker, "PlateDesign", {modelFolder, settings.region.curvePath});
   DesignResult result;
   result.ids = model.ids;

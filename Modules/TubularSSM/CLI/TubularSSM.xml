@@ -164,6 +164,13 @@
       <channel>output</channel>
       <default>0</default>
     </integer>
+    <string>
+      <name>skippedSubjects</name>
+      <label>Skipped subjects</label>
+      <description>Each skipped subject and why, separated by semicolons</description>
+      <channel>output</channel>
+      <default></default>
+    </string>
     <double>
       <name>descriptionLength</name>
       <label>Description length</label>

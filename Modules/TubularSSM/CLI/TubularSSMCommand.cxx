@@ -87,6 +87,12 @@ std::string execute(tubular::cli::CommandRun& run)
   }
   run.result("subjectsModelled", std::to_string(logic->GetNumberOfModelledSubjects()));
   run.result("subjectsSkipped", std::to_string(logic->GetNumberOfSkippedSubjects()));
+  std::string skipped;
+  for (const std::string& line : lines(logic->GetSkippedSubjects()))
+  {
+    skipped += (skipped.empty() ? "" : "; ") + line;
+  }
+  run.result("skippedSubjects", skipped);
   run.result("descriptionLength", number(logic->GetDescriptionLength()));
   if (logic->GetNumberOfSkippedSubjects() > 0)
   {

@@ -1,5 +1,7 @@
 #include "SSMAnalysis.h"
 
+#include "SSMSubjects.h"
+
 #include "Core/Errors.h"
 #include "IO/AtomicFile.h"
 #include "IO/MeshConversion.h"
@@ -7,7 +9,6 @@
 #include "IO/OutputFolder.h"
 #include "IO/ReportText.h"
 #include "IO/ShapeModelFolder.h"
-#include "IO/TableIO.h"
 #include "Rendering/ChartRenderer.h"
 #include "Rendering/DisplayCheck.h"
 #include "Rendering/DissectionRenderer.h"
@@ -20,7 +21,6 @@
 #include "Unfolding/FlatMesh.h"
 #include "Unfolding/ShadingNormals.h"
 
-#include <vtkAbstractArray.h>
 #include <vtkAppendPolyData.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
@@ -29,9 +29,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSphereSource.h>
-#include <vtkTable.h>
 #include <vtkTensorGlyph.h>
-#include <vtkVariant.h>
 
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
@@ -126,6 +124,9 @@ struct Labels
   std::vector<std::string> groups, pairs;
 };
 
+// The groups and pairs of the model's subjects: the model's own, or those of a subject table (read
+// as TubularSSM reads it). A row whose id is no subject of the model is an error naming the row;
+// a subject the table does not list keeps the model's labels.
 Labels labelsFor(const ShapeModelFolder& model, const std::string& table)
 {
   Labels labels{model.groups, model.pairs};
@@ -133,34 +134,28 @@ Labels labelsFor(const ShapeModelFolder& model, const std::string& table)
   {
     return labels;
   }
-  vtkSmartPointer<vtkTable> t = readCsv(table);
-  vtkAbstractArray* ids = t->GetColumnByName("id");
-  if (!ids)
-  {
-    throw InvalidInputError("subject table '" + table + "' has no column 'id'");
-  }
-  vtkAbstractArray* group = t->GetColumnByName("group");
-  vtkAbstractArray* pair = t->GetColumnByName("pair");
-  std::map<std::string, vtkIdType> row;
-  for (vtkIdType r = 0; r < t->GetNumberOfRows(); ++r)
-  {
-    row[ids->GetVariantValue(r).ToString()] = r;
-  }
+  const std::map<std::string, TableRow> rows = readSubjectTable(table);
+  std::map<std::string, int> index;
   for (int i = 0; i < model.subjectCount(); ++i)
   {
-    const auto it = row.find(model.ids[i]);
-    if (it == row.end())
+    index[model.ids[i]] = i;
+  }
+  for (const auto& [id, row] : rows)
+  {
+    const auto it = index.find(id);
+    if (it == index.end())
     {
-      continue; // keeps the model's labels
+      throw InvalidInputError("subject table '" + table + "', line " + std::to_string(row.line) +
+                              ": subject '" + id + "' is not in the model (its subjects are " +
+                              "named in model.vtp's " + arrays::SubjectIds + ")");
     }
-    if (group)
+    const auto cell = [&](const char* name, const std::string& fallback)
     {
-      labels.groups[i] = group->GetVariantValue(it->second).ToString();
-    }
-    if (pair)
-    {
-      labels.pairs[i] = pair->GetVariantValue(it->second).ToString();
-    }
+      const auto c = row.cells.find(name);
+      return c == row.cells.end() ? fallback : c->second;
+    };
+    labels.groups[it->second] = cell("group", labels.groups[it->second]);
+    labels.pairs[it->second] = cell("pair", labels.pairs[it->second]);
   }
   return labels;
 }
@@ -202,6 +197,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     throw InvalidInputError("test '" + settings.test + "' is not one of auto, unpaired, paired");
   }
   const ShapeModelFolder model = readShapeModelFolder(modelFolder);
+  const FolderLock lock(outputFolder, "TubularSSMAnalysis");
   checkOutputFolder(outputFolder, kMarker, "TubularSSMAnalysis",
                     {modelFolder, settings.subjectTable});
   const int ns = model.subjectCount();

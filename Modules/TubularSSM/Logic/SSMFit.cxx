@@ -111,6 +111,7 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
   };
   say(0.0, "reading the model");
   const ShapeModelFolder model = readShapeModelFolder(modelFolder);
+  const FolderLock lock(outputFolder, "TubularSSM fit");
   checkOutputFolder(outputFolder, kMarker, "TubularSSM fit", {modelFolder, surfacePath});
   const SubjectRecord record = subjectFromPath(surfacePath, settings.side);
   const nlohmann::json stored = modelSettings(model);

@@ -221,6 +221,10 @@ TriangleMesh surfaceOfImage(const SubjectRecord& subject, const PreparationSetti
   }
   const SegmentationResult result = segmentImage(image, ijkToRas, segmentation);
   report["segmentedVoxels"] = result.voxels;
+  for (const std::string& warning : result.warnings)
+  {
+    report["warnings"].push_back(warning);
+  }
   return toTriangleMesh(trianglesOnly(result.surface));
 }
 
@@ -640,7 +644,16 @@ PreparedSubject prepareSubject(const SubjectRecord& subject, const PreparationSe
       round3(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   if (!cacheFolder.empty())
   {
-    writeCache(cacheFolder, out);
+    try
+    {
+      writeCache(cacheFolder, out);
+    }
+    catch (const std::exception& error)
+    {
+      // The subject is prepared all the same; only the next run cannot reuse it.
+      out.report["warnings"].push_back(std::string("its cache entry could not be written (") +
+                                       error.what() + "): it is prepared again on every run");
+    }
   }
   return out;
 }

@@ -1,6 +1,7 @@
 #include "SSMSubjects.h"
 
 #include "Core/Errors.h"
+#include "IO/FileProblem.h"
 
 #include <algorithm>
 #include <cctype>
@@ -123,14 +124,16 @@ Eigen::Vector3d lpsPointToRas(const std::string& text, const std::string& where)
   return Eigen::Vector3d(-p(0), -p(1), p(2));
 }
 
-struct TableRow
-{
-  std::map<std::string, std::string> cells;
-  int line = 0;
-};
+} // namespace
 
-std::map<std::string, TableRow> readTable(const std::string& path)
+std::map<std::string, TableRow> readSubjectTable(const std::string& path)
 {
+  std::error_code error;
+  if (fs::is_directory(path, error))
+  {
+    throw InvalidInputError("subject table '" + path + "' is a folder; give the table's file");
+  }
+  requireReadable(path, PathKind::File, "subject table");
   std::ifstream in(path, std::ios::binary);
   if (!in)
   {
@@ -205,6 +208,9 @@ std::map<std::string, TableRow> readTable(const std::string& path)
   }
   return rows;
 }
+
+namespace
+{
 
 void applyRow(SubjectRecord& s, const TableRow& row, const std::string& table)
 {
@@ -336,7 +342,7 @@ SubjectList discoverSubjects(const std::string& folder, const std::string& table
   }
   if (!list.tablePath.empty())
   {
-    const std::map<std::string, TableRow> rows = readTable(list.tablePath);
+    const std::map<std::string, TableRow> rows = readSubjectTable(list.tablePath);
     for (const auto& [id, row] : rows)
     {
       auto it = found.find(id);
@@ -372,20 +378,11 @@ SubjectList discoverSubjects(const std::string& folder, const std::string& table
 SubjectRecord subjectFromPath(const std::string& path, char side)
 {
   std::error_code error;
-  if (!fs::exists(path, error))
-  {
-    throw InvalidInputError("'" + path + "' does not exist");
-  }
   if (side != 'L' && side != 'R')
   {
     throw InvalidInputError("side must be L or R");
   }
-  if (!fs::is_directory(path, error) && !fs::is_regular_file(path, error))
-  {
-    throw InvalidInputError("'" + path +
-                            "' is not a regular file (a FIFO, a device or a link to one): give "
-                            "a file or a DICOM series folder");
-  }
+  requireReadable(path, PathKind::FileOrFolder, "subject");
   SubjectRecord s;
   s.path = path;
   s.side = side;

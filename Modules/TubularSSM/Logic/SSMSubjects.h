@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +40,19 @@ struct SubjectList
   /// out unread.
   std::vector<std::string> unreadable;
 };
+
+/// A row of a subject table: its cells by lower-case column name, and its line number.
+struct TableRow
+{
+  std::map<std::string, std::string> cells;
+  int line = 0;
+};
+
+/// The rows of a subject table by id (CSV, or TSV by extension or by its header; a UTF-8 byte
+/// order mark, blank lines and # comments allowed; ids are text, "001" stays "001"). Throws
+/// InvalidInputError naming the table and the line: no column id, a row without an id, an id
+/// given twice, more cells than columns, or a path that is no regular file.
+std::map<std::string, TableRow> readSubjectTable(const std::string& path);
 
 /// One subject from a file (or a DICOM series folder) outside any subject folder, with its side.
 /// Throws InvalidInputError for a missing path or an extension that is no subject.

@@ -4,6 +4,7 @@
 
 #include "Core/Errors.h"
 #include "Core/Parallel.h"
+#include "IO/OutputFolder.h"
 #include "SSMModel.h"
 #include "SSMPreparation.h"
 #include "SSMSubjects.h"
@@ -279,11 +280,37 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
   try
   {
     Settings settings = settingsFrom(parameters);
-    // The output folder first: it clears what killed runs left beside it, which could otherwise
-    // look like subjects when it lies in the input folder.
-    tubular::ssm::claimOutputFolder(output, {input, text(subjectTable)});
+    // One run at a time in a model folder (a second one refuses, naming the first). What killed
+    // runs left beside the output goes first: it could look like subjects when the output lies
+    // in the input folder.
+    const tubular::FolderLock lock(output, "TubularSSM");
+    tubular::removeDeadRunsDebris(output);
+    std::error_code code;
+    const bool existed = std::filesystem::exists(output, code);
+    // The subjects are found and counted before anything is written: a folder that cannot make
+    // a model leaves no output behind.
     const auto list =
         tubular::ssm::discoverSubjects(input, text(subjectTable), skipFolderFor(input, output));
+    if (list.subjects.size() < 3)
+    {
+      const std::string found = std::to_string(list.subjects.size());
+      return this->Fail(list.subjects.empty()
+                            ? "input folder '" + input +
+                                  "' holds no segmentation (images .nrrd .nii .nii.gz .mha .mhd, "
+                                  "DICOM folders, or surfaces .vtk .vtp .stl .ply .obj)"
+                            : "input folder '" + input + "' holds " + found + " subject" +
+                                  (found == "1" ? "" : "s") + "; a shape model needs at least 3");
+    }
+    tubular::ssm::claimOutputFolder(output, {input, text(subjectTable)});
+    // A folder this run made that holds nothing worth keeping (no subject could be prepared) is
+    // removed again when the run fails.
+    const auto discardNewFolder = [&]
+    {
+      if (!existed)
+      {
+        std::filesystem::remove_all(output, code);
+      }
+    };
     std::vector<std::string> warnings;
     for (const std::string& file : list.notInTable)
     {
@@ -299,12 +326,6 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
     for (const std::string& warning : warnings)
     {
       this->Warnings += warning + "\n";
-    }
-    if (list.subjects.empty())
-    {
-      return this->Fail("input folder '" + input +
-                        "' holds no segmentation (images .nrrd .nii .nii.gz .mha .mhd, "
-                        "DICOM folders, or surfaces .vtk .vtp .stl .ply .obj)");
     }
     // The per-subject stage, in parallel, each result cached as it is made.
     const int n = static_cast<int>(list.subjects.size());
@@ -369,6 +390,10 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
     if (usable.size() < 3)
     {
       this->Report = report.str();
+      if (usable.empty() && !this->CancelRequested)
+      {
+        discardNewFolder();
+      }
       return this->Fail("TubularSSM: a shape model needs at least 3 usable subjects, and only " +
                         std::to_string(usable.size()) + " of the " + std::to_string(n) + " in '" +
                         input + "' could be prepared" +

@@ -11,12 +11,17 @@
 #include "RunProcess.h"
 #include "TubularSSMTestSupport.h"
 
+#include <vtkFieldData.h>
+#include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <vtkStringArray.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -205,6 +210,84 @@ TEST(TubularSSMFolders, AModelFolderIsWholeOrSaysItIsNotAndKilledRunsLeaveNothin
     manifest.files["corresponded/tube-02.vtp"] = contentDigest(corresponded);
     writeFolderManifest(model, ".tubularssm", manifest);
   }
+  // Values of model.vtp that the format cannot check (its digest made to match each time):
+  // every reader refuses them, naming the file and the array.
+  {
+    const std::string modelFile = model + "/model.vtp";
+    const std::string original = slurp(modelFile);
+    const auto damage = [&](const std::function<void(vtkPolyData*)>& change)
+    {
+      vtkSmartPointer<vtkPolyData> poly = readSurface(modelFile);
+      change(poly);
+      writeSurface(poly, modelFile);
+      auto manifest = *readFolderManifest(model, ".tubularssm");
+      manifest.files["model.vtp"] = contentDigest(modelFile);
+      writeFolderManifest(model, ".tubularssm", manifest);
+    };
+    const auto restore = [&]
+    {
+      writeText(modelFile, original);
+      auto manifest = *readFolderManifest(model, ".tubularssm");
+      manifest.files["model.vtp"] = contentDigest(modelFile);
+      writeFolderManifest(model, ".tubularssm", manifest);
+    };
+    const auto fit = [&]
+    {
+      return runProcess(TUBULAR_EXECUTABLE,
+                        {"ssm", "fit", model, in + "/tube-01.vtp", base + "/fit"});
+    };
+    struct Case
+    {
+      const char* what;
+      std::function<void(vtkPolyData*)> change;
+      const char* message;
+    };
+    const std::vector<Case> cases = {
+        {"an infinite mode value",
+         [](vtkPolyData* p) { p->GetPointData()->GetArray("Mode1")->SetComponent(7, 1, HUGE_VAL); },
+         "array Mode1 holds non-finite values"},
+        {"a mode scaled (bytes changed inside a compressed block)",
+         [](vtkPolyData* p)
+         {
+           vtkDataArray* a = p->GetPointData()->GetArray("Mode2");
+           for (vtkIdType k = 0; k < a->GetNumberOfTuples(); ++k)
+           {
+             a->SetComponent(k, 0, 3.0 * a->GetComponent(k, 0));
+           }
+         },
+         "array Mode2 has squared length"},
+        {"a missing mode", [](vtkPolyData* p) { p->GetPointData()->RemoveArray("Mode3"); },
+         "array Mode3 is missing"},
+        {"a negative variance",
+         [](vtkPolyData* p)
+         { p->GetFieldData()->GetArray(arrays::Variances)->SetComponent(1, 0, -1.0); },
+         "is not positive and non-increasing (value 2"},
+        {"a NaN variance",
+         [](vtkPolyData* p)
+         { p->GetFieldData()->GetArray(arrays::Variances)->SetComponent(0, 0, std::nan("")); },
+         "is not positive and non-increasing (value 1"},
+        {"an id that leaves the folder",
+         [](vtkPolyData* p)
+         {
+           vtkStringArray::SafeDownCast(p->GetFieldData()->GetAbstractArray(arrays::SubjectIds))
+               ->SetValue(0, "../../outside/x");
+         },
+         "which is not a plain file name"},
+    };
+    for (const Case& c : cases)
+    {
+      damage(c.change);
+      for (const ProcessResult& run : {analyze(model), fit()})
+      {
+        EXPECT_EQ(run.exitCode, 1) << c.what << "\n" << run.err;
+        EXPECT_NE(run.err.find("model.vtp': its array"), std::string::npos) << c.what << run.err;
+        EXPECT_NE(run.err.find(c.message), std::string::npos) << c.what << "\n" << run.err;
+      }
+      EXPECT_FALSE(fs::exists(base + "/fit")) << c.what;
+      restore();
+    }
+    ASSERT_EQ(fit().exitCode, 0);
+  }
   // A folder whose run did not finish says so to every reader.
   {
     auto manifest = *readFolderManifest(model, ".tubularssm");
@@ -267,7 +350,7 @@ TEST(TubularSSMFolders, OnlyRegularFilesAreReadAndTheTableSelectsTheSubjects)
       runProcess("timeout", {"60", TUBULAR_EXECUTABLE, "ssm", "fit", out, in + "/tube-09.vtp",
                              freshFolder("regular-fit") + "/fit"});
   EXPECT_EQ(fit.exitCode, 1) << fit.err;
-  EXPECT_NE(fit.err.find("not a regular file"), std::string::npos) << fit.err;
+  EXPECT_NE(fit.err.find("is a named pipe (FIFO), not a file"), std::string::npos) << fit.err;
 }
 
 TEST(TubularSSMFolders, ARepairThatDropsAPartAndASubjectFarOutsideTheOthersAreNamed)

@@ -28,6 +28,8 @@
 #include <vtkTriangleFilter.h>
 
 #include <algorithm>
+#include <cmath>
+#include <iomanip>
 #include <sstream>
 
 vtkStandardNewMacro(vtkVirtualDissectionLogic);
@@ -302,6 +304,16 @@ vtkVirtualDissectionLogic::NavigationFor(vtkTubularModelNode* flatNode,
   {
     return this->Cache.get();
   }
+  // A flat model knows the centreline it was unfolded with: another one would navigate to the
+  // wrong places without a word.
+  const char* own = flatNode->GetNodeReferenceID("VirtualDissection.Centreline");
+  if (own && *own && centrelineNode->GetID() && *centrelineNode->GetID() &&
+      std::string(own) != centrelineNode->GetID())
+  {
+    throw tubular::InvalidInputError(std::string("centreline '") + centrelineNode->GetName() +
+                                     "' is not the one flat model '" + flatNode->GetName() +
+                                     "' was unfolded with (" + own + ")");
+  }
   auto navigation = std::make_unique<Navigation>();
   std::string problem;
   if (!tubular::readFlatModel(flatNode->GetPolyData(), navigation->flat, navigation->normals,
@@ -441,6 +453,22 @@ bool vtkVirtualDissectionLogic::QueryPoint(vtkTubularModelNode* flat,
     if (!hit)
     {
       return this->Fail("the point has no place in the flat view");
+    }
+    // A point farther from the surface than the surface is large is no point of this colon
+    // (another scan's, or a coordinate typed in the wrong units): refused, not snapped.
+    const tubular::Vertices& surface = navigation->flat.surface;
+    const double size =
+        surface.rows() ? (surface.colwise().maxCoeff() - surface.colwise().minCoeff()).norm() : 0.0;
+    const Eigen::Vector3d asked(point[0], point[1], point[2]);
+    const double distance = (asked - hit->point).norm();
+    if (!std::isfinite(distance) || distance > size)
+    {
+      std::ostringstream text;
+      text << std::fixed << std::setprecision(1) << "the point (" << point[0] << ", " << point[1]
+           << ", " << point[2] << ") RAS lies " << distance
+           << " mm from the surface, farther than the surface's size (" << size
+           << " mm): it is not a point of this model";
+      return this->Fail(text.str());
     }
     answer(*this->Query, *navigation, *hit, x, y);
     return true;
