@@ -210,7 +210,20 @@ int PythonConsole::runScript(const QString& path, const QStringList& arguments, 
                                                             path.toUtf8().constData(), "exec")
                                     : nullptr;
   Py_XDECREF(bytes);
-  PyObject* result = code ? PyEval_EvalCode(code, globals, globals) : nullptr;
+  if (!code)
+  {
+    // Refused whole (null bytes, a syntax error): said with the script's name after Python's
+    // reason.
+    PyErr_Print();
+    const QString message =
+        "script '" + path + "' was not run: Python cannot compile it (the reason is above)\n";
+    append(message, true);
+    std::cerr << message.toStdString();
+    Py_DECREF(globals);
+    PyRun_SimpleString("import sys\nsys.stdout.flush()\nsys.stderr.flush()\n");
+    return 1;
+  }
+  PyObject* result = PyEval_EvalCode(code, globals, globals);
   Py_XDECREF(code);
   if (result)
   {

@@ -17,6 +17,7 @@
 #include <csignal>
 #include <filesystem>
 #include <string>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -243,5 +244,68 @@ TEST_F(CommandSafety, AnInterruptedRunExitsWithoutAPartialOutput)
     EXPECT_EQ(WEXITSTATUS(status), 128 + signal);
     EXPECT_EQ(filesBesides({"tube.vtp", "colon.vtp"}), std::vector<std::string>());
     EXPECT_EQ(test::fileBytes(path("colon.vtp")), colon);
+  }
+}
+
+// A writer killed with SIGKILL cannot remove its temporary file: the next writer of the same
+// output removes the dead process's, and leaves a running process's and other outputs' alone.
+TEST_F(CommandSafety, WhatKilledWritersLeftIsRemovedByTheNextWriterOfThatFile)
+{
+  const pid_t dead = fork();
+  ASSERT_GE(dead, 0);
+  if (dead == 0)
+  {
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(dead, &status, 0);
+  const std::string deadPartial = ".partial-" + std::to_string(dead) + "-out.vtp";
+  const std::string livePartial = ".partial-" + std::to_string(::getpid()) + "-out.vtp";
+  const std::string otherPartial = ".partial-" + std::to_string(dead) + "-other.vtp";
+  for (const std::string& name : {deadPartial, livePartial, otherPartial})
+  {
+    test::writeFileBytes(path(name), "half a file");
+  }
+  const test::ProcessResult r = test::runProcess(kTubular, {"param", tube_, path("out.vtp")});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_FALSE(fs::exists(path(deadPartial)));
+  EXPECT_TRUE(fs::exists(path(livePartial)));
+  EXPECT_TRUE(fs::exists(path(otherPartial)));
+}
+
+// What a path is when it is no readable file, named for every kind, before any work.
+TEST_F(CommandSafety, AnInputThatIsNoReadableFileSaysWhatItIs)
+{
+  fs::create_symlink("nowhere.vtp", path("dangling.vtp"));
+  fs::create_symlink("loop.vtp", path("loop.vtp"));
+  ASSERT_EQ(::mkfifo(path("pipe.vtp").c_str(), 0600), 0);
+  fs::create_directory(path("folder.vtp"));
+  const std::pair<std::string, std::string> cases[] = {
+      {"dangling.vtp", "is a symbolic link to 'nowhere.vtp', which does not exist"},
+      {"loop.vtp", "is a loop of symbolic links"},
+      {"pipe.vtp", "is a named pipe (FIFO), not a file"},
+      {"folder.vtp", "is a folder, not a file"},
+  };
+  for (const auto& [name, reason] : cases)
+  {
+    for (const std::string& program : {kTubular, kCylParam})
+    {
+      const std::vector<std::string> arguments =
+          program == kTubular ? std::vector<std::string>{"param", path(name), path("out.vtp")}
+                              : std::vector<std::string>{path(name), path("out.vtp")};
+      const test::ProcessResult r =
+          test::runProcess("timeout",
+                           [&]
+                           {
+                             std::vector<std::string> all = {"30", program};
+                             all.insert(all.end(), arguments.begin(), arguments.end());
+                             return all;
+                           }());
+      EXPECT_NE(r.exitCode, 0) << name;
+      EXPECT_NE(r.exitCode, 124) << name << ": timed out (the FIFO was opened)";
+      EXPECT_NE(r.err.find("'" + path(name) + "': " + reason), std::string::npos) << name << "\n"
+                                                                                  << r.err;
+      EXPECT_FALSE(fs::exists(path("out.vtp"))) << name;
+    }
   }
 }

@@ -150,6 +150,42 @@ class PythonApi(unittest.TestCase):
         logic.GetSurfacePoint(point)
         self.assertAlmostEqual(numpy.hypot(point[0], point[1]), 2.0, delta=0.05)
 
+    def test_a_wrong_argument_is_named_not_an_attribute_error(self):
+        scene = ts.vtkTubularScene()
+        empty = ts.vtkTubularModelNode()
+        empty.SetName("nothing yet")
+        scene.AddNode(empty)
+        cases = [(lambda: ts.parameterize(scene, None), "parameterize needs a vtkTubularModelNode, not None"),
+                 (lambda: ts.parameterize(scene, "colon.vtp"), "parameterize needs a vtkTubularModelNode"),
+                 (lambda: ts.unfold(scene, None), "needs a vtkTubularModelNode, not None"),
+                 (lambda: ts.coordinates(empty), "the node 'nothing yet' holds no surface"),
+                 (lambda: ts.field_value(None, "CylinderLength"), "needs a vtkTubularModelNode"),
+                 (lambda: ts.segment(scene, empty), "segment needs a")]
+        for call, message in cases:
+            with self.assertRaises(ts.TubularShapeError) as caught:
+                call()
+            self.assertIn(message, str(caught.exception))
+
+    def test_navigation_refuses_another_models_centreline_and_far_points(self):
+        scene = ts.vtkTubularScene()
+        flats = []
+        for name, radius in (("first", 2.0), ("second", 3.0)):
+            model = ts.vtkTubularModelNode()
+            model.SetName(name)
+            model.SetAndObservePolyData(cylinder_made_in_python(radius=radius))
+            scene.AddNode(model)
+            flats.append(ts.unfold(scene, model))
+        (flat, centreline, logic), (_, other_centreline, _) = flats
+        self.assertTrue(logic.QueryPixel(flat, centreline, 64, 0, 32, 30), logic.GetErrorMessage())
+        self.assertFalse(logic.QueryPixel(flat, other_centreline, 64, 0, 32, 30))
+        self.assertIn("centreline", logic.GetErrorMessage())
+        # The cylinder is 12 mm long and 4 mm across (its size: the diagonal of its box,
+        # sqrt(4^2 + 4^2 + 12^2) = 13.3 mm): a point 1.7 km away is no point of it, one 1 mm
+        # off its wall is.
+        self.assertTrue(logic.QueryPoint(flat, centreline, 64, 61, [3.0, 0.0, 6.0]), logic.GetErrorMessage())
+        self.assertFalse(logic.QueryPoint(flat, centreline, 64, 61, [1700000.0, 0.0, 6.0]))
+        self.assertIn("farther than the surface's size", logic.GetErrorMessage())
+
     def test_batch_example_reports_and_skips_a_bad_file(self):
         with tempfile.TemporaryDirectory() as folder:
             for name, size in (("cylinder", "3000"), ("cone", "3000"), ("vessel", "4000"), ("colon", "6000")):

@@ -62,9 +62,32 @@ def script_exit(binary, out):
         check(code == status, "%s exits %d (expected %d)" % (name, code, status))
         if expected:
             check(expected in stderr, "%s: stderr says %r" % (name, expected))
+    # A file Python would refuse (NUL bytes: binary garbage, or text with one) is refused whole,
+    # not run up to its first NUL.
+    for name, data in (("nul.py", b"print('ran before the NUL')\n\x00print('after')\n"),
+                       ("garbage.py", bytes(range(256)) * 4)):
+        path = os.path.join(out, name)
+        with open(path, "wb") as f:
+            f.write(data)
+        code, stdout, stderr = run(binary, ["--testing", "--python-script", path,
+                                            "--exit-after-script"], timeout=120)
+        check(code == 1, "%s exits 1 (got %d)" % (name, code))
+        check("null bytes" in stderr and name in stderr,
+              "%s: stderr names it and the null bytes: %s" % (name, stderr.strip()[-300:]))
+        check("ran before the NUL" not in stdout, "%s: nothing of it ran" % name)
     code, _, stderr = run(binary, ["--testing", "--python-script", os.path.join(out, "missing.py"),
                                    "--exit-after-script"], timeout=120)
     check(code == 1 and "missing.py" in stderr, "a missing script exits 1 naming it")
+    # A named pipe given as data on the command line: named as such, never opened (which would
+    # wait for a writer for ever).
+    fifo = os.path.join(out, "volume.nrrd")
+    if os.path.exists(fifo):
+        os.remove(fifo)
+    os.mkfifo(fifo)
+    code, _, stderr = run(binary, ["--testing", fifo, "--exit-after-startup"], timeout=120)
+    check("'%s': is a named pipe (FIFO), not a file" % fifo in stderr,
+          "a FIFO on the command line is named as one: %s" % stderr.strip()[-300:])
+    os.remove(fifo)
     code, _, stderr = run(binary, ["--bogus"], timeout=60)
     check(code == 2 and "--bogus" in stderr, "an unknown option exits 2 naming it")
 

@@ -71,6 +71,36 @@ extern "C" void removePartialFilesAndExit(int signal)
   ::_exit(128 + signal);
 }
 
+// Removes ".partial-<pid>-<name>" files in `directory` that writers of `name` which no longer
+// run (killed before they could clean up) left behind.
+void removeDeadPartials(const std::string& directory, const std::string& name)
+{
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const std::string prefix = ".partial-", suffix = "-" + name;
+  for (const auto& entry : fs::directory_iterator(directory.empty() ? "." : directory, error))
+  {
+    const std::string n = entry.path().filename().string();
+    if (n.size() <= prefix.size() + suffix.size() || n.compare(0, prefix.size(), prefix) != 0 ||
+        n.compare(n.size() - suffix.size(), suffix.size(), suffix) != 0)
+    {
+      continue;
+    }
+    const std::string digits = n.substr(prefix.size(), n.size() - prefix.size() - suffix.size());
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+    {
+      continue;
+    }
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    const bool runs = pid > 0 && (::kill(pid, 0) == 0 || errno == EPERM);
+    if (!runs && entry.is_regular_file(error))
+    {
+      fs::remove(entry.path(), error);
+    }
+  }
+}
+
 } // namespace
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path))
@@ -78,6 +108,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path))
   const auto slash = path_.find_last_of('/');
   const std::string directory = slash == std::string::npos ? "" : path_.substr(0, slash + 1);
   const std::string name = slash == std::string::npos ? path_ : path_.substr(slash + 1);
+  removeDeadPartials(directory, name);
   // Keep the name at the end: some writers insist on their extension.
   temporary_ = directory + ".partial-" + std::to_string(::getpid()) + "-" + name;
   slot_ = registerTemporary(temporary_);

@@ -543,6 +543,17 @@ TEST(Segmentation, BadInputsAreRefusedWithClearMessages)
                 .find("no voxel has label 7 (the labels present are 0, 3)"),
             std::string::npos);
 
+  // Opening points far from the object (1000 mm; the ball is about 25 mm across) are refused
+  // with the distance, not snapped to the nearest wall.
+  SegmentationSettings far = labelMapSettings({3});
+  far.opening = SegmentationSettings::Opening::Points;
+  far.openingPoints =
+      std::array<RasPoint, 2>{RasPoint{-4.2, 11.7, 49.5}, RasPoint{1000.0, 0.0, 0.0}};
+  const std::string farMessage = thrownMessage([&] { segmentImage(image, ijkToRas, far); });
+  EXPECT_NE(farMessage.find("opening point 2 (1000.0, 0.0, 0.0) RAS lies"), std::string::npos)
+      << farMessage;
+  EXPECT_NE(farMessage.find("farther than the surface's size"), std::string::npos) << farMessage;
+
   vtkNew<vtkImageData> flat;
   flat->SetDimensions(20, 20, 1);
   flat->AllocateScalars(VTK_SHORT, 1);

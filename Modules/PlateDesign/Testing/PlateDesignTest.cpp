@@ -209,6 +209,22 @@ Population writeModelFolder(const std::string& name, int perSize = 6)
   }
   model->GetFieldData()->AddArray(coefficients);
   model->GetFieldData()->AddArray(variances);
+  // Mode j: every landmark moved along axis j, sqrt(variance j) times a unit vector.
+  for (int j = 0; j < 3; ++j)
+  {
+    vtkNew<vtkDoubleArray> mode;
+    mode->SetName(("Mode" + std::to_string(j + 1)).c_str());
+    mode->SetNumberOfComponents(3);
+    mode->SetNumberOfTuples(model->GetNumberOfPoints());
+    mode->Fill(0.0);
+    const double size =
+        std::sqrt(variances->GetValue(j) / static_cast<double>(model->GetNumberOfPoints()));
+    for (vtkIdType k = 0; k < model->GetNumberOfPoints(); ++k)
+    {
+      mode->SetComponent(k, j, size);
+    }
+    model->GetPointData()->AddArray(mode);
+  }
   addStrings(model, arrays::SubjectIds, population.ids);
   addStrings(model, arrays::Groups, std::vector<std::string>(ns, ""));
   addStrings(model, arrays::Sides, std::vector<std::string>(ns, "R"));

@@ -293,13 +293,19 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
         tubular::ssm::discoverSubjects(input, text(subjectTable), skipFolderFor(input, output));
     if (list.subjects.size() < 3)
     {
-      const std::string found = std::to_string(list.subjects.size());
+      std::string named;
+      for (const auto& subject : list.subjects)
+      {
+        named += (named.empty() ? "" : ", ") + subject.id;
+      }
       return this->Fail(list.subjects.empty()
                             ? "input folder '" + input +
                                   "' holds no segmentation (images .nrrd .nii .nii.gz .mha .mhd, "
                                   "DICOM folders, or surfaces .vtk .vtp .stl .ply .obj)"
-                            : "input folder '" + input + "' holds " + found + " subject" +
-                                  (found == "1" ? "" : "s") + "; a shape model needs at least 3");
+                            : "input folder '" + input + "' holds " +
+                                  std::to_string(list.subjects.size()) + " subject" +
+                                  (list.subjects.size() == 1 ? "" : "s") + " (" + named +
+                                  "); a shape model needs at least 3 usable subjects");
     }
     tubular::ssm::claimOutputFolder(output, {input, text(subjectTable)});
     // A folder this run made that holds nothing worth keeping (no subject could be prepared) is

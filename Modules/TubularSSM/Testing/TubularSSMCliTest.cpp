@@ -105,6 +105,18 @@ TEST(TubularSSMCli, ExitCodesSayWhatWasModelled)
   EXPECT_TRUE(fs::exists(out2 + "/model.vtp"));
   EXPECT_NE(r.out.find("broken:"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Times:"), std::string::npos);
+  // The Slicer CLI (what Slicer and the viewer run) names the skipped subject and why on stderr
+  // and in a return parameter.
+  const std::string out2b = freshFolder("cli-some-out-cli") + "/model";
+  const std::string returned2 = freshFolder("cli-some-ret") + "/results.txt";
+  r = runProcess(TUBULARSSM_EXECUTABLE,
+                 withQuick({some, out2b, "--returnparameterfile", returned2}));
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_NE(r.err.find("broken: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("broken.vtk': the file is truncated"), std::string::npos) << r.err;
+  const std::string results2 = slurp(returned2);
+  EXPECT_NE(results2.find("subjectsSkipped = 1"), std::string::npos) << results2;
+  EXPECT_NE(results2.find("skippedSubjects = broken: "), std::string::npos) << results2;
   // No model: 2 or more, and the reason.
   fs::remove(some + "/clavicle-01.nrrd");
   fs::remove(some + "/clavicle-02.nrrd");

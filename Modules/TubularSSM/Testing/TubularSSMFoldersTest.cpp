@@ -450,3 +450,94 @@ TEST(TubularSSMFolders, TheCacheServesOnlyWhatItHoldsAndADamagedEntryIsPreparedA
             0);
   EXPECT_TRUE(fromCache().empty());
 }
+
+// One run at a time in an output folder: a second one refuses at once, naming the first, and
+// changes nothing; once the first is done, the folder is free again.
+TEST(TubularSSMFolders, ASecondRunIntoAFolderInUseRefusesNamingTheFirst)
+{
+  const std::string in = tubes("lock-in", 4);
+  const std::string base = freshFolder("lock-out"), model = base + "/model";
+  ASSERT_EQ(build({in, model}).exitCode, 0);
+  const std::string modelBytes = slurp(model + "/model.vtp");
+  {
+    const FolderLock first(model, "an earlier TubularSSM");
+    const ProcessResult second = build({in, model});
+    EXPECT_EQ(second.exitCode, 2) << second.err;
+    EXPECT_NE(second.err.find("output folder '" + model +
+                              "' is being written by another run (an earlier TubularSSM, "
+                              "process " +
+                              std::to_string(::getpid()) + ")"),
+              std::string::npos)
+        << second.err;
+    EXPECT_EQ(slurp(model + "/model.vtp"), modelBytes);
+    const FolderLock report(base + "/report", "an earlier analysis");
+    const ProcessResult analysis =
+        runProcess(TUBULAR_EXECUTABLE,
+                   {"ssm", "analyze", model, base + "/report", "--noPictures", "--noQuality"});
+    EXPECT_NE(analysis.exitCode, 0);
+    EXPECT_NE(analysis.err.find("an earlier analysis, process"), std::string::npos) << analysis.err;
+    EXPECT_FALSE(fs::exists(base + "/report"));
+  }
+  EXPECT_EQ(build({in, model}).exitCode, 0);
+  for (const auto& entry : fs::directory_iterator(base))
+  {
+    EXPECT_EQ(entry.path().filename().string().find(".lock"), std::string::npos)
+        << entry.path() << " was left behind";
+  }
+}
+
+// The analysis reads a subject table as TubularSSM does: a UTF-8 byte order mark, tabs, ids
+// that look like numbers ("001"); a row naming no subject of the model, and a subject named
+// twice, are errors naming the line.
+TEST(TubularSSMFolders, TheAnalysisReadsTheSubjectTableAsTheBuildDoes)
+{
+  std::string in = tubes("table-in", 5);
+  // Ids that a number parser would turn into 1, 2, ...
+  std::string table = "id,group\n";
+  for (int i = 1; i <= 5; ++i)
+  {
+    const std::string from =
+        in + "/" + std::string(i < 10 ? "tube-0" : "tube-") + std::to_string(i) + ".vtp";
+    fs::rename(from, in + "/00" + std::to_string(i) + ".vtp");
+    table += "00" + std::to_string(i) + ",A\n";
+  }
+  writeText(in + "/subjects.csv", table);
+  const std::string base = freshFolder("table-out"), model = base + "/model";
+  ASSERT_EQ(build({in, model}).exitCode, 0);
+  const auto analyze = [&](const std::string& text, const std::string& name)
+  {
+    const std::string path = base + "/" + name;
+    writeText(path, text);
+    fs::remove_all(base + "/report");
+    return runProcess(TUBULAR_EXECUTABLE, {"ssm", "analyze", model, base + "/report",
+                                           "--noPictures", "--noQuality", "--subjectTable", path});
+  };
+  // Two groups of unequal size, 2 and 3, from a TSV with a byte order mark.
+  ProcessResult r = analyze("\xEF\xBB\xBFid\tgroup\n001\tearly\n002\tlate\n003\tearly\n"
+                            "004\tlate\n005\tlate\n",
+                            "groups.tsv");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const nlohmann::json summary = json(base + "/report/summary.json");
+  ASSERT_EQ(summary["comparisons"].size(), 1u) << summary.dump();
+  const auto& comparison = summary["comparisons"][0];
+  EXPECT_EQ(comparison["groups"], nlohmann::json({"early", "late"}));
+  EXPECT_EQ(comparison["subjects"], nlohmann::json({2, 3}));
+  // A row that names no subject of the model.
+  r = analyze("id,group\n001,early\n006,late\n", "unknown.csv");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("unknown.csv', line 3: subject '006' is not in the model"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(base + "/report"));
+  // A subject named twice.
+  r = analyze("id,group\n001,early\n002,late\n001,late\n", "twice.csv");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("twice.csv', line 4: subject '001' appears twice"), std::string::npos)
+      << r.err;
+  // A folder given as the table.
+  fs::create_directory(base + "/folder.csv");
+  r = runProcess(TUBULAR_EXECUTABLE, {"ssm", "analyze", model, base + "/report", "--noPictures",
+                                      "--noQuality", "--subjectTable", base + "/folder.csv"});
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("is a folder; give the table's file"), std::string::npos) << r.err;
+}

@@ -352,18 +352,28 @@ TEST(TubularSSMPipeline, RefusesWhatItCannotModelAndWritesNothing)
 {
   vtkNew<vtkTubularSSMLogic> logic;
   auto p = settings({{vtkTubularSSMLogic::LevelsParameter, "1"}});
-  // Fewer than three usable subjects: an error, no model, the cache stays.
+  // Fewer than three subjects: refused before any work, nothing written.
   const std::string in = freshFolder("few-in");
   const TriangleMesh base = taperedEllipticTube(24, 24);
   writeSurface(toPolyData(base), in + "/a.vtk");
   writeSurface(toPolyData(base), in + "/b.vtk");
   const std::string out = freshFolder("few-out") + "/model";
   EXPECT_FALSE(logic->BuildModel(in.c_str(), "", p, out.c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage())
+                .find("holds 2 subjects (a, b); a shape model needs at least 3 usable subjects"),
+            std::string::npos)
+      << logic->GetErrorMessage();
+  EXPECT_FALSE(fs::exists(out));
+  // Fewer than three usable subjects (one of three cannot be read): an error after the
+  // preparation, no model, the prepared subjects' cache stays for the next run.
+  writeText(in + "/broken.vtk", "# vtk DataFile Version 3.0\nbroken\nASCII\n");
+  EXPECT_FALSE(logic->BuildModel(in.c_str(), "", p, out.c_str()));
   EXPECT_NE(std::string(logic->GetErrorMessage()).find("at least 3 usable subjects"),
             std::string::npos)
       << logic->GetErrorMessage();
   EXPECT_FALSE(fs::exists(out + "/model.vtp"));
   EXPECT_TRUE(fs::exists(out + "/cache/a.vtp"));
+  fs::remove(in + "/broken.vtk");
   // A folder of other files is refused and left as it was.
   const std::string other = freshFolder("other");
   writeText(other + "/thesis.tex", "mine\n");
