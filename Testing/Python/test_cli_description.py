@@ -49,6 +49,29 @@ def parameters(root):
                 yield element
 
 
+class CommandHelp(unittest.TestCase):
+    """Every `tubular` subcommand answers --help (and -h) with its usage on stdout, exit 0, and
+    does no work."""
+
+    def test_every_subcommand_prints_its_help(self):
+        expected = {("topology",): "usage: tubular topology <surface>",
+                    ("phantom",): "tubular phantom tubes <folder>",
+                    ("ssm", "fit"): "usage: tubular ssm fit <model folder> <subject> <output folder>",
+                    ("param",): "--method", ("unfold",): "--method", ("segment",): "--labels",
+                    ("ssm", "build"): "--subjectTable", ("ssm", "analyze"): "--subjectTable",
+                    ("plates",): "--regionBox"}
+        with tempfile.TemporaryDirectory() as folder:
+            for words, text in expected.items():
+                for flag in ("--help", "-h"):
+                    result = subprocess.run([TUBULAR, *words, flag], capture_output=True, text=True,
+                                            cwd=folder, timeout=60)
+                    name = " ".join(words + (flag,))
+                    self.assertEqual(result.returncode, 0, "%s: %s" % (name, result.stderr))
+                    self.assertIn(text, result.stdout, name)
+                    self.assertEqual(result.stderr, "", name)
+            self.assertEqual(os.listdir(folder), [])
+
+
 class CliDescription(unittest.TestCase):
     """Each module's --xml is a valid description of exactly what it accepts."""
 
