@@ -134,8 +134,11 @@ the model's subjects held fixed), and described by its coefficients along the mo
 deviations), its Mahalanobis distance over the modes that hold 99 % of the variance and the
 distance of each landmark to the model's best reconstruction. Writes fit.vtp (the subject at the
 model's landmarks, point array Residual), fit.json and coefficients.csv into the output folder
-(new, empty or written by this command before). --side L mirrors a left subject as the model's
-left subjects were. Exit 0 when fitted, 1 when the inputs are refused, 2 for a bad command line.
+(new, empty or written by this command before); fit.vtp lies in the subject's own coordinates
+with the matrix SubjectToModel, as the model's corresponded/ files. --side L mirrors a left subject
+as the model's left subjects were, --side R does not; without --side both are tried and the one
+the model describes better (lower description length) is kept, and the report says which. Only
+the modes that hold 99 % of the variance are fitted; the rest are reported. Exit 0 when fitted, 1 when the inputs are refused, 2 for a bad command line.
 )";
 
 int topology(const std::vector<std::string>& args)
@@ -349,7 +352,7 @@ int fitSubject(const std::vector<std::string>& args)
     return 0;
   }
   std::vector<std::string> positional;
-  std::string side = "R";
+  std::string side; // both tried
   int threads = 0;
   for (size_t i = 1; i < args.size(); ++i)
   {

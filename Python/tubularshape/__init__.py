@@ -25,6 +25,9 @@ A statistical shape model from a folder of segmentations, in-process or on a Das
         model = ts.build_shape_model("clavicles", "clavicle-model", client=client)
 """
 
+import json
+import sys
+
 from .TubularCore import *  # noqa: F401,F403
 from .CylParamLogic import *  # noqa: F401,F403
 from .VirtualDissectionLogic import *  # noqa: F401,F403
@@ -220,6 +223,10 @@ class ShapeModelResult:
         self.skipped = [tuple(line.split(": ", 1)) for line in logic.GetSkippedSubjects().splitlines() if line]
         self.description_length = logic.GetDescriptionLength()
         self.mean_length = logic.GetMeanLength()
+        self.mean_length_mm = logic.GetMeanLengthMm()
+        self.repaired = logic.GetNumberOfRepairedSubjects()
+        self.converged = logic.GetConverged()
+        self.summary = logic.GetSummaryLine()
         self.from_cache = logic.GetNumberOfCachedSubjects()
         self.report = logic.GetReport()
 
@@ -251,17 +258,31 @@ def prepare_subject(input_folder, subject_id, output_folder, settings=None, subj
     """The per-subject stage of build_shape_model for one subject: reads, segments, repairs,
     opens and parameterizes it, and caches the result in output_folder. Takes and returns only
     plain values (it runs as a Dask task): {"id", "ok", "problem", "cached"}."""
+    import time
     logic = vtkTubularSSMLogic()
     parameters = _ssm_parameters(settings or {})
+    start = time.perf_counter()
     ok = logic.PrepareSubject(_path(input_folder, "prepare_subject"),
                               "" if subject_table is None else _path(subject_table, "prepare_subject"),
                               str(subject_id), parameters, _path(output_folder, "prepare_subject"))
+    worker = ""
+    try:
+        from distributed import get_worker
+        worker = get_worker().address
+    except (ImportError, ValueError):
+        pass
     return {"id": str(subject_id), "ok": bool(ok), "problem": "" if ok else logic.GetErrorMessage(),
-            "cached": bool(logic.GetNumberOfCachedSubjects())}
+            "cached": bool(logic.GetNumberOfCachedSubjects()),
+            "seconds": time.perf_counter() - start, "worker": worker}
+
+
+def _stderr_progress(fraction, text):
+    sys.stderr.write("TubularSSM: %3.0f %% %s\n" % (100.0 * fraction, text))
+    sys.stderr.flush()
 
 
 def build_shape_model(input_folder, output_folder, subject_table=None, client=None, scene=None,
-                      **settings):
+                      progress=None, **settings):
     """A statistical shape model of the subjects in input_folder (TubularSSM), written to
     output_folder (new, empty, or written by TubularSSM before: its cache is reused). Settings
     by name: Levels, Landmarks, Regularization, Cutoff, Method, ...
@@ -270,6 +291,12 @@ def build_shape_model(input_folder, output_folder, subject_table=None, client=No
     per-subject stage is mapped over the subjects on the cluster's workers (they must see the
     same folders; tasks exchange file names and plain values only), and the groupwise stage
     runs here from their cached results: the model is the one an in-process run makes.
+
+    progress (with a client): a callable (fraction, text) told of each subject the workers
+    finish (its time, whether it came from the cache, its worker); None prints those lines on
+    stderr (a distributed run is long and otherwise silent), False says nothing. The workers'
+    times and cache hits are what summary.json's preparationSeconds, preparedFromCache and
+    distributedPreparation report.
 
     Returns a ShapeModelResult (its .node is a ShapeModel node, added to `scene` when given);
     raises TubularShapeError when no model was written. Subjects that could not be prepared
@@ -285,10 +312,32 @@ def build_shape_model(input_folder, output_folder, subject_table=None, client=No
         ids = [subject_id for subject_id, _ in subjects]
         plain = {name: parameters.GetParameter(name)
                  for name in vtkTubularSSMLogic.GetParameterNames().split(",")}
+        tell = _stderr_progress if progress is None else (progress or None)
+        import time
+        from distributed import as_completed
+        start = time.perf_counter()
         futures = client.map(prepare_subject, [input_folder] * len(ids), ids,
                              [output_folder] * len(ids), [plain] * len(ids),
                              [None if not table else table] * len(ids), pure=False)
-        client.gather(futures)
+        workers = len(client.scheduler_info().get("workers", {}))
+        done = {}
+        for future in as_completed(futures):
+            result = future.result()
+            done[result["id"]] = {"seconds": round(result["seconds"], 3),
+                                  "cached": result["cached"], "worker": result["worker"],
+                                  "ok": result["ok"]}
+            if tell:
+                tell(0.5 * len(done) / max(1, len(ids)),
+                     "preparing subjects: %s %s (%d of %d, %.1f s%s%s)" % (
+                         result["id"], "done" if result["ok"] else "could not be prepared",
+                         len(done), len(ids), result["seconds"],
+                         ", from the cache" if result["cached"] else "",
+                         " on " + result["worker"] if result["worker"] else ""))
+        logic.SetDistributedPreparation(json.dumps({
+            "wallSeconds": round(time.perf_counter() - start, 3), "workers": workers,
+            "subjects": done}))
+        if tell:
+            tell(0.5, "groupwise stage (correspondence and model) in this process")
     node = vtkTubularShapeModelNode()
     node.SetName("ShapeModel")
     if scene is not None:
@@ -378,14 +427,19 @@ def analyze_shape_model(model_folder, output_folder, subject_table=None, **setti
             "discoveries": logic.GetNumberOfDiscoveries(), "report": logic.GetReport()}
 
 
-def fit_subject(model_folder, subject, output_folder, side="R", threads=0):
+def fit_subject(model_folder, subject, output_folder, side=None, threads=0):
     """Is this bone unusual? Fits a new subject (surface, label map, CT volume or DICOM folder)
     to a TubularSSM model with the model's subjects fixed, and writes output_folder (fit.vtp with
-    the Residual of each landmark, fit.json, coefficients.csv). Returns a dict with the
-    "mahalanobis" distance, the mean "residual" (mm) and the "report"."""
+    the Residual of each landmark in the subject's coordinates, fit.json, coefficients.csv).
+    side "L" or "R"; None tries both and keeps the one the model describes better. Returns a
+    dict with the "mahalanobis" distance, the mean "residual" (mm), the "side" fitted and the
+    "report"."""
+    if side not in (None, "L", "R"):
+        raise TubularShapeError("fit_subject: side must be 'L', 'R' or None (both tried), not %r"
+                                % (side,))
     logic = vtkTubularSSMAnalysisLogic()
     ok = logic.FitSubject(_path(model_folder, "fit_subject"), _path(subject, "fit_subject"),
-                          str(side), _path(output_folder, "fit_subject"), int(threads))
+                          side or "", _path(output_folder, "fit_subject"), int(threads))
     _check(ok, logic)
     return {"mahalanobis": logic.GetMahalanobis(), "residual": logic.GetResidualMean(),
-            "report": logic.GetReport()}
+            "side": logic.GetFittedSide(), "report": logic.GetReport()}

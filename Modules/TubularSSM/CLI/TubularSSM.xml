@@ -178,5 +178,26 @@
       <channel>output</channel>
       <default>0</default>
     </double>
+    <integer>
+      <name>subjectsRepaired</name>
+      <label>Subjects repaired</label>
+      <description>Subjects whose surface had handles or touching sheets and was repaired (how and how far is in summary.json)</description>
+      <channel>output</channel>
+      <default>0</default>
+    </integer>
+    <boolean>
+      <name>converged</name>
+      <label>Converged</label>
+      <description>False when a stage of the optimization stopped at its iteration limit (a larger maxIterations may lower the description length further)</description>
+      <channel>output</channel>
+      <default>true</default>
+    </boolean>
+    <string>
+      <name>runSummary</name>
+      <label>Summary</label>
+      <description>One line: subjects modelled, repaired, skipped, stages that stopped at their iteration limit</description>
+      <channel>output</channel>
+      <default></default>
+    </string>
   </parameters>
 </executable>

@@ -94,6 +94,9 @@ std::string execute(tubular::cli::CommandRun& run)
   }
   run.result("skippedSubjects", skipped);
   run.result("descriptionLength", number(logic->GetDescriptionLength()));
+  run.result("subjectsRepaired", std::to_string(logic->GetNumberOfRepairedSubjects()));
+  run.result("converged", logic->GetConverged() ? "true" : "false");
+  run.result("runSummary", logic->GetSummaryLine());
   if (logic->GetNumberOfSkippedSubjects() > 0)
   {
     run.setExitCode(1);

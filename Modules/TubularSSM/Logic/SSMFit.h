@@ -19,7 +19,10 @@ namespace tubular::ssm
 
 struct FitSettings
 {
-  char side = 'R'; // 'L': mirrored for the model, as the model's left subjects were
+  /// 'L': mirrored for the model, as the model's left subjects were; 'R'; '?': both tried, the
+  /// one with the lower description length kept (a left bone fitted as a right one looks
+  /// pathological).
+  char side = '?';
   int threads = 0;
   ProgressCallback progress;
   std::function<bool()> keepGoing;
@@ -37,6 +40,10 @@ struct FitResult
   double residualMean = 0.0, residualMax = 0.0; // mm, landmarks to the reconstruction
   double descriptionLengthBefore = 0.0, descriptionLength = 0.0; // of the model with the subject
   bool endsSwapped = false;
+  char side = 'R';        // the side the subject was fitted as
+  bool sideGiven = false; // false: both were tried
+  /// Of the side not kept (when both were tried).
+  double otherSideMahalanobis = 0.0, otherSideResidualMean = 0.0, otherSideDescriptionLength = 0.0;
   /// A level that could not proceed (the fit then keeps the level before it).
   std::vector<std::string> warnings;
   std::string report;
@@ -44,8 +51,9 @@ struct FitResult
 
 /// Fits `surfacePath` (a surface, label map, CT volume or DICOM folder) to the model in
 /// `modelFolder` and writes `outputFolder` (new, empty or written by this command): fit.vtp (the
-/// subject at the model's landmarks in the model frame, point array Residual), fit.json and
-/// coefficients.csv. Throws InvalidInputError naming the input.
+/// subject at the model's landmarks in its own coordinates, with field SubjectToModel and point
+/// arrays Residual and ModelFramePosition), fit.json and coefficients.csv. Throws InvalidInputError
+/// naming the input.
 FitResult fitSubject(const std::string& modelFolder, const std::string& surfacePath,
                      const FitSettings& settings, const std::string& outputFolder);
 

@@ -397,6 +397,49 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
           " (check its segmentation, its side and that it is the same bone)");
     }
   }
+  // Stages that stopped at their iteration limit did not converge: their description length may
+  // still fall with more iterations.
+  std::vector<std::string> capped;
+  for (const auto& stage : result.stages)
+  {
+    if (stage.stop == "iteration limit")
+    {
+      capped.push_back(stage.name);
+    }
+  }
+  if (!capped.empty())
+  {
+    std::string names;
+    for (std::size_t c = 0; c < capped.size(); ++c)
+    {
+      names += (c == 0 ? "" : c + 1 == capped.size() ? " and " : ", ") + capped[c];
+    }
+    warnings.push_back("the optimization did not converge: " + names +
+                       (capped.size() == 1 ? " stopped" : " stopped") +
+                       " at the iteration limit (" +
+                       std::to_string(settings.correspondence.maxIterations) +
+                       " iterations) with the description length still falling; a larger "
+                       "maxIterations may lower it further");
+  }
+  // The mean's length in millimetres: along the centres of its rings of landmarks.
+  double meanLengthMm = 0.0;
+  {
+    Eigen::Vector3d previousCentre = Eigen::Vector3d::Zero();
+    for (int j = 0; j < grid.along; ++j)
+    {
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (int a = 0; a < grid.around; ++a)
+      {
+        centre += pdm.mean.segment<3>(3 * (j * grid.around + a));
+      }
+      centre /= std::max(1, grid.around);
+      if (j > 0)
+      {
+        meanLengthMm += (centre - previousCentre).norm();
+      }
+      previousCentre = centre;
+    }
+  }
   timing["sampling and model"] = seconds(start);
 
   // The files.
@@ -544,9 +587,19 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   summary["module"] = "TubularSSM";
   summary["subjectsModelled"] = ns;
   summary["meanLength"] = meanLength;
+  summary["meanLengthUnit"] = "cylinder radii (the map's cylinder has radius 1)";
+  summary["meanLengthMm"] = meanLengthMm;
   summary["landmarks"] = np;
   summary["modes"] = modes;
   summary["descriptionLength"] = mu;
+  if (!result.stages.empty())
+  {
+    summary["descriptionLengthLastStage"] = result.stages.back().descriptionLength;
+  }
+  summary["descriptionLengthNote"] =
+      "descriptionLength is of the landmarks sampled on each subject's own mesh through its map "
+      "(the model written here); the stages' values are of the same landmarks on the subjects' "
+      "B-spline surfaces, which the optimization sees, so the two differ by the B-spline fit";
   summary["variances"] = std::vector<double>(pdm.variances.data(), pdm.variances.data() + modes);
   summary["reference"] = ids[std::max(0, result.reference)];
   if (!result.note.empty())
@@ -554,6 +607,8 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
     summary["note"] = result.note;
   }
   summary["warnings"] = warnings;
+  summary["converged"] = capped.empty();
+  summary["stagesAtIterationLimit"] = capped;
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& stage : result.stages)
   {
@@ -614,6 +669,7 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   r.modelled = ns;
   r.descriptionLength = mu;
   r.meanLength = meanLength;
+  r.meanLengthMm = meanLengthMm;
   r.note = result.note;
   r.warnings = warnings;
   std::ostringstream text;
@@ -647,6 +703,50 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
     }
     text << " of the variance\n";
   }
+  // One line that says how the run went, the last of the report.
+  std::vector<std::string> reasons;
+  int repaired = 0;
+  double repairDistance = 0.0;
+  for (const auto& s : prepared)
+  {
+    if (s.report.contains("repair") && s.report["repair"].is_object())
+    {
+      ++repaired;
+      repairDistance += s.report["repair"].value("meanDistance", 0.0);
+      const std::string why = s.report.value("repairReason", std::string("a defect"));
+      if (std::find(reasons.begin(), reasons.end(), why) == reasons.end())
+      {
+        reasons.push_back(why);
+      }
+    }
+  }
+  std::ostringstream line;
+  line << "Summary: " << ns << " of " << (ns + static_cast<int>(skipped.size()))
+       << " subjects modelled, " << repaired << " repaired";
+  if (repaired > 0)
+  {
+    line << " (";
+    for (std::size_t k = 0; k < reasons.size(); ++k)
+    {
+      line << (k ? ", " : "") << reasons[k];
+    }
+    line << "; mean distance " << fixed(repairDistance / repaired, 2) << " mm)";
+  }
+  line << ", " << skipped.size() << " skipped; mean length " << fixed(meanLengthMm, 1) << " mm; ";
+  if (capped.empty())
+  {
+    line << "no stage stopped at its iteration limit";
+  }
+  else
+  {
+    line << capped.size() << " of " << result.stages.size()
+         << " stages stopped at the iteration limit (" << settings.correspondence.maxIterations
+         << "): not converged";
+  }
+  r.summaryLine = line.str();
+  r.repaired = repaired;
+  r.converged = capped.empty();
+  text << r.summaryLine << "\n";
   r.report = text.str();
   return r;
 }

@@ -44,12 +44,17 @@ struct ModelResult
   vtkSmartPointer<vtkPolyData> model; // the mean with its modes (RAS), as written to model.vtp
   int modelled = 0;
   double descriptionLength = 0.0;
-  double meanLength = 0.0;
+  double meanLength = 0.0;   // cylinder radii (the map's cylinder has radius 1)
+  double meanLengthMm = 0.0; // the mean along the centres of its landmark rings
   std::string note;
   /// What the user should be told on stderr as well: stages that failed or ran with a lower
   /// barrier, end orders too close to call or contradicting the table.
   std::vector<std::string> warnings;
   std::string report; // a readable summary
+  /// The report's last line: modelled, repaired (why, how far), skipped, stages at their cap.
+  std::string summaryLine;
+  int repaired = 0;
+  bool converged = true; // no stage stopped at its iteration limit
 };
 
 /// Runs the groupwise stage on the prepared subjects (all `ok`), writes the output folder (staged

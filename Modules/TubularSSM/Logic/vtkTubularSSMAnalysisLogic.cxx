@@ -145,13 +145,13 @@ bool vtkTubularSSMAnalysisLogic::FitSubject(const char* modelFolder, const char*
       throw tubular::InvalidInputError("fitting a subject needs a model folder, the subject's "
                                        "file and an output folder");
     }
-    const std::string s = side && *side ? side : "R";
-    if (s != "L" && s != "R")
+    const std::string s = side ? side : "";
+    if (s != "L" && s != "R" && !s.empty() && s != "both")
     {
-      throw tubular::InvalidInputError("side '" + s + "' is neither L nor R");
+      throw tubular::InvalidInputError("side '" + s + "' is neither L, R nor both");
     }
     tubular::ssm::FitSettings settings;
-    settings.side = s[0];
+    settings.side = s == "L" || s == "R" ? s[0] : '?';
     settings.threads = threads;
     settings.progress = [this](double fraction, const std::string& stage)
     {
@@ -163,6 +163,7 @@ bool vtkTubularSSMAnalysisLogic::FitSubject(const char* modelFolder, const char*
         tubular::ssm::fitSubject(modelFolder, subject, settings, outputFolder);
     this->Mahalanobis = r.mahalanobis;
     this->ResidualMean = r.residualMean;
+    this->FittedSide = std::string(1, r.side);
     this->Report = r.report;
     this->Warnings.clear();
     for (const std::string& w : r.warnings)

@@ -50,7 +50,8 @@ public:
                    vtkTubularParameterNode* parameters, const char* outputFolder);
 
   /// Fits a new subject (a surface, label map, CT volume or DICOM folder; `side` "L" mirrors it
-  /// as the model's left subjects were) to the model in `modelFolder`: it is prepared as the
+  /// as the model's left subjects were, "R" does not, "" or "both" tries both and keeps the one
+  /// of lower description length) to the model in `modelFolder`: it is prepared as the
   /// model's subjects were and corresponded to the model with the model's subjects fixed.
   /// Writes `outputFolder` (fit.vtp with the Residual of each landmark, fit.json,
   /// coefficients.csv). Returns false with GetErrorMessage() naming the input.
@@ -60,6 +61,9 @@ public:
   /// residual distance (mm) to the model's reconstruction.
   vtkGetMacro(Mahalanobis, double);
   vtkGetMacro(ResidualMean, double);
+  /// "L" or "R": the side the last FitSubject() fitted the subject as (both are tried when the
+  /// side is not given).
+  const char* GetFittedSide() const { return this->FittedSide.c_str(); }
 
   void Cancel() { this->CancelRequested = true; }
   const char* GetErrorMessage() const { return this->ErrorMessage.c_str(); }
@@ -80,6 +84,7 @@ private:
   std::string ErrorMessage, Report, Warnings, ProgressText;
   int NumberOfComparisons = 0, NumberOfDiscoveries = 0;
   double Mahalanobis = 0.0, ResidualMean = 0.0;
+  std::string FittedSide;
   std::atomic<bool> CancelRequested{false};
 
   vtkTubularSSMAnalysisLogic(const vtkTubularSSMAnalysisLogic&) = delete;

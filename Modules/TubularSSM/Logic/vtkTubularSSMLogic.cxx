@@ -274,9 +274,15 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
   this->Report.clear();
   this->Skipped.clear();
   this->Warnings.clear();
+  this->SummaryLine.clear();
+  this->NumberOfRepairedSubjects = 0;
+  this->Converged = true;
+  this->MeanLengthMm = 0.0;
   this->NumberOfModelledSubjects = this->NumberOfSkippedSubjects = this->NumberOfCachedSubjects = 0;
   const tubular::ClearOnExit clearCancel(this->CancelRequested);
   const std::string input = text(inputFolder), output = text(outputFolder);
+  const std::string distributedText = this->DistributedPreparation;
+  this->DistributedPreparation.clear();
   try
   {
     Settings settings = settingsFrom(parameters);
@@ -386,9 +392,41 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
       this->Skipped += id + ": listed in the subject table, no such file\n";
     }
     this->NumberOfSkippedSubjects = static_cast<int>(skipped.size());
-    report << "Prepared " << usable.size() << " of " << n << " subjects in " << std::fixed
-           << std::setprecision(1) << preparationSeconds << " s (" << this->NumberOfCachedSubjects
-           << " from the cache)\n";
+    // A preparation on a cluster's workers: this run only read their cache, so their times and
+    // cache hits are the ones to report.
+    nlohmann::json distributed;
+    if (!distributedText.empty())
+    {
+      distributed = nlohmann::json::parse(distributedText, nullptr, false);
+      if (!distributed.is_object())
+      {
+        distributed = nlohmann::json();
+      }
+    }
+    double reportedSeconds = preparationSeconds;
+    if (distributed.is_object())
+    {
+      int cachedBefore = 0;
+      if (distributed.contains("subjects") && distributed["subjects"].is_object())
+      {
+        for (const auto& [id, s] : distributed["subjects"].items())
+        {
+          cachedBefore += s.is_object() && s.value("cached", false) ? 1 : 0;
+        }
+      }
+      this->NumberOfCachedSubjects = cachedBefore;
+      reportedSeconds = distributed.value("wallSeconds", preparationSeconds);
+      report << "Prepared " << usable.size() << " of " << n << " subjects on "
+             << distributed.value("workers", 0) << " workers in " << std::fixed
+             << std::setprecision(1) << reportedSeconds << " s (" << cachedBefore
+             << " from the cache)\n";
+    }
+    else
+    {
+      report << "Prepared " << usable.size() << " of " << n << " subjects in " << std::fixed
+             << std::setprecision(1) << preparationSeconds << " s (" << this->NumberOfCachedSubjects
+             << " from the cache)\n";
+    }
     if (!this->Skipped.empty())
     {
       report << "Skipped:\n" << this->Skipped;
@@ -415,8 +453,13 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
                           {"notInTable", list.notInTable},
                           {"unreadableEntries", list.unreadable},
                           {"warnings", warnings},
-                          {"preparationSeconds", preparationSeconds},
+                          {"preparationSeconds", reportedSeconds},
                           {"preparedFromCache", this->NumberOfCachedSubjects}};
+    if (distributed.is_object())
+    {
+      run["distributedPreparation"] = distributed;
+      run["cacheReadSeconds"] = preparationSeconds;
+    }
     const tubular::ssm::ModelResult result =
         tubular::ssm::buildModel(list.subjects, usable, skipped, settings.model, output, run);
     this->NumberOfModelledSubjects = result.modelled;
@@ -427,6 +470,10 @@ bool vtkTubularSSMLogic::BuildModel(const char* inputFolder, const char* subject
     }
     this->DescriptionLength = result.descriptionLength;
     this->MeanLength = result.meanLength;
+    this->MeanLengthMm = result.meanLengthMm;
+    this->NumberOfRepairedSubjects = result.repaired;
+    this->Converged = result.converged;
+    this->SummaryLine = result.summaryLine;
     report << result.report;
     this->Report = report.str();
     if (model)

@@ -68,6 +68,14 @@ public:
                       vtkTubularParameterNode* parameters, const char* outputFolder);
   /// Creates or accepts the output folder (empty, new, or written by this module) and marks it.
   bool PrepareOutputFolder(const char* outputFolder, const char* inputFolder);
+  /// What a distributed preparation did before BuildModel() reads its cached results (JSON:
+  /// "wallSeconds", "workers", "subjects": {id: {"seconds", "cached", "worker"}}), so that the
+  /// next BuildModel() reports the workers' times and cache hits instead of its own reading of
+  /// their cache. Used once: BuildModel() clears it.
+  void SetDistributedPreparation(const char* json)
+  {
+    this->DistributedPreparation = json ? json : "";
+  }
   /// The subjects of a folder, one "id<TAB>path" line each (sorted by id).
   const char* ListSubjects(const char* inputFolder, const char* subjectTable,
                            const char* outputFolder);
@@ -91,6 +99,13 @@ public:
   vtkGetMacro(NumberOfCachedSubjects, int);
   vtkGetMacro(DescriptionLength, double);
   vtkGetMacro(MeanLength, double);
+  /// The mean's length in mm along the centres of its landmark rings (MeanLength is in radii).
+  vtkGetMacro(MeanLengthMm, double);
+  vtkGetMacro(NumberOfRepairedSubjects, int);
+  /// False when a stage of the last run stopped at its iteration limit.
+  vtkGetMacro(Converged, bool);
+  /// The last line of the report: modelled, repaired, skipped, stages at their iteration limit.
+  const char* GetSummaryLine() const { return this->SummaryLine.c_str(); }
 
 protected:
   vtkTubularSSMLogic() = default;
@@ -112,6 +127,11 @@ private:
   int NumberOfCachedSubjects = 0;
   double DescriptionLength = 0.0;
   double MeanLength = 0.0;
+  double MeanLengthMm = 0.0;
+  int NumberOfRepairedSubjects = 0;
+  bool Converged = true;
+  std::string SummaryLine;
+  std::string DistributedPreparation;
   std::atomic<bool> CancelRequested{false};
   std::mutex ProgressMutex;
 

@@ -115,6 +115,24 @@ TEST(TubularSSMAnalysis, GroupsDifferingInRadiusAreToldApartAndTheReportIsComple
       << logic->GetErrorMessage();
   std::cout << logic->GetReport();
   EXPECT_EQ(logic->GetNumberOfComparisons(), 1);
+  // The model's length in mm is the arc length of the tubes' centre curve (x and y scaled by
+  // 1.0 and 1.1 in the two groups: 1.05 on average), computed here from the curve itself.
+  {
+    double arc = 0.0;
+    Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+    for (int i = 0; i <= 20000; ++i)
+    {
+      const double t = i / 20000.0, L = 80.0;
+      const Eigen::Vector3d c(1.05 * (0.12 * L * std::sin(M_PI * t) + 0.05 * L * t * t),
+                              1.05 * 0.08 * L * t * t * t, L * t);
+      arc += i > 0 ? (c - previous).norm() : 0.0;
+      previous = c;
+    }
+    const nlohmann::json summary = nlohmann::json::parse(text(model + "/summary.json"));
+    std::cout << "mean length " << summary["meanLengthMm"] << " mm, centre curve " << arc
+              << " mm\n";
+    EXPECT_NEAR(summary["meanLengthMm"].get<double>(), arc, 1.0);
+  }
   vtkSmartPointer<vtkPolyData> groups = readSurface(out + "/groups.vtp");
   const int np = static_cast<int>(groups->GetNumberOfPoints());
   for (const char* name : {"HotellingT2", "PValue", "PValueCorrected", "Significant"})
@@ -412,7 +430,7 @@ TEST(TubularSSMAnalysis, ANewSubjectIsFittedAndAnUnusualOneStandsOut)
   vtkSmartPointer<vtkPolyData> fitted = readSurface(unusual + "/fit.vtp");
   ASSERT_NE(fitted->GetPointData()->GetArray("Residual"), nullptr);
   EXPECT_EQ(fitted->GetNumberOfPoints(), readSurface(model + "/model.vtp")->GetNumberOfPoints());
-  EXPECT_EQ(text(unusual + "/coefficients.csv").substr(0, 20), "mode,coefficient_sd\n");
+  EXPECT_EQ(text(unusual + "/coefficients.csv").substr(0, 27), "mode,coefficient_sd,fitted\n");
   // A subject of the model refitted gets its own coefficients back (scores.csv).
   const std::string modelInput =
       (fs::temp_directory_path() / ("tubularssm-" + std::to_string(::getpid()) + "-analysis-in"))

@@ -396,6 +396,40 @@ TEST(TubularSSMFolders, ARepairThatDropsAPartAndASubjectFarOutsideTheOthersAreNa
     const std::string id = "bone-" + std::to_string(i);
     EXPECT_FALSE(summary["subjects"][id]["outlier"]["outlier"].get<bool>()) << id;
   }
+  // The run ends with one line that says how it went: the repair with its reason, and the
+  // stages that stopped at the 30-iteration cap of this quick run (level 1 of 8 bones does
+  // not converge in 30 iterations), which summary.json and stderr also name.
+  const std::string reason = summary["subjects"]["bone-3"]["repairReason"].get<std::string>();
+  EXPECT_NE(r.out.find("Summary: 8 of 8 subjects modelled, 1 repaired (" + reason +
+                       "; mean distance "),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("subjectsRepaired = 1"), std::string::npos) << r.out;
+  std::vector<std::string> capped;
+  for (const auto& stage : summary["stages"])
+  {
+    if (stage["stop"] == "iteration limit")
+    {
+      capped.push_back(stage["name"]);
+    }
+  }
+  EXPECT_EQ(summary["stagesAtIterationLimit"].get<std::vector<std::string>>(), capped);
+  ASSERT_FALSE(capped.empty()) << "level 1 converged in 30 iterations: the case does not test";
+  EXPECT_FALSE(summary["converged"].get<bool>());
+  EXPECT_NE(r.out.find("converged = false"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(std::to_string(capped.size()) + " of " +
+                       std::to_string(summary["stages"].size()) +
+                       " stages stopped at the iteration limit (30): not converged"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.err.find("the optimization did not converge: " + capped.front()), std::string::npos)
+      << r.err;
+  // The mean's length in mm (the bones are 140-159 mm, one of them 1.5 times as long: 150-164 mm
+  // over the eight, less what the openings take at each end), beside the length in radii.
+  EXPECT_GT(summary["meanLengthMm"].get<double>(), 120.0);
+  EXPECT_LT(summary["meanLengthMm"].get<double>(), 165.0);
+  EXPECT_GT(summary["meanLengthMm"].get<double>(), 3.0 * summary["meanLength"].get<double>());
+  EXPECT_TRUE(summary.contains("descriptionLengthNote"));
 }
 
 TEST(TubularSSMFolders, TheCacheServesOnlyWhatItHoldsAndADamagedEntryIsPreparedAgain)

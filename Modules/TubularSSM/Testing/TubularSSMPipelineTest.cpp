@@ -7,6 +7,7 @@
 #include "Scene/vtkTubularShapeModelNode.h"
 #include "Shape/ShapeModel.h"
 #include "TubularSSMTestSupport.h"
+#include "vtkTubularSSMAnalysisLogic.h"
 #include "vtkTubularSSMLogic.h"
 
 #include "IO/ImageConversion.h"
@@ -205,6 +206,58 @@ TEST(TubularSSMPipeline, ClavicleLabelMapsCacheDeterminismAndLeftRight)
   EXPECT_TRUE(fileText(single + "/model.vtp") == modelBefore)
       << "model.vtp differs between 1 and 2 threads";
   EXPECT_TRUE(fileText(single + "/scores.csv") == scoresBefore);
+
+  // A new subject fitted without its side: the mirrored copy is told to be a left bone, the
+  // original a right one; as the wrong side the model describes each worse.
+  vtkNew<vtkTubularSSMAnalysisLogic> fitter;
+  const std::string fits = freshFolder("clavicles-fits");
+  ASSERT_TRUE(fitter->FitSubject(out.c_str(), (in + "/clavicle-01-mirror.nrrd").c_str(), "",
+                                 (fits + "/auto-left").c_str()))
+      << fitter->GetErrorMessage();
+  std::cout << fitter->GetReport();
+  EXPECT_STREQ(fitter->GetFittedSide(), "L");
+  EXPECT_NE(std::string(fitter->GetReport()).find("fitted as a left bone (no side given"),
+            std::string::npos);
+  const nlohmann::json autoLeft = readJson(fits + "/auto-left/fit.json");
+  ASSERT_EQ(autoLeft["sides"].size(), 2u);
+  EXPECT_EQ(autoLeft["side"], "L");
+  EXPECT_FALSE(autoLeft["sideGiven"].get<bool>());
+  const double leftResidual = fitter->GetResidualMean();
+  ASSERT_TRUE(fitter->FitSubject(out.c_str(), (in + "/clavicle-01-mirror.nrrd").c_str(), "R",
+                                 (fits + "/as-right").c_str()))
+      << fitter->GetErrorMessage();
+  const nlohmann::json asRight = readJson(fits + "/as-right/fit.json");
+  EXPECT_EQ(asRight["sides"].size(), 1u);
+  EXPECT_GT(asRight["descriptionLength"].get<double>(),
+            autoLeft["descriptionLength"].get<double>());
+  EXPECT_GT(fitter->GetResidualMean(), leftResidual);
+  ASSERT_TRUE(fitter->FitSubject(out.c_str(), (in + "/clavicle-01.nrrd").c_str(), "",
+                                 (fits + "/auto-right").c_str()))
+      << fitter->GetErrorMessage();
+  EXPECT_STREQ(fitter->GetFittedSide(), "R");
+  // fit.vtp lies on the subject as it was given (the left bone unmirrored) with the matrix to
+  // the model frame: its landmarks are near the model's own correspondence of that subject.
+  const Corresponded fitted = readCorresponded(fits + "/auto-left/fit.vtp");
+  vtkSmartPointer<vtkPolyData> fitFile = readSurface(fits + "/auto-left/fit.vtp");
+  vtkDataArray* modelFrame = fitFile->GetPointData()->GetArray("ModelFramePosition");
+  ASSERT_NE(modelFrame, nullptr);
+  double worst = 0.0;
+  for (Eigen::Index k = 0; k < fitted.points.rows(); ++k)
+  {
+    const Eigen::Vector3d q(modelFrame->GetTuple3(k));
+    worst = std::max(worst, (q - fitted.points.row(k).transpose()).norm());
+  }
+  EXPECT_LT(worst, 1e-6) << "SubjectToModel does not take fit.vtp to its model-frame positions";
+  const Corresponded own = readCorresponded(out + "/corresponded/clavicle-01-mirror.vtp");
+  ASSERT_EQ(own.input.rows(), fitted.input.rows());
+  const double onSubject = (own.input - fitted.input).rowwise().norm().mean();
+  std::cout << "fit.vtp to the model's own landmarks of that subject: " << onSubject << " mm\n";
+  EXPECT_LT(onSubject, 1.0);
+  // In the input coordinates the left fit mirrors the right one's landmarks.
+  const Corresponded rightFit = readCorresponded(fits + "/auto-right/fit.vtp");
+  Eigen::Matrix<double, Eigen::Dynamic, 3> mirroredBack = fitted.input;
+  mirroredBack.col(0) = -mirroredBack.col(0);
+  EXPECT_LT((mirroredBack - rightFit.input).rowwise().norm().mean(), 1.0);
 }
 
 namespace
