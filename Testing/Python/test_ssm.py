@@ -1,6 +1,7 @@
 """TubularSSM from Python: build_shape_model in-process and on a local Dask cluster of two worker
 processes (the models must be equal), prepare_subject as a plain task, and refusals."""
 
+import json
 import os
 import shutil
 import subprocess
@@ -88,7 +89,9 @@ class ShapeModelFromPython(unittest.TestCase):
     def test_prepare_subject_is_a_plain_task(self):
         out = os.path.join(self.folder, "one-subject")
         first = ts.prepare_subject(self.population, "clavicle-02", out, {"Method": "stretch"})
-        self.assertEqual(first, {"id": "clavicle-02", "ok": True, "problem": "", "cached": False})
+        self.assertGreater(first.pop("seconds"), 0.0)
+        self.assertEqual(first, {"id": "clavicle-02", "ok": True, "problem": "", "cached": False,
+                                 "worker": ""})
         again = ts.prepare_subject(self.population, "clavicle-02", out, {"Method": "stretch"})
         self.assertTrue(again["cached"])
         missing = ts.prepare_subject(self.population, "nobody", out)
@@ -126,11 +129,35 @@ class ShapeModelFromPython(unittest.TestCase):
         try:
             with Client(cluster) as client:
                 self.assertEqual(len(client.scheduler_info()["workers"]), 2)
-                result = ts.build_shape_model(self.population, distributed, client=client, **QUICK)
+                told = []
+                result = ts.build_shape_model(self.population, distributed, client=client,
+                                              progress=lambda f, text: told.append((f, text)),
+                                              **QUICK)
         finally:
             cluster.close()
-        # The groupwise stage found every subject prepared by the workers.
-        self.assertEqual(result.from_cache, 4)
+        # Progress per subject as the workers finish, and the workers' own times and cache hits
+        # in summary.json (the groupwise stage only read their cache).
+        ids = [subject_id for subject_id, _ in ts.list_subjects(self.population)]
+        per_subject = [text for _, text in told if text.startswith("preparing subjects: ")]
+        self.assertEqual(len(per_subject), 4, told)
+        self.assertEqual(sorted(text.split()[2] for text in per_subject), sorted(ids))
+        self.assertTrue(all("of 4" in text and " on tcp://127.0.0.1" in text
+                            for text in per_subject), per_subject)
+        fractions = [f for f, _ in told]
+        self.assertEqual(fractions, sorted(fractions))
+        self.assertEqual(result.from_cache, 0)
+        with open(os.path.join(distributed, "summary.json")) as handle:
+            summary = json.load(handle)
+        workers = summary["distributedPreparation"]
+        self.assertEqual(workers["workers"], 2)
+        self.assertEqual(sorted(workers["subjects"]), sorted(ids))
+        slowest = max(s["seconds"] for s in workers["subjects"].values())
+        self.assertGreater(slowest, 0.0)
+        self.assertFalse(any(s["cached"] for s in workers["subjects"].values()))
+        self.assertGreaterEqual(summary["preparationSeconds"], slowest)
+        self.assertEqual(summary["preparedFromCache"], 0)
+        self.assertIn("cacheReadSeconds", summary)
+        self.assertIn("on 2 workers", result.report)
         a = read_model(os.path.join(local, "model.vtp"))
         b = read_model(os.path.join(distributed, "model.vtp"))
         self.assertEqual(sorted(a), sorted(b))
