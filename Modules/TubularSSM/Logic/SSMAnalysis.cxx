@@ -306,6 +306,69 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
                               " subjects) with '" + b + "' (" + std::to_string(inB.size()) +
                               "): the test needs at least 2 in each group and 5 in all");
     }
+    // Which test, and why, in words the report gives; the subjects a paired test leaves out.
+    std::vector<std::string> unpaired;
+    {
+      std::set<int> inPairs;
+      for (const auto& [i, j] : complete)
+      {
+        inPairs.insert(i);
+        inPairs.insert(j);
+      }
+      for (const std::vector<int>* group : {&inA, &inB})
+      {
+        for (int i : *group)
+        {
+          if (!inPairs.count(i))
+          {
+            unpaired.push_back(model.ids[i]);
+          }
+        }
+      }
+    }
+    const auto listed = [](const std::vector<std::string>& ids)
+    {
+      std::string text;
+      for (std::size_t k = 0; k < ids.size() && k < 12; ++k)
+      {
+        text += (k ? ", " : "") + ids[k];
+      }
+      return text + (ids.size() > 12 ? ", ..." : "");
+    };
+    const std::string pairs =
+        std::to_string(complete.size()) + " complete pair" + (complete.size() == 1 ? "" : "s");
+    if (settings.test == "paired")
+    {
+      c.testReason = "paired, as asked (--test paired), on the " + pairs + " of the pair column";
+    }
+    else if (settings.test == "unpaired")
+    {
+      c.testReason = "unpaired, as asked (--test unpaired)";
+    }
+    else if (c.paired)
+    {
+      c.testReason = "paired (--test auto): every subject of both groups has its pair in the "
+                     "other group (" +
+                     pairs + ")";
+    }
+    else if (complete.empty())
+    {
+      c.testReason = "unpaired (--test auto): the subject table pairs no subject of one group "
+                     "with one of the other";
+    }
+    else
+    {
+      c.testReason = "unpaired (--test auto): " + std::to_string(unpaired.size()) + " of the " +
+                     std::to_string(inA.size() + inB.size()) +
+                     " subjects have no pair in the other group (" + listed(unpaired) + ")" +
+                     (complete.size() < 4
+                          ? ", and a paired test needs at least 4 pairs"
+                          : "; --test paired would test the " + pairs + " and leave those out");
+    }
+    if (c.paired)
+    {
+      c.leftOut = unpaired;
+    }
     c.na = c.paired ? static_cast<int>(complete.size()) : static_cast<int>(inA.size());
     c.nb = c.paired ? static_cast<int>(complete.size()) : static_cast<int>(inB.size());
     c.file = "groups-" + fileSafe(a) + "-vs-" + fileSafe(b) + ".vtp";
@@ -726,6 +789,11 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   {
     comparisons.push_back({{"groups", {c.a, c.b}},
                            {"paired", c.paired},
+                           {"statistic", c.paired ? "paired Hotelling T2 of the differences"
+                                                  : "two-sample Hotelling T2, Welch form "
+                                                    "(each group's own covariance)"},
+                           {"testReason", c.testReason},
+                           {"leftOut", c.leftOut},
                            {"subjects", {c.na, c.nb}},
                            {"labellings", c.test.labellings},
                            {"exact", c.test.exact},
@@ -800,8 +868,10 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
                                        : 1.0 / (c.test.labellings + 1.0);
     html << "<p><b>" << htmlEscaped(c.a) << " vs " << htmlEscaped(c.b) << "</b>: "
          << (c.paired ? "paired Hotelling T&sup2; on " + std::to_string(c.na) + " pairs"
-                      : "Hotelling T&sup2;, " + std::to_string(c.na) + " vs " +
-                            std::to_string(c.nb) + " subjects")
+                      : "two-sample Hotelling T&sup2; in the Welch form (each group's own "
+                        "covariance, S<sub>A</sub>/n<sub>A</sub> + S<sub>B</sub>/n<sub>B</sub>, "
+                        "not a pooled one), " +
+                            std::to_string(c.na) + " vs " + std::to_string(c.nb) + " subjects")
          << ", " << c.test.labellings
          << (c.test.exact ? " labellings (all of them)" : " permutations") << "; "
          << c.fdr.discoveries << " of " << np << " landmarks significant at FDR "
@@ -812,6 +882,17 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
          << ": the smallest possible p is " << fixedNumber(floorP, 5)
          << ", so a discovery needs at least " << std::ceil(np * floorP / settings.alpha)
          << " landmarks at that floor.</p>\n";
+    html << "<p>Test: " << htmlEscaped(c.testReason) << ".";
+    if (!c.leftOut.empty())
+    {
+      html << " Left out of the paired test (no pair in the other group): ";
+      for (std::size_t k = 0; k < c.leftOut.size(); ++k)
+      {
+        html << (k ? ", " : "") << htmlEscaped(c.leftOut[k]);
+      }
+      html << ".";
+    }
+    html << "</p>\n";
   }
   for (const std::string& p : pictures)
   {
@@ -857,6 +938,16 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     report << "  " << c.a << " vs " << c.b << (c.paired ? " (paired)" : "") << ": "
            << c.fdr.discoveries << " of " << np << " landmarks significant at FDR "
            << fixedNumber(settings.alpha, 2) << "\n";
+    report << "    test: " << c.testReason << "\n";
+    if (!c.leftOut.empty())
+    {
+      report << "    left out of the paired test (no pair): ";
+      for (std::size_t k = 0; k < c.leftOut.size(); ++k)
+      {
+        report << (k ? ", " : "") << c.leftOut[k];
+      }
+      report << "\n";
+    }
   }
   if (result.comparisons.empty())
   {

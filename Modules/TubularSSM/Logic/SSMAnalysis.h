@@ -44,6 +44,10 @@ struct Comparison
   stats::GroupTest test;
   stats::FalseDiscoveryRate fdr;
   std::string file; // groups-<A>-vs-<B>.vtp
+  /// Why this test: asked for, or what the pair column gave when --test auto chose.
+  std::string testReason;
+  /// Subjects of the two groups the test did not use (a paired test uses complete pairs only).
+  std::vector<std::string> leftOut;
 };
 
 struct AnalysisResult

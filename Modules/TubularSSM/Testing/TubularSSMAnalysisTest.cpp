@@ -365,6 +365,62 @@ TEST(TubularSSMAnalysis, GroupsDifferingInLengthAreToldApartAtMostLandmarks)
   EXPECT_GE(logic->GetNumberOfDiscoveries(), 0.7 * np);
 }
 
+TEST(TubularSSMAnalysis, TheReportSaysWhichTestAndWhyAndWhomAPairedTestLeftOut)
+{
+  // Five pairs across the groups and one subject of each group without a pair: auto chooses the
+  // unpaired test and names the two; the paired test asked for uses the five pairs and names
+  // the two it leaves out.
+  const std::string model = twoGroupModel(false);
+  const std::string base = freshFolder("analysis-pairs");
+  std::string table = "id,group,pair\n";
+  for (int i = 0; i < 12; ++i)
+  {
+    const bool narrow = i < 6;
+    const int partner = narrow ? i : i - 6;
+    table += "tube-" + std::to_string(10 + i) + "," + (narrow ? "narrow" : "wide") + "," +
+             (partner < 5 ? "person-" + std::to_string(partner) : std::string()) + "\n";
+  }
+  writeText(base + "/subjects.csv", table);
+  vtkNew<vtkTubularSSMAnalysisLogic> logic;
+  const auto run = [&](const char* test, const std::string& out)
+  {
+    EXPECT_TRUE(logic->Analyze(model.c_str(), (base + "/subjects.csv").c_str(),
+                               settings({{vtkTubularSSMAnalysisLogic::TestParameter, test},
+                                         {vtkTubularSSMAnalysisLogic::QualityParameter, "false"},
+                                         {vtkTubularSSMAnalysisLogic::PicturesParameter, "false"}}),
+                               out.c_str()))
+        << logic->GetErrorMessage();
+    return nlohmann::json::parse(text(out + "/summary.json"))["comparisons"][0];
+  };
+  const nlohmann::json automatic = run("auto", base + "/auto");
+  EXPECT_FALSE(automatic["paired"].get<bool>());
+  EXPECT_EQ(automatic["testReason"],
+            "unpaired (--test auto): 2 of the 12 subjects have no pair in the other group "
+            "(tube-15, tube-21); --test paired would test the 5 complete pairs and leave those "
+            "out");
+  EXPECT_TRUE(automatic["leftOut"].empty());
+  EXPECT_NE(automatic["statistic"].get<std::string>().find("Welch"), std::string::npos);
+  const std::string autoPage = text(base + "/auto/index.html");
+  EXPECT_NE(autoPage.find("Welch form"), std::string::npos);
+  EXPECT_NE(autoPage.find("Test: unpaired (--test auto): 2 of the 12"), std::string::npos);
+  EXPECT_NE(std::string(logic->GetReport()).find("test: unpaired (--test auto)"),
+            std::string::npos)
+      << logic->GetReport();
+  const nlohmann::json paired = run("paired", base + "/paired");
+  EXPECT_TRUE(paired["paired"].get<bool>());
+  EXPECT_EQ(paired["subjects"][0].get<int>(), 5);
+  EXPECT_EQ(paired["leftOut"].get<std::vector<std::string>>(),
+            (std::vector<std::string>{"tube-15", "tube-21"}));
+  EXPECT_NE(text(base + "/paired/index.html")
+                .find("Left out of the paired test (no pair in the other group): tube-15, "
+                      "tube-21."),
+            std::string::npos);
+  EXPECT_NE(std::string(logic->GetReport())
+                .find("left out of the paired test (no pair): tube-15, tube-21"),
+            std::string::npos)
+      << logic->GetReport();
+}
+
 TEST(TubularSSMAnalysis, DescribesItselfAsSlicerExpects)
 {
   const ProcessResult r = runProcess(TUBULARSSMANALYSIS_EXECUTABLE, {"--xml"});
