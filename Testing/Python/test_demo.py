@@ -96,7 +96,7 @@ class Demo(unittest.TestCase):
             plates = os.path.join(folder, "clavicle-plates")
             with open(os.path.join(plates, "fit.csv")) as table:
                 rows = table.read().splitlines()
-            self.assertEqual(rows[0], "plates,objective_mm2,E50,E90,E100")
+            self.assertEqual(rows[0], "plates,objective_mm2,E50,E90,E100,LOO_E50,LOO_E90,LOO_E100")
             self.assertEqual(len(rows), 13)
             objectives = [float(row.split(",")[1]) for row in rows[1:]]
             self.assertEqual(objectives, sorted(objectives, reverse=True))

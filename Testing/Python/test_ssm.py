@@ -194,7 +194,7 @@ class ShapeModelFromPython(unittest.TestCase):
         self.assertIsNotNone(scene.GetFirstNodeByName("Plates"))
         with open(os.path.join(out, "fit.csv")) as table:
             rows = table.read().splitlines()
-        self.assertEqual(rows[0], "plates,objective_mm2,E50,E90,E100")
+        self.assertEqual(rows[0], "plates,objective_mm2,E50,E90,E100,LOO_E50,LOO_E90,LOO_E100")
         self.assertEqual(len(rows), 1 + 4)
         objectives = [float(row.split(",")[1]) for row in rows[1:]]
         self.assertEqual(objectives, sorted(objectives, reverse=True))

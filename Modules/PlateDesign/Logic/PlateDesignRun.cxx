@@ -384,6 +384,14 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
   result.clusterings = plates::clusterPatches(aligned, cs);
   result.chosen = settings.plates - 1;
   lap("clustering");
+  // The fit above is in-sample (each subject helped to make its plate); a new patient's is not.
+  if (ns >= 2)
+  {
+    plates::ClusteringSettings loo = cs;
+    loo.progress = [&](double f, const std::string& stage) { say(0.7 + 0.05 * f, stage); };
+    result.leaveOneOut = plates::leaveOneOutFits(aligned, loo);
+  }
+  lap("leave-one-out fit");
 
   // The files, in a temporary folder beside the output folder.
   say(0.7, "writing the plates");
@@ -403,11 +411,28 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     }
     writeText((staging / "clusters.csv").string(), clusters);
     writeText((staging / "subject-fit.csv").string(), fits);
-    std::string table = "plates,objective_mm2,E50,E90,E100\n";
+    // The leave-one-out columns are empty where no plate set without the subject has that many
+    // plates (n_t = n).
+    const auto looRow = [&](int plates) -> const plates::LeaveOneOutFit*
+    {
+      for (const plates::LeaveOneOutFit& row : result.leaveOneOut)
+      {
+        if (row.plates == plates)
+        {
+          return &row;
+        }
+      }
+      return nullptr;
+    };
+    std::string table = "plates,objective_mm2,E50,E90,E100,LOO_E50,LOO_E90,LOO_E100\n";
     for (const plates::Clustering& c : result.clusterings)
     {
+      const plates::LeaveOneOutFit* l = looRow(c.plates);
       table += std::to_string(c.plates) + "," + csvNumber(c.objective) + "," + csvNumber(c.e50) +
-               "," + csvNumber(c.e90) + "," + csvNumber(c.e100) + "\n";
+               "," + csvNumber(c.e90) + "," + csvNumber(c.e100) + "," +
+               (l ? csvNumber(l->e50) + "," + csvNumber(l->e90) + "," + csvNumber(l->e100)
+                  : std::string(",,")) +
+               "\n";
     }
     writeText((staging / "fit.csv").string(), table);
 
@@ -559,7 +584,17 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
                               {"thickness", settings.thickness},
                               {"gap", settings.gap},
                               {"picturesNotDrawn", failedPictures},
+                              {"side", "right: the model's left subjects were mirrored into "
+                                       "right ones, so the plates are right-side plates; "
+                                       "mirror them (x -> -x) for a left bone"},
                               {"command", commandLine}};
+    nlohmann::json looJson = nlohmann::json::array();
+    for (const plates::LeaveOneOutFit& row : result.leaveOneOut)
+    {
+      looJson.push_back(
+          {{"plates", row.plates}, {"E50", row.e50}, {"E90", row.e90}, {"E100", row.e100}});
+    }
+    summary["leaveOneOut"] = looJson;
     result.picturesNotDrawn = failedPictures;
     if (settings.region.box)
     {
@@ -591,7 +626,12 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
          << " landmarks of the mean; " << settings.plates << " plates, " << settings.thickness
          << " mm thick, " << settings.gap << " mm from the bone. Errors E<sub>q</sub> are the "
          << "q-th percentile of the distances between a subject's region and its plate after a "
-         << "rigid alignment, averaged over the subjects (mm).</p>\n";
+         << "rigid alignment, averaged over the subjects (mm): in-sample, against the plate "
+         << "each subject helped to design, and leave-one-out (LOO), each subject against the "
+         << "nearest plate of the set designed without it, which is what a new patient gets."
+         << "</p>\n<p><b>Right-side plates.</b> The model's left subjects were mirrored into "
+         << "right ones, so the templates and solids are for right bones; mirror them (x &rarr; "
+         << "&minus;x) for a left one.</p>\n";
     if (!commandLine.empty())
     {
       html << "<p>Command: <code>" << htmlEscaped(commandLine) << "</code></p>\n";
@@ -606,12 +646,15 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
     }
     html << "<h2>Fit per number of plates (<a href=\"fit.csv\">fit.csv</a>)</h2>\n<table>"
          << "<tr><th>plates</th><th>objective (mm&sup2;)</th><th>E50</th><th>E90</th>"
-         << "<th>E100</th></tr>\n";
+         << "<th>E100</th><th>LOO E50</th><th>LOO E90</th><th>LOO E100</th></tr>\n";
     for (const plates::Clustering& c : result.clusterings)
     {
+      const plates::LeaveOneOutFit* l = looRow(c.plates);
       html << "<tr><td>" << c.plates << "</td><td>" << fixedNumber(c.objective) << "</td><td>"
            << fixedNumber(c.e50, 3) << "</td><td>" << fixedNumber(c.e90, 3) << "</td><td>"
-           << fixedNumber(c.e100, 3) << "</td></tr>\n";
+           << fixedNumber(c.e100, 3) << "</td><td>" << (l ? fixedNumber(l->e50, 3) : "")
+           << "</td><td>" << (l ? fixedNumber(l->e90, 3) : "") << "</td><td>"
+           << (l ? fixedNumber(l->e100, 3) : "") << "</td></tr>\n";
     }
     html << "</table>\n<h2>Subjects (<a href=\"clusters.csv\">clusters.csv</a>, "
          << "<a href=\"subject-fit.csv\">subject-fit.csv</a>)</h2>\n<table><tr><th>id</th>"
@@ -648,14 +691,31 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
   const plates::Clustering& chosen = result.clusterings[result.chosen];
   report << "Region of contact: " << nv << " landmarks, " << faces.rows() << " triangles of the "
          << "mean; " << ns << " subjects\n";
-  report << "  plates  objective mm^2      E50      E90     E100\n";
+  report << "  plates  objective mm^2      E50      E90     E100  LOO E50  LOO E90 LOO E100\n";
   for (const plates::Clustering& c : result.clusterings)
   {
+    const plates::LeaveOneOutFit* l = nullptr;
+    for (const plates::LeaveOneOutFit& row : result.leaveOneOut)
+    {
+      l = row.plates == c.plates ? &row : l;
+    }
     report << "  " << std::setw(6) << c.plates << "  " << std::setw(14) << fixedNumber(c.objective)
            << "  " << std::setw(7) << fixedNumber(c.e50, 3) << "  " << std::setw(7)
-           << fixedNumber(c.e90, 3) << "  " << std::setw(7) << fixedNumber(c.e100, 3)
-           << (c.plates == settings.plates ? "  <- chosen" : "") << "\n";
+           << fixedNumber(c.e90, 3) << "  " << std::setw(7) << fixedNumber(c.e100, 3);
+    if (l)
+    {
+      report << "  " << std::setw(7) << fixedNumber(l->e50, 3) << "  " << std::setw(7)
+             << fixedNumber(l->e90, 3) << "  " << std::setw(7) << fixedNumber(l->e100, 3);
+    }
+    else
+    {
+      report << "  " << std::setw(25) << "";
+    }
+    report << (c.plates == settings.plates ? "  <- chosen" : "") << "\n";
   }
+  report << "  (E: in-sample; LOO: each subject against the plates designed without it)\n"
+         << "Plates are for right bones (the model's left subjects were mirrored): mirror them "
+         << "for a left one\n";
   double within1 = 0.0, within2 = 0.0;
   for (const plates::SubjectFit& f : chosen.fits)
   {

@@ -62,6 +62,8 @@ struct DesignResult
   std::vector<int> region;
   std::vector<plates::Clustering> clusterings; // n_t = 1 .. max
   int chosen = 0;                              // index into clusterings (plates - 1)
+  /// Out of sample: each subject fitted to the plates designed without it (n_t = 1 .. n - 1).
+  std::vector<plates::LeaveOneOutFit> leaveOneOut;
   vtkSmartPointer<vtkPolyData> plateSet;       // every template, cell array PlateId (RAS)
   std::vector<std::string> ids;
   std::string report;

@@ -307,8 +307,35 @@ TEST(PlateDesign, ThreeSizesGiveThreePlatesAndEveryFile)
   ASSERT_EQ(clusters.size(), 18u);
   EXPECT_NEAR(plates::adjustedRandIndex(clusters, population.sizeGroup), 1.0, 1e-12);
   const std::string fit = fileText(out + "/fit.csv");
-  EXPECT_EQ(fit.substr(0, fit.find('\n')), "plates,objective_mm2,E50,E90,E100");
+  EXPECT_EQ(fit.substr(0, fit.find('\n')),
+            "plates,objective_mm2,E50,E90,E100,LOO_E50,LOO_E90,LOO_E100");
   EXPECT_EQ(std::count(fit.begin(), fit.end(), '\n'), 1 + 8);
+  // Out of sample: with three plates each subject still finds its size group in the other 17,
+  // but that plate is the mean of five others, not of six with itself: the leave-one-out error
+  // is larger than the in-sample one, and both are small.
+  {
+    std::istringstream rows(fit);
+    std::string row;
+    std::getline(rows, row);
+    std::vector<std::vector<double>> table;
+    while (std::getline(rows, row))
+    {
+      std::vector<double> cells;
+      std::istringstream in(row);
+      for (std::string cell; std::getline(in, cell, ',');)
+      {
+        cells.push_back(std::stod(cell));
+      }
+      table.push_back(cells);
+    }
+    ASSERT_EQ(table.size(), 8u);
+    ASSERT_EQ(table[2].size(), 8u);
+    EXPECT_GT(table[2][6], table[2][3]) << "LOO E90 against in-sample E90, 3 plates";
+    EXPECT_LT(table[2][6], 1.0);
+    EXPECT_GT(table[0][6], 2.0 * table[2][6]) << "one plate for three sizes fits worse";
+  }
+  EXPECT_NE(fileText(out + "/index.html").find("Right-side plates"), std::string::npos);
+  EXPECT_NE(std::string(logic->GetReport()).find("Plates are for right bones"), std::string::npos);
   EXPECT_EQ(fileText(out + "/clusters.csv").substr(0, 11), "id,cluster\n");
   EXPECT_LT(logic->GetE90(), 0.5);
   for (int k = 1; k <= 3; ++k)

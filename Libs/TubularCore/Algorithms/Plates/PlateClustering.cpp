@@ -352,6 +352,69 @@ std::vector<Clustering> clusterPatches(const std::vector<Patch>& aligned,
   return results;
 }
 
+std::vector<LeaveOneOutFit> leaveOneOutFits(const std::vector<Patch>& aligned,
+                                            const ClusteringSettings& settings)
+{
+  checkPopulation(aligned, "the leave-one-out fit of the plates");
+  const int ns = static_cast<int>(aligned.size());
+  if (ns < 2)
+  {
+    throw InvalidInputError("the leave-one-out fit of the plates needs at least 2 subjects");
+  }
+  const int maxPlates = std::min(std::max(1, settings.maxPlates), ns - 1);
+  std::vector<LeaveOneOutFit> rows(maxPlates);
+  for (int k = 0; k < maxPlates; ++k)
+  {
+    rows[k].plates = k + 1;
+  }
+  for (int i = 0; i < ns; ++i)
+  {
+    if (settings.progress)
+    {
+      settings.progress(static_cast<double>(i) / ns, "leave-one-out: subject " +
+                                                         std::to_string(i + 1) + " of " +
+                                                         std::to_string(ns));
+    }
+    std::vector<Patch> others;
+    others.reserve(ns - 1);
+    for (int j = 0; j < ns; ++j)
+    {
+      if (j != i)
+      {
+        others.push_back(aligned[j]);
+      }
+    }
+    ClusteringSettings s = settings;
+    s.maxPlates = maxPlates;
+    s.progress = nullptr;
+    const std::vector<Clustering> designs = clusterPatches(others, s);
+    for (const Clustering& design : designs)
+    {
+      std::size_t nearest = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < design.centres.size(); ++c)
+      {
+        const double d = (aligned[i] - design.centres[c]).squaredNorm();
+        if (d < best)
+        {
+          best = d;
+          nearest = c;
+        }
+      }
+      const SubjectFit fit = subjectFit(aligned[i], design.centres[nearest]);
+      LeaveOneOutFit& row = rows[design.plates - 1];
+      row.e50 += fit.e50 / ns;
+      row.e90 += fit.e90 / ns;
+      row.e100 += fit.e100 / ns;
+    }
+  }
+  if (settings.progress)
+  {
+    settings.progress(1.0, "leave-one-out: done");
+  }
+  return rows;
+}
+
 double adjustedRandIndex(const std::vector<int>& a, const std::vector<int>& b)
 {
   if (a.size() != b.size() || a.empty())

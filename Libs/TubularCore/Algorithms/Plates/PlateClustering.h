@@ -75,6 +75,22 @@ struct ClusteringSettings
 std::vector<Clustering> clusterPatches(const std::vector<Patch>& aligned,
                                        const ClusteringSettings& settings);
 
+/// Out-of-sample fit for one plate count: every subject fitted to the nearest plate of a set
+/// designed without it (E_q averaged over the subjects, mm).
+struct LeaveOneOutFit
+{
+  int plates = 0;
+  double e50 = 0.0, e90 = 0.0, e100 = 0.0;
+};
+
+/// For n_t = 1 .. min(maxPlates, n - 1): each subject left out in turn, the others clustered as
+/// clusterPatches() does, and the subject fitted to the plate whose centre lies nearest to it
+/// (the k-means distance, as a subject of the design is given its cluster's plate). The patches
+/// stay as aligned with every subject: the alignment is a common frame, the plates are what is
+/// left out. Needs at least 2 subjects.
+std::vector<LeaveOneOutFit> leaveOneOutFits(const std::vector<Patch>& aligned,
+                                            const ClusteringSettings& settings);
+
 /// The Lloyd iterations from given centres: (cluster, centres, objective) at convergence. An
 /// emptied cluster takes the subject farthest from its centre.
 Clustering lloyd(const std::vector<Patch>& aligned, std::vector<Patch> centres,
