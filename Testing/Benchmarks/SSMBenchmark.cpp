@@ -13,7 +13,11 @@
 #include "BenchmarkSupport.h"
 #include "Core/Random.h"
 #include "FeatureTransfer.h"
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
 #include "IO/PhantomFiles.h"
+#include "Parameterization/TubeParameterization.h"
+#include "Phantoms/TubePhantoms.h"
 #include "RunProcess.h"
 #include "SSMPreparation.h"
 #include "SSMSubjects.h"
@@ -282,8 +286,55 @@ int tubesBenchmark(int count, int vertices)
   return met ? 0 : 1;
 }
 
+// The repair of a closed surface (voxelized at 0.5 mm and extracted again), then opened and
+// parameterized as TubularSSM prepares a subject: with the extracted surface decimated back to
+// the input's resolution (as shipped) against the surface as extracted (the reference, in this
+// process). Input: a closed surface file, or a 450 mm bone-like surface of 19,000 vertices.
+int repairBenchmark(const std::string& path)
+{
+  TriangleMesh input;
+  if (path.empty())
+  {
+    input = phantoms::boneLikeSurface(450.0, 19000);
+  }
+  else
+  {
+    Stopwatch reading;
+    input = toTriangleMesh(readSurface(path));
+    std::printf("read %s in %.2f s\n", path.c_str(), reading.seconds());
+  }
+  std::printf("input: %d vertices, %d triangles\n", input.vertexCount(), input.faceCount());
+  double total[2] = {0.0, 0.0};
+  for (const bool decimate : {false, true})
+  {
+    nlohmann::json report;
+    Stopwatch repairing;
+    const TriangleMesh repaired = ssm::repairClosedSurface(input, 0.5, report, decimate);
+    const double repairSeconds = repairing.seconds();
+    TubeParameterizationOptions options;
+    options.preparation.openClosedSurface = true;
+    Stopwatch mapping;
+    const TubeParameterization map = parameterizeTube(repaired, options);
+    const double mapSeconds = mapping.seconds();
+    total[decimate] = repairSeconds + mapSeconds;
+    std::printf("%s: extracted %d vertices, kept %d; repair %.2f s, open + stretch map %.2f s "
+                "(%zu flipped), mean distance to the input %.3f mm\n",
+                decimate ? "decimated to the input's resolution" : "reference, as extracted",
+                report["repair"]["verticesExtracted"].get<int>(),
+                report["repair"]["vertices"].get<int>(), repairSeconds, mapSeconds,
+                map.distortion.flippedFaces.size(), report["repair"]["meanDistance"].get<double>());
+  }
+  std::printf("repaired subject prepared in %.1f s against %.1f s as extracted: ratio %.3f\n",
+              total[1], total[0], total[1] / total[0]);
+  return 0;
+}
+
 int main(int argc, char** argv)
 {
+  if (argc > 1 && std::string(argv[1]) == "repair")
+  {
+    return repairBenchmark(argc > 2 ? argv[2] : "");
+  }
   if (argc > 1 && std::string(argv[1]) == "tubes")
   {
     return tubesBenchmark(argc > 2 ? std::atoi(argv[2]) : 16, argc > 3 ? std::atoi(argv[3]) : 5808);

@@ -7,6 +7,7 @@
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
 #include "IO/ReportText.h"
+#include "Mesh/Decimation.h"
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
 #include "Mesh/TriangleTree.h"
@@ -47,7 +48,7 @@ namespace tubular::ssm
 namespace
 {
 
-constexpr const char* kCacheFormat = "TubularSSM preparation 2";
+constexpr const char* kCacheFormat = "TubularSSM preparation 3"; // 3: repairs decimated
 constexpr const char* kKeyArray = "TubularSSMPreparationKey";
 constexpr const char* kReportArray = "TubularSSMPreparationReport";
 constexpr const char* kMirroredArray = "TubularSSMMirrored";
@@ -231,7 +232,7 @@ TriangleMesh surfaceOfImage(const SubjectRecord& subject, const PreparationSetti
 } // namespace
 
 TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
-                                 nlohmann::json& report)
+                                 nlohmann::json& report, bool decimate)
 {
   const Eigen::Vector3d extent = mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff();
   const double spacing = resolution > 0.0 ? resolution : std::min(0.5, extent.minCoeff() / 10.0);
@@ -253,6 +254,14 @@ TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
   settings.fillCavities = true;
   const SegmentationResult result = segmentImage(image, ijkToRas, settings);
   TriangleMesh out = toTriangleMesh(trianglesOnly(result.surface));
+  // The voxel grid is finer than most inputs (a 0.5 mm repair of a femur makes some 20 times
+  // its vertices): back to the input's resolution before anything is parameterized, since that
+  // cost grows faster than the vertex count. The decimation keeps the topology the repair made.
+  const int extracted = out.vertexCount();
+  if (decimate && out.faceCount() > mesh.faceCount())
+  {
+    out = decimateMesh(out, mesh.faceCount());
+  }
   // How far the repaired surface lies from the input, and the input from it: a part of the
   // input that the repair dropped (the re-extraction keeps one component) lies far from the
   // repaired surface, however close the repaired surface lies to the input.
@@ -301,7 +310,8 @@ TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
       {"inputToRepairedMaxDistance", round3(backLargest)},
       {"inputComponents", components},
       {"droppedComponents", dropped},
-      {"vertices", out.vertexCount()}};
+      {"vertices", out.vertexCount()},
+      {"verticesExtracted", extracted}};
   if (dropped > 0)
   {
     report["warnings"].push_back("the repair kept one surface and dropped " +

@@ -54,9 +54,10 @@ PreparedSubject prepareSubject(const SubjectRecord& subject, const PreparationSe
 /// Repairs a closed surface with handles: voxelized at `resolution` mm (0: a tenth of its
 /// smallest extent, at most 0.5 mm) and extracted again (closing, cavities filled, the largest
 /// component). Adds "repair" (voxel size, mean and largest distance to the input, mm) to
-/// `report`.
+/// `report`. The extracted surface is decimated back to the input's triangle count when it has
+/// more (`decimate` false keeps it as extracted, for comparison).
 TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
-                                 nlohmann::json& report);
+                                 nlohmann::json& report, bool decimate = true);
 
 /// The prepared surface back in the subject's input coordinates (mirrored back, RAS).
 TriangleMesh inputCoordinates(const PreparedSubject& subject);

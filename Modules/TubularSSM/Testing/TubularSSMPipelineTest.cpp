@@ -12,6 +12,7 @@
 
 #include "IO/ImageConversion.h"
 #include "IO/ImageIO.h"
+#include "Mesh/Decimation.h"
 #include "Mesh/MeshConnectivity.h"
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
@@ -512,4 +513,26 @@ TEST(TubularSSMPipeline, AClosedSurfaceWithAHandleIsRepairedAndReportedThenOpene
   EXPECT_EQ(tube.boundaryLoopSizes.size(), 2u);
   EXPECT_EQ(tube.genus, 0);
   EXPECT_EQ(prepared.report["flippedTriangles"].get<int>(), 0);
+
+  // A coarser input (a quarter of the triangles, the handle kept) repaired at 0.3 mm voxels:
+  // the extraction makes many times the input's vertices, and the repaired surface comes back
+  // at the input's resolution, still close to it and still a tube once opened.
+  const TriangleMesh coarse = decimateMesh(withHandle, withHandle.faceCount() / 4);
+  ASSERT_EQ(analyzeTopology(coarse).genus, 1);
+  writeSurface(toPolyData(coarse), in + "/coarse-rod.vtp");
+  subject.id = "coarse-rod";
+  subject.path = in + "/coarse-rod.vtp";
+  ssm::PreparationSettings fine;
+  fine.repairResolution = 0.3;
+  const ssm::PreparedSubject decimated = ssm::prepareSubject(subject, fine, "");
+  ASSERT_TRUE(decimated.ok) << decimated.problem;
+  const nlohmann::json& repair = decimated.report["repair"];
+  std::cout << "coarse input " << coarse.vertexCount() << " vertices, extracted "
+            << repair["verticesExtracted"] << ", repaired " << repair["vertices"]
+            << "; prepared in " << decimated.report["seconds"] << " s\n";
+  EXPECT_GT(repair["verticesExtracted"].get<int>(), 4 * coarse.vertexCount());
+  EXPECT_LE(repair["vertices"].get<int>(), coarse.vertexCount() + 2);
+  EXPECT_LT(repair["meanDistance"].get<double>(), 0.3);
+  EXPECT_EQ(analyzeTopology(decimated.mesh).genus, 0);
+  EXPECT_EQ(decimated.report["flippedTriangles"].get<int>(), 0);
 }
