@@ -342,3 +342,51 @@ TEST(GroupTests, FourAgainstSevenIsTheWelchFormByHandAndExactlyEnumerated)
   EXPECT_NEAR(test.p(0), reaching / 330.0, 1e-12) << reaching << " labellings reach it";
   EXPECT_NEAR(test.p(1), 1.0 / 330.0, 1e-12);
 }
+
+TEST(GroupTests, CovariateRegressionGivesTheSlopeAndFindsOnlyTheLandmarkThatFollows)
+{
+  // Seven subjects, covariate values unevenly spaced. Landmark 0 moves 2 mm per unit along x
+  // and 0.5 mm per unit along z: slope (2, 0, 0.5), R^2 = 1, and no permutation but the
+  // identity reaches it. Landmark 1 varies by a pattern orthogonal to the covariate: slope 0,
+  // R^2 = 0, which every permutation reaches (p = 1). Landmark 2 is the slope of 1 plus noise
+  // on y; its slope and R^2 by hand.
+  const Eigen::VectorXd x = (Eigen::VectorXd(7) << 0.5, 1.5, 2.0, 4.0, 6.5, 7.0, 9.5).finished();
+  const Eigen::VectorXd xc = x.array() - x.mean();
+  Eigen::VectorXd c = (Eigen::VectorXd(7) << 3, -1, 4, 1, -5, 9, 2).finished();
+  c.array() -= c.mean();
+  c -= xc * (xc.dot(c) / xc.squaredNorm());
+  const Eigen::VectorXd noise =
+      (Eigen::VectorXd(7) << 0.3, -0.2, 0.1, 0.4, -0.5, 0.2, -0.3).finished();
+  std::vector<LandmarkSet> subjects;
+  for (int i = 0; i < 7; ++i)
+  {
+    LandmarkSet s(3, 3);
+    s.row(0) << 10.0 + 2.0 * x(i), -3.0, 1.0 + 0.5 * x(i);
+    s.row(1) << 1.0, 5.0 + c(i), 0.0;
+    s.row(2) << 0.0, x(i) + noise(i), 2.0;
+    subjects.push_back(s);
+  }
+  PermutationSettings settings;
+  settings.permutations = 999;
+  const CovariateTest test = covariateTest(subjects, x, settings);
+  EXPECT_NEAR(test.slope(0, 0), 2.0, 1e-12);
+  EXPECT_NEAR(test.slope(0, 1), 0.0, 1e-12);
+  EXPECT_NEAR(test.slope(0, 2), 0.5, 1e-12);
+  EXPECT_NEAR(test.rSquared(0), 1.0, 1e-12);
+  EXPECT_LT(test.p(0), 0.01);
+  EXPECT_NEAR(test.slope.row(1).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(test.rSquared(1), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(test.p(1), 1.0);
+  // Landmark 2 by hand: b = sum xc (y - mean y) / sum xc^2, R^2 = b^2 sum xc^2 / sum (y - mean)^2.
+  const Eigen::VectorXd y = x + noise;
+  const Eigen::VectorXd yc = y.array() - y.mean();
+  const double b = xc.dot(yc) / xc.squaredNorm();
+  EXPECT_NEAR(test.slope(2, 1), b, 1e-12);
+  EXPECT_NEAR(test.rSquared(2), b * b * xc.squaredNorm() / yc.squaredNorm(), 1e-12);
+  EXPECT_EQ(test.permutations, 999);
+  // Refusals: too few subjects, a constant covariate.
+  EXPECT_THROW(covariateTest({subjects.begin(), subjects.begin() + 4}, x.head(4), settings),
+               InvalidInputError);
+  EXPECT_THROW(covariateTest(subjects, Eigen::VectorXd::Constant(7, 3.0), settings),
+               InvalidInputError);
+}

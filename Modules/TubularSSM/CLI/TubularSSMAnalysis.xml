@@ -50,6 +50,13 @@
       <description>The second group</description>
       <default></default>
     </string>
+    <string>
+      <name>covariate</name>
+      <longflag>covariate</longflag>
+      <label>Covariate</label>
+      <description>A numeric column of the subject table (age, weight, ...): the shape is regressed on it landmark by landmark (slope in mm per unit, R squared), with p-values by permutation of the covariate and the false discovery rate at alpha; subjects without a value are left out and named</description>
+      <default></default>
+    </string>
     <string-enumeration>
       <name>test</name>
       <longflag>test</longflag>

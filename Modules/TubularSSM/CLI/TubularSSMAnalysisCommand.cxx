@@ -24,7 +24,8 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
                                                         {L::ModesParameter, "modes"},
                                                         {L::SamplesParameter, "samples"},
                                                         {L::ShapeModesParameter, "shapeModes"},
-                                                        {L::ThreadsParameter, "threads"}};
+                                                        {L::ThreadsParameter, "threads"},
+                                                        {L::CovariateParameter, "covariate"}};
   for (const auto& [parameter, option] : copies)
   {
     p->SetParameter(parameter, cli.text(option).c_str());

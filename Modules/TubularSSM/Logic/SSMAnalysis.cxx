@@ -122,14 +122,18 @@ meanOf(const std::vector<const Eigen::Matrix<double, Eigen::Dynamic, 3>*>& subje
 struct Labels
 {
   std::vector<std::string> groups, pairs;
+  std::vector<std::string> covariate; // the covariate column's cell per subject ("": none)
+  bool covariateColumn = false;       // the table has the column
 };
 
 // The groups and pairs of the model's subjects: the model's own, or those of a subject table (read
 // as TubularSSM reads it). A row whose id is no subject of the model is an error naming the row;
 // a subject the table does not list keeps the model's labels.
-Labels labelsFor(const ShapeModelFolder& model, const std::string& table)
+Labels labelsFor(const ShapeModelFolder& model, const std::string& table,
+                 const std::string& covariate)
 {
-  Labels labels{model.groups, model.pairs};
+  Labels labels{model.groups, model.pairs,
+                std::vector<std::string>(static_cast<std::size_t>(model.subjectCount())), false};
   if (table.empty())
   {
     return labels;
@@ -156,6 +160,11 @@ Labels labelsFor(const ShapeModelFolder& model, const std::string& table)
     };
     labels.groups[it->second] = cell("group", labels.groups[it->second]);
     labels.pairs[it->second] = cell("pair", labels.pairs[it->second]);
+    if (!covariate.empty() && row.cells.count(covariate))
+    {
+      labels.covariateColumn = true;
+      labels.covariate[it->second] = row.cells.at(covariate);
+    }
   }
   return labels;
 }
@@ -201,7 +210,17 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   checkOutputFolder(outputFolder, kMarker, "TubularSSMAnalysis",
                     {modelFolder, settings.subjectTable});
   const int ns = model.subjectCount();
-  const Labels labels = labelsFor(model, settings.subjectTable);
+  const Labels labels = labelsFor(model, settings.subjectTable, settings.covariate);
+  if (!settings.covariate.empty() && settings.subjectTable.empty())
+  {
+    throw InvalidInputError("the covariate '" + settings.covariate +
+                            "' is a column of the subject table: give the table (subjectTable)");
+  }
+  if (!settings.covariate.empty() && !labels.covariateColumn)
+  {
+    throw InvalidInputError("subject table '" + settings.subjectTable + "' has no column '" +
+                            settings.covariate + "' (the covariate) for any subject of the model");
+  }
 
   // The comparisons.
   std::set<std::string> present;
@@ -423,6 +442,52 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     meanB[ci] = meanOf(xb);
   }
 
+  // Shape against the covariate.
+  if (!settings.covariate.empty())
+  {
+    CovariateRegression r;
+    r.name = settings.covariate;
+    std::vector<stats::LandmarkSet> with;
+    std::vector<double> values;
+    for (int i = 0; i < ns; ++i)
+    {
+      const std::string& cell = labels.covariate[i];
+      char* end = nullptr;
+      const double v = cell.empty() ? 0.0 : std::strtod(cell.c_str(), &end);
+      if (cell.empty() || !end || *end || !std::isfinite(v))
+      {
+        r.leftOut.push_back(model.ids[i]);
+        continue;
+      }
+      with.push_back(model.subjects[i]);
+      values.push_back(v);
+    }
+    r.subjects = static_cast<int>(values.size());
+    if (r.subjects < 5)
+    {
+      throw InvalidInputError("the covariate '" + r.name + "' has a number for " +
+                              std::to_string(r.subjects) + " of the " + std::to_string(ns) +
+                              " subjects; a regression needs at least 5");
+    }
+    stats::PermutationSettings ps;
+    ps.permutations = settings.permutations;
+    ps.seed = settings.seed;
+    ps.keepGoing = settings.keepGoing;
+    ps.progress = [&](double f, const std::string& stage) { say(0.48 + 0.02 * f, stage); };
+    try
+    {
+      r.test = stats::covariateTest(
+          with, Eigen::Map<const Eigen::VectorXd>(values.data(), r.subjects), ps);
+    }
+    catch (const InvalidInputError& error)
+    {
+      throw InvalidInputError("the covariate '" + r.name + "': " + error.what());
+    }
+    r.fdr = stats::benjaminiHochberg(r.test.p, settings.alpha);
+    r.file = "covariate-" + fileSafe(r.name) + ".vtp";
+    result.covariate = r;
+  }
+
   // Quality.
   if (settings.quality)
   {
@@ -505,6 +570,22 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     {
       writeSurface(poly, staged.file("groups.vtp"));
     }
+  }
+  if (result.covariate)
+  {
+    const CovariateRegression& r = *result.covariate;
+    vtkSmartPointer<vtkPolyData> poly = meanSurface(model, model.mean.V);
+    addPointArray(poly, "Slope", r.test.slope);
+    addPointArray(poly, "RSquared", r.test.rSquared);
+    addPointArray(poly, "PValue", r.test.p);
+    addPointArray(poly, "PValueCorrected", r.fdr.q);
+    Eigen::VectorXd significant(np);
+    for (int k = 0; k < np; ++k)
+    {
+      significant(k) = r.fdr.significant[k];
+    }
+    addPointArray(poly, "Significant", significant);
+    writeSurface(poly, staged.file(r.file));
   }
   {
     vtkSmartPointer<vtkPolyData> poly = meanSurface(model, model.mean.V);
@@ -801,6 +882,17 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
                            {"file", c.file}});
   }
   summary["comparisons"] = comparisons;
+  if (result.covariate)
+  {
+    const CovariateRegression& r = *result.covariate;
+    summary["covariate"] = {{"name", r.name},
+                            {"subjects", r.subjects},
+                            {"leftOut", r.leftOut},
+                            {"permutations", r.test.permutations},
+                            {"discoveries", r.fdr.discoveries},
+                            {"largestRSquared", r.test.rSquared.maxCoeff()},
+                            {"file", r.file}};
+  }
   summary["picturesNotDrawn"] = failedPictures;
   writeFileAtomically(staged.file("summary.json"), {summary.dump(2) + "\n"});
 
@@ -894,6 +986,28 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     }
     html << "</p>\n";
   }
+  if (result.covariate)
+  {
+    const CovariateRegression& r = *result.covariate;
+    html << "<h2>Shape against " << htmlEscaped(r.name) << "</h2>\n<p>Each landmark's position "
+         << "regressed on " << htmlEscaped(r.name) << " over " << r.subjects << " subjects: "
+         << "the slope (mm per unit, point array <code>Slope</code>) and the fraction of the "
+         << "landmark's variance it explains (<code>RSquared</code>), p by " << r.test.permutations
+         << " permutations of " << htmlEscaped(r.name) << " over the subjects, and the false "
+         << "discovery rate at " << fixedNumber(settings.alpha, 2) << ": " << r.fdr.discoveries
+         << " of " << np << " landmarks significant (<a href=\"" << r.file << "\">" << r.file
+         << "</a>).";
+    if (!r.leftOut.empty())
+    {
+      html << " Left out (no number in the column): ";
+      for (std::size_t k = 0; k < r.leftOut.size(); ++k)
+      {
+        html << (k ? ", " : "") << htmlEscaped(r.leftOut[k]);
+      }
+      html << ".";
+    }
+    html << "</p>\n";
+  }
   for (const std::string& p : pictures)
   {
     html << "<p><img src=\"" << p << "\" alt=\"" << p << "\"></p>\n";
@@ -952,6 +1066,23 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   if (result.comparisons.empty())
   {
     report << "  no groups to compare\n";
+  }
+  if (result.covariate)
+  {
+    const CovariateRegression& r = *result.covariate;
+    report << "  shape against " << r.name << " (" << r.subjects
+           << " subjects): " << r.fdr.discoveries << " of " << np
+           << " landmarks significant at FDR " << fixedNumber(settings.alpha, 2) << ", largest R^2 "
+           << fixedNumber(r.test.rSquared.maxCoeff(), 3) << "\n";
+    if (!r.leftOut.empty())
+    {
+      report << "    left out (no number in the column): ";
+      for (std::size_t k = 0; k < r.leftOut.size(); ++k)
+      {
+        report << (k ? ", " : "") << r.leftOut[k];
+      }
+      report << "\n";
+    }
   }
   result.report = report.str();
   for (const std::string& f : failedPictures)

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct AnalysisSettings
   bool quality = true;
   bool pictures = true;
   int threads = 0;
+  std::string covariate; // a numeric column of the subject table ("": none)
   ProgressCallback progress;
   std::function<bool()> keepGoing;
 };
@@ -50,8 +52,19 @@ struct Comparison
   std::vector<std::string> leftOut;
 };
 
+struct CovariateRegression
+{
+  std::string name;
+  int subjects = 0;
+  std::vector<std::string> leftOut; // no value, or not a number
+  stats::CovariateTest test;
+  stats::FalseDiscoveryRate fdr;
+  std::string file; // covariate-<name>.vtp
+};
+
 struct AnalysisResult
 {
+  std::optional<CovariateRegression> covariate;
   std::vector<stats::QualityRow> quality;
   std::vector<Comparison> comparisons;
   int subjects = 0;

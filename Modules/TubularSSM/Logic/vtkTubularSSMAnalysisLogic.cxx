@@ -41,7 +41,7 @@ void vtkTubularSSMAnalysisLogic::PrintSelf(ostream& os, vtkIndent indent)
 const char* vtkTubularSSMAnalysisLogic::GetParameterNames()
 {
   return "GroupA,GroupB,Test,Permutations,Alpha,Seed,Modes,Samples,ShapeModes,Quality,Pictures,"
-         "Threads";
+         "Threads,Covariate";
 }
 
 void vtkTubularSSMAnalysisLogic::SetDefaultParameters(vtkTubularParameterNode* parameters)
@@ -56,7 +56,8 @@ void vtkTubularSSMAnalysisLogic::SetDefaultParameters(vtkTubularParameterNode* p
       {AlphaParameter, "0.05"},    {SeedParameter, "1"},
       {ModesParameter, "0"},       {SamplesParameter, "200"},
       {ShapeModesParameter, "3"},  {QualityParameter, "true"},
-      {PicturesParameter, "true"}, {ThreadsParameter, "0"}};
+      {PicturesParameter, "true"}, {ThreadsParameter, "0"},
+      {CovariateParameter, ""}};
   for (const auto& [name, value] : defaults)
   {
     if (!parameters->HasParameter(name))
@@ -94,6 +95,7 @@ bool vtkTubularSSMAnalysisLogic::Analyze(const char* modelFolder, const char* su
     s.quality = booleanOf(p, QualityParameter);
     s.pictures = booleanOf(p, PicturesParameter);
     s.threads = tubular::parameterInteger(p, ThreadsParameter, 0, 0, 1024);
+    s.covariate = textOf(p, CovariateParameter);
     s.progress = [this](double fraction, const std::string& stage)
     {
       this->ProgressText = stage;

@@ -33,6 +33,8 @@ public:
   static constexpr const char* QualityParameter = "Quality";       // true | false
   static constexpr const char* PicturesParameter = "Pictures";     // true | false
   static constexpr const char* ThreadsParameter = "Threads";       // 0: all cores
+  /// A numeric column of the subject table to regress the shape on ("": none).
+  static constexpr const char* CovariateParameter = "Covariate";
 
   void SetDefaultParameters(vtkTubularParameterNode* parameters);
   static const char* GetParameterNames();

@@ -23,6 +23,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -403,8 +404,7 @@ TEST(TubularSSMAnalysis, TheReportSaysWhichTestAndWhyAndWhomAPairedTestLeftOut)
   const std::string autoPage = text(base + "/auto/index.html");
   EXPECT_NE(autoPage.find("Welch form"), std::string::npos);
   EXPECT_NE(autoPage.find("Test: unpaired (--test auto): 2 of the 12"), std::string::npos);
-  EXPECT_NE(std::string(logic->GetReport()).find("test: unpaired (--test auto)"),
-            std::string::npos)
+  EXPECT_NE(std::string(logic->GetReport()).find("test: unpaired (--test auto)"), std::string::npos)
       << logic->GetReport();
   const nlohmann::json paired = run("paired", base + "/paired");
   EXPECT_TRUE(paired["paired"].get<bool>());
@@ -419,6 +419,100 @@ TEST(TubularSSMAnalysis, TheReportSaysWhichTestAndWhyAndWhomAPairedTestLeftOut)
                 .find("left out of the paired test (no pair): tube-15, tube-21"),
             std::string::npos)
       << logic->GetReport();
+}
+
+TEST(TubularSSMAnalysis, ShapeIsRegressedOnACovariateOfTheTable)
+{
+  // The model's tubes have their cross-section scaled by a factor per subject (1.0 or 1.1, each
+  // times 1 +- 2 %), drawn here again from the same seed. Regressed on that factor, nearly every
+  // landmark follows it; on a covariate balanced across the groups (the same values in both),
+  // few do. A subject without a number is left out and named.
+  const std::string model = twoGroupModel(false);
+  const std::string base = freshFolder("analysis-covariate");
+  Random random(5);
+  std::string table = "id,scale,shoe\n";
+  const int shoe[12] = {1, 4, 5, 8, 9, 12, 2, 3, 6, 7, 10, 11};
+  for (int i = 0; i < 12; ++i)
+  {
+    const double scale = (i < 6 ? 1.0 : 1.1) * (1.0 + 0.02 * random.uniform(-1, 1));
+    random.uniform(-0.3, 0.3); // the rotation
+    table += "tube-" + std::to_string(10 + i) + "," +
+             (i == 3 ? std::string("unknown") : std::to_string(scale)) + "," +
+             std::to_string(shoe[i]) + "\n";
+  }
+  writeText(base + "/subjects.csv", table);
+  vtkNew<vtkTubularSSMAnalysisLogic> logic;
+  const auto run = [&](const char* covariate, const std::string& out)
+  {
+    EXPECT_TRUE(
+        logic->Analyze(model.c_str(), (base + "/subjects.csv").c_str(),
+                       settings({{vtkTubularSSMAnalysisLogic::CovariateParameter, covariate},
+                                 {vtkTubularSSMAnalysisLogic::QualityParameter, "false"},
+                                 {vtkTubularSSMAnalysisLogic::PicturesParameter, "false"}}),
+                       out.c_str()))
+        << logic->GetErrorMessage();
+    return nlohmann::json::parse(text(out + "/summary.json"))["covariate"];
+  };
+  const nlohmann::json scale = run("scale", base + "/scale");
+  vtkSmartPointer<vtkPolyData> map = readSurface(base + "/scale/covariate-scale.vtp");
+  const int np = static_cast<int>(map->GetNumberOfPoints());
+  std::cout << "scale: " << scale.dump() << "\n";
+  EXPECT_EQ(scale["subjects"].get<int>(), 11);
+  EXPECT_EQ(scale["leftOut"].get<std::vector<std::string>>(), std::vector<std::string>{"tube-13"});
+  EXPECT_GE(scale["discoveries"].get<int>(), 0.7 * np);
+  for (const char* name : {"Slope", "RSquared", "PValue", "PValueCorrected", "Significant"})
+  {
+    EXPECT_NE(map->GetPointData()->GetArray(name), nullptr) << name;
+  }
+  // The slope points away from the tube's axis (a larger factor, a wider tube): at most
+  // landmarks it has a positive component along the landmark's offset from its ring's centre.
+  vtkDataArray* slope = map->GetPointData()->GetArray("Slope");
+  int outward = 0, rings = 0;
+  {
+    vtkDataArray* uv = map->GetPointData()->GetArray("CylindricalCoordinates");
+    std::map<double, std::vector<int>> ring;
+    for (int k = 0; k < np; ++k)
+    {
+      ring[uv->GetComponent(k, 1)].push_back(k);
+    }
+    for (const auto& [v, members] : ring)
+    {
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (int k : members)
+      {
+        centre += Eigen::Vector3d(map->GetPoint(k)) / members.size();
+      }
+      for (int k : members)
+      {
+        const Eigen::Vector3d offset = Eigen::Vector3d(map->GetPoint(k)) - centre;
+        outward += offset.dot(Eigen::Vector3d(slope->GetTuple3(k))) > 0.0;
+      }
+      ++rings;
+    }
+  }
+  EXPECT_GT(rings, 3);
+  EXPECT_GE(outward, 0.9 * np);
+  EXPECT_NE(text(base + "/scale/index.html").find("Left out (no number in the column): tube-13"),
+            std::string::npos);
+  EXPECT_NE(std::string(logic->GetReport()).find("shape against scale (11 subjects)"),
+            std::string::npos)
+      << logic->GetReport();
+  const nlohmann::json balanced = run("shoe", base + "/shoe");
+  std::cout << "shoe: " << balanced.dump() << "\n";
+  EXPECT_EQ(balanced["subjects"].get<int>(), 12);
+  EXPECT_LE(balanced["discoveries"].get<int>(), 0.2 * np);
+  // Refusals: a column the table does not have, and a covariate without a table.
+  EXPECT_FALSE(logic->Analyze(model.c_str(), (base + "/subjects.csv").c_str(),
+                              settings({{vtkTubularSSMAnalysisLogic::CovariateParameter, "age"}}),
+                              (base + "/age").c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("has no column 'age'"), std::string::npos)
+      << logic->GetErrorMessage();
+  EXPECT_FALSE(fs::exists(base + "/age"));
+  EXPECT_FALSE(logic->Analyze(model.c_str(), "",
+                              settings({{vtkTubularSSMAnalysisLogic::CovariateParameter, "age"}}),
+                              (base + "/none").c_str()));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("give the table"), std::string::npos)
+      << logic->GetErrorMessage();
 }
 
 TEST(TubularSSMAnalysis, DescribesItselfAsSlicerExpects)

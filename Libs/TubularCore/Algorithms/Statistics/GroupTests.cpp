@@ -516,4 +516,102 @@ FalseDiscoveryRate benjaminiHochberg(const Eigen::VectorXd& p, double alpha)
   return r;
 }
 
+CovariateTest covariateTest(const std::vector<LandmarkSet>& subjects, const Eigen::VectorXd& x,
+                            const PermutationSettings& settings)
+{
+  const int ns = static_cast<int>(subjects.size());
+  if (ns < 5 || x.size() != ns)
+  {
+    throw InvalidInputError("a covariate test needs at least 5 subjects with a value (there are " +
+                            std::to_string(std::min<Eigen::Index>(ns, x.size())) + ")");
+  }
+  if (!x.allFinite())
+  {
+    throw InvalidInputError("a covariate test needs finite covariate values");
+  }
+  const Eigen::VectorXd xc = x.array() - x.mean();
+  const double sxx = xc.squaredNorm();
+  if (!(sxx > 1e-300) || xc.cwiseAbs().maxCoeff() <= 1e-12 * std::max(1.0, x.cwiseAbs().maxCoeff()))
+  {
+    throw InvalidInputError("the covariate has one value for every subject: nothing to regress on");
+  }
+  const Eigen::Index np = subjects.front().rows();
+  // D(i, 3k + c): subject i's coordinate c of landmark k about the landmark's mean.
+  Eigen::MatrixXd D(ns, 3 * np);
+  for (int i = 0; i < ns; ++i)
+  {
+    if (subjects[i].rows() != np)
+    {
+      throw InvalidInputError("the subjects of a covariate test have different landmark counts");
+    }
+    for (Eigen::Index k = 0; k < np; ++k)
+    {
+      D.block<1, 3>(i, 3 * k) = subjects[i].row(k);
+    }
+  }
+  D.rowwise() -= D.colwise().mean();
+  Eigen::VectorXd syy(np);
+  for (Eigen::Index k = 0; k < np; ++k)
+  {
+    syy(k) = D.middleCols(3 * k, 3).squaredNorm();
+  }
+  const auto rSquared = [&](const Eigen::VectorXd& v, Eigen::Index k)
+  {
+    const double explained = v.segment<3>(3 * k).squaredNorm() / sxx;
+    return syy(k) > 0.0 ? std::min(1.0, explained / syy(k)) : 0.0;
+  };
+  CovariateTest test;
+  const Eigen::VectorXd reference = D.transpose() * xc;
+  test.slope.resize(np, 3);
+  test.rSquared.resize(np);
+  for (Eigen::Index k = 0; k < np; ++k)
+  {
+    test.slope.row(k) = reference.segment<3>(3 * k).transpose() / sxx;
+    test.rSquared(k) = rSquared(reference, k);
+  }
+  // Permutations in blocks: the explained sums of a block are one matrix product.
+  test.permutations = std::max(1, settings.permutations);
+  std::vector<long long> reached(np, 0);
+  Random random(settings.seed);
+  Eigen::VectorXd shuffled = xc;
+  constexpr int kBlock = 64;
+  for (int done = 0; done < test.permutations; done += kBlock)
+  {
+    if (settings.keepGoing && !settings.keepGoing())
+    {
+      throw CancelledError("the covariate test was cancelled");
+    }
+    if (settings.progress)
+    {
+      settings.progress(static_cast<double>(done) / test.permutations, "covariate permutations");
+    }
+    const int b = std::min(kBlock, test.permutations - done);
+    Eigen::MatrixXd X(ns, b);
+    for (int c = 0; c < b; ++c)
+    {
+      for (int i = ns - 1; i > 0; --i) // Fisher-Yates
+      {
+        const int j = static_cast<int>(random.next() % static_cast<std::uint64_t>(i + 1));
+        std::swap(shuffled(i), shuffled(j));
+      }
+      X.col(c) = shuffled;
+    }
+    const Eigen::MatrixXd V = D.transpose() * X;
+    for (int c = 0; c < b; ++c)
+    {
+      for (Eigen::Index k = 0; k < np; ++k)
+      {
+        // A tie counts as reaching (with a relative tolerance for the rounding of the sums).
+        reached[k] += rSquared(V.col(c), k) >= test.rSquared(k) * (1.0 - 1e-12) ? 1 : 0;
+      }
+    }
+  }
+  test.p.resize(np);
+  for (Eigen::Index k = 0; k < np; ++k)
+  {
+    test.p(k) = (1.0 + reached[k]) / (test.permutations + 1.0);
+  }
+  return test;
+}
+
 } // namespace tubular::stats

@@ -58,6 +58,22 @@ GroupTest unpairedTest(const std::vector<LandmarkSet>& subjects, const std::vect
 GroupTest pairedTest(const std::vector<LandmarkSet>& x, const std::vector<LandmarkSet>& y,
                      const PermutationSettings& settings);
 
+/// Shape against a numeric covariate (age, weight, ...) landmark by landmark, as a linear
+/// regression of each landmark's position on the covariate: the slope (mm per unit of the
+/// covariate) and the fraction of the landmark's variance it explains, R^2 = |b|^2 S_xx / S_yy.
+/// p by permutation of the covariate over the subjects, p = (1 + #{R^2_i >= R^2_ref}) / (m + 1).
+struct CovariateTest
+{
+  Eigen::Matrix<double, Eigen::Dynamic, 3> slope; // per landmark, mm per unit
+  Eigen::VectorXd rSquared;                       // per landmark, in [0, 1]
+  Eigen::VectorXd p;                              // per landmark, never 0
+  int permutations = 0;
+};
+
+/// Needs at least 5 subjects and a covariate that is not constant; throws InvalidInputError.
+CovariateTest covariateTest(const std::vector<LandmarkSet>& subjects, const Eigen::VectorXd& x,
+                            const PermutationSettings& settings);
+
 struct FalseDiscoveryRate
 {
   std::vector<char> significant; // per landmark, after BH at alpha
