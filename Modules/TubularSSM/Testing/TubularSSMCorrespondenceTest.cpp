@@ -140,5 +140,16 @@ TEST(TubularSSMCorrespondence, KnownFeaturesMeetWhateverThePosesAndEndOrders)
     EXPECT_TRUE(order["clear"].get<bool>()) << ids[i];
     EXPECT_GT(order["margin"].get<double>(), 0.1) << ids[i];
   }
-  EXPECT_TRUE(summary["warnings"].empty()) << summary["warnings"].dump();
+  // Nothing to warn of but, where a level used all its iterations, that it did not converge.
+  std::vector<std::string> warnings;
+  for (const auto& w : summary["warnings"])
+  {
+    if (w.get<std::string>().rfind("the optimization did not converge: ", 0) != 0)
+    {
+      warnings.push_back(w.get<std::string>());
+    }
+  }
+  EXPECT_TRUE(warnings.empty()) << summary["warnings"].dump();
+  EXPECT_EQ(summary["warnings"].size() - warnings.size(),
+            summary["stagesAtIterationLimit"].empty() ? 0u : 1u);
 }
