@@ -88,7 +88,7 @@
       <name>openingRadius</name>
       <longflag>openingRadius</longflag>
       <label>Opening radius (mm)</label>
-      <description>Radius of each removed disc; 0 chooses 3 % of the length</description>
+      <description>Radius of each removed disc (mm); 0 chooses the smallest the map needs: 1 % of the length, and at least two mean edge lengths</description>
       <default>0</default>
       <constraints>
         <minimum>0</minimum>

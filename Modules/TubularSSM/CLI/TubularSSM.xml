@@ -126,7 +126,7 @@
       <name>openingRadius</name>
       <longflag>openingRadius</longflag>
       <label>Opening radius (mm)</label>
-      <description>Geodesic radius of the disc removed at each end of a closed surface (0: automatic)</description>
+      <description>Geodesic radius (mm) of the disc removed at each end of a closed surface (0: automatic, as small as the map allows: 1 % of the length and at least two mean edge lengths); what each subject lost (area, depth) is in summary.json</description>
       <default>0</default>
       <constraints><minimum>0</minimum><maximum>1000</maximum><step>0.5</step></constraints>
     </double>

@@ -733,6 +733,26 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
     line << "; mean distance " << fixed(repairDistance / repaired, 2) << " mm)";
   }
   line << ", " << skipped.size() << " skipped; mean length " << fixed(meanLengthMm, 1) << " mm; ";
+  // What the openings of closed surfaces took (per subject in summary.json, openingLoss).
+  int opened = 0;
+  double deepest = 0.0, widest = 0.0;
+  for (const auto& s : prepared)
+  {
+    if (s.report.contains("openingLoss") && s.report["openingLoss"].is_array())
+    {
+      ++opened;
+      widest = std::max(widest, s.report.value("openingRadius", 0.0));
+      for (const auto& end : s.report["openingLoss"])
+      {
+        deepest = std::max(deepest, end.value("depthMm", 0.0));
+      }
+    }
+  }
+  if (opened > 0)
+  {
+    line << opened << " opened at both ends (radius up to " << fixed(widest, 1) << " mm, at most "
+         << fixed(deepest, 1) << " mm deep); ";
+  }
   if (capped.empty())
   {
     line << "no stage stopped at its iteration limit";

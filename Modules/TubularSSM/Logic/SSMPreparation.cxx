@@ -8,6 +8,7 @@
 #include "IO/MeshIO.h"
 #include "IO/ReportText.h"
 #include "Mesh/Decimation.h"
+#include "Mesh/MeshConnectivity.h"
 #include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
 #include "Mesh/TriangleTree.h"
@@ -16,6 +17,7 @@
 #include "Scene/ArrayNames.h"
 #include "Segmentation/SegmentationPipeline.h"
 
+#include <Eigen/Eigenvalues>
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
@@ -48,7 +50,8 @@ namespace tubular::ssm
 namespace
 {
 
-constexpr const char* kCacheFormat = "TubularSSM preparation 3"; // 3: repairs decimated
+constexpr const char* kCacheFormat =
+    "TubularSSM preparation 3"; // 3: repairs decimated, smaller openings
 constexpr const char* kKeyArray = "TubularSSMPreparationKey";
 constexpr const char* kReportArray = "TubularSSMPreparationReport";
 constexpr const char* kMirroredArray = "TubularSSMMirrored";
@@ -325,6 +328,82 @@ TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
 
 namespace
 {
+
+// What the openings took from a closed surface, per end: the area removed and how deep (the
+// farthest removed vertex from the plane of that end's boundary loop), mm.
+nlohmann::json openingLoss(const TriangleMesh& closed, const PreparedTube& tube)
+{
+  nlohmann::json ends = nlohmann::json::array();
+  if (!tube.opening || tube.inputVertex.empty())
+  {
+    return ends;
+  }
+  std::vector<char> kept(closed.vertexCount(), 0);
+  for (int v : tube.inputVertex)
+  {
+    if (v >= 0 && v < closed.vertexCount())
+    {
+      kept[v] = 1;
+    }
+  }
+  const MeshConnectivity connectivity = buildConnectivity(tube.mesh);
+  const std::vector<std::vector<int>> loops = boundaryLoops(tube.mesh, connectivity);
+  const Eigen::VectorXd areas = faceAreas(closed);
+  for (int e = 0; e < 2; ++e)
+  {
+    const Eigen::Vector3d centre = tube.opening->centres[e];
+    const Eigen::Vector3d other = tube.opening->centres[1 - e];
+    // The loop nearest this end's centre, its centroid and normal (least-squares plane).
+    double nearest = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d loopCentre = centre, normal = (centre - other).normalized();
+    for (const auto& loop : loops)
+    {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int v : loop)
+      {
+        c += tube.mesh.V.row(v).transpose() / static_cast<double>(loop.size());
+      }
+      if ((c - centre).norm() < nearest && loop.size() >= 3)
+      {
+        nearest = (c - centre).norm();
+        loopCentre = c;
+        Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+        for (int v : loop)
+        {
+          const Eigen::Vector3d d = tube.mesh.V.row(v).transpose() - c;
+          scatter += d * d.transpose();
+        }
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+        normal = eig.eigenvectors().col(0);
+      }
+    }
+    double depth = 0.0, area = 0.0;
+    for (int v = 0; v < closed.vertexCount(); ++v)
+    {
+      const Eigen::Vector3d p = closed.V.row(v).transpose();
+      if (!kept[v] && (p - centre).norm() <= (p - other).norm())
+      {
+        depth = std::max(depth, std::abs((p - loopCentre).dot(normal)));
+      }
+    }
+    for (int f = 0; f < closed.faceCount(); ++f)
+    {
+      const int a = closed.F(f, 0), b = closed.F(f, 1), c = closed.F(f, 2);
+      if (kept[a] && kept[b] && kept[c])
+      {
+        continue;
+      }
+      const Eigen::Vector3d m =
+          (closed.V.row(a) + closed.V.row(b) + closed.V.row(c)).transpose() / 3.0;
+      if ((m - centre).norm() <= (m - other).norm())
+      {
+        area += areas(f);
+      }
+    }
+    ends.push_back({{"depthMm", round3(depth)}, {"areaMm2", round3(area)}});
+  }
+  return ends;
+}
 
 // Why a closed surface is repaired, in a few words ("genus 2", "4 degenerate triangles").
 std::string repairReason(const TopologyReport& t)
@@ -626,6 +705,7 @@ PreparedSubject prepareSubject(const SubjectRecord& subject, const PreparationSe
     if (result.tube.opening)
     {
       report["openingRadius"] = round3(result.tube.opening->radius);
+      report["openingLoss"] = openingLoss(mesh, result.tube);
     }
     report["vertices"] = out.mesh.vertexCount();
     report["faces"] = out.mesh.faceCount();

@@ -536,3 +536,96 @@ TEST(TubularSSMPipeline, AClosedSurfaceWithAHandleIsRepairedAndReportedThenOpene
   EXPECT_EQ(analyzeTopology(decimated.mesh).genus, 0);
   EXPECT_EQ(decimated.report["flippedTriangles"].get<int>(), 0);
 }
+
+TEST(TubularSSMPipeline, WhatTheOpeningsTookIsMeasuredOnACapsule)
+{
+  // A capsule: a cylinder of radius 10 mm and length 60 mm closed by hemispheres of 20 rings
+  // (4.5 degrees apart). An opening of geodesic radius 6 mm (along edges: ring k lies k chords
+  // of 2 R sin(2.25 deg) = 0.785 mm from the pole) removes rings 0-7, so the first ring kept
+  // lies at 36 degrees: the cap taken is R (1 - cos 36 deg) = 1.910 mm deep and about
+  // 2 pi R^2 (1 - cos 36 deg) = 120.0 mm^2 of the sphere.
+  const double R = 10.0, half = 30.0;
+  const int around = 48, capRings = 20;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<int, 3>> faces;
+  points.emplace_back(0.0, 0.0, -half - R); // bottom pole
+  std::vector<double> z, r;
+  for (int k = 1; k <= capRings; ++k) // bottom hemisphere, pole to equator
+  {
+    const double t = k * M_PI / 2.0 / capRings;
+    z.push_back(-half - R * std::cos(t));
+    r.push_back(R * std::sin(t));
+  }
+  for (int k = 1; k < 12; ++k) // the cylinder
+  {
+    z.push_back(-half + 2.0 * half * k / 12.0);
+    r.push_back(R);
+  }
+  for (int k = capRings; k >= 1; --k) // top hemisphere, equator to pole
+  {
+    const double t = k * M_PI / 2.0 / capRings;
+    z.push_back(half + R * std::cos(t));
+    r.push_back(R * std::sin(t));
+  }
+  for (std::size_t ring = 0; ring < z.size(); ++ring)
+  {
+    for (int i = 0; i < around; ++i)
+    {
+      const double a = 2.0 * M_PI * i / around;
+      points.emplace_back(r[ring] * std::cos(a), r[ring] * std::sin(a), z[ring]);
+    }
+  }
+  const int top = static_cast<int>(points.size());
+  points.emplace_back(0.0, 0.0, half + R);
+  const auto at = [&](std::size_t ring, int i)
+  { return 1 + static_cast<int>(ring) * around + (i % around); };
+  for (int i = 0; i < around; ++i)
+  {
+    faces.push_back({0, at(0, i + 1), at(0, i)});
+    for (std::size_t ring = 0; ring + 1 < z.size(); ++ring)
+    {
+      faces.push_back({at(ring, i), at(ring, i + 1), at(ring + 1, i + 1)});
+      faces.push_back({at(ring, i), at(ring + 1, i + 1), at(ring + 1, i)});
+    }
+    faces.push_back({top, at(z.size() - 1, i), at(z.size() - 1, i + 1)});
+  }
+  TriangleMesh capsule;
+  capsule.V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t v = 0; v < points.size(); ++v)
+  {
+    capsule.V.row(static_cast<Eigen::Index>(v)) = points[v].transpose();
+  }
+  capsule.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+  {
+    capsule.F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+  }
+  const TopologyReport t = analyzeTopology(capsule);
+  ASSERT_TRUE(t.isClosed() && t.genus == 0 && t.isCleanManifold()) << t.toString();
+  const std::string in = freshFolder("capsule-in");
+  writeSurface(toPolyData(capsule), in + "/capsule.vtp");
+  ssm::SubjectRecord subject;
+  subject.id = "capsule";
+  subject.path = in + "/capsule.vtp";
+  ssm::PreparationSettings settings;
+  settings.openingRadius = 6.0;
+  const ssm::PreparedSubject prepared = ssm::prepareSubject(subject, settings, "");
+  ASSERT_TRUE(prepared.ok) << prepared.problem;
+  const nlohmann::json& loss = prepared.report["openingLoss"];
+  ASSERT_EQ(loss.size(), 2u) << prepared.report.dump();
+  const double depth = R * (1.0 - std::cos(36.0 * M_PI / 180.0));
+  const double cap = 2.0 * M_PI * R * R * (1.0 - std::cos(36.0 * M_PI / 180.0));
+  for (const auto& end : loss)
+  {
+    EXPECT_NEAR(end["depthMm"].get<double>(), depth, 0.002) << loss.dump();
+    EXPECT_NEAR(end["areaMm2"].get<double>(), cap, 0.02 * cap) << loss.dump();
+  }
+  // The automatic opening: 1 % of the 80 mm length is 0.8 mm, so two mean edge lengths decide;
+  // it takes less than a millimetre of depth.
+  const ssm::PreparedSubject automatic = ssm::prepareSubject(subject, {}, "");
+  ASSERT_TRUE(automatic.ok) << automatic.problem;
+  for (const auto& end : automatic.report["openingLoss"])
+  {
+    EXPECT_LT(end["depthMm"].get<double>(), 1.0) << automatic.report.dump();
+  }
+}

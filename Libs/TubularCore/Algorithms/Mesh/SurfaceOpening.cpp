@@ -161,9 +161,13 @@ OpenedSurface openClosedSurface(const TriangleMesh& mesh, const OpeningOptions& 
   }
   else
   {
+    // As small as the map allows: the stretch and conformal maps stay free of flips with an
+    // opening of one or two edge rings (a 3 mm opening of a femur of 2.2 mm edges maps with a
+    // stretch of 1.055 against 1.053 for 14 mm), and every millimetre taken is joint surface
+    // lost to the model. Two mean edge lengths keep a boundary loop of a dozen edges.
     const Eigen::VectorXd along = mesh.V * axes.axes.col(0);
     result.radius =
-        std::max(0.03 * (along.maxCoeff() - along.minCoeff()), 2.0 * meanEdgeLength(mesh));
+        std::max(0.01 * (along.maxCoeff() - along.minCoeff()), 2.0 * meanEdgeLength(mesh));
   }
 
   std::vector<char> keep(mesh.faceCount(), 1);

@@ -16,7 +16,7 @@ struct OpeningOptions
   /// Centres of the two openings (snapped to the nearest vertex). Default: the two extreme
   /// vertices along the surface's principal axis.
   std::optional<std::array<Eigen::Vector3d, 2>> centres;
-  /// Geodesic radius (mm) of each removed disc. 0 chooses 3 % of the surface's extent along
+  /// Geodesic radius (mm) of each removed disc. 0 chooses 1 % of the surface's extent along
   /// its principal axis, and at least two mean edge lengths.
   double radius = 0.0;
 };
