@@ -222,6 +222,27 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
     throw InvalidInputError("'" + modelFile + "': its array " + arrays::SubjectCoefficients +
                             " holds non-finite values");
   }
+  if (vtkDataArray* scales = m.model->GetFieldData()->GetArray(arrays::SubjectScales))
+  {
+    const vtkIdType n = scales->GetNumberOfTuples() * scales->GetNumberOfComponents();
+    if (n != static_cast<vtkIdType>(ns))
+    {
+      throw InvalidInputError("'" + modelFile + "': its array " + arrays::SubjectScales + " has " +
+                              std::to_string(n) + " values for " + std::to_string(ns) +
+                              " subjects");
+    }
+    m.scales.resize(static_cast<Eigen::Index>(ns));
+    for (vtkIdType j = 0; j < n; ++j)
+    {
+      m.scales(j) = scales->GetComponent(j / scales->GetNumberOfComponents(),
+                                         static_cast<int>(j % scales->GetNumberOfComponents()));
+    }
+    if (!m.scales.allFinite() || (m.scales.array() <= 0.0).any())
+    {
+      throw InvalidInputError("'" + modelFile + "': its array " + arrays::SubjectScales +
+                              " holds values that are not positive numbers");
+    }
+  }
   if (!withSubjects)
   {
     return m;
@@ -285,6 +306,17 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
     m.toModel.push_back(ras);
   }
   return m;
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 3> shapeOf(const ShapeModelFolder& model, int i)
+{
+  Eigen::Matrix<double, Eigen::Dynamic, 3> points = model.subjects.at(i);
+  if (model.scales.size() == model.subjectCount())
+  {
+    const Eigen::RowVector3d centre = points.colwise().mean();
+    points = ((points.rowwise() - centre) * model.scales(i)).rowwise() + centre;
+  }
+  return points;
 }
 
 TriangleMesh subjectSurface(const ShapeModelFolder& model, int i)

@@ -32,6 +32,10 @@ struct ShapeModelFolder
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> subjects;
   /// Each subject's map from its input coordinates into the model frame (RAS, 4 x 4).
   std::vector<Eigen::Matrix4d> toModel;
+  /// A model built with Procrustes scaling: the factor each subject's landmarks were scaled by
+  /// about their centroid before the modes were computed (empty: no scaling). `subjects` keep
+  /// their true size; shapeOf() gives them as the modes see them.
+  Eigen::VectorXd scales;
   int landmarkCount() const { return mean.vertexCount(); }
   int subjectCount() const { return static_cast<int>(ids.size()); }
 };
@@ -43,6 +47,10 @@ bool isShapeModelFolder(const std::string& folder);
 /// missing or inconsistent (no marker, no model.vtp, a subject file with another landmark count).
 /// `withSubjects` = false reads model.vtp only.
 ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjects = true);
+
+/// Subject i's landmarks as the model's modes see them: scaled about their centroid by
+/// `scales(i)` in a model built with Procrustes scaling, else as they are.
+Eigen::Matrix<double, Eigen::Dynamic, 3> shapeOf(const ShapeModelFolder& model, int i);
 
 /// Subject i's own surface (subjects/<id>.vtp) in the model frame. Throws InvalidInputError
 /// when the file is missing or unreadable.

@@ -46,6 +46,11 @@ inline constexpr const char* SubjectIds = "SubjectIds";
 inline constexpr const char* Groups = "Groups";
 inline constexpr const char* Sides = "Sides";
 inline constexpr const char* Pairs = "Pairs";
+/// Field data of a model built with Procrustes scaling: each subject's centroid size (mm, RMS
+/// distance of its landmarks to their centroid) and the factor its landmarks were scaled by
+/// (about their centroid) before the modes were computed. Absent: no scaling.
+inline constexpr const char* SubjectCentroidSizes = "SubjectCentroidSizes";
+inline constexpr const char* SubjectScales = "SubjectScales";
 /// Field data of a corresponded subject: the 4 x 4 row-major matrix from its input coordinates
 /// to the model frame.
 inline constexpr const char* SubjectToModel = "SubjectToModel";

@@ -69,6 +69,13 @@
       <constraints><minimum>0.000000000001</minimum><maximum>1000000</maximum><step>0.01</step></constraints>
     </double>
     <boolean>
+      <name>scaling</name>
+      <longflag>scaling</longflag>
+      <label>Procrustes scaling</label>
+      <description>Model shape without size: each subject is scaled about its centroid to the mean centroid size before the modes are computed (its centroid size is kept in scores.csv and summary.json; corresponded/ keeps true size)</description>
+      <default>false</default>
+    </boolean>
+    <boolean>
       <name>noUniformSampling</name>
       <longflag>noUniformSampling</longflag>
       <label>No uniform sampling</label>

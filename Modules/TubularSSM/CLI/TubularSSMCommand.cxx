@@ -58,6 +58,7 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
     p->SetParameter(parameter, cli.text(option).c_str());
   }
   p->SetParameter(L::UniformSamplingParameter, cli.boolean("noUniformSampling") ? "false" : "true");
+  p->SetParameter(L::ScalingParameter, cli.boolean("scaling") ? "true" : "false");
   return "";
 }
 

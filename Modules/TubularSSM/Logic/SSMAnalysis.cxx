@@ -205,7 +205,20 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   {
     throw InvalidInputError("test '" + settings.test + "' is not one of auto, unpaired, paired");
   }
-  const ShapeModelFolder model = readShapeModelFolder(modelFolder);
+  ShapeModelFolder model = readShapeModelFolder(modelFolder);
+  // A model built with Procrustes scaling is analysed as its modes see the subjects: shape
+  // without size (each subject scaled about its landmarks' centroid).
+  const bool scaled = model.scales.size() == model.subjectCount();
+  std::vector<Eigen::RowVector3d> centres(model.subjectCount());
+  if (scaled)
+  {
+    for (int i = 0; i < model.subjectCount(); ++i)
+    {
+      centres[i] = model.subjects[i].colwise().mean();
+      const Eigen::Matrix<double, Eigen::Dynamic, 3> shape = shapeOf(model, i);
+      model.subjects[i] = shape;
+    }
+  }
   const FolderLock lock(outputFolder, "TubularSSMAnalysis");
   checkOutputFolder(outputFolder, kMarker, "TubularSSMAnalysis",
                     {modelFolder, settings.subjectTable});
@@ -496,7 +509,12 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     input.faces = model.mean.F;
     for (int i = 0; i < ns; ++i)
     {
-      input.surfaces.push_back(subjectSurface(model, i));
+      TriangleMesh surface = subjectSurface(model, i);
+      if (scaled)
+      {
+        surface.V = ((surface.V.rowwise() - centres[i]) * model.scales(i)).rowwise() + centres[i];
+      }
+      input.surfaces.push_back(surface);
     }
     stats::QualitySettings qs;
     qs.maxModes = settings.maxModes;
@@ -908,6 +926,15 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   {
     html << "<p>Command: <code>" << htmlEscaped(commandLine) << "</code></p>\n";
   }
+  if (scaled)
+  {
+    html << "<p><b>Shape without size.</b> The model was built with Procrustes scaling: each "
+         << "subject's landmarks were scaled about their centroid to the mean centroid size "
+         << "(scale factors " << fixedNumber(model.scales.minCoeff(), 3) << " to "
+         << fixedNumber(model.scales.maxCoeff(), 3) << "), so the modes, group differences and "
+         << "regressions here are of shape alone; each subject's size is in the model's "
+         << "scores.csv (centroid_size_mm).</p>\n";
+  }
   // What the model's own run warned about (end orders too close to call, levels that did not
   // proceed, outliers, repairs that dropped a part): whoever reads the report should know.
   {
@@ -1038,7 +1065,9 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
   staged.commit();
 
   std::ostringstream report;
-  report << "Analysis of " << ns << " subjects, " << np << " landmarks\n";
+  report << "Analysis of " << ns << " subjects, " << np << " landmarks"
+         << (scaled ? " (shape without size: the model was built with Procrustes scaling)" : "")
+         << "\n";
   for (const stats::QualityRow& r : result.quality)
   {
     report << "  " << r.modes << " modes: compactness "

@@ -135,6 +135,7 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
   cs.maxIterations = stored.value("maxIterations", cs.maxIterations);
   cs.threads = settings.threads;
   const int controlPoints = stored.value("controlPoints", 16);
+  const bool scaledModel = model.scales.size() == model.subjectCount();
   const int fitSamples = stored.value("fitSamples", 10000);
   const double h = model.length;
   const int ns = model.subjectCount();
@@ -343,8 +344,19 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
     const shape::ParameterLocator locator(prepared.mesh, best.map);
     const Points own = locator.sample(shape::subjectParameters(state, ns, modelGrid));
     const Eigen::Matrix4d toModel = shape::poseMatrix(poses[ns], subjects[ns].centre);
-    const Points x = (own * toModel.topLeftCorner<3, 3>().transpose()).rowwise() +
-                     toModel.topRightCorner<3, 1>().transpose();
+    Points x = (own * toModel.topLeftCorner<3, 3>().transpose()).rowwise() +
+               toModel.topRightCorner<3, 1>().transpose();
+    // A model of shape without size: the subject scaled about its centroid to the mean's
+    // centroid size, as the model's subjects were.
+    double sizeScale = 1.0;
+    if (scaledModel)
+    {
+      const Eigen::RowVector3d c = x.colwise().mean(), cm = model.mean.V.colwise().mean();
+      const double size = std::sqrt((x.rowwise() - c).squaredNorm() / x.rows());
+      const double meanSize = std::sqrt((model.mean.V.rowwise() - cm).squaredNorm() / x.rows());
+      sizeScale = meanSize / size;
+      x = ((x.rowwise() - c) * sizeScale).rowwise() + c;
+    }
     // Coefficients along the model's modes (Mode<j> = sqrt(lambda_j) times the unit mode). The
     // fit uses the modes that hold 99 % of the variance, as the Mahalanobis distance does: the
     // trailing modes' variances are the population's noise, and a subject projected on them
@@ -400,6 +412,7 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
     r.endsSwapped = best.swapped;
     r.warnings = warnings;
     r.side = side;
+    r.scale = sizeScale;
     SideFit out;
     out.result = r;
     out.modelFrame = x;
@@ -523,6 +536,7 @@ FitResult fitSubject(const std::string& modelFolder, const std::string& surfaceP
       {"sideGiven", r.sideGiven},
       {"sides", sidesJson},
       {"fittedModes", r.modesUsed},
+      {"procrustesScale", r.scale},
       {"coefficientsNotFittedSD",
        std::vector<double>(r.coefficients.data() + r.modesUsed,
                            r.coefficients.data() + r.coefficients.size())},

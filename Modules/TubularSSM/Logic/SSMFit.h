@@ -40,7 +40,10 @@ struct FitResult
   double residualMean = 0.0, residualMax = 0.0; // mm, landmarks to the reconstruction
   double descriptionLengthBefore = 0.0, descriptionLength = 0.0; // of the model with the subject
   bool endsSwapped = false;
-  char side = 'R';        // the side the subject was fitted as
+  char side = 'R'; // the side the subject was fitted as
+  /// In a model of shape without size (Procrustes scaling): the factor the subject's landmarks
+  /// were scaled by about their centroid (1 otherwise).
+  double scale = 1.0;
   bool sideGiven = false; // false: both were tried
   /// Of the side not kept (when both were tried).
   double otherSideMahalanobis = 0.0, otherSideResidualMean = 0.0, otherSideDescriptionLength = 0.0;

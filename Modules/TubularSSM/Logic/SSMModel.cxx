@@ -357,6 +357,40 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
           toModel[i].topRightCorner<3, 1>();
     }
   }
+  // Procrustes scaling (shape without size): about each subject's centroid, to the mean
+  // centroid size, so the model stays in mm. The correspondence above saw true sizes.
+  Eigen::VectorXd centroidSizes = Eigen::VectorXd::Zero(ns), scales = Eigen::VectorXd::Ones(ns);
+  for (int i = 0; i < ns; ++i)
+  {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int k = 0; k < np; ++k)
+    {
+      c += Y.block<3, 1>(3 * k, i) / np;
+    }
+    double sum = 0.0;
+    for (int k = 0; k < np; ++k)
+    {
+      sum += (Y.block<3, 1>(3 * k, i) - c).squaredNorm();
+    }
+    centroidSizes(i) = std::sqrt(sum / np);
+  }
+  if (settings.scaling)
+  {
+    const double meanSize = centroidSizes.mean();
+    for (int i = 0; i < ns; ++i)
+    {
+      scales(i) = meanSize / centroidSizes(i);
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int k = 0; k < np; ++k)
+      {
+        c += Y.block<3, 1>(3 * k, i) / np;
+      }
+      for (int k = 0; k < np; ++k)
+      {
+        Y.block<3, 1>(3 * k, i) = c + scales(i) * (Y.block<3, 1>(3 * k, i) - c);
+      }
+    }
+  }
   const shape::PointDistributionModel pdm = shape::buildPointDistributionModel(Y);
   const double mu = shape::descriptionLength(Y, settings.correspondence.cutoff).value;
   // Subjects far outside the others (a wrong side, a wrong bone, a bad segmentation).
@@ -493,6 +527,11 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   addField(model, arrays::VariancesPerLandmark, pdm.variances / np);
   addField(model, arrays::SubjectCoefficients, coefficients);
   addField(model, "DescriptionLength", Eigen::VectorXd::Constant(1, mu));
+  if (settings.scaling)
+  {
+    addField(model, arrays::SubjectCentroidSizes, centroidSizes);
+    addField(model, arrays::SubjectScales, scales);
+  }
   addStrings(model, arrays::SubjectIds, ids);
   addStrings(model, arrays::Groups, groups);
   addStrings(model, arrays::Sides, sides);
@@ -569,7 +608,7 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   {
     scores << ",b" << (m + 1);
   }
-  scores << "\n";
+  scores << ",centroid_size_mm\n";
   for (int i = 0; i < ns; ++i)
   {
     scores << csvCell(ids[i]) << "," << csvCell(groups[i]) << "," << sides[i];
@@ -577,7 +616,7 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
     {
       scores << "," << exact(coefficients(i, m));
     }
-    scores << "\n";
+    scores << "," << exact(centroidSizes(i)) << "\n";
   }
   writeFileAtomically((out / "scores.csv").string(), {scores.str()});
   timing["writing"] = seconds(start);
@@ -590,6 +629,13 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
   summary["meanLengthUnit"] = "cylinder radii (the map's cylinder has radius 1)";
   summary["meanLengthMm"] = meanLengthMm;
   summary["landmarks"] = np;
+  summary["scaling"] = {
+      {"procrustes", settings.scaling},
+      {"meanCentroidSizeMm", centroidSizes.mean()},
+      {"note", settings.scaling ? "each subject's landmarks were scaled about their centroid to "
+                                  "the mean centroid size before the modes were computed: the "
+                                  "modes are shape without size; corresponded/ keeps true size"
+                                : "no scaling: size is part of the modes"}};
   summary["modes"] = modes;
   summary["descriptionLength"] = mu;
   if (!result.stages.empty())
@@ -646,6 +692,11 @@ ModelResult buildModel(const std::vector<SubjectRecord>& records,
                       {"outlier", static_cast<bool>(outliers->outlier(i))}};
     }
     r["fromCache"] = prepared[i].fromCache;
+    r["centroidSizeMm"] = centroidSizes(i);
+    if (settings.scaling)
+    {
+      r["scale"] = scales(i);
+    }
     subjectReports[ids[i]] = r;
   }
   summary["subjects"] = subjectReports;

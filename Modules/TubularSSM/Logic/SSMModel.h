@@ -37,6 +37,9 @@ struct ModelSettings
   shape::CorrespondenceSettings correspondence;
   int controlPoints = 16; // around; along = round(16 h / 2 pi) (errata E20)
   int fitSamples = 10000; // m_p
+  /// Procrustes scaling of the model (not of the correspondence): each subject's landmarks
+  /// scaled about their centroid to the mean centroid size before the point distribution model.
+  bool scaling = false;
 };
 
 struct ModelResult

@@ -80,6 +80,8 @@ Settings settingsFrom(vtkTubularParameterNode* p)
   c.maxIterations = tubular::parameterInteger(p, L::MaxIterationsParameter, 1000, 1, 100000);
   s.model.controlPoints = tubular::parameterInteger(p, L::ControlPointsParameter, 16, 4, 256);
   s.model.fitSamples = tubular::parameterInteger(p, L::FitSamplesParameter, 10000, 100, 10000000);
+  s.model.scaling = p && p->GetParameter(L::ScalingParameter) &&
+                    parseBoolean(p->GetParameter(L::ScalingParameter));
   if (c.landmarks * std::pow(4.0, std::max(0, c.levels - 1)) > 2e6)
   {
     throw tubular::InvalidInputError("Landmarks x 4^(Levels - 1) is more than 2 million landmarks");
@@ -98,7 +100,8 @@ Settings settingsFrom(vtkTubularParameterNode* p)
             {"uniformityWeight", c.uniformityWeight},
             {"maxIterations", c.maxIterations},
             {"controlPoints", s.model.controlPoints},
-            {"fitSamples", s.model.fitSamples}};
+            {"fitSamples", s.model.fitSamples},
+            {"scaling", s.model.scaling}};
   return s;
 }
 
@@ -141,7 +144,7 @@ const char* vtkTubularSSMLogic::GetParameterNames()
          {LevelsParameter, LandmarksParameter, RegularizationParameter, CutoffParameter,
           MethodParameter, ThreadsParameter, UniformSamplingParameter, LabelParameter,
           InputKindParameter, ThresholdParameter, OpeningRadiusParameter, RepairResolutionParameter,
-          ControlPointsParameter, FitSamplesParameter, MaxIterationsParameter})
+          ControlPointsParameter, FitSamplesParameter, MaxIterationsParameter, ScalingParameter})
     {
       joined += (joined.empty() ? "" : ",") + std::string(name);
     }
@@ -171,7 +174,8 @@ void vtkTubularSSMLogic::SetDefaultParameters(vtkTubularParameterNode* parameter
                                                           {RepairResolutionParameter, "0"},
                                                           {ControlPointsParameter, "16"},
                                                           {FitSamplesParameter, "10000"},
-                                                          {MaxIterationsParameter, "1000"}};
+                                                          {MaxIterationsParameter, "1000"},
+                                                          {ScalingParameter, "false"}};
   for (const auto& [name, value] : defaults)
   {
     if (!parameters->HasParameter(name))

@@ -37,10 +37,13 @@ public:
   static constexpr const char* MethodParameter = "Method";                   // stretch | conformal
   static constexpr const char* ThreadsParameter = "Threads";                 // 0: all cores
   static constexpr const char* UniformSamplingParameter = "UniformSampling"; // true | false
-  static constexpr const char* LabelParameter = "Label";                     // 0: largest label
-  static constexpr const char* InputKindParameter = "InputKind";             // auto|labelmap|ct
-  static constexpr const char* ThresholdParameter = "Threshold";             // HU, CT bone
-  static constexpr const char* OpeningRadiusParameter = "OpeningRadius";     // mm, 0: automatic
+  /// Procrustes scaling: the model of shape without size (each subject scaled about its
+  /// centroid to the mean centroid size; the sizes are kept and reported). true | false
+  static constexpr const char* ScalingParameter = "Scaling";
+  static constexpr const char* LabelParameter = "Label";                       // 0: largest label
+  static constexpr const char* InputKindParameter = "InputKind";               // auto|labelmap|ct
+  static constexpr const char* ThresholdParameter = "Threshold";               // HU, CT bone
+  static constexpr const char* OpeningRadiusParameter = "OpeningRadius";       // mm, 0: automatic
   static constexpr const char* RepairResolutionParameter = "RepairResolution"; // mm, 0: auto
   static constexpr const char* ControlPointsParameter = "ControlPoints";       // around, 16
   static constexpr const char* FitSamplesParameter = "FitSamples";             // m_p, 10000

@@ -12,6 +12,7 @@
 
 #include "IO/ImageConversion.h"
 #include "IO/ImageIO.h"
+#include "IO/ShapeModelFolder.h"
 #include "Mesh/Decimation.h"
 #include "Mesh/MeshConnectivity.h"
 #include "Mesh/MeshGeometry.h"
@@ -28,6 +29,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -628,4 +630,117 @@ TEST(TubularSSMPipeline, WhatTheOpeningsTookIsMeasuredOnACapsule)
   {
     EXPECT_LT(end["depthMm"].get<double>(), 1.0) << automatic.report.dump();
   }
+}
+
+TEST(TubularSSMPipeline, ProcrustesScalingModelsShapeWithoutSize)
+{
+  // Nine bent elliptic tubes, each an exact copy of its shape scaled by s_i (0.8 to 1.25),
+  // whose only shape variation is the ellipticity e_i, not related to s_i. Without scaling the
+  // first mode is size; with Procrustes scaling it is the ellipticity, the sizes come back in
+  // the ratios of s_i, and the model's total variance is what the ellipticity alone gives.
+  const std::string in = freshFolder("scaling-in");
+  const double s[9] = {0.8, 1.25, 0.95, 1.1, 0.85, 1.2, 1.0, 0.9, 1.15};
+  const double e[9] = {0.1, -0.05, 0.15, 0.0, -0.1, 0.05, -0.15, 0.12, -0.02};
+  Random random(11);
+  for (int i = 0; i < 9; ++i)
+  {
+    phantoms::SweepSpec spec;
+    spec.around = 30;
+    spec.along = 36;
+    spec.centre = [](double t)
+    { return Eigen::Vector3d(9.0 * std::sin(M_PI * t) + 4.0 * t * t, 6.0 * t * t * t, 80.0 * t); };
+    const double ei = e[i];
+    spec.radius = [ei](double theta, double t)
+    {
+      const double a = 7.0 * (1.0 + ei) * (1.0 + 0.3 * t), b = 7.0 * (1.0 - ei) * (1.0 + 0.1 * t);
+      return a * b / std::hypot(b * std::cos(theta), a * std::sin(theta));
+    };
+    TriangleMesh tube = phantoms::sweepTube(spec);
+    tube.V *= s[i];
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(random.uniform(-0.4, 0.4), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    writeSurface(toPolyData(movedAndRenumbered(tube, R, Eigen::Vector3d(5.0 * i, 0, 0), i)),
+                 in + "/tube-" + std::to_string(i) + ".vtp");
+  }
+  vtkNew<vtkTubularSSMLogic> logic;
+  const auto build = [&](const char* scaling, const std::string& out)
+  {
+    auto p = settings({{vtkTubularSSMLogic::LevelsParameter, "1"},
+                       {vtkTubularSSMLogic::MaxIterationsParameter, "150"},
+                       {vtkTubularSSMLogic::ScalingParameter, scaling}});
+    EXPECT_TRUE(logic->BuildModel(in.c_str(), "", p, out.c_str())) << logic->GetErrorMessage();
+    return readJson(out + "/summary.json");
+  };
+  const std::string plain = freshFolder("scaling-plain") + "/model",
+                    scaled = freshFolder("scaling-scaled") + "/model";
+  const nlohmann::json withSize = build("false", plain);
+  const nlohmann::json withoutSize = build("true", scaled);
+  EXPECT_FALSE(withSize["scaling"]["procrustes"].get<bool>());
+  EXPECT_TRUE(withoutSize["scaling"]["procrustes"].get<bool>());
+  // The sizes in the ratios of the scale factors (tube-0 has s = 0.8).
+  const auto size = [&](int i)
+  { return withoutSize["subjects"]["tube-" + std::to_string(i)]["centroidSizeMm"].get<double>(); };
+  for (int i = 1; i < 9; ++i)
+  {
+    EXPECT_NEAR(size(i) / size(0), s[i] / s[0], 0.01 * s[i] / s[0]) << "tube-" << i;
+    const double scale =
+        withoutSize["subjects"]["tube-" + std::to_string(i)]["scale"].get<double>();
+    EXPECT_NEAR(scale * size(i), withoutSize["scaling"]["meanCentroidSizeMm"].get<double>(), 1e-9);
+  }
+  // The first mode's coefficients against s (without scaling) and e (with it).
+  const auto correlation = [](const std::vector<double>& a, const double* b)
+  {
+    double ma = 0, mb = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+    {
+      ma += a[i] / a.size();
+      mb += b[i] / a.size();
+    }
+    double sab = 0, saa = 0, sbb = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+    {
+      sab += (a[i] - ma) * (b[i] - mb);
+      saa += (a[i] - ma) * (a[i] - ma);
+      sbb += (b[i] - mb) * (b[i] - mb);
+    }
+    return sab / std::sqrt(saa * sbb);
+  };
+  const auto firstMode = [&](const std::string& model)
+  {
+    const ShapeModelFolder folder = readShapeModelFolder(model, false);
+    std::vector<double> b(9);
+    for (int i = 0; i < 9; ++i)
+    {
+      const auto it = std::find(folder.ids.begin(), folder.ids.end(), "tube-" + std::to_string(i));
+      b[i] = folder.coefficients(it - folder.ids.begin(), 0);
+    }
+    return b;
+  };
+  const double sizeFirst = std::abs(correlation(firstMode(plain), s));
+  const double shapeFirst = std::abs(correlation(firstMode(scaled), e));
+  std::cout << "mode 1 against size without scaling: |r| = " << sizeFirst
+            << "; against ellipticity with scaling: |r| = " << shapeFirst << "\n";
+  EXPECT_GT(sizeFirst, 0.95);
+  EXPECT_GT(shapeFirst, 0.95);
+  const auto total = [](const nlohmann::json& j)
+  {
+    double sum = 0.0;
+    for (const auto& v : j["variances"])
+    {
+      sum += v.get<double>();
+    }
+    return sum;
+  };
+  EXPECT_LT(total(withoutSize), 0.25 * total(withSize));
+  // The analysis of the scaled model says it is of shape alone.
+  vtkNew<vtkTubularSSMAnalysisLogic> analysis;
+  auto q = vtkSmartPointer<vtkTubularParameterNode>::New();
+  analysis->SetDefaultParameters(q);
+  q->SetParameter(vtkTubularSSMAnalysisLogic::PicturesParameter, "false");
+  q->SetParameter(vtkTubularSSMAnalysisLogic::SamplesParameter, "20");
+  const std::string report = freshFolder("scaling-report") + "/report";
+  ASSERT_TRUE(analysis->Analyze(scaled.c_str(), "", q, report.c_str()))
+      << analysis->GetErrorMessage();
+  EXPECT_NE(std::string(analysis->GetReport()).find("shape without size"), std::string::npos);
+  EXPECT_NE(fileText(report + "/index.html").find("Shape without size."), std::string::npos);
 }
