@@ -5,22 +5,30 @@
 #include "Scene/ArrayNames.h"
 
 #include <vtkActor.h>
+#include <vtkActor2D.h>
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkCoordinate.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
+#include <vtkPolyDataMapper2D.h>
 #include <vtkPolyDataNormals.h>
 #include <vtkProperty.h>
+#include <vtkProperty2D.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+
+#include <sstream>
 
 namespace tubular
 {
@@ -36,6 +44,113 @@ double fieldValue(vtkPolyData* model, const char* name)
     throw InvalidInputError(std::string("the model is not a flat model (no ") + name + ")");
   }
   return array->GetComponent(0, 0);
+}
+
+vtkSmartPointer<vtkTextActor> pixelText(const std::string& text, double x, double y, int size,
+                                        int justify, bool top = false)
+{
+  auto actor = vtkSmartPointer<vtkTextActor>::New();
+  actor->SetInput(text.c_str());
+  vtkTextProperty* p = actor->GetTextProperty();
+  p->SetColor(0.9, 0.9, 0.9);
+  p->SetFontSize(size);
+  p->ShadowOff();
+  if (justify < 0)
+  {
+    p->SetJustificationToLeft();
+  }
+  else if (justify > 0)
+  {
+    p->SetJustificationToRight();
+  }
+  else
+  {
+    p->SetJustificationToCentered();
+  }
+  if (top)
+  {
+    p->SetVerticalJustificationToTop();
+  }
+  else
+  {
+    p->SetVerticalJustificationToCentered();
+  }
+  actor->GetPositionCoordinate()->SetCoordinateSystemToViewport();
+  actor->SetPosition(x, y);
+  return actor;
+}
+
+// Ticks and labels around the rectangle of `layout` (pixels of the panel, from its bottom left).
+void addFlatAxes(vtkRenderer* renderer, const FlatImageLayout& layout, double length,
+                 const FlatPanel& panel, int panelWidth, int panelHeight)
+{
+  const double x0 = layout.left, y0 = layout.bottom;
+  const double x1 = x0 + kTwoPi * layout.pixelsPerUnit, y1 = y0 + length * layout.pixelsPerUnit;
+  const int font = std::max(11, std::min(panelWidth, panelHeight) / 36);
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  const auto segment = [&](double ax, double ay, double bx, double by)
+  {
+    const vtkIdType a = points->InsertNextPoint(ax, ay, 0.0);
+    const vtkIdType b = points->InsertNextPoint(bx, by, 0.0);
+    const vtkIdType ids[2] = {a, b};
+    lines->InsertNextCell(2, ids);
+  };
+  // The frame, angle ticks every quarter turn, axial ticks every tenth of the length.
+  segment(x0, y0, x1, y0);
+  segment(x1, y0, x1, y1);
+  segment(x1, y1, x0, y1);
+  segment(x0, y1, x0, y0);
+  const char* angles[5] = {"0\n0\u00b0", "pi/2\n90\u00b0", "pi\n180\u00b0", "3pi/2\n270\u00b0",
+                           "2pi\n360\u00b0"};
+  for (int q = 0; q <= 4; ++q)
+  {
+    const double x = x0 + (x1 - x0) * q / 4.0;
+    segment(x, y0, x, y0 - 6.0);
+    renderer->AddViewProp(pixelText(angles[q], x, y0 - 10.0, font, 0, true));
+  }
+  for (int t = 0; t <= 10; ++t)
+  {
+    const double y = y0 + (y1 - y0) * t / 10.0;
+    segment(x0, y, x0 - (t % 5 == 0 ? 8.0 : 4.0), y);
+    if (t % 5 == 0)
+    {
+      std::ostringstream label;
+      label << (t == 0 ? "0" : t == 5 ? "0.5" : "1");
+      renderer->AddViewProp(pixelText(label.str(), x0 - 11.0, y, font, 1));
+    }
+  }
+  vtkNew<vtkPolyData> frame;
+  frame->SetPoints(points);
+  frame->SetLines(lines);
+  vtkNew<vtkPolyDataMapper2D> mapper;
+  mapper->SetInputData(frame);
+  vtkNew<vtkActor2D> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(0.85, 0.85, 0.85);
+  actor->GetProperty()->SetLineWidth(1.0);
+  renderer->AddViewProp(actor);
+  // Axis titles and the ends' names.
+  renderer->AddViewProp(pixelText("angle around the axis (rad)" +
+                                      (panel.angleZero.empty() ? "" : "; " + panel.angleZero),
+                                  0.5 * (x0 + x1), y0 - 3.2 * font - 14.0, font, 0, true));
+  vtkSmartPointer<vtkTextActor> axial = pixelText("axial position (fraction of the length)",
+                                                  x0 - 3.2 * font, 0.5 * (y0 + y1), font, 0);
+  axial->GetTextProperty()->SetOrientation(90.0);
+  renderer->AddViewProp(axial);
+  if (!panel.bottomEnd.empty())
+  {
+    // On the rectangle, over a dark box: the overlay under it may be light.
+    vtkSmartPointer<vtkTextActor> end =
+        pixelText(panel.bottomEnd, 0.5 * (x0 + x1), y0 + 0.5 * font + 6.0, font, 0);
+    end->GetTextProperty()->SetBackgroundColor(0.1, 0.1, 0.12);
+    end->GetTextProperty()->SetBackgroundOpacity(0.7);
+    renderer->AddViewProp(end);
+  }
+  if (!panel.topEnd.empty())
+  {
+    renderer->AddViewProp(pixelText(panel.topEnd, 0.5 * (x0 + x1), y1 + 0.9 * font + 4.0, font, 0));
+  }
 }
 
 } // namespace
@@ -56,7 +171,17 @@ void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int p
     const FlatPanel& panel = panels[i];
     const double length = fieldValue(panel.flat, arrays::CylinderLength);
     const double scale = fieldValue(panel.flat, arrays::FlatScale);
-    const FlatImageLayout layout = layoutFlatImage(length, panelWidth, panelHeight);
+    // With axes, the rectangle lies inside margins for the tick labels, the title and the bar.
+    const int marginLeft = panel.axes ? std::max(60, panelWidth / 7) : 0;
+    const int marginRight = panel.axes ? std::max(20, panelWidth / 25) : 0;
+    const int marginTop = panel.axes ? std::max(70, panelHeight / 9) : 0;
+    const int marginBottom = panel.axes ? std::max(150, panelHeight / 4) : 0;
+    FlatImageLayout layout = layoutFlatImage(length, panelWidth - marginLeft - marginRight,
+                                             panelHeight - marginTop - marginBottom);
+    layout.left += marginLeft;
+    layout.bottom += marginBottom;
+    layout.width = panelWidth;
+    layout.height = panelHeight;
 
     vtkNew<vtkPolyDataMapper> mapper;
     mapper->SetInputData(panel.flat);
@@ -80,16 +205,66 @@ void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int p
         throw InvalidInputError("the flat model has no cell or point array '" + panel.overlay +
                                 "' to overlay");
       }
-      renderer->AddViewProp(detail::colourByArray(
-          panel.flat, mapper, actor, panel.overlay, panel.range, panel.logScale,
-          panel.colorBarTitle.empty() ? panel.overlay : panel.colorBarTitle));
+      const std::string barTitle =
+          panel.colorBarTitle.empty() ? panel.overlay : panel.colorBarTitle;
+      vtkSmartPointer<vtkScalarBarActor> bar;
+      if (panel.categories.empty())
+      {
+        bar = detail::colourByArray(panel.flat, mapper, actor, panel.overlay, panel.range,
+                                    panel.logScale, barTitle);
+      }
+      else
+      {
+        std::vector<double> v;
+        std::vector<std::array<double, 3>> c;
+        std::vector<std::string> l;
+        for (const ColourCategory& category : panel.categories)
+        {
+          v.push_back(category.value);
+          c.push_back(category.colour);
+          l.push_back(category.label);
+        }
+        const detail::ColourMapping mapping = detail::makeCategoryMapping(v, c, l, barTitle);
+        mapper->ScalarVisibilityOn();
+        if (cells)
+        {
+          mapper->SetScalarModeToUseCellFieldData();
+        }
+        else
+        {
+          mapper->SetScalarModeToUsePointFieldData();
+        }
+        mapper->SelectColorArray(panel.overlay.c_str());
+        mapper->SetLookupTable(mapping.lookupTable);
+        mapper->UseLookupTableScalarRangeOn();
+        actor->GetProperty()->SetColor(1.0, 1.0, 1.0);
+        bar = mapping.bar;
+        bar->SetBarRatio(0.3);
+        for (vtkTextProperty* text :
+             {bar->GetTitleTextProperty(), bar->GetAnnotationTextProperty()})
+        {
+          text->SetColor(0.9, 0.9, 0.9);
+        }
+      }
+      if (panel.axes)
+      {
+        bar->SetPosition(0.08, 0.01);
+        bar->SetWidth(0.84);
+        bar->SetHeight(static_cast<double>(marginBottom) * 0.45 / panelHeight);
+      }
+      renderer->AddViewProp(bar);
+    }
+    if (panel.axes)
+    {
+      addFlatAxes(renderer, layout, length, panel, panelWidth, panelHeight);
     }
     if (!panel.title.empty())
     {
       vtkNew<vtkTextActor> title;
       title->SetInput(panel.title.c_str());
       title->GetTextProperty()->SetColor(0.95, 0.95, 0.95);
-      title->GetTextProperty()->SetFontSize(std::max(12, panelWidth / 18));
+      title->GetTextProperty()->SetFontSize(
+          std::max(12, panel.axes ? panelWidth / 26 : panelWidth / 18));
       title->GetTextProperty()->SetJustificationToCentered();
       title->GetTextProperty()->SetVerticalJustificationToTop();
       title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "Rendering/SurfaceRenderer.h"
 #include "Unfolding/FlatNavigation.h"
 
 #include <vtkPolyData.h>
@@ -25,6 +26,15 @@ struct FlatPanel
   /// [0, 0]: the array's 1st to 99th percentile.
   std::array<double, 2> range = {0.0, 0.0};
   bool logScale = false;
+  /// The overlay's values are categories (see SurfacePanel::categories).
+  std::vector<ColourCategory> categories;
+  /// Axes around the rectangle: the angle (radians and degrees) along the bottom, the axial
+  /// position as a fraction of the length up the left side, and the names of the two ends and of
+  /// the direction angle 0 faces. The rectangle then lies inside margins, not at
+  /// layoutFlatImage(h, panelWidth, panelHeight).
+  bool axes = false;
+  std::string bottomEnd, topEnd; // e.g. "axial 0: distal end (inferior)"
+  std::string angleZero;         // e.g. "angle 0 faces anterior"
 };
 
 /// Renders flat views side by side, each panel `panelWidth` x `panelHeight` pixels, in

@@ -21,6 +21,7 @@
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
+#include <vtkVariant.h>
 #include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
@@ -86,7 +87,10 @@ ColourMapping makeColourMapping(vtkDataArray* values, std::array<double, 2> rang
   bar->SetLookupTable(colours);
   bar->SetTitle(title.c_str());
   bar->SetNumberOfLabels(5);
+  bar->SetLabelFormat("%-#.3g");
   bar->SetOrientationToHorizontal();
+  // The labels and the title under the bar: above it the title would lie over the labels.
+  bar->SetTextPositionToPrecedeScalarBar();
   bar->SetPosition(0.1, 0.02);
   bar->SetWidth(0.8);
   bar->SetHeight(0.1);
@@ -99,6 +103,45 @@ ColourMapping makeColourMapping(vtkDataArray* values, std::array<double, 2> rang
   }
   bar->GetTitleTextProperty()->SetFontSize(16);
   bar->GetLabelTextProperty()->SetFontSize(14);
+  return mapping;
+}
+
+ColourMapping makeCategoryMapping(const std::vector<double>& values,
+                                  const std::vector<std::array<double, 3>>& colours,
+                                  const std::vector<std::string>& labels, const std::string& title)
+{
+  ColourMapping mapping;
+  mapping.lookupTable = vtkSmartPointer<vtkLookupTable>::New();
+  vtkLookupTable* table = mapping.lookupTable;
+  const int n = static_cast<int>(values.size());
+  table->SetNumberOfTableValues(std::max(1, n));
+  for (int k = 0; k < n; ++k)
+  {
+    table->SetTableValue(k, colours[k][0], colours[k][1], colours[k][2], 1.0);
+    table->SetAnnotation(vtkVariant(values[k]), labels[k]);
+  }
+  table->IndexedLookupOn();
+  mapping.bar = vtkSmartPointer<vtkScalarBarActor>::New();
+  vtkScalarBarActor* bar = mapping.bar;
+  bar->SetLookupTable(table);
+  bar->SetTitle(title.c_str());
+  bar->SetOrientationToHorizontal();
+  bar->SetTextPositionToPrecedeScalarBar();
+  bar->DrawTickLabelsOff();
+  bar->DrawAnnotationsOn();
+  bar->SetPosition(0.1, 0.02);
+  bar->SetWidth(0.8);
+  bar->SetHeight(0.1);
+  bar->UnconstrainedFontSizeOn();
+  for (vtkTextProperty* text :
+       {bar->GetTitleTextProperty(), bar->GetLabelTextProperty(), bar->GetAnnotationTextProperty()})
+  {
+    text->SetColor(0.1, 0.1, 0.1);
+    text->ShadowOff();
+    text->ItalicOff();
+  }
+  bar->GetTitleTextProperty()->SetFontSize(16);
+  bar->GetAnnotationTextProperty()->SetFontSize(14);
   return mapping;
 }
 

@@ -8,15 +8,21 @@
 #include <vtkNew.h>
 
 #include <vtkActor.h>
+#include <vtkActor2D.h>
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkCoordinate.h>
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkLookupTable.h>
 #include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
+#include <vtkPolyDataMapper2D.h>
 #include <vtkProperty.h>
+#include <vtkProperty2D.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
@@ -27,6 +33,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <vector>
 
 namespace tubular
@@ -80,9 +87,26 @@ vtkSmartPointer<vtkActor> surfaceActor(const SurfacePanel& panel, vtkRenderer* r
       mapper->SetColorModeToDirectScalars();
       return actor;
     }
-    const detail::ColourMapping colours = detail::makeColourMapping(
-        values, panel.range, panel.logScale,
-        panel.colorBarTitle.empty() ? panel.cellArray : panel.colorBarTitle);
+    const std::string barTitle =
+        panel.colorBarTitle.empty() ? panel.cellArray : panel.colorBarTitle;
+    detail::ColourMapping colours;
+    if (panel.categories.empty())
+    {
+      colours = detail::makeColourMapping(values, panel.range, panel.logScale, barTitle);
+    }
+    else
+    {
+      std::vector<double> v;
+      std::vector<std::array<double, 3>> c;
+      std::vector<std::string> l;
+      for (const ColourCategory& category : panel.categories)
+      {
+        v.push_back(category.value);
+        c.push_back(category.colour);
+        l.push_back(category.label);
+      }
+      colours = detail::makeCategoryMapping(v, c, l, barTitle);
+    }
     mapper->ScalarVisibilityOn();
     mapper->SetScalarModeToUseCellFieldData();
     mapper->SelectColorArray(panel.cellArray.c_str());
@@ -137,6 +161,10 @@ void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int
     depth = std::max(depth, (p - centre).norm());
   }
   const double panelWidth = 1.0 / static_cast<double>(panels.size());
+  const bool anyBar = std::any_of(panels.begin(), panels.end(),
+                                  [](const SurfacePanel& p) {
+                                    return !p.cellArray.empty() && !p.isoLines && !p.directColours;
+                                  });
   for (size_t i = 0; i < panels.size(); ++i)
   {
     const SurfacePanel& panel = panels[i];
@@ -148,10 +176,23 @@ void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int
     {
       detail::addPanelTitle(renderer, panel.title, height);
     }
+    if (!panel.subtitle.empty())
+    {
+      vtkNew<vtkTextActor> subtitle;
+      subtitle->SetInput(panel.subtitle.c_str());
+      subtitle->GetTextProperty()->SetColor(0.35, 0.35, 0.35);
+      subtitle->GetTextProperty()->SetFontSize(std::max(10, height / 52));
+      subtitle->GetTextProperty()->SetJustificationToCentered();
+      subtitle->GetTextProperty()->SetVerticalJustificationToTop();
+      subtitle->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+      subtitle->SetPosition(0.5, 0.925);
+      renderer->AddViewProp(subtitle);
+    }
     // Parallel projection framed on the surfaces, leaving room for the title and colour bar.
     const double top = panel.title.empty() ? 0.03 : 0.09;
-    const double bottom =
-        panel.cellArray.empty() || panel.isoLines || panel.directColours ? 0.03 : 0.17;
+    // The same frame in every panel (a colour bar in one leaves its room in all), so that the
+    // surfaces stand side by side at one scale and height.
+    const double bottom = anyBar ? 0.17 : 0.03;
     const double aspect = panelWidth * width / height;
     const double scale =
         std::max(halfHeight, halfWidth / aspect) / (1.0 - top - bottom) * 1.03 / camera.zoom;
@@ -164,6 +205,48 @@ void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int
     view->SetViewUp(up.data());
     view->SetParallelScale(scale);
     renderer->ResetCameraClippingRange(bounds);
+    if (panel.scaleBar > 0.0)
+    {
+      // A bar of scaleBar mm: the viewport is 2 * scale mm tall and 2 * scale * aspect wide.
+      const double fraction = panel.scaleBar / (2.0 * scale * aspect);
+      const double y = bottom + 0.02, x0 = 0.06;
+      vtkNew<vtkPoints> points;
+      points->InsertNextPoint(x0, y, 0.0);
+      points->InsertNextPoint(x0 + fraction, y, 0.0);
+      points->InsertNextPoint(x0, y - 0.012, 0.0);
+      points->InsertNextPoint(x0, y + 0.012, 0.0);
+      points->InsertNextPoint(x0 + fraction, y - 0.012, 0.0);
+      points->InsertNextPoint(x0 + fraction, y + 0.012, 0.0);
+      vtkNew<vtkCellArray> lines;
+      for (const vtkIdType pair : {0, 2, 4})
+      {
+        const vtkIdType ids[2] = {pair, pair + 1};
+        lines->InsertNextCell(2, ids);
+      }
+      vtkNew<vtkPolyData> line;
+      line->SetPoints(points);
+      line->SetLines(lines);
+      vtkNew<vtkCoordinate> normalized;
+      normalized->SetCoordinateSystemToNormalizedViewport();
+      vtkNew<vtkPolyDataMapper2D> mapper;
+      mapper->SetInputData(line);
+      mapper->SetTransformCoordinate(normalized);
+      vtkNew<vtkActor2D> bar;
+      bar->SetMapper(mapper);
+      bar->GetProperty()->SetColor(0.1, 0.1, 0.1);
+      bar->GetProperty()->SetLineWidth(2.0);
+      renderer->AddViewProp(bar);
+      vtkNew<vtkTextActor> label;
+      std::ostringstream text;
+      text << panel.scaleBar << " mm";
+      label->SetInput(text.str().c_str());
+      label->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+      label->GetTextProperty()->SetFontSize(std::max(10, height / 45));
+      label->GetTextProperty()->SetJustificationToCentered();
+      label->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+      label->SetPosition(x0 + 0.5 * fraction, y + 0.018);
+      renderer->AddViewProp(label);
+    }
     window->AddRenderer(renderer);
   }
   detail::writeWindowPng(window, path);

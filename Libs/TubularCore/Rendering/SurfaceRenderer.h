@@ -10,6 +10,15 @@
 namespace tubular
 {
 
+/// One value of an array shown as a category (a binary map: not significant / significant),
+/// with its colour and its name in the legend.
+struct ColourCategory
+{
+  double value = 0.0;
+  std::string label;
+  std::array<double, 3> colour = {0.8, 0.8, 0.8};
+};
+
 /// One panel of a rendered figure.
 struct SurfacePanel
 {
@@ -26,6 +35,13 @@ struct SurfacePanel
   /// Colour range; [0, 0] takes the array's 1st to 99th percentile.
   std::array<double, 2> range = {0.0, 0.0};
   bool logScale = false;
+  /// The array's values are categories: each drawn in its colour, the legend naming them
+  /// (instead of a continuous colour bar).
+  std::vector<ColourCategory> categories;
+  /// A scale bar of this length (mm) under the surface (0: none).
+  double scaleBar = 0.0;
+  /// A line of small text under the title (the view's orientation, a caption).
+  std::string subtitle;
 };
 
 /// Camera shared by the panels: it looks along `direction` at the centre of the surfaces'

@@ -28,6 +28,7 @@ tubular_add_gtest(NAME TubularBoundaryTests
   SOURCES
     MeshIOTest.cpp
     BoundaryZoneTest.cpp
+    FigureTest.cpp
     SceneStorageTest.cpp
     MarkupsSchemaTest.cpp
     SurfaceReadersTest.cpp

@@ -169,6 +169,77 @@ Labels labelsFor(const ShapeModelFolder& model, const std::string& table,
   return labels;
 }
 
+// The anatomical name of a direction of the model frame (RAS): its largest component.
+std::string anatomicalDirection(const Eigen::Vector3d& v)
+{
+  Eigen::Index axis = 0;
+  v.cwiseAbs().maxCoeff(&axis);
+  static const char* names[3][2] = {
+      {"left", "right"}, {"posterior", "anterior"}, {"inferior", "superior"}};
+  return names[axis][v(axis) > 0.0 ? 1 : 0];
+}
+
+// Where the flat map's ends and angles lie on the mean: "axial 0: the inferior end", "angle 0
+// faces anterior, pi/2 faces left". The grid's landmark k = j * around + i has angle
+// 2 pi i / around at ring j.
+struct FlatOrientation
+{
+  std::string bottomEnd, topEnd, angleZero;
+};
+
+FlatOrientation flatOrientation(const ShapeModelFolder& model)
+{
+  FlatOrientation o;
+  const int np = model.landmarkCount();
+  int around = 1;
+  while (around < np && model.parameters(around, 1) == model.parameters(0, 1))
+  {
+    ++around;
+  }
+  const int along = np / around;
+  if (around < 4 || along < 3 || around * along != np)
+  {
+    return o;
+  }
+  const auto ring = [&](int j)
+  {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int i = 0; i < around; ++i)
+    {
+      c += model.mean.V.row(j * around + i).transpose() / around;
+    }
+    return c;
+  };
+  const Eigen::Vector3d first = ring(0), last = ring(along - 1), middle = ring(along / 2);
+  const Eigen::Vector3d centre = 0.5 * (first + last);
+  o.bottomEnd = "axial 0: the " + anatomicalDirection(first - centre) + " end";
+  o.topEnd = "axial 1: the " + anatomicalDirection(last - centre) + " end";
+  const Eigen::Vector3d tangent = (ring(along / 2 + 1) - ring(along / 2 - 1)).normalized();
+  const auto facing = [&](int i)
+  {
+    Eigen::Vector3d v = model.mean.V.row((along / 2) * around + i).transpose() - middle;
+    v -= tangent * tangent.dot(v);
+    return anatomicalDirection(v);
+  };
+  o.angleZero = "0 faces " + facing(0) + ", pi/2 " + facing(around / 4);
+  return o;
+}
+
+// A round length of about a quarter of `extent` for a scale bar (1, 2 or 5 times a power of 10).
+double roundScaleLength(double extent)
+{
+  const double target = std::max(extent / 4.0, 1e-6);
+  const double power = std::pow(10.0, std::floor(std::log10(target)));
+  for (const double step : {5.0, 2.0, 1.0})
+  {
+    if (step * power <= target)
+    {
+      return step * power;
+    }
+  }
+  return power;
+}
+
 } // namespace
 
 Eigen::Matrix3d covarianceGlyph(const Eigen::MatrixXd& covariances, int k)
@@ -583,6 +654,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
     }
     addPointArray(poly, "Significant", significant);
     addPointArray(poly, "MeanDifference", meanA[ci] - meanB[ci]);
+    addPointArray(poly, "MeanDifferenceMagnitude", (meanA[ci] - meanB[ci]).rowwise().norm());
     writeSurface(poly, staged.file(c.file));
     if (ci == 0)
     {
@@ -718,25 +790,70 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
                   });
     }
     SurfaceCamera camera; // anterior view
+    // Panels shaped as the mean is seen (a femur stands, a clavicle lies), so that it fills
+    // them; the orientation, a scale bar and the mirroring of left subjects said on them.
+    const Eigen::Vector3d extent =
+        model.mean.V.colwise().maxCoeff() - model.mean.V.colwise().minCoeff();
+    const bool standing = extent(2) > std::max(extent(0), 1e-9) * 1.2;
+    const int modeWidth = standing ? 1350 : 1800, modeHeight = standing ? 1000 : 560;
+    const bool anyLeft =
+        std::find(model.sides.begin(), model.sides.end(), "L") != model.sides.end();
+    const std::string view =
+        std::string("anterior view: superior up, the subject's right on the left") +
+        (anyLeft ? "; left subjects mirrored into right ones" : "");
+    const double scaleLength =
+        roundScaleLength(standing ? extent(2) : std::max(extent(0), extent(1)));
     for (int j = 1; j <= shapeModes; ++j)
     {
       std::vector<SurfacePanel> panels;
+      double largest = 1e-9;
+      for (const char* which : {"minus", "plus"})
+      {
+        const vtkSmartPointer<vtkPolyData>& surface =
+            modeSurfaces.at("mode-" + std::to_string(j) + "-" + which + "3sd.vtp");
+        for (vtkIdType k = 0; k < surface->GetNumberOfPoints(); ++k)
+        {
+          largest = std::max(
+              largest,
+              (Eigen::Vector3d(surface->GetPoint(k)) - model.mean.V.row(k).transpose()).norm());
+        }
+      }
       for (const char* which : {"minus", "", "plus"})
       {
-        const std::string file =
-            *which ? "mode-" + std::to_string(j) + "-" + which + "3sd.vtp" : "";
-        vtkSmartPointer<vtkPolyData> surface =
-            file.empty() ? meanSurface(model, model.mean.V) : modeSurfaces.at(file);
         SurfacePanel panel;
-        panel.surface = texturedDisplayCopy(surface);
-        panel.isoLines = true;
-        panel.title = file.empty() ? std::string("mean")
-                                   : "mode " + std::to_string(j) +
-                                         (std::string(which) == "minus" ? " -3 SD" : " +3 SD");
+        if (!*which)
+        {
+          panel.surface = texturedDisplayCopy(meanSurface(model, model.mean.V));
+          panel.isoLines = true;
+          panel.title = "mean";
+          panel.scaleBar = scaleLength;
+        }
+        else
+        {
+          // Coloured by how far each part lies from the mean (mm).
+          vtkSmartPointer<vtkPolyData> surface =
+              modeSurfaces.at("mode-" + std::to_string(j) + "-" + which + "3sd.vtp");
+          TriangleMesh shape = model.mean;
+          for (int k = 0; k < np; ++k)
+          {
+            shape.V.row(k) = Eigen::Vector3d(surface->GetPoint(k)).transpose();
+          }
+          vtkSmartPointer<vtkPolyData> poly = toPolyData(shape);
+          addCellMean(poly, shape, (shape.V - model.mean.V).rowwise().norm(), "Displacement");
+          panel.surface = poly;
+          panel.cellArray = "Displacement";
+          panel.colorBarTitle = "distance from the mean (mm)";
+          panel.range = {0.0, largest};
+          panel.title =
+              "mode " + std::to_string(j) + (std::string(which) == "minus" ? " -3 SD" : " +3 SD");
+        }
+        panel.subtitle = view;
         panels.push_back(panel);
       }
       const std::string name = "mode-" + std::to_string(j) + ".png";
-      drawPicture(name, [&] { renderSurfacePanels(panels, 1800, 520, staged.file(name), camera); });
+      drawPicture(
+          name,
+          [&] { renderSurfacePanels(panels, modeWidth, modeHeight, staged.file(name), camera); });
     }
     {
       vtkSmartPointer<vtkPolyData> poly = toPolyData(model.mean);
@@ -808,38 +925,45 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
         significant(k) = c.fdr.significant[k];
       }
       addCellMean(poly, model.mean, significant, "Significant");
+      const Eigen::VectorXd difference = (meanA[ci] - meanB[ci]).rowwise().norm();
+      addCellMean(poly, model.mean, difference, "MeanDifferenceMm");
+      Eigen::VectorXd logp = (-c.test.p.array().max(1e-300).log10()).matrix();
+      addCellMean(poly, model.mean, logp, "Log10P");
       SurfacePanel qPanel;
       qPanel.surface = poly;
       qPanel.cellArray = "Log10Q";
       qPanel.colorBarTitle = "-log10 q (FDR-adjusted p)";
       qPanel.range = {0.0, std::max(2.0, logq.maxCoeff())};
       qPanel.title = c.a + " vs " + c.b + (c.paired ? " (paired)" : "");
+      qPanel.subtitle = view;
       SurfacePanel sPanel = qPanel;
       sPanel.cellArray = "Significant";
-      sPanel.colorBarTitle = "significant at FDR " + fixedNumber(settings.alpha, 2);
+      sPanel.colorBarTitle = "at FDR " + fixedNumber(settings.alpha, 2);
       sPanel.range = {0.0, 1.0};
+      // A binary map: two colours and a legend naming them, not a colour scale.
+      sPanel.categories = {{0.0, "not significant", {0.78, 0.78, 0.78}},
+                           {1.0, "significant", {0.85, 0.12, 0.1}}};
       sPanel.title = std::to_string(c.fdr.discoveries) + " of " + std::to_string(np) +
                      " landmarks significant";
-      // The two group means overlaid, each in its colour.
-      vtkNew<vtkAppendPolyData> means;
-      for (int g = 0; g < 2; ++g)
-      {
-        TriangleMesh m = model.mean;
-        m.V = g == 0 ? meanA[ci] : meanB[ci];
-        means->AddInputData(colouredCopy(toPolyData(m), paletteColour(g)));
-      }
-      means->Update();
-      SurfacePanel meansPanel;
-      meansPanel.surface = means->GetOutput();
-      meansPanel.cellArray = "Colour";
-      meansPanel.directColours = true;
-      meansPanel.title = "group means: " + c.a + " (blue), " + c.b + " (orange)";
+      // How far the group means lie apart, in mm, where they differ.
+      SurfacePanel dPanel = qPanel;
+      dPanel.cellArray = "MeanDifferenceMm";
+      dPanel.colorBarTitle = "|mean " + c.a + " - mean " + c.b + "| (mm)";
+      dPanel.range = {0.0, std::max(1e-6, difference.maxCoeff())};
+      dPanel.title = "distance between the group means";
+      dPanel.scaleBar = scaleLength;
+      SurfacePanel pPanel = qPanel;
+      pPanel.cellArray = "Log10P";
+      pPanel.colorBarTitle = "-log10 p (uncorrected)";
+      pPanel.range = {0.0, std::max(2.0, logp.maxCoeff())};
+      pPanel.title = "uncorrected p (before the FDR)";
       const std::string name = "pvalues-" + fileSafe(c.a) + "-vs-" + fileSafe(c.b) + ".png";
-      drawPicture(
-          name,
-          [&] {
-            renderSurfacePanels({qPanel, sPanel, meansPanel}, 1800, 560, staged.file(name), camera);
-          });
+      drawPicture(name,
+                  [&]
+                  {
+                    renderSurfacePanels({qPanel, sPanel, dPanel, pPanel}, standing ? 1800 : 2200,
+                                        standing ? 1000 : 600, staged.file(name), camera);
+                  });
       // The same maps on the flat 2 pi x h view of the mean (the virtual dissection's
       // rendering of the cylinder domain).
       CylindricalMap map;
@@ -851,22 +975,39 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       const Eigen::MatrixX3d normals = flatSurfaceNormals(flat, vertexNormals(model.mean));
       vtkSmartPointer<vtkPolyData> flatModel =
           flatPolyData(flat, centrelineViewNormals(flat, normals, centreline), normals, poly, 1.0);
+      // With axes in the units a plate region is given in (angle in radians, axial position as
+      // a fraction of the length) and the ends and angle 0 named on the mean.
+      FlatOrientation orientation = flatOrientation(model);
+      if (anyLeft)
+      {
+        orientation.angleZero += " (left subjects mirrored)";
+      }
       FlatPanel qFlat;
       qFlat.flat = flatModel;
       qFlat.overlay = "Log10Q";
       qFlat.colorBarTitle = qPanel.colorBarTitle;
       qFlat.range = qPanel.range;
-      qFlat.title = c.a + " vs " + c.b + ": the wall unfolded";
+      qFlat.title = c.a + " vs " + c.b + ", unfolded";
+      qFlat.axes = true;
+      qFlat.bottomEnd = orientation.bottomEnd;
+      qFlat.topEnd = orientation.topEnd;
+      qFlat.angleZero = orientation.angleZero;
       FlatPanel sFlat = qFlat;
       sFlat.overlay = "Significant";
       sFlat.colorBarTitle = sPanel.colorBarTitle;
       sFlat.range = {0.0, 1.0};
+      sFlat.categories = sPanel.categories;
       sFlat.title = sPanel.title;
+      FlatPanel dFlat = qFlat;
+      dFlat.overlay = "MeanDifferenceMm";
+      dFlat.colorBarTitle = dPanel.colorBarTitle;
+      dFlat.range = dPanel.range;
+      dFlat.title = dPanel.title;
       const std::string flatName =
           "pvalues-" + fileSafe(c.a) + "-vs-" + fileSafe(c.b) + "-flat.png";
       drawPicture(flatName,
                   [&] {
-                    renderFlatViews({qFlat, sFlat}, 500, 700, staged.file(flatName));
+                    renderFlatViews({qFlat, sFlat, dFlat}, 620, 900, staged.file(flatName));
                   });
     }
   }
