@@ -267,6 +267,64 @@ std::vector<int> selectRegion(const ShapeModelFolder& model, const RegionSpec& r
   return selected;
 }
 
+PlateOnBone plateOnClusterMean(const ShapeModelFolder& model, const std::vector<int>& members,
+                               const std::vector<int>& region, const Faces& regionFaces,
+                               const plates::Patch& centre, double gap)
+{
+  PlateOnBone out;
+  out.bone = model.mean;
+  if (!members.empty())
+  {
+    out.bone.V.setZero();
+    for (int i : members)
+    {
+      out.bone.V += model.subjects.at(i) / static_cast<double>(members.size());
+    }
+  }
+  const plates::Patch site = out.bone.V(region, Eigen::all);
+  plates::Patch placed = plates::procrustes(centre, site).apply(centre);
+  // Outward: the region's area-weighted normal on the bone (the grid's faces face outward).
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  const TriangleMesh siteMesh = patchMesh(site, regionFaces);
+  for (int f = 0; f < siteMesh.faceCount(); ++f)
+  {
+    const Eigen::Vector3d a = siteMesh.V.row(siteMesh.F(f, 0)), b = siteMesh.V.row(siteMesh.F(f, 1)),
+                          c = siteMesh.V.row(siteMesh.F(f, 2));
+    normal += (b - a).cross(c - a);
+  }
+  normal = normal.norm() > 0.0 ? Eigen::Vector3d(normal.normalized()) : Eigen::Vector3d::UnitZ();
+  const TriangleTree tree(out.bone.V, out.bone.F);
+  const auto clearance = [&](const plates::Patch& p)
+  {
+    double least = std::numeric_limits<double>::infinity();
+    for (Eigen::Index v = 0; v < p.rows(); ++v)
+    {
+      const Eigen::Vector3d q = p.row(v).transpose();
+      const TriangleTree::ClosestPoint hit = tree.closestPoint(q);
+      const Eigen::Vector3d a = out.bone.V.row(out.bone.F(hit.face, 0)),
+                            b = out.bone.V.row(out.bone.F(hit.face, 1)),
+                            c = out.bone.V.row(out.bone.F(hit.face, 2));
+      const double side = (q - hit.point).dot((b - a).cross(c - a));
+      least = std::min(least, side < 0.0 ? -hit.distance : hit.distance);
+    }
+    return least;
+  };
+  // Moved out until its least clearance reaches the gap (a few steps: the clearance grows by
+  // about the step along a normal close to the surface's).
+  for (int step = 0; step < 20; ++step)
+  {
+    const double least = clearance(placed);
+    if (least >= gap - 1e-9)
+    {
+      break;
+    }
+    placed.rowwise() += ((gap - least) * 1.02 + 1e-6) * normal.transpose();
+  }
+  out.plate = patchMesh(placed, regionFaces);
+  out.smallestClearance = clearance(placed);
+  return out;
+}
+
 Faces regionFaces(const ShapeModelFolder& model, const std::vector<int>& region)
 {
   std::vector<int> index(model.landmarkCount(), -1);
@@ -483,29 +541,37 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
                                     "Fitting error of the plate sets", "number of plates",
                                     "error (mm)", 900, 600, (staging / "fit-errors.png").string());
                   });
-      // Each plate on the mean, in its colour, side by side.
+      // Each plate on the mean of its own cluster (the bone it was made for), just outside it,
+      // in its colour, side by side.
       std::vector<SurfacePanel> panels;
+      const double pictureGap = std::max(settings.gap, 0.3);
       for (int k = 0; k < chosen.plates; ++k)
       {
-        // The template placed rigidly on the mean's region, as a thin solid just off the bone.
-        const plates::Patch placed =
-            plates::procrustes(chosen.centres[k], frame).apply(chosen.centres[k]);
-        const TriangleMesh solid = plates::solidPlate(patchMesh(placed, faces), 0.1, 0.4);
+        std::vector<int> members;
+        for (int i = 0; i < ns; ++i)
+        {
+          if (chosen.cluster[i] == k)
+          {
+            members.push_back(i);
+          }
+        }
+        const PlateOnBone shown = plateOnClusterMean(model, members, result.region, faces,
+                                                     chosen.centres[k], pictureGap);
+        const TriangleMesh solid =
+            plates::solidPlate(shown.plate, 0.0, std::max(0.8, 0.5 * settings.thickness));
         vtkNew<vtkAppendPolyData> both;
-        both->AddInputData(colouredCopy(toPolyData(model.mean), {225, 220, 205}));
+        both->AddInputData(colouredCopy(toPolyData(shown.bone), {225, 220, 205}));
         both->AddInputData(colouredCopy(toPolyData(solid), paletteColour(k)));
         both->Update();
         SurfacePanel panel;
         panel.surface = both->GetOutput();
         panel.cellArray = "Colour";
         panel.directColours = true;
-        const int members =
-            static_cast<int>(std::count(chosen.cluster.begin(), chosen.cluster.end(), k));
-        panel.title = "plate " + std::to_string(k + 1) + " (" + std::to_string(members) +
-                      (members == 1 ? " subject)" : " subjects)");
+        panel.title = "plate " + std::to_string(k + 1) + " on its " +
+                      std::to_string(members.size()) +
+                      (members.size() == 1 ? " subject" : " subjects' mean");
         panels.push_back(panel);
       }
-      // Two views across the bone's long axis: facing the region, and from its side.
       const Eigen::Vector3d axis = principalAxes(model.mean).axes.col(0);
       Eigen::Vector3d normal = Eigen::Vector3d::Zero();
       const TriangleMesh region = patchMesh(frame, faces);
@@ -522,11 +588,15 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
       }
       normal.normalize();
       const Eigen::Vector3d across = axis.cross(normal);
+      // Facing the region with the bone's long axis across the picture, and half-way round to
+      // its side (a view from the side shows a plate edge-on), so that its curvature shows.
       SurfaceCamera facing, side;
       facing.direction = {-normal(0), -normal(1), -normal(2)};
       facing.up = {across(0), across(1), across(2)};
-      side.direction = {across(0), across(1), across(2)};
-      side.up = {normal(0), normal(1), normal(2)};
+      const Eigen::Vector3d oblique = (-normal + across).normalized();
+      const Eigen::Vector3d obliqueUp = oblique.cross(axis).normalized();
+      side.direction = {oblique(0), oblique(1), oblique(2)};
+      side.up = {obliqueUp(0), obliqueUp(1), obliqueUp(2)};
       const int width = std::min(2400, 400 * chosen.plates);
       drawPicture("plates-facing.png",
                   [&] {

@@ -69,6 +69,19 @@ struct DesignResult
   std::string report;
 };
 
+/// A plate as its picture shows it: on the mean of its own cluster's subjects (the bone it was
+/// designed for), the template moved rigidly onto that mean's region and then outward along
+/// the region's mean normal until every vertex lies at least `gap` outside the bone.
+struct PlateOnBone
+{
+  TriangleMesh bone;  // the cluster's mean surface (model frame, RAS)
+  TriangleMesh plate; // the template placed (its inner surface)
+  double smallestClearance = 0.0; // mm, the least signed distance of a plate vertex to the bone
+};
+PlateOnBone plateOnClusterMean(const ShapeModelFolder& model, const std::vector<int>& members,
+                               const std::vector<int>& region, const Faces& regionFaces,
+                               const plates::Patch& centre, double gap);
+
 /// Checks everything that can be checked before work (the model folder, the region, the
 /// plate counts, the output folder, a display when pictures are asked for); throws
 /// InvalidInputError naming the input. Then designs the plates and writes `outputFolder`

@@ -15,11 +15,14 @@
 #include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularPlateSetNode.h"
+#include "IO/ShapeModelFolder.h"
+#include "PlateDesignRun.h"
 #include "vtkPlateDesignLogic.h"
 
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkImplicitPolyDataDistance.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -589,4 +592,69 @@ TEST(PlateDesign, WithoutADisplayPicturesAreRefusedAtOnceAndNoPicturesWorks)
   EXPECT_EQ(done.exitCode, 0) << done.err;
   EXPECT_TRUE(fs::exists(base + "/plates/fit.csv"));
   EXPECT_FALSE(fs::exists(base + "/plates/fit-errors.png"));
+}
+
+TEST(PlateDesign, EachPlateIsShownOnItsOwnClustersMeanOutsideItByTheGap)
+{
+  // The three size groups' plates, each placed on the mean of its cluster: every vertex of the
+  // plate lies at least the gap outside that bone (signed distance by VTK's own implicit
+  // distance), and not far beyond it; the small group's bone is smaller than the large one's.
+  const Population population = writeModelFolder("shown-model");
+  const std::string out = freshFolder("shown-out") + "/plates";
+  vtkNew<vtkPlateDesignLogic> logic;
+  ASSERT_TRUE(logic->DesignPlates(population.folder.c_str(),
+                                  settings({{vtkPlateDesignLogic::RegionBoxParameter, maskBox()}}),
+                                  out.c_str()))
+      << logic->GetErrorMessage();
+  const ShapeModelFolder model = readShapeModelFolder(population.folder);
+  platedesign::RegionSpec spec;
+  std::array<double, 4> box{};
+  std::istringstream boxText(maskBox());
+  for (double& v : box)
+  {
+    std::string cell;
+    std::getline(boxText, cell, ',');
+    v = std::stod(cell);
+  }
+  spec.box = box;
+  const std::vector<int> region = platedesign::selectRegion(model, spec);
+  const Faces faces = platedesign::regionFaces(model, region);
+  const std::vector<int> clusters = clustersOf(out + "/clusters.csv");
+  const double gap = 0.5;
+  std::vector<double> sizes;
+  for (int k = 1; k <= 3; ++k)
+  {
+    std::vector<int> members;
+    for (int i = 0; i < static_cast<int>(clusters.size()); ++i)
+    {
+      if (clusters[i] == k)
+      {
+        members.push_back(i);
+      }
+    }
+    ASSERT_FALSE(members.empty());
+    const TriangleMesh plate =
+        toTriangleMesh(readSurface(out + "/plate-" + std::to_string(k) + ".vtp"));
+    const platedesign::PlateOnBone shown =
+        platedesign::plateOnClusterMean(model, members, region, faces, plate.V, gap);
+    vtkNew<vtkImplicitPolyDataDistance> distance;
+    distance->SetInput(toPolyData(shown.bone));
+    double least = 1e300, most = -1e300;
+    for (int v = 0; v < shown.plate.vertexCount(); ++v)
+    {
+      const double d = distance->EvaluateFunction(shown.plate.V(v, 0), shown.plate.V(v, 1),
+                                                  shown.plate.V(v, 2));
+      least = std::min(least, d);
+      most = std::max(most, d);
+    }
+    std::cout << "plate " << k << ": " << members.size() << " subjects, clearance " << least
+              << " to " << most << " mm\n";
+    EXPECT_GE(least, gap - 1e-6) << "plate " << k << " lies partly inside its bone";
+    EXPECT_NEAR(shown.smallestClearance, least, 1e-6);
+    EXPECT_LT(most, gap + 1.5) << "plate " << k << " floats off its bone";
+    const Eigen::RowVector3d c = shown.bone.V.colwise().mean();
+    sizes.push_back(std::sqrt((shown.bone.V.rowwise() - c).squaredNorm() / shown.bone.V.rows()));
+  }
+  std::sort(sizes.begin(), sizes.end());
+  EXPECT_GT(sizes[2] / sizes[0], 1.1) << "the plates are not shown on their own clusters' bones";
 }
