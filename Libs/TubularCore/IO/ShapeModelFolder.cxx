@@ -341,4 +341,57 @@ TriangleMesh subjectSurface(const ShapeModelFolder& model, int i)
   return mesh;
 }
 
+namespace
+{
+
+// The anatomical name of a direction of the model frame (RAS): its largest component.
+std::string anatomicalDirection(const Eigen::Vector3d& v)
+{
+  Eigen::Index axis = 0;
+  v.cwiseAbs().maxCoeff(&axis);
+  static const char* names[3][2] = {
+      {"left", "right"}, {"posterior", "anterior"}, {"inferior", "superior"}};
+  return names[axis][v(axis) > 0.0 ? 1 : 0];
+}
+
+} // namespace
+
+ModelOrientation modelOrientation(const ShapeModelFolder& model)
+{
+  ModelOrientation o;
+  const int np = model.landmarkCount();
+  int around = 1;
+  while (around < np && model.parameters(around, 1) == model.parameters(0, 1))
+  {
+    ++around;
+  }
+  const int along = np / around;
+  if (around < 4 || along < 3 || around * along != np)
+  {
+    return o;
+  }
+  const auto ring = [&](int j)
+  {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int i = 0; i < around; ++i)
+    {
+      c += model.mean.V.row(j * around + i).transpose() / around;
+    }
+    return c;
+  };
+  const Eigen::Vector3d first = ring(0), last = ring(along - 1), middle = ring(along / 2);
+  const Eigen::Vector3d centre = 0.5 * (first + last);
+  o.bottomEnd = "axial 0: the " + anatomicalDirection(first - centre) + " end";
+  o.topEnd = "axial 1: the " + anatomicalDirection(last - centre) + " end";
+  const Eigen::Vector3d tangent = (ring(along / 2 + 1) - ring(along / 2 - 1)).normalized();
+  const auto facing = [&](int i)
+  {
+    Eigen::Vector3d v = model.mean.V.row((along / 2) * around + i).transpose() - middle;
+    v -= tangent * tangent.dot(v);
+    return anatomicalDirection(v);
+  };
+  o.angleZero = "0 faces " + facing(0) + ", pi/2 " + facing(around / 4);
+  return o;
+}
+
 } // namespace tubular

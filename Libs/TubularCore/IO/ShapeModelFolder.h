@@ -52,6 +52,16 @@ ShapeModelFolder readShapeModelFolder(const std::string& folder, bool withSubjec
 /// `scales(i)` in a model built with Procrustes scaling, else as they are.
 Eigen::Matrix<double, Eigen::Dynamic, 3> shapeOf(const ShapeModelFolder& model, int i);
 
+/// Where the model's parameter domain lies on the mean, in anatomical words of the model frame
+/// (RAS; the largest component of a direction names it): "axial 0: the inferior end", "axial 1:
+/// the superior end", "0 faces anterior, pi/2 left" (the direction angle 0 and a quarter turn
+/// point to at the middle ring). Empty when the landmarks are not a regular grid.
+struct ModelOrientation
+{
+  std::string bottomEnd, topEnd, angleZero;
+};
+ModelOrientation modelOrientation(const ShapeModelFolder& model);
+
 /// Subject i's own surface (subjects/<id>.vtp) in the model frame. Throws InvalidInputError
 /// when the file is missing or unreadable.
 TriangleMesh subjectSurface(const ShapeModelFolder& model, int i);

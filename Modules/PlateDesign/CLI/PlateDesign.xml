@@ -33,7 +33,7 @@
       <name>regionBox</name>
       <longflag>regionBox</longflag>
       <label>Box in the parameter domain</label>
-      <description>angle0,angle1,axial0,axial1: angles in radians (angle0 greater than angle1 wraps across the seam), axial positions as fractions of the cylinder length h</description>
+      <description>angle0,angle1,axial0,axial1 on the model's flat map: angles in radians (angle0 greater than angle1 wraps across the seam), axial positions as fractions of the length (0 at the model's first end, 1 at its second). Which end is axial 0 and where angle 0 faces on the mean (anatomical directions of the model frame) are printed by this command and drawn on the analysis report's flat maps (tubular ssm analyze)</description>
       <default></default>
     </string>
     <string>

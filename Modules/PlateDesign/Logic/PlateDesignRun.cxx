@@ -288,7 +288,8 @@ PlateOnBone plateOnClusterMean(const ShapeModelFolder& model, const std::vector<
   const TriangleMesh siteMesh = patchMesh(site, regionFaces);
   for (int f = 0; f < siteMesh.faceCount(); ++f)
   {
-    const Eigen::Vector3d a = siteMesh.V.row(siteMesh.F(f, 0)), b = siteMesh.V.row(siteMesh.F(f, 1)),
+    const Eigen::Vector3d a = siteMesh.V.row(siteMesh.F(f, 0)),
+                          b = siteMesh.V.row(siteMesh.F(f, 1)),
                           c = siteMesh.V.row(siteMesh.F(f, 2));
     normal += (b - a).cross(c - a);
   }
@@ -555,8 +556,8 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
             members.push_back(i);
           }
         }
-        const PlateOnBone shown = plateOnClusterMean(model, members, result.region, faces,
-                                                     chosen.centres[k], pictureGap);
+        const PlateOnBone shown =
+            plateOnClusterMean(model, members, result.region, faces, chosen.centres[k], pictureGap);
         const TriangleMesh solid =
             plates::solidPlate(shown.plate, 0.0, std::max(0.8, 0.5 * settings.thickness));
         vtkNew<vtkAppendPolyData> both;
@@ -658,6 +659,10 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
                                        "right ones, so the plates are right-side plates; "
                                        "mirror them (x -> -x) for a left bone"},
                               {"command", commandLine}};
+    const ModelOrientation orientation = modelOrientation(model);
+    summary["parameterDomain"] = {{"angle", "radians from 0 to 2 pi; " + orientation.angleZero},
+                                  {"axial", "fraction of the length from 0 to 1; " +
+                                                orientation.bottomEnd + ", " + orientation.topEnd}};
     nlohmann::json looJson = nlohmann::json::array();
     for (const plates::LeaveOneOutFit& row : result.leaveOneOut)
     {
@@ -701,7 +706,12 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
          << "nearest plate of the set designed without it, which is what a new patient gets."
          << "</p>\n<p><b>Right-side plates.</b> The model's left subjects were mirrored into "
          << "right ones, so the templates and solids are for right bones; mirror them (x &rarr; "
-         << "&minus;x) for a left one.</p>\n";
+         << "&minus;x) for a left one.</p>\n"
+         << "<p>The region's box is given on the model's flat map: the angle in radians ("
+         << htmlEscaped(modelOrientation(model).angleZero) << " on the mean), the axial position "
+         << "as a fraction of the length (" << htmlEscaped(modelOrientation(model).bottomEnd)
+         << ", " << htmlEscaped(modelOrientation(model).topEnd) << "); the analysis report's "
+         << "flat maps show these axes.</p>\n";
     if (!commandLine.empty())
     {
       html << "<p>Command: <code>" << htmlEscaped(commandLine) << "</code></p>\n";
@@ -782,6 +792,11 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
       report << "  " << std::setw(25) << "";
     }
     report << (c.plates == settings.plates ? "  <- chosen" : "") << "\n";
+  }
+  {
+    const ModelOrientation o = modelOrientation(model);
+    report << "Parameter domain of the region: angle " << o.angleZero << "; " << o.bottomEnd << ", "
+           << o.topEnd << "\n";
   }
   report << "  (E: in-sample; LOO: each subject against the plates designed without it)\n"
          << "Plates are for right bones (the model's left subjects were mirrored): mirror them "

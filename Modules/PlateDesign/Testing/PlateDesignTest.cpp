@@ -7,7 +7,9 @@
 #include "IO/MeshIO.h"
 #include "IO/OutputFolder.h"
 #include "IO/ReportText.h"
+#include "IO/ShapeModelFolder.h"
 #include "Mesh/MeshTopology.h"
+#include "PlateDesignRun.h"
 #include "Plates/PlateClustering.h"
 #include "Rendering/DisplayCheck.h"
 #include "RunProcess.h"
@@ -15,8 +17,6 @@
 #include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularParameterNode.h"
 #include "Scene/vtkTubularPlateSetNode.h"
-#include "IO/ShapeModelFolder.h"
-#include "PlateDesignRun.h"
 #include "vtkPlateDesignLogic.h"
 
 #include <vtkCellData.h>
@@ -338,6 +338,13 @@ TEST(PlateDesign, ThreeSizesGiveThreePlatesAndEveryFile)
     EXPECT_GT(table[0][6], 2.0 * table[2][6]) << "one plate for three sizes fits worse";
   }
   EXPECT_NE(fileText(out + "/index.html").find("Right-side plates"), std::string::npos);
+  // Where the region's box lies on the bone: the tubes run up z from z = 0, angle 0 along +x
+  // (the subject's right in RAS) and a quarter turn along +y (anterior).
+  EXPECT_NE(std::string(logic->GetReport())
+                .find("Parameter domain of the region: angle 0 faces right, pi/2 anterior; "
+                      "axial 0: the inferior end, axial 1: the superior end"),
+            std::string::npos)
+      << logic->GetReport();
   EXPECT_NE(std::string(logic->GetReport()).find("Plates are for right bones"), std::string::npos);
   EXPECT_EQ(fileText(out + "/clusters.csv").substr(0, 11), "id,cluster\n");
   EXPECT_LT(logic->GetE90(), 0.5);
@@ -642,8 +649,8 @@ TEST(PlateDesign, EachPlateIsShownOnItsOwnClustersMeanOutsideItByTheGap)
     double least = 1e300, most = -1e300;
     for (int v = 0; v < shown.plate.vertexCount(); ++v)
     {
-      const double d = distance->EvaluateFunction(shown.plate.V(v, 0), shown.plate.V(v, 1),
-                                                  shown.plate.V(v, 2));
+      const double d =
+          distance->EvaluateFunction(shown.plate.V(v, 0), shown.plate.V(v, 1), shown.plate.V(v, 2));
       least = std::min(least, d);
       most = std::max(most, d);
     }
