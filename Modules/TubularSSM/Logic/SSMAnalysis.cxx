@@ -24,12 +24,14 @@
 #include <vtkAppendPolyData.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
+#include <vtkMath.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSphereSource.h>
 #include <vtkTensorGlyph.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
@@ -747,6 +749,64 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
         (anyLeft ? "; left subjects mirrored into right ones" : "");
     const double scaleLength =
         roundScaleLength(standing ? extent(2) : std::max(extent(0), extent(1)));
+    // The correspondence, subject by subject: each subject's landmarks coloured by their place
+    // on the grid (hue: the angle; alternate bands of rings: the axial position), so that a
+    // landmark that lands elsewhere on one subject shows as a colour out of place. Six subjects a
+    // picture, in their true size, each in the model frame.
+    {
+      int around = 1;
+      while (around < np && model.parameters(around, 1) == model.parameters(0, 1))
+      {
+        ++around;
+      }
+      const int bands = std::max(1, (np / around) / 10);
+      vtkNew<vtkUnsignedCharArray> colours;
+      colours->SetName("Colour");
+      colours->SetNumberOfComponents(3);
+      colours->SetNumberOfTuples(model.mean.faceCount());
+      for (int f = 0; f < model.mean.faceCount(); ++f)
+      {
+        const int k = model.mean.F(f, 0);
+        const int i = k % around, j = k / around;
+        double rgb[3];
+        vtkMath::HSVToRGB(static_cast<double>(i) / around, (j / bands) % 2 ? 0.55 : 0.9,
+                          (j / bands) % 2 ? 0.95 : 0.75, rgb, rgb + 1, rgb + 2);
+        const unsigned char c[3] = {static_cast<unsigned char>(255 * rgb[0]),
+                                    static_cast<unsigned char>(255 * rgb[1]),
+                                    static_cast<unsigned char>(255 * rgb[2])};
+        colours->SetTypedTuple(f, c);
+      }
+      const int perPicture = 6;
+      for (int first = 0, picture = 1; first < ns; first += perPicture, ++picture)
+      {
+        std::vector<SurfacePanel> panels;
+        for (int i = first; i < std::min(ns, first + perPicture); ++i)
+        {
+          TriangleMesh subject = model.mean;
+          subject.V = model.subjects[i];
+          if (scaled)
+          {
+            subject.V =
+                ((subject.V.rowwise() - centres[i]) / model.scales(i)).rowwise() + centres[i];
+          }
+          vtkSmartPointer<vtkPolyData> poly = toPolyData(subject);
+          poly->GetCellData()->AddArray(colours);
+          SurfacePanel panel;
+          panel.surface = poly;
+          panel.cellArray = "Colour";
+          panel.directColours = true;
+          panel.title = model.ids[i] + (model.sides[i] == "L" ? " (left, mirrored)" : "");
+          panels.push_back(panel);
+        }
+        const std::string name = "correspondence-" + std::to_string(picture) + ".png";
+        drawPicture(name,
+                    [&]
+                    {
+                      renderSurfacePanels(panels, 300 * static_cast<int>(panels.size()),
+                                          standing ? 700 : 420, staged.file(name), camera);
+                    });
+      }
+    }
     for (int j = 1; j <= shapeModes; ++j)
     {
       std::vector<SurfacePanel> panels;
@@ -1029,6 +1089,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
         !built["warnings"].empty())
     {
       html << "<h2>About the model</h2>\n<p>Its TubularSSM run warned:</p><ul>\n";
+      // (Outliers are among these warnings; the table below gives every subject's distance.)
       for (const auto& w : built["warnings"])
       {
         if (w.is_string())
@@ -1037,6 +1098,44 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
         }
       }
       html << "</ul>\n";
+    }
+  }
+  // Each subject's leave-one-out Mahalanobis distance against the limit that 99.9 % of such a
+  // population stays within, as the model's run measured it: the outliers named.
+  {
+    std::ifstream in((fs::path(modelFolder) / "summary.json").string());
+    const nlohmann::json built = nlohmann::json::parse(in, nullptr, false);
+    if (built.is_object() && built.contains("subjects") && built["subjects"].is_object())
+    {
+      std::ostringstream rows;
+      int outliers = 0, listed = 0;
+      for (const std::string& id : model.ids)
+      {
+        const nlohmann::json& s = built["subjects"].value(id, nlohmann::json::object());
+        if (!s.is_object() || !s.contains("outlier") || !s["outlier"].is_object())
+        {
+          continue;
+        }
+        const nlohmann::json& o = s["outlier"];
+        const bool out = o.value("outlier", false);
+        outliers += out ? 1 : 0;
+        ++listed;
+        rows << "<tr><td>" << htmlEscaped(id) << "</td><td>"
+             << fixedNumber(o.value("mahalanobisLeaveOneOut", 0.0), 2) << "</td><td>"
+             << fixedNumber(o.value("limit", 0.0), 2) << "</td><td>"
+             << (out ? "<b>outlier</b>" : "") << "</td></tr>\n";
+      }
+      if (listed > 0)
+      {
+        html << "<h2>Subjects far from the others</h2>\n<p>" << outliers << " of " << listed
+             << " subjects lie outside the distance that 99.9 % of such a population stays "
+             << "within (each subject's Mahalanobis distance from the model of the others). "
+             << "The <code>correspondence-*.png</code> pictures show each subject's landmarks "
+             << "coloured by their place on the grid: a colour out of place is a landmark "
+             << "that lands elsewhere.</p>\n<table><tr><th>subject</th><th>distance (SD)</th>"
+             << "<th>limit</th><th></th></tr>\n"
+             << rows.str() << "</table>\n";
+      }
     }
   }
   if (settings.quality)

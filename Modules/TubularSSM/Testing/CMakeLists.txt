@@ -1,7 +1,7 @@
 tubular_add_gtest(NAME TubularSSMTests
   SOURCES TubularSSMPipelineTest.cpp TubularSSMCliTest.cpp TubularSSMAnalysisTest.cpp
     TubularSSMCorrespondenceTest.cpp TubularSSMFoldersTest.cpp
-  LIBRARIES TubularSSMLogic VTK::IOXML)
+  LIBRARIES TubularSSMLogic VTK::IOXML VTK::IOImage)
 target_compile_definitions(TubularSSMTests PRIVATE TUBULARSSM_EXECUTABLE="$<TARGET_FILE:TubularSSM>"
   TUBULARSSMANALYSIS_EXECUTABLE="$<TARGET_FILE:TubularSSMAnalysis>"
   TUBULAR_EXECUTABLE="$<TARGET_FILE:tubular>")

@@ -13,7 +13,10 @@
 
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
+#include <vtkImageData.h>
+#include <vtkMath.h>
 #include <vtkNew.h>
+#include <vtkPNGReader.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
@@ -21,6 +24,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -133,6 +137,40 @@ TEST(TubularSSMAnalysis, GroupsDifferingInRadiusAreToldApartAndTheReportIsComple
     std::cout << "mean length " << summary["meanLengthMm"] << " mm, centre curve " << arc
               << " mm\n";
     EXPECT_NEAR(summary["meanLengthMm"].get<double>(), arc, 1.0);
+  }
+  // The per-subject correspondence pictures: 12 subjects, six a picture, linked from the page;
+  // each shows the grid's colours (hues of the angle round the tube).
+  if (std::getenv("DISPLAY"))
+  {
+    const std::string page = text(out + "/index.html");
+    for (const char* picture : {"correspondence-1.png", "correspondence-2.png"})
+    {
+      ASSERT_TRUE(fs::exists(out + "/" + picture)) << picture;
+      EXPECT_NE(page.find(picture), std::string::npos) << picture;
+    }
+    EXPECT_FALSE(fs::exists(out + "/correspondence-3.png"));
+    vtkNew<vtkPNGReader> reader;
+    reader->SetFileName((out + "/correspondence-1.png").c_str());
+    reader->Update();
+    vtkImageData* image = reader->GetOutput();
+    std::array<int, 6> hues{};
+    for (vtkIdType k = 0; k < image->GetNumberOfPoints(); ++k)
+    {
+      double rgb[3], hsv[3];
+      for (int c = 0; c < 3; ++c)
+      {
+        rgb[c] = image->GetPointData()->GetScalars()->GetComponent(k, c) / 255.0;
+      }
+      vtkMath::RGBToHSV(rgb, hsv);
+      if (hsv[1] > 0.4 && hsv[2] > 0.3)
+      {
+        ++hues[std::min(5, static_cast<int>(hsv[0] * 6.0))];
+      }
+    }
+    // One view shows about half the way round: at least three sixths of the hue wheel.
+    const int shown =
+        static_cast<int>(std::count_if(hues.begin(), hues.end(), [](int n) { return n > 100; }));
+    EXPECT_GE(shown, 3) << "the correspondence picture does not show the grid's colours";
   }
   vtkSmartPointer<vtkPolyData> groups = readSurface(out + "/groups.vtp");
   const int np = static_cast<int>(groups->GetNumberOfPoints());

@@ -21,7 +21,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
+#include <regex>
 #include <set>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -400,9 +403,9 @@ TEST(TubularSSMFolders, ARepairThatDropsAPartAndASubjectFarOutsideTheOthersAreNa
   // stages that stopped at the 30-iteration cap of this quick run (level 1 of 8 bones does
   // not converge in 30 iterations), which summary.json and stderr also name.
   const std::string reason = summary["subjects"]["bone-3"]["repairReason"].get<std::string>();
-  EXPECT_NE(r.out.find("Summary: 8 of 8 subjects modelled, 1 repaired (" + reason +
-                       "; mean distance "),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find("Summary: 8 of 8 subjects modelled, 1 repaired (" + reason + "; mean distance "),
+      std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("subjectsRepaired = 1"), std::string::npos) << r.out;
   std::vector<std::string> capped;
@@ -430,6 +433,18 @@ TEST(TubularSSMFolders, ARepairThatDropsAPartAndASubjectFarOutsideTheOthersAreNa
   EXPECT_LT(summary["meanLengthMm"].get<double>(), 165.0);
   EXPECT_GT(summary["meanLengthMm"].get<double>(), 3.0 * summary["meanLength"].get<double>());
   EXPECT_TRUE(summary.contains("descriptionLengthNote"));
+  // The analysis report names the outlier in its table of every subject's distance.
+  const std::string report = freshFolder("drop-report") + "/report";
+  const ProcessResult analysis =
+      runProcess(TUBULAR_EXECUTABLE, {"ssm", "analyze", out, report, "--noPictures", "--noQuality",
+                                      "--permutations", "99"});
+  ASSERT_EQ(analysis.exitCode, 0) << analysis.err;
+  std::ifstream page(report + "/index.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("1 of 8 subjects lie outside"), std::string::npos);
+  const std::regex outlier("<td>bone-8</td>(<td>[^<]*</td>){2}<td><b>outlier</b></td>");
+  EXPECT_TRUE(std::regex_search(html, outlier)) << html;
+  EXPECT_FALSE(std::regex_search(html, std::regex("<td>bone-2</td>(<td>[^<]*</td>){2}<td><b>")));
 }
 
 TEST(TubularSSMFolders, TheCacheServesOnlyWhatItHoldsAndADamagedEntryIsPreparedAgain)
