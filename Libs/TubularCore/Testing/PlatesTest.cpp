@@ -393,26 +393,27 @@ TEST(Plates, LeaveOneOutFitsEachSubjectToPlatesDesignedWithoutIt)
   // Three copies of one shape and four of a bent one. With one plate, a subject left out is
   // fitted to the mean of the six others: (2A + 4B) / 6 for an A, (3A + 3B) / 6 for a B, worse
   // than the in-sample mean (3A + 4B) / 7. With two plates the six others still hold both
-  // shapes, so each subject finds its own shape again: no error.
+  // shapes, so each subject finds its own shape again: no error. (The design's partition is held;
+  // here it is the two shapes, which clustering the others afresh would find too.)
   const Patch a = templatePatch();
   Patch bend = Patch::Zero(a.rows(), 3);
   bend.col(2) = 2.0 * (a.col(1) / 20.0).array().square().matrix();
   const Patch b = a + bend;
   const std::vector<Patch> aligned = {b, a, b, a, b, b, a};
   ClusteringSettings settings;
-  settings.maxPlates = 20; // clipped to the 6 others
-  const std::vector<LeaveOneOutFit> loo = leaveOneOutFits(aligned, settings);
-  ASSERT_EQ(loo.size(), 6u);
+  settings.maxPlates = 20; // clipped to the 7 subjects
+  const std::vector<Clustering> inSample = clusterPatches(aligned, settings);
+  const std::vector<LeaveOneOutFit> loo = leaveOneOutFits(aligned, inSample);
+  ASSERT_EQ(loo.size(), 6u); // 1 .. 6 plates: seven plates leave a subject without its own
   const SubjectFit fitA = subjectFit(a, a + (4.0 / 6.0) * bend);
   const SubjectFit fitB = subjectFit(b, a + 0.5 * bend);
   EXPECT_NEAR(loo[0].e90, (3.0 * fitA.e90 + 4.0 * fitB.e90) / 7.0, 1e-9);
   EXPECT_NEAR(loo[0].e100, (3.0 * fitA.e100 + 4.0 * fitB.e100) / 7.0, 1e-9);
-  const std::vector<Clustering> inSample = clusterPatches(aligned, settings);
   EXPECT_GT(loo[0].e90, inSample[0].e90 * 1.1);
   for (std::size_t k = 1; k < loo.size(); ++k)
   {
     EXPECT_EQ(loo[k].plates, static_cast<int>(k) + 1);
     EXPECT_LT(loo[k].e100, 1e-9) << loo[k].plates << " plates";
   }
-  EXPECT_THROW(leaveOneOutFits({a}, settings), InvalidInputError);
+  EXPECT_THROW(leaveOneOutFits({a}, clusterPatches({a}, settings)), InvalidInputError);
 }

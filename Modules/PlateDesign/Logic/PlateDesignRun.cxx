@@ -446,9 +446,8 @@ DesignResult designPlates(const std::string& modelFolder, const DesignSettings& 
   // The fit above is in-sample (each subject helped to make its plate); a new patient's is not.
   if (ns >= 2)
   {
-    plates::ClusteringSettings loo = cs;
-    loo.progress = [&](double f, const std::string& stage) { say(0.7 + 0.05 * f, stage); };
-    result.leaveOneOut = plates::leaveOneOutFits(aligned, loo);
+    say(0.7, "leave-one-out fit");
+    result.leaveOneOut = plates::leaveOneOutFits(aligned, result.clusterings);
   }
   lap("leave-one-out fit");
 

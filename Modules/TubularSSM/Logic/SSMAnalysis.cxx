@@ -1014,6 +1014,83 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
                     renderFlatViews({qFlat, sFlat, dFlat}, 620, 900, staged.file(flatName));
                   });
     }
+    // The covariate's maps: how far each part moves per unit, what fraction of its variance that
+    // explains, and where it is significant, in 3D and on the flat map.
+    if (result.covariate)
+    {
+      const CovariateRegression& r = *result.covariate;
+      vtkSmartPointer<vtkPolyData> poly = toPolyData(model.mean);
+      const Eigen::VectorXd slope = r.test.slope.rowwise().norm();
+      addCellMean(poly, model.mean, slope, "SlopeMm");
+      addCellMean(poly, model.mean, r.test.rSquared, "RSquared");
+      Eigen::VectorXd significant(np);
+      for (int k = 0; k < np; ++k)
+      {
+        significant(k) = r.fdr.significant[k];
+      }
+      addCellMean(poly, model.mean, significant, "Significant");
+      SurfacePanel slopePanel;
+      slopePanel.surface = poly;
+      slopePanel.cellArray = "SlopeMm";
+      slopePanel.colorBarTitle = "|slope| (mm per unit of " + r.name + ")";
+      slopePanel.range = {0.0, std::max(1e-9, slope.maxCoeff())};
+      slopePanel.title =
+          "shape against " + r.name + " (" + std::to_string(r.subjects) + " subjects)";
+      slopePanel.subtitle = view;
+      slopePanel.scaleBar = scaleLength;
+      SurfacePanel rPanel = slopePanel;
+      rPanel.cellArray = "RSquared";
+      rPanel.colorBarTitle = "R squared";
+      rPanel.range = {0.0, 1.0};
+      rPanel.title = "fraction of the variance explained";
+      rPanel.scaleBar = 0.0;
+      SurfacePanel sPanel = rPanel;
+      sPanel.cellArray = "Significant";
+      sPanel.colorBarTitle = "at FDR " + fixedNumber(settings.alpha, 2);
+      sPanel.categories = {{0.0, "not significant", {0.78, 0.78, 0.78}},
+                           {1.0, "significant", {0.85, 0.12, 0.1}}};
+      sPanel.title = std::to_string(r.fdr.discoveries) + " of " + std::to_string(np) +
+                     " landmarks significant";
+      const std::string name = "covariate-" + fileSafe(r.name) + ".png";
+      drawPicture(name,
+                  [&]
+                  {
+                    renderSurfacePanels({slopePanel, rPanel, sPanel}, standing ? 1500 : 1800,
+                                        standing ? 1000 : 560, staged.file(name), camera);
+                  });
+      CylindricalMap map;
+      map.uv = model.parameters;
+      map.length = model.length;
+      map.method = "correspondence";
+      const FlatMesh flat = unfoldToRectangle(model.mean, map);
+      const Centreline centreline = computeCentreline(model.mean, map);
+      const Eigen::MatrixX3d normals = flatSurfaceNormals(flat, vertexNormals(model.mean));
+      vtkSmartPointer<vtkPolyData> flatModel =
+          flatPolyData(flat, centrelineViewNormals(flat, normals, centreline), normals, poly, 1.0);
+      ModelOrientation orientation = modelOrientation(model);
+      if (anyLeft)
+      {
+        orientation.angleZero += " (left subjects mirrored)";
+      }
+      std::vector<FlatPanel> flats;
+      for (const SurfacePanel* p : {&slopePanel, &rPanel, &sPanel})
+      {
+        FlatPanel f;
+        f.flat = flatModel;
+        f.overlay = p->cellArray;
+        f.colorBarTitle = p->colorBarTitle;
+        f.range = p->range;
+        f.categories = p->categories;
+        f.title = p->title;
+        f.axes = true;
+        f.bottomEnd = orientation.bottomEnd;
+        f.topEnd = orientation.topEnd;
+        f.angleZero = orientation.angleZero;
+        flats.push_back(f);
+      }
+      const std::string flatName = "covariate-" + fileSafe(r.name) + "-flat.png";
+      drawPicture(flatName, [&] { renderFlatViews(flats, 620, 900, staged.file(flatName)); });
+    }
   }
 
   // Summary and index.

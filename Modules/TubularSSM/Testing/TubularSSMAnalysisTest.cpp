@@ -535,6 +535,21 @@ TEST(TubularSSMAnalysis, ShapeIsRegressedOnACovariateOfTheTable)
   EXPECT_NE(std::string(logic->GetReport()).find("shape against scale (11 subjects)"),
             std::string::npos)
       << logic->GetReport();
+  // With pictures: the maps in 3D and on the flat view, linked from the page.
+  if (std::getenv("DISPLAY"))
+  {
+    ASSERT_TRUE(logic->Analyze(model.c_str(), (base + "/subjects.csv").c_str(),
+                               settings({{vtkTubularSSMAnalysisLogic::CovariateParameter, "scale"},
+                                         {vtkTubularSSMAnalysisLogic::QualityParameter, "false"}}),
+                               (base + "/pictures").c_str()))
+        << logic->GetErrorMessage();
+    const std::string page = text(base + "/pictures/index.html");
+    for (const char* picture : {"covariate-scale.png", "covariate-scale-flat.png"})
+    {
+      EXPECT_TRUE(fs::exists(base + "/pictures/" + picture)) << picture;
+      EXPECT_NE(page.find(picture), std::string::npos) << picture;
+    }
+  }
   const nlohmann::json balanced = run("shoe", base + "/shoe");
   std::cout << "shoe: " << balanced.dump() << "\n";
   EXPECT_EQ(balanced["subjects"].get<int>(), 12);

@@ -353,7 +353,7 @@ std::vector<Clustering> clusterPatches(const std::vector<Patch>& aligned,
 }
 
 std::vector<LeaveOneOutFit> leaveOneOutFits(const std::vector<Patch>& aligned,
-                                            const ClusteringSettings& settings)
+                                            const std::vector<Clustering>& designs)
 {
   checkPopulation(aligned, "the leave-one-out fit of the plates");
   const int ns = static_cast<int>(aligned.size());
@@ -361,56 +361,49 @@ std::vector<LeaveOneOutFit> leaveOneOutFits(const std::vector<Patch>& aligned,
   {
     throw InvalidInputError("the leave-one-out fit of the plates needs at least 2 subjects");
   }
-  const int maxPlates = std::min(std::max(1, settings.maxPlates), ns - 1);
-  std::vector<LeaveOneOutFit> rows(maxPlates);
-  for (int k = 0; k < maxPlates; ++k)
+  std::vector<LeaveOneOutFit> rows;
+  for (const Clustering& design : designs)
   {
-    rows[k].plates = k + 1;
-  }
-  for (int i = 0; i < ns; ++i)
-  {
-    if (settings.progress)
+    if (design.plates >= ns || static_cast<int>(design.cluster.size()) != ns)
     {
-      settings.progress(static_cast<double>(i) / ns, "leave-one-out: subject " +
-                                                         std::to_string(i + 1) + " of " +
-                                                         std::to_string(ns));
+      continue;
     }
-    std::vector<Patch> others;
-    others.reserve(ns - 1);
-    for (int j = 0; j < ns; ++j)
+    LeaveOneOutFit row;
+    row.plates = design.plates;
+    std::vector<int> members(design.centres.size(), 0);
+    for (int c : design.cluster)
     {
-      if (j != i)
-      {
-        others.push_back(aligned[j]);
-      }
+      ++members[c];
     }
-    ClusteringSettings s = settings;
-    s.maxPlates = maxPlates;
-    s.progress = nullptr;
-    const std::vector<Clustering> designs = clusterPatches(others, s);
-    for (const Clustering& design : designs)
+    for (int i = 0; i < ns; ++i)
     {
-      std::size_t nearest = 0;
+      const int own = design.cluster[i];
       double best = std::numeric_limits<double>::infinity();
+      Patch nearestCentre;
       for (std::size_t c = 0; c < design.centres.size(); ++c)
       {
-        const double d = (aligned[i] - design.centres[c]).squaredNorm();
+        Patch centre = design.centres[c];
+        if (static_cast<int>(c) == own)
+        {
+          if (members[c] <= 1)
+          {
+            continue; // the subject's own plate does not exist without it
+          }
+          centre = (members[c] * centre - aligned[i]) / (members[c] - 1.0);
+        }
+        const double d = (aligned[i] - centre).squaredNorm();
         if (d < best)
         {
           best = d;
-          nearest = c;
+          nearestCentre = centre;
         }
       }
-      const SubjectFit fit = subjectFit(aligned[i], design.centres[nearest]);
-      LeaveOneOutFit& row = rows[design.plates - 1];
+      const SubjectFit fit = subjectFit(aligned[i], nearestCentre);
       row.e50 += fit.e50 / ns;
       row.e90 += fit.e90 / ns;
       row.e100 += fit.e100 / ns;
     }
-  }
-  if (settings.progress)
-  {
-    settings.progress(1.0, "leave-one-out: done");
+    rows.push_back(row);
   }
   return rows;
 }

@@ -83,13 +83,17 @@ struct LeaveOneOutFit
   double e50 = 0.0, e90 = 0.0, e100 = 0.0;
 };
 
-/// For n_t = 1 .. min(maxPlates, n - 1): each subject left out in turn, the others clustered as
-/// clusterPatches() does, and the subject fitted to the plate whose centre lies nearest to it
-/// (the k-means distance, as a subject of the design is given its cluster's plate). The patches
-/// stay as aligned with every subject: the alignment is a common frame, the plates are what is
-/// left out. Needs at least 2 subjects.
+/// For each design of `designs` with fewer plates than subjects: each subject left out in turn,
+/// its cluster's plate recomputed as the mean of the cluster's other subjects (a cluster of that
+/// subject alone has no plate then), and the subject fitted to the plate whose centre lies
+/// nearest to it (the k-means distance, as a subject of the design is given its cluster's
+/// plate). The partition of the others is held as the design found it: clustering the others
+/// afresh for every subject and plate count costs n times the design (12 minutes for 88
+/// subjects against 8 s), and a partition rarely changes when one of many subjects leaves. The
+/// patches stay as aligned with every subject (the alignment is a common frame). Needs at
+/// least 2 subjects.
 std::vector<LeaveOneOutFit> leaveOneOutFits(const std::vector<Patch>& aligned,
-                                            const ClusteringSettings& settings);
+                                            const std::vector<Clustering>& designs);
 
 /// The Lloyd iterations from given centres: (cluster, centres, objective) at convergence. An
 /// emptied cluster takes the subject farthest from its centre.
