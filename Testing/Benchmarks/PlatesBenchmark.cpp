@@ -145,6 +145,22 @@ void writeModelFolder(const std::string& folder, const Grid& g,
   }
   model->GetFieldData()->AddArray(coefficients);
   model->GetFieldData()->AddArray(variances);
+  // Mode m: every landmark moved along axis m % 3 by the same amount, so that the mode's
+  // squared length is its variance (as the reader checks).
+  for (int m = 0; m < 5; ++m)
+  {
+    vtkNew<vtkDoubleArray> mode;
+    mode->SetName(("Mode" + std::to_string(m + 1)).c_str());
+    mode->SetNumberOfComponents(3);
+    mode->SetNumberOfTuples(model->GetNumberOfPoints());
+    mode->Fill(0.0);
+    const double size = std::sqrt(variances->GetValue(m) / model->GetNumberOfPoints());
+    for (vtkIdType k = 0; k < model->GetNumberOfPoints(); ++k)
+    {
+      mode->SetComponent(k, m % 3, size);
+    }
+    model->GetPointData()->AddArray(mode);
+  }
   writeSurface(model, folder + "/model.vtp");
   writeFolderManifest(folder, ".tubularssm", describeFolder(folder, ".tubularssm", "TubularSSM"));
 }
