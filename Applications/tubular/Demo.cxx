@@ -365,7 +365,6 @@ std::string shapeModel(const std::string& folder, std::ostream& out,
   tubular::SurfaceCamera camera;
   camera.direction = {0.0, 0.0, -1.0}; // down the third principal axis: the S-bend in view
   camera.up = {0.0, 1.0, 0.0};
-  camera.zoom = 1.3;
   for (int m = 1; m <= modes; ++m)
   {
     vtkDataArray* mode = mean->GetPointData()->GetArray(("Mode" + std::to_string(m)).c_str());

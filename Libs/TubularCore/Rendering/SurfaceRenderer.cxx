@@ -150,15 +150,20 @@ void renderSurfacePanels(const std::vector<SurfacePanel>& panels, int width, int
   const Eigen::Vector3d right =
       direction.cross(Eigen::Vector3d(camera.up[0], camera.up[1], camera.up[2])).normalized();
   const Eigen::Vector3d up = right.cross(direction);
-  // Half extents of the bounds seen along the viewing direction.
+  // Half extents of the surfaces' points seen along the viewing direction (the points, not the
+  // corners of their box: a bone seen obliquely would fill a fraction of its box's shadow).
   double halfWidth = 0.0, halfHeight = 0.0, depth = 0.0;
-  for (int corner = 0; corner < 8; ++corner)
+  for (const SurfacePanel& panel : panels)
   {
-    const Eigen::Vector3d p(bounds[corner & 1], bounds[2 + ((corner >> 1) & 1)],
-                            bounds[4 + ((corner >> 2) & 1)]);
-    halfWidth = std::max(halfWidth, std::abs((p - centre).dot(right)));
-    halfHeight = std::max(halfHeight, std::abs((p - centre).dot(up)));
-    depth = std::max(depth, (p - centre).norm());
+    for (vtkIdType k = 0; k < panel.surface->GetNumberOfPoints(); ++k)
+    {
+      double q[3];
+      panel.surface->GetPoint(k, q);
+      const Eigen::Vector3d p(q[0], q[1], q[2]);
+      halfWidth = std::max(halfWidth, std::abs((p - centre).dot(right)));
+      halfHeight = std::max(halfHeight, std::abs((p - centre).dot(up)));
+      depth = std::max(depth, (p - centre).norm());
+    }
   }
   const double panelWidth = 1.0 / static_cast<double>(panels.size());
   const bool anyBar = std::any_of(panels.begin(), panels.end(),
