@@ -49,6 +49,7 @@
 #include <QRegularExpression>
 #include <QScrollArea>
 #include <QSettings>
+#include <QShortcut>
 #include <QSplitter>
 #include <QStackedWidget>
 #include <QStatusBar>
@@ -270,9 +271,12 @@ void MainWindow::buildDocks()
   dataLayout->addWidget(data_, 1);
   auto* remove = new QPushButton(tr("Delete"), dataWidget);
   remove->setObjectName("DeleteNode");
-  remove->setToolTip(tr("Delete the selected nodes from the scene (Del)"));
-  remove->setShortcut(QKeySequence::Delete);
+  remove->setToolTip(tr("Delete the selected nodes from the scene (Del in this list)"));
   dataLayout->addWidget(remove);
+  // Del acts in the data panel only: typed in a view (or anywhere else) it deletes nothing.
+  auto* deleteKey = new QShortcut(QKeySequence::Delete, data_);
+  deleteKey->setContext(Qt::WidgetShortcut);
+  connect(deleteKey, &QShortcut::activated, remove, &QPushButton::click);
   connect(remove, &QPushButton::clicked, this,
           [this]
           {
@@ -282,7 +286,29 @@ void MainWindow::buildDocks()
                                          "deleting nodes."));
               return;
             }
-            for (QTreeWidgetItem* item : data_->selectedItems())
+            const QList<QTreeWidgetItem*> selected = data_->selectedItems();
+            if (selected.isEmpty())
+            {
+              return;
+            }
+            // Deleting asks (a scene's data is not undone), but not in a test or a script.
+            if (!options_.testing && options_.script.isEmpty())
+            {
+              QStringList names;
+              for (QTreeWidgetItem* item : selected)
+              {
+                names << item->text(0);
+              }
+              const auto answer = QMessageBox::question(
+                  this, tr("Delete"),
+                  tr("Delete %1 from the scene? This cannot be undone.").arg(names.join(", ")),
+                  QMessageBox::Yes | QMessageBox::Cancel, QMessageBox::Cancel);
+              if (answer != QMessageBox::Yes)
+              {
+                return;
+              }
+            }
+            for (QTreeWidgetItem* item : selected)
             {
               if (vtkTubularNode* node = scene_->GetNodeByID(
                       item->data(0, Qt::UserRole).toString().toUtf8().constData()))
@@ -509,6 +535,15 @@ void MainWindow::buildMenus()
   connect(layoutBox, &QComboBox::textActivated, this,
           [this](const QString& name) { applyLayout(name); });
   viewMenu->addSeparator();
+  // Frames what the 3D view shows; the key C does it in the 3D view only (shortcuts act in the
+  // widget that has the focus).
+  QAction* centre = viewMenu->addAction(tr("Centre 3D View (C in the 3D view)"));
+  centre->setObjectName("CentreView");
+  connect(centre, &QAction::triggered, this, [this] { centreView(); });
+  auto* centreKey = new QShortcut(QKeySequence(Qt::Key_C), threeD_->vtkWidget());
+  centreKey->setContext(Qt::WidgetShortcut);
+  connect(centreKey, &QShortcut::activated, this, [this] { centreView(); });
+  viewMenu->addSeparator();
   for (QDockWidget* dock : findChildren<QDockWidget*>())
   {
     QAction* toggle = dock->toggleViewAction();
@@ -525,6 +560,7 @@ void MainWindow::buildMenus()
 
   tools->addAction(tr("Add Data"), addData, &QAction::trigger);
   tools->addAction(tr("Save"), save, &QAction::trigger);
+  tools->addAction(tr("Centre View"), centre, &QAction::trigger);
   tools->addSeparator();
   tools->addWidget(new QLabel(tr(" Layout: "), tools));
   tools->addWidget(layoutBox);
@@ -1262,6 +1298,22 @@ void MainWindow::openFiles(const QStringList& paths)
       showError(tr("Add data"), QString::fromStdString(error));
     }
   }
+  // What was opened is framed in 3D (once its display exists), as Slicer centres new data.
+  QTimer::singleShot(0, this, [this] { centreView(); });
+}
+
+void MainWindow::openFile(const std::string& path)
+{
+  openFiles({QString::fromStdString(path)});
+  QApplication::processEvents();
+  QApplication::processEvents();
+}
+
+void MainWindow::centreView()
+{
+  QApplication::processEvents();
+  threeD_->renderer()->ResetCamera();
+  threeD_->render();
 }
 
 vtkTubularNode* MainWindow::loadData(const std::string& path, const std::string& kind,
@@ -1830,6 +1882,34 @@ bool MainWindow::click(const std::string& name, int x, int y, std::string& error
     return false;
   }
   QTest::mouseClick(v->vtkWidget(), Qt::LeftButton, Qt::NoModifier, QPoint(x, y));
+  QApplication::processEvents();
+  QApplication::processEvents();
+  renderAll();
+  return true;
+}
+
+bool MainWindow::viewKey(const std::string& name, const std::string& key, std::string& error)
+{
+  RenderView* v = shownView(name, true, error);
+  if (!v)
+  {
+    return false;
+  }
+  const QKeySequence sequence(QString::fromStdString(key));
+  if (sequence.isEmpty() || sequence[0] == Qt::Key_unknown)
+  {
+    error = "'" + key + "' is not a key";
+    return false;
+  }
+  const int combined = sequence[0];
+  const auto code = static_cast<Qt::Key>(combined & ~Qt::KeyboardModifierMask);
+  const auto modifiers = static_cast<Qt::KeyboardModifiers>(combined & Qt::KeyboardModifierMask);
+  QWidget* target = v->vtkWidget();
+  activateWindow();
+  target->setFocus(Qt::OtherFocusReason);
+  QApplication::processEvents();
+  // As a key typed there: Qt's shortcut map sees it first, then the focused widget.
+  QTest::keyClick(target, code, modifiers);
   QApplication::processEvents();
   QApplication::processEvents();
   renderAll();

@@ -98,6 +98,10 @@ public:
                         std::string& error) override;
   bool viewSize(const std::string& view, int size[2], std::string& error) override;
   bool click(const std::string& view, int x, int y, std::string& error) override;
+  bool viewKey(const std::string& view, const std::string& key, std::string& error) override;
+  void openFile(const std::string& path) override;
+  /// Frames everything shown in the 3D view (the View menu's "Centre 3D view", key C in it).
+  void centreView();
   vtkCamera* camera(const std::string& view) override;
   bool grabWindow(const std::string& path, std::string& error) override;
   void processEvents() override;

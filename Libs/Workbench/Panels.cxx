@@ -234,6 +234,8 @@ void JobRunner::done(bool ok)
   std::vector<vtkSmartPointer<vtkTubularNode>> held(outputs.begin(), outputs.end());
   emit finished(module ? module->name() : QString(), ok, cancelled, error, outputs, seconds);
   job_.reset();
+  // Now that busy() is false: buttons refreshed while finished() was heard still saw the job.
+  emit idle();
 }
 
 bool JobRunner::wait(double seconds)
@@ -344,6 +346,7 @@ ModulePanel::ModulePanel(Module* module, JobRunner* runner, QWidget* parent)
   connect(cancel_, &QPushButton::clicked, this, [this] { runner_->cancel(); });
   connect(runner_, &JobRunner::started, this, &ModulePanel::onStarted);
   connect(runner_, &JobRunner::finished, this, &ModulePanel::onFinished);
+  connect(runner_, &JobRunner::idle, this, &ModulePanel::updateButtons);
   connect(runner_, &JobRunner::progress, this,
           [this](double fraction, const QString& text)
           {

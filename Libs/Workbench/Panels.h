@@ -89,6 +89,8 @@ signals:
   /// `outputs` are in the scene when `ok`.
   void finished(const QString& module, bool ok, bool cancelled, const QString& error,
                 const std::vector<vtkTubularNode*>& outputs, double seconds);
+  /// After finished(), once the runner is free again (busy() is false).
+  void idle();
 
 private:
   void done(bool ok);

@@ -133,12 +133,34 @@ void unlit(vtkActor* actor, const std::array<double, 3>& rgb)
   actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
 }
 
+// VTK's interactor styles act on keys of their own ("3" red-blue stereo, "w" wireframe, "e" and
+// "q" quit the application, "f" fly to, ...). The viewer's views answer only the keys it
+// documents (in their Qt event filters), so these styles ignore characters.
+class QuietTrackballStyle : public vtkInteractorStyleTrackballCamera
+{
+public:
+  static QuietTrackballStyle* New();
+  vtkTypeMacro(QuietTrackballStyle, vtkInteractorStyleTrackballCamera);
+  void OnChar() override {}
+};
+vtkStandardNewMacro(QuietTrackballStyle);
+
+class QuietImageStyle : public vtkInteractorStyleImage
+{
+public:
+  static QuietImageStyle* New();
+  vtkTypeMacro(QuietImageStyle, vtkInteractorStyleImage);
+  void OnChar() override {}
+};
+vtkStandardNewMacro(QuietImageStyle);
+
 /// Left drag pans, the wheel and right drag zoom: an image viewer, no rotation.
 class FlatInteractorStyle : public vtkInteractorStyleImage
 {
 public:
   static FlatInteractorStyle* New();
   vtkTypeMacro(FlatInteractorStyle, vtkInteractorStyleImage);
+  void OnChar() override {}
   void OnLeftButtonDown() override
   {
     const int* p = this->Interactor->GetEventPosition();
@@ -427,7 +449,7 @@ SliceView::SliceView(const QString& name, Orientation orientation, QWidget* pare
   const double origin[3] = {0, 0, 0};
   placeCamera(origin);
 
-  vtkNew<vtkInteractorStyleImage> style;
+  vtkNew<QuietImageStyle> style;
   style->SetInteractionModeToImage2D();
   vtkWidget()->interactor()->SetInteractorStyle(style);
   vtkWidget()->installEventFilter(this);
@@ -709,7 +731,7 @@ ThreeDView::ThreeDView(QWidget* parent)
   r->SetBackground2(0.4549020, 0.4705882, 0.7450980);
   r->GradientBackgroundOn();
   r->TwoSidedLightingOn();
-  vtkNew<vtkInteractorStyleTrackballCamera> style;
+  vtkNew<QuietTrackballStyle> style;
   vtkWidget()->interactor()->SetInteractorStyle(style);
   lod_->picker->SetTolerance(0.0005);
   lod_->start->SetClientData(this);
@@ -1324,6 +1346,50 @@ void DisplayManager::update()
         }
         choices->setCurrentIndex(
             std::max(0, choices->findData(QString::fromStdString(d->overlay))));
+      }
+      else if (auto* volume = vtkTubularVolumeNode::SafeDownCast(node);
+               volume && volume->GetImageData())
+      {
+        // A volume shows its box in 3D, as Slicer's does: the outline of its voxel centres'
+        // extent through its IJK-to-RAS matrix.
+        int extent[6];
+        volume->GetImageData()->GetExtent(extent);
+        vtkNew<vtkMatrix4x4> ijkToRas;
+        volume->GetIJKToRASMatrix(ijkToRas);
+        vtkNew<vtkPoints> corners;
+        for (int c = 0; c < 8; ++c)
+        {
+          const double ijk[4] = {static_cast<double>(extent[(c & 1) ? 1 : 0]),
+                                 static_cast<double>(extent[(c & 2) ? 3 : 2]),
+                                 static_cast<double>(extent[(c & 4) ? 5 : 4]), 1.0};
+          double ras[4];
+          ijkToRas->MultiplyPoint(ijk, ras);
+          corners->InsertNextPoint(ras);
+        }
+        vtkNew<vtkCellArray> edges;
+        for (int c = 0; c < 8; ++c)
+        {
+          for (const int bit : {1, 2, 4})
+          {
+            if (!(c & bit))
+            {
+              const vtkIdType ids[2] = {c, c | bit};
+              edges->InsertNextCell(2, ids);
+            }
+          }
+        }
+        vtkNew<vtkPolyData> box;
+        box->SetPoints(corners);
+        box->SetLines(edges);
+        vtkNew<vtkPolyDataMapper> mapper;
+        mapper->SetInputData(box);
+        vtkNew<vtkActor> actor;
+        actor->SetMapper(mapper);
+        actor->GetProperty()->SetColor(1.0, 1.0, 1.0);
+        actor->GetProperty()->SetLineWidth(1.5);
+        actor->PickableOff();
+        entry.props3D.push_back(actor.Get());
+        d->threeD->renderer()->AddActor(actor);
       }
       else if (markups && markups->GetNumberOfControlPoints() > 0)
       {

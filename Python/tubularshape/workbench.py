@@ -141,6 +141,14 @@ def loadData(path, kind="auto", series=""):
     return node
 
 
+def openFile(path):
+    """Opens a file as File > Add Data does: a bad file gets a message box (see
+    app().messageBoxText()), new data is framed in the 3D view."""
+    import os
+
+    _host().OpenFile(os.fsdecode(path))
+
+
 def loadModel(path):
     return loadData(path, "model")
 
@@ -290,6 +298,11 @@ class View:
     def click(self, x, y):
         """A real mouse press and release at this widget pixel, through Qt events."""
         _checked(_host().Click(self.name, int(x), int(y)))
+
+    def key(self, key):
+        """A real key press and release in this view (it gets the keyboard focus first):
+        "3", "w", "Delete", "Left", "Ctrl+Z", ..."""
+        _checked(_host().ViewKey(self.name, str(key)))
 
     def camera(self):
         """The view's vtkCamera (RAS millimetres)."""

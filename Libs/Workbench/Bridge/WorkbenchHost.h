@@ -26,6 +26,8 @@ public:
   virtual vtkTubularNode* loadData(const std::string& path, const std::string& kind,
                                    const std::string& series, std::string& error) = 0;
   virtual bool loadScene(const std::string& folder, std::string& error) = 0;
+  /// As File > Add Data does (errors in a message box, what was opened framed in 3D).
+  virtual void openFile(const std::string& path) = 0;
   virtual bool saveScene(const std::string& folder, std::string& error) = 0;
   virtual bool loadDemo(const std::string& name, std::string& error) = 0;
   virtual bool isModified() = 0;
@@ -52,6 +54,9 @@ public:
                                 std::string& error) = 0;
   virtual bool viewSize(const std::string& view, int size[2], std::string& error) = 0;
   virtual bool click(const std::string& view, int x, int y, std::string& error) = 0;
+  /// A real key press and release in the view, which gets the keyboard focus first ("3", "w",
+  /// "Delete", "Left", "r", ...; "Ctrl+Z" with a modifier).
+  virtual bool viewKey(const std::string& view, const std::string& key, std::string& error) = 0;
   virtual vtkCamera* camera(const std::string& view) = 0;
   virtual bool grabWindow(const std::string& path, std::string& error) = 0;
   virtual void processEvents() = 0;

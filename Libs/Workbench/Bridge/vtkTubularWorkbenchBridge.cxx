@@ -51,6 +51,14 @@ vtkTubularScene* vtkTubularWorkbenchBridge::GetScene()
   return this->NoHost() ? nullptr : this->Host->scene();
 }
 
+void vtkTubularWorkbenchBridge::OpenFile(const char* path)
+{
+  if (!this->NoHost())
+  {
+    this->Host->openFile(textOf(path));
+  }
+}
+
 vtkTubularNode* vtkTubularWorkbenchBridge::LoadData(const char* path, const char* kind,
                                                     const char* series)
 {
@@ -166,6 +174,11 @@ bool vtkTubularWorkbenchBridge::GetViewSize(const char* view, int size[2])
 bool vtkTubularWorkbenchBridge::Click(const char* view, int x, int y)
 {
   return !this->NoHost() && this->Host->click(textOf(view), x, y, this->ErrorMessage);
+}
+
+bool vtkTubularWorkbenchBridge::ViewKey(const char* view, const char* key)
+{
+  return !this->NoHost() && this->Host->viewKey(textOf(view), textOf(key), this->ErrorMessage);
 }
 
 vtkCamera* vtkTubularWorkbenchBridge::GetCamera(const char* view)

@@ -46,6 +46,8 @@ public:
 
   vtkTubularScene* GetScene();
   vtkTubularNode* LoadData(const char* path, const char* kind, const char* series);
+  /// As File > Add Data does: a message box for a bad file, the new data framed in 3D.
+  void OpenFile(const char* path);
   bool LoadScene(const char* folder);
   bool SaveScene(const char* folder);
   bool LoadDemo(const char* name);
@@ -68,6 +70,8 @@ public:
   bool WindowPositionOf(const char* view, const int pixel[2], int window[2]);
   bool GetViewSize(const char* view, int size[2]);
   bool Click(const char* view, int x, int y);
+  /// A real key press in the view, which gets the focus first (see Host::viewKey).
+  bool ViewKey(const char* view, const char* key);
   vtkCamera* GetCamera(const char* view);
   bool GrabWindow(const char* path);
   void ProcessEvents();

@@ -1,0 +1,126 @@
+"""Keys act where the focus is and only the documented ones: Del typed in a view deletes nothing,
+VTK's own keys ("3" stereo, "w" wireframe, "e" quit) change nothing; a failed run leaves Apply
+enabled; a model opened from a file is framed in 3D and a volume alone shows its box there."""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from wbtest import check, finish, image, output_folder  # noqa: E402
+
+import numpy as np  # noqa: E402
+from vtkmodules.vtkFiltersSources import vtkSphereSource  # noqa: E402
+from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter  # noqa: E402
+
+import tubularshape as ts  # noqa: E402
+import tubularshape.workbench as wb  # noqa: E402
+
+app = wb.app()
+scene = wb.scene()
+out = output_folder()
+
+
+def view_pixels(view, path):
+    """The view's pixels in the grabbed window."""
+    wb.grabWindow(path)
+    picture = image(path)
+    w, h = view.size()
+    x0, y0 = view.windowPositionOf((0, 0))
+    return picture[y0:y0 + h, x0:x0 + w, :3].astype(int)
+
+
+# Del in the 3D view, the flat view and a slice view deletes nothing.
+wb.loadDemo("colon")
+wb.setLayout("3D + flat")
+names = app.dataPanelNames()
+check(len(names) > 0, "the demo is in the data panel: %s" % names)
+for name in ("3D", "flat"):
+    wb.View(name).key("Delete")
+check(app.dataPanelNames() == names, "Del typed in the views deletes nothing: %s" % app.dataPanelNames())
+check(scene.GetFirstNodeByName("Colon phantom") is not None, "the colon is still in the scene")
+
+# VTK's own keys: the 3D view looks the same after "3", "w", "s", "e" and "f" as before.
+three = wb.threeDView()
+before = view_pixels(three, os.path.join(out, "keys-before.png"))
+for key in ("3", "w", "s", "e", "f", "p"):
+    three.key(key)
+after = view_pixels(three, os.path.join(out, "keys-after.png"))
+changed = np.mean(np.abs(after - before).sum(axis=2) > 30)
+check(changed < 0.01, "VTK's keys change nothing in the 3D view (%.1f %% of pixels changed)"
+      % (100 * changed))
+wb.View("flat").key("3")
+wb.View("flat").key("w")
+flat = wb.View("flat")
+flat_before = view_pixels(flat, os.path.join(out, "flat-before.png"))
+flat.key("3")
+flat_after = view_pixels(flat, os.path.join(out, "flat-after.png"))
+check(np.mean(np.abs(flat_after - flat_before).sum(axis=2) > 30) < 0.01,
+      "\"3\" in the flat view turns it into no stereo picture")
+
+# A failed run leaves Apply enabled (it used to say "A module is running").
+sphere = vtkSphereSource()
+sphere.SetThetaResolution(30)
+sphere.SetPhiResolution(30)
+sphere.Update()
+node = ts.vtkTubularModelNode()
+node.SetName("sphere")
+node.SetAndObservePolyData(sphere.GetOutput())
+scene.AddNode(node)
+wb.selectModule("CylParam")
+app.setPanelNode("Input model", node)
+app.setPanelParameter("Method", "conformal")
+app.pressButton("Apply")
+app.waitForIdle(120)
+check(app.panelStatus().startswith("Completed with errors"), "the run failed: " + app.panelStatus())
+app.closeMessageBoxes()
+try:
+    app.pressButton("Apply")
+    enabled = True
+except ts.TubularShapeError as error:
+    enabled = False
+    print("  " + str(error))
+check(enabled, "Apply is enabled again after the failed run")
+app.waitForIdle(120)
+app.closeMessageBoxes()
+
+# A model opened from a file, far from the demo, is framed; the key C centres the 3D view.
+far = vtkSphereSource()
+far.SetCenter(400.0, -300.0, 250.0)
+far.SetRadius(20.0)
+far.Update()
+path = os.path.join(out, "far-sphere.vtp")
+writer = vtkXMLPolyDataWriter()
+writer.SetFileName(path)
+writer.SetInputData(far.GetOutput())
+writer.Write()
+scene.Clear()
+wb.processEvents()
+wb.openFile(path)
+# The file's points are LPS (as Slicer writes models): the sphere's centre is RAS (-400, 300, 250).
+centre = np.array([-400.0, 300.0, 250.0])
+focal = three.camera().GetFocalPoint()
+distance = np.linalg.norm(np.array(focal) - centre)
+check(distance < 1.0, "the opened model is framed: focal point %.1f mm from its centre" % distance)
+three.camera().SetFocalPoint(0.0, 0.0, 0.0)
+three.camera().SetPosition(0.0, -1000.0, 0.0)
+three.key("c")
+focal = three.camera().GetFocalPoint()
+distance = np.linalg.norm(np.array(focal) - centre)
+check(distance < 1.0, "C in the 3D view centres it on the data (%.1f mm)" % distance)
+
+# A volume alone shows its box in 3D (white lines over the lavender background).
+scene.Clear()
+wb.processEvents()
+wb.loadDemo("ct-colon")
+wb.setLayout("3D only")
+volume_only = [scene.GetNthNode(i) for i in range(scene.GetNumberOfNodes())]
+for n in volume_only:
+    if not isinstance(n, ts.vtkTubularVolumeNode) and not isinstance(n, ts.vtkTubularParameterNode):
+        scene.RemoveNode(n)
+wb.processEvents()
+three.key("c")
+pixels = view_pixels(three, os.path.join(out, "volume-box.png"))
+white = np.mean(np.all(pixels > 240, axis=2))
+check(white > 0.0005, "a volume alone shows its box in 3D (%.2f %% white pixels)" % (100 * white))
+
+finish()
