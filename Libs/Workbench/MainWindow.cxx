@@ -1888,6 +1888,45 @@ bool MainWindow::click(const std::string& name, int x, int y, std::string& error
   return true;
 }
 
+bool MainWindow::selectInDataPanel(const std::string& name, const std::string& key,
+                                   std::string& error)
+{
+  QApplication::processEvents();
+  QTreeWidgetItem* found = nullptr;
+  for (int i = 0; i < data_->topLevelItemCount(); ++i)
+  {
+    if (data_->topLevelItem(i)->text(0).toStdString() == name)
+    {
+      found = data_->topLevelItem(i);
+    }
+  }
+  if (!found)
+  {
+    error = "the data panel has no node named '" + name + "'";
+    return false;
+  }
+  data_->clearSelection();
+  data_->setCurrentItem(found);
+  found->setSelected(true);
+  activateWindow();
+  data_->setFocus(Qt::OtherFocusReason);
+  QApplication::processEvents();
+  if (!key.empty())
+  {
+    const QKeySequence sequence(QString::fromStdString(key));
+    if (sequence.isEmpty() || sequence[0] == Qt::Key_unknown)
+    {
+      error = "'" + key + "' is not a key";
+      return false;
+    }
+    QTest::keyClick(data_, static_cast<Qt::Key>(sequence[0] & ~Qt::KeyboardModifierMask),
+                    static_cast<Qt::KeyboardModifiers>(sequence[0] & Qt::KeyboardModifierMask));
+    QApplication::processEvents();
+    QApplication::processEvents();
+  }
+  return true;
+}
+
 bool MainWindow::viewKey(const std::string& name, const std::string& key, std::string& error)
 {
   RenderView* v = shownView(name, true, error);

@@ -99,6 +99,8 @@ public:
   bool viewSize(const std::string& view, int size[2], std::string& error) override;
   bool click(const std::string& view, int x, int y, std::string& error) override;
   bool viewKey(const std::string& view, const std::string& key, std::string& error) override;
+  bool selectInDataPanel(const std::string& name, const std::string& key,
+                         std::string& error) override;
   void openFile(const std::string& path) override;
   /// Frames everything shown in the 3D view (the View menu's "Centre 3D view", key C in it).
   void centreView();

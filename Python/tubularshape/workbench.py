@@ -141,6 +141,12 @@ def loadData(path, kind="auto", series=""):
     return node
 
 
+def selectInDataPanel(name, key=""):
+    """Selects the node's row in the data panel (the panel gets the focus) and, with `key`,
+    presses that key there, as a user would ("Delete")."""
+    _checked(_host().SelectInDataPanel(str(name), str(key)))
+
+
 def openFile(path):
     """Opens a file as File > Add Data does: a bad file gets a message box (see
     app().messageBoxText()), new data is framed in the 3D view."""

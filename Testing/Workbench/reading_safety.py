@@ -29,15 +29,24 @@ def view_pixels(view, path):
     return picture[y0:y0 + h, x0:x0 + w, :3].astype(int)
 
 
-# Del in the 3D view, the flat view and a slice view deletes nothing.
+# The colon selected in the data panel, then Del typed in the 3D and the flat view: nothing is
+# deleted. Del typed in the data panel deletes it (tests are not asked; a user is).
 wb.loadDemo("colon")
 wb.setLayout("3D + flat")
 names = app.dataPanelNames()
-check(len(names) > 0, "the demo is in the data panel: %s" % names)
+check("Colon phantom" in names, "the demo is in the data panel: %s" % names)
+wb.selectInDataPanel("Colon phantom")
 for name in ("3D", "flat"):
     wb.View(name).key("Delete")
 check(app.dataPanelNames() == names, "Del typed in the views deletes nothing: %s" % app.dataPanelNames())
 check(scene.GetFirstNodeByName("Colon phantom") is not None, "the colon is still in the scene")
+spare = ts.vtkTubularModelNode()
+spare.SetName("spare")
+scene.AddNode(spare)
+wb.processEvents()
+wb.selectInDataPanel("spare", "Delete")
+check(scene.GetFirstNodeByName("spare") is None, "Del typed in the data panel deletes its selection")
+check(scene.GetFirstNodeByName("Colon phantom") is not None, "... and only that")
 
 # VTK's own keys: the 3D view looks the same after "3", "w", "s", "e" and "f" as before.
 three = wb.threeDView()

@@ -71,6 +71,10 @@ public:
   virtual bool setPanelParameter(const std::string& name, const std::string& value,
                                  std::string& error) = 0;
   virtual std::vector<std::string> dataPanelNames() = 0;
+  /// Selects the data panel's row of the node named `name` (as a click on it) and gives the
+  /// panel the focus; with `key`, a real key press there afterwards.
+  virtual bool selectInDataPanel(const std::string& name, const std::string& key,
+                                 std::string& error) = 0;
   /// Types a line into the Python console's input and presses Return (Qt key events).
   virtual void consoleType(const std::string& line) = 0;
   virtual std::string consoleText() = 0;

@@ -176,6 +176,12 @@ bool vtkTubularWorkbenchBridge::Click(const char* view, int x, int y)
   return !this->NoHost() && this->Host->click(textOf(view), x, y, this->ErrorMessage);
 }
 
+bool vtkTubularWorkbenchBridge::SelectInDataPanel(const char* name, const char* key)
+{
+  return !this->NoHost() &&
+         this->Host->selectInDataPanel(textOf(name), textOf(key), this->ErrorMessage);
+}
+
 bool vtkTubularWorkbenchBridge::ViewKey(const char* view, const char* key)
 {
   return !this->NoHost() && this->Host->viewKey(textOf(view), textOf(key), this->ErrorMessage);

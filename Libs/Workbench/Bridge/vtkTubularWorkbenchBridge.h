@@ -72,6 +72,9 @@ public:
   bool Click(const char* view, int x, int y);
   /// A real key press in the view, which gets the focus first (see Host::viewKey).
   bool ViewKey(const char* view, const char* key);
+  /// Selects a node's row in the data panel (focus there) and, when `key` is not empty, presses
+  /// it there.
+  bool SelectInDataPanel(const char* name, const char* key);
   vtkCamera* GetCamera(const char* view);
   bool GrabWindow(const char* path);
   void ProcessEvents();
