@@ -61,6 +61,7 @@
 #include <QTreeWidget>
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
+#include <QWheelEvent>
 
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
@@ -1924,6 +1925,27 @@ bool MainWindow::selectInDataPanel(const std::string& name, const std::string& k
     QApplication::processEvents();
     QApplication::processEvents();
   }
+  return true;
+}
+
+bool MainWindow::viewWheel(const std::string& name, int steps, bool control, std::string& error)
+{
+  RenderView* v = shownView(name, true, error);
+  if (!v)
+  {
+    return false;
+  }
+  QWidget* target = v->vtkWidget();
+  const QPoint at(target->width() / 2, target->height() / 2);
+  for (int i = 0; i < std::abs(steps); ++i)
+  {
+    QWheelEvent wheel(QPointF(at), QPointF(target->mapToGlobal(at)), QPoint(),
+                      QPoint(0, steps > 0 ? 120 : -120), Qt::NoButton,
+                      control ? Qt::ControlModifier : Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(target, &wheel);
+    QApplication::processEvents();
+  }
+  renderAll();
   return true;
 }
 

@@ -99,6 +99,7 @@ public:
   bool viewSize(const std::string& view, int size[2], std::string& error) override;
   bool click(const std::string& view, int x, int y, std::string& error) override;
   bool viewKey(const std::string& view, const std::string& key, std::string& error) override;
+  bool viewWheel(const std::string& view, int steps, bool control, std::string& error) override;
   bool selectInDataPanel(const std::string& name, const std::string& key,
                          std::string& error) override;
   void openFile(const std::string& path) override;

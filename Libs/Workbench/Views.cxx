@@ -15,6 +15,7 @@
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
+#include <QWheelEvent>
 
 #include <vtkActor.h>
 #include <vtkAppendPolyData.h>
@@ -681,6 +682,21 @@ void SliceView::rasOfPixel(int x, int y, double ras[3]) const
 
 bool SliceView::eventFilter(QObject* watched, QEvent* event)
 {
+  // The wheel scrolls through the slices, as in Slicer and PACS viewers; with Ctrl it zooms
+  // (VTK's image style does that with the plain wheel otherwise).
+  if (watched == vtkWidget() && event->type() == QEvent::Wheel)
+  {
+    auto* wheel = static_cast<QWheelEvent*>(event);
+    if (!(wheel->modifiers() & Qt::ControlModifier))
+    {
+      const int delta = wheel->angleDelta().y();
+      if (delta != 0)
+      {
+        step(delta > 0 ? 1 : -1);
+      }
+      return true;
+    }
+  }
   if (watched == vtkWidget() && event->type() == QEvent::KeyPress)
   {
     auto* key = static_cast<QKeyEvent*>(event);

@@ -310,6 +310,11 @@ class View:
         "3", "w", "Delete", "Left", "Ctrl+Z", ..."""
         _checked(_host().ViewKey(self.name, str(key)))
 
+    def wheel(self, steps, control=False):
+        """Real wheel notches at the view's centre (positive: away from the user), with Ctrl
+        held when `control`."""
+        _checked(_host().ViewWheel(self.name, int(steps), bool(control)))
+
     def camera(self):
         """The view's vtkCamera (RAS millimetres)."""
         camera = _host().GetCamera(self.name)

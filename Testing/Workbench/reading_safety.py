@@ -117,10 +117,28 @@ focal = three.camera().GetFocalPoint()
 distance = np.linalg.norm(np.array(focal) - centre)
 check(distance < 1.0, "C in the 3D view centres it on the data (%.1f mm)" % distance)
 
-# A volume alone shows its box in 3D (white lines over the lavender background).
-scene.Clear()
-wb.processEvents()
+# The wheel scrolls slices (it used to zoom); Ctrl+wheel zooms.
 wb.loadDemo("ct-colon")
+wb.setLayout("Four-Up")
+wb.processEvents()
+wb.processEvents()
+red = wb.sliceView("Red")
+red.key("r")  # the slice reset onto the volume, as a user starts
+camera = red.camera()
+z0, scale0 = camera.GetFocalPoint()[2], camera.GetParallelScale()
+red.wheel(3)
+z1, scale1 = camera.GetFocalPoint()[2], camera.GetParallelScale()
+print("  slice %.3f -> %.3f, scale %.4f -> %.4f" % (z0, z1, scale0, scale1))
+check(abs(z1 - z0) > 0.1 and abs(scale1 - scale0) < 1e-9,
+      "three wheel notches move the axial slice by %.2f mm and do not zoom" % (z1 - z0))
+red.wheel(-3)
+print("  back: slice %.3f, scale %.4f" % (camera.GetFocalPoint()[2], camera.GetParallelScale()))
+check(abs(camera.GetFocalPoint()[2] - z0) < 1e-6, "three back return to the first slice")
+red.wheel(2, control=True)
+check(abs(camera.GetParallelScale() - scale0) > 1e-3 and
+      abs(camera.GetFocalPoint()[2] - z0) < 1e-6, "Ctrl+wheel zooms and stays on the slice")
+
+# A volume alone shows its box in 3D (white lines over the lavender background).
 wb.setLayout("3D only")
 volume_only = [scene.GetNthNode(i) for i in range(scene.GetNumberOfNodes())]
 for n in volume_only:

@@ -57,6 +57,9 @@ public:
   /// A real key press and release in the view, which gets the keyboard focus first ("3", "w",
   /// "Delete", "Left", "r", ...; "Ctrl+Z" with a modifier).
   virtual bool viewKey(const std::string& view, const std::string& key, std::string& error) = 0;
+  /// A real wheel turn of `steps` notches (positive away from the user) at the view's centre,
+  /// with Ctrl held when `control`.
+  virtual bool viewWheel(const std::string& view, int steps, bool control, std::string& error) = 0;
   virtual vtkCamera* camera(const std::string& view) = 0;
   virtual bool grabWindow(const std::string& path, std::string& error) = 0;
   virtual void processEvents() = 0;

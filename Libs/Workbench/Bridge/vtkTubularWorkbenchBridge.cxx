@@ -182,6 +182,11 @@ bool vtkTubularWorkbenchBridge::SelectInDataPanel(const char* name, const char* 
          this->Host->selectInDataPanel(textOf(name), textOf(key), this->ErrorMessage);
 }
 
+bool vtkTubularWorkbenchBridge::ViewWheel(const char* view, int steps, bool control)
+{
+  return !this->NoHost() && this->Host->viewWheel(textOf(view), steps, control, this->ErrorMessage);
+}
+
 bool vtkTubularWorkbenchBridge::ViewKey(const char* view, const char* key)
 {
   return !this->NoHost() && this->Host->viewKey(textOf(view), textOf(key), this->ErrorMessage);

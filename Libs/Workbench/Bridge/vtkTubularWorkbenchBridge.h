@@ -72,6 +72,8 @@ public:
   bool Click(const char* view, int x, int y);
   /// A real key press in the view, which gets the focus first (see Host::viewKey).
   bool ViewKey(const char* view, const char* key);
+  /// A real wheel turn in the view (see Host::viewWheel).
+  bool ViewWheel(const char* view, int steps, bool control);
   /// Selects a node's row in the data panel (focus there) and, when `key` is not empty, presses
   /// it there.
   bool SelectInDataPanel(const char* name, const char* key);
