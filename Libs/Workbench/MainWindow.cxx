@@ -834,6 +834,15 @@ void MainWindow::refreshDataPanel()
     item->setFlags(item->flags() | Qt::ItemIsEditable | Qt::ItemIsUserCheckable);
     item->setText(1, typeOf(node));
     item->setCheckState(2, display::visible(node) ? Qt::Checked : Qt::Unchecked);
+    // Rows that can be told apart: the whole name (the column may cut it), its kind and file.
+    {
+      const char* source = node->GetAttribute("Workbench.SourceFile");
+      const QString tip = QString::fromUtf8(node->GetName()) + "\n" + typeOf(node) +
+                          (source && *source ? ", from " + QString::fromUtf8(source)
+                                             : tr(", made in this session"));
+      item->setToolTip(0, tip);
+      item->setToolTip(1, tip);
+    }
     const std::string id = node->GetID();
     const bool drawn =
         vtkTubularModelNode::SafeDownCast(node) || vtkTubularMarkupsNode::SafeDownCast(node);
@@ -1415,6 +1424,10 @@ vtkTubularNode* MainWindow::loadData(const std::string& path, const std::string&
     error = scene_->GetErrorMessage();
     return nullptr;
   }
+  // Where it came from, for the data panel's tooltip (and kept with a saved scene).
+  std::error_code absoluteError;
+  const fs::path absolute = fs::absolute(path, absoluteError);
+  node->SetAttribute("Workbench.SourceFile", absoluteError ? path.c_str() : absolute.c_str());
   addRecent(QString::fromStdString(path));
   return node;
 }
@@ -1887,6 +1900,19 @@ bool MainWindow::click(const std::string& name, int x, int y, std::string& error
   QApplication::processEvents();
   renderAll();
   return true;
+}
+
+std::string MainWindow::dataPanelTooltip(const std::string& name)
+{
+  QApplication::processEvents();
+  for (int i = 0; i < data_->topLevelItemCount(); ++i)
+  {
+    if (data_->topLevelItem(i)->text(0).toStdString() == name)
+    {
+      return data_->topLevelItem(i)->toolTip(0).toStdString();
+    }
+  }
+  return "";
 }
 
 bool MainWindow::selectInDataPanel(const std::string& name, const std::string& key,

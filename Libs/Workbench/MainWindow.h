@@ -102,6 +102,7 @@ public:
   bool viewWheel(const std::string& view, int steps, bool control, std::string& error) override;
   bool selectInDataPanel(const std::string& name, const std::string& key,
                          std::string& error) override;
+  std::string dataPanelTooltip(const std::string& name) override;
   void openFile(const std::string& path) override;
   /// Frames everything shown in the 3D view (the View menu's "Centre 3D view", key C in it).
   void centreView();

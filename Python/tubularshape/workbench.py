@@ -141,6 +141,12 @@ def loadData(path, kind="auto", series=""):
     return node
 
 
+def dataPanelTooltip(name):
+    """The tooltip of the data panel's row of the node named `name`: the whole name, its kind,
+    the file it came from ("" when there is no such row)."""
+    return _host().GetDataPanelTooltip(str(name))
+
+
 def selectInDataPanel(name, key=""):
     """Selects the node's row in the data panel (the panel gets the focus) and, with `key`,
     presses that key there, as a user would ("Delete")."""

@@ -117,6 +117,18 @@ focal = three.camera().GetFocalPoint()
 distance = np.linalg.norm(np.array(focal) - centre)
 check(distance < 1.0, "C in the 3D view centres it on the data (%.1f mm)" % distance)
 
+# Rows that can be told apart: the tooltip gives the whole name, the kind and the file.
+tip = wb.dataPanelTooltip("far-sphere.vtp")
+check(tip.startswith("far-sphere.vtp\nModel, from ") and ("from " + os.path.abspath(path)) in tip,
+      "the opened model's row tells its file: %r" % tip)
+made = ts.vtkTubularModelNode()
+made.SetName("made here")
+scene.AddNode(made)
+wb.processEvents()
+tip = wb.dataPanelTooltip("made here")
+check(tip == "made here\nModel, made in this session", "a node made here says so: %r" % tip)
+scene.RemoveNode(made)
+
 # The wheel scrolls slices (it used to zoom); Ctrl+wheel zooms.
 wb.loadDemo("ct-colon")
 wb.setLayout("Four-Up")

@@ -74,6 +74,8 @@ public:
   virtual bool setPanelParameter(const std::string& name, const std::string& value,
                                  std::string& error) = 0;
   virtual std::vector<std::string> dataPanelNames() = 0;
+  /// The tooltip of the data panel's row for the node named `name` ("" when there is none).
+  virtual std::string dataPanelTooltip(const std::string& name) = 0;
   /// Selects the data panel's row of the node named `name` (as a click on it) and gives the
   /// panel the focus; with `key`, a real key press there afterwards.
   virtual bool selectInDataPanel(const std::string& name, const std::string& key,

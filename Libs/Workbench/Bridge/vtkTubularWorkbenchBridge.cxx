@@ -176,6 +176,11 @@ bool vtkTubularWorkbenchBridge::Click(const char* view, int x, int y)
   return !this->NoHost() && this->Host->click(textOf(view), x, y, this->ErrorMessage);
 }
 
+std::string vtkTubularWorkbenchBridge::GetDataPanelTooltip(const char* name)
+{
+  return this->NoHost() ? std::string() : this->Host->dataPanelTooltip(textOf(name));
+}
+
 bool vtkTubularWorkbenchBridge::SelectInDataPanel(const char* name, const char* key)
 {
   return !this->NoHost() &&

@@ -77,6 +77,7 @@ public:
   /// Selects a node's row in the data panel (focus there) and, when `key` is not empty, presses
   /// it there.
   bool SelectInDataPanel(const char* name, const char* key);
+  std::string GetDataPanelTooltip(const char* name);
   vtkCamera* GetCamera(const char* view);
   bool GrabWindow(const char* path);
   void ProcessEvents();
