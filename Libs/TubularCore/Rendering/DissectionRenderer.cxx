@@ -131,9 +131,10 @@ void addFlatAxes(vtkRenderer* renderer, const FlatImageLayout& layout, double le
   actor->GetProperty()->SetLineWidth(1.0);
   renderer->AddViewProp(actor);
   // Axis titles and the ends' names.
+  // The angle's meaning on a line of its own: a narrow panel would cut it off beside the title.
   renderer->AddViewProp(pixelText("angle around the axis (rad)" +
-                                      (panel.angleZero.empty() ? "" : "; " + panel.angleZero),
-                                  0.5 * (x0 + x1), y0 - 3.2 * font - 14.0, font, 0, true));
+                                      (panel.angleZero.empty() ? "" : "\n" + panel.angleZero),
+                                  0.5 * (x0 + x1), y0 - 3.0 * font - 10.0, font, 0, true));
   vtkSmartPointer<vtkTextActor> axial = pixelText("axial position (fraction of the length)",
                                                   x0 - 3.2 * font, 0.5 * (y0 + y1), font, 0);
   axial->GetTextProperty()->SetOrientation(90.0);
@@ -215,16 +216,8 @@ void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int p
       }
       else
       {
-        std::vector<double> v;
-        std::vector<std::array<double, 3>> c;
-        std::vector<std::string> l;
-        for (const ColourCategory& category : panel.categories)
-        {
-          v.push_back(category.value);
-          c.push_back(category.colour);
-          l.push_back(category.label);
-        }
-        const detail::ColourMapping mapping = detail::makeCategoryMapping(v, c, l, barTitle);
+        const detail::ColourMapping mapping =
+            detail::makeCategoryMapping(panel.categories, barTitle);
         mapper->ScalarVisibilityOn();
         if (cells)
         {

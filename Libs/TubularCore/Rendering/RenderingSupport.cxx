@@ -106,19 +106,19 @@ ColourMapping makeColourMapping(vtkDataArray* values, std::array<double, 2> rang
   return mapping;
 }
 
-ColourMapping makeCategoryMapping(const std::vector<double>& values,
-                                  const std::vector<std::array<double, 3>>& colours,
-                                  const std::vector<std::string>& labels, const std::string& title)
+ColourMapping makeCategoryMapping(const std::vector<ColourCategory>& categories,
+                                  const std::string& title)
 {
   ColourMapping mapping;
   mapping.lookupTable = vtkSmartPointer<vtkLookupTable>::New();
   vtkLookupTable* table = mapping.lookupTable;
-  const int n = static_cast<int>(values.size());
+  const int n = static_cast<int>(categories.size());
   table->SetNumberOfTableValues(std::max(1, n));
   for (int k = 0; k < n; ++k)
   {
-    table->SetTableValue(k, colours[k][0], colours[k][1], colours[k][2], 1.0);
-    table->SetAnnotation(vtkVariant(values[k]), labels[k]);
+    const std::array<double, 3>& c = categories[k].colour;
+    table->SetTableValue(k, c[0], c[1], c[2], 1.0);
+    table->SetAnnotation(vtkVariant(categories[k].value), categories[k].label);
   }
   table->IndexedLookupOn();
   mapping.bar = vtkSmartPointer<vtkScalarBarActor>::New();

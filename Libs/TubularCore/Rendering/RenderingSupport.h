@@ -2,6 +2,8 @@
 
 // Pieces shared by the renderers of this folder.
 
+#include "Rendering/SurfaceRenderer.h"
+
 #include <vtkSmartPointer.h>
 
 #include <array>
@@ -31,11 +33,10 @@ struct ColourMapping
 ColourMapping makeColourMapping(vtkDataArray* values, std::array<double, 2> range, bool logScale,
                                 const std::string& title);
 
-/// Each of `values` (the category's value) in its colour, and a legend of swatches named by the
-/// labels with the title under them.
-ColourMapping makeCategoryMapping(const std::vector<double>& values,
-                                  const std::vector<std::array<double, 3>>& colours,
-                                  const std::vector<std::string>& labels, const std::string& title);
+/// Each category's value in its colour, and a legend of swatches named by the labels with the
+/// title under them.
+ColourMapping makeCategoryMapping(const std::vector<ColourCategory>& categories,
+                                  const std::string& title);
 
 /// Colours `actor`, drawn by `mapper` from `surface`, by its cell (or else point) array `name`
 /// through makeColourMapping(), the material's own colour set to white so that the lighting

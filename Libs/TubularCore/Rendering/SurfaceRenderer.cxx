@@ -96,16 +96,7 @@ vtkSmartPointer<vtkActor> surfaceActor(const SurfacePanel& panel, vtkRenderer* r
     }
     else
     {
-      std::vector<double> v;
-      std::vector<std::array<double, 3>> c;
-      std::vector<std::string> l;
-      for (const ColourCategory& category : panel.categories)
-      {
-        v.push_back(category.value);
-        c.push_back(category.colour);
-        l.push_back(category.label);
-      }
-      colours = detail::makeCategoryMapping(v, c, l, barTitle);
+      colours = detail::makeCategoryMapping(panel.categories, barTitle);
     }
     mapper->ScalarVisibilityOn();
     mapper->SetScalarModeToUseCellFieldData();

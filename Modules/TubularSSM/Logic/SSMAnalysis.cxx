@@ -736,6 +736,34 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
                   });
     }
     SurfaceCamera camera; // anterior view
+    // A binary map's two colours, and the mean unfolded once: every flat map of the report is
+    // this 2 pi x h rectangle (the virtual dissection's rendering of the cylinder domain) with
+    // its own cell arrays, its axes in the units a plate region is given in and the ends and
+    // angle 0 named on the mean.
+    const std::vector<ColourCategory> significance = {{0.0, "not significant", {0.78, 0.78, 0.78}},
+                                                      {1.0, "significant", {0.85, 0.12, 0.1}}};
+    std::optional<FlatMesh> meanFlat;
+    Eigen::MatrixX3d meanFlatNormals, meanFlatShading;
+    const auto flatModelOf = [&](vtkPolyData* arrays)
+    {
+      if (!meanFlat)
+      {
+        CylindricalMap map;
+        map.uv = model.parameters;
+        map.length = model.length;
+        map.method = "correspondence";
+        meanFlat = unfoldToRectangle(model.mean, map);
+        meanFlatNormals = flatSurfaceNormals(*meanFlat, vertexNormals(model.mean));
+        meanFlatShading =
+            centrelineViewNormals(*meanFlat, meanFlatNormals, computeCentreline(model.mean, map));
+      }
+      return flatPolyData(*meanFlat, meanFlatShading, meanFlatNormals, arrays, 1.0);
+    };
+    ModelOrientation orientation = modelOrientation(model);
+    if (std::find(model.sides.begin(), model.sides.end(), "L") != model.sides.end())
+    {
+      orientation.angleZero += " (left subjects mirrored)";
+    }
     // Panels shaped as the mean is seen (a femur stands, a clavicle lies), so that it fills
     // them; the orientation, a scale bar and the mirroring of left subjects said on them.
     const Eigen::Vector3d extent =
@@ -945,8 +973,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       sPanel.colorBarTitle = "at FDR " + fixedNumber(settings.alpha, 2);
       sPanel.range = {0.0, 1.0};
       // A binary map: two colours and a legend naming them, not a colour scale.
-      sPanel.categories = {{0.0, "not significant", {0.78, 0.78, 0.78}},
-                           {1.0, "significant", {0.85, 0.12, 0.1}}};
+      sPanel.categories = significance;
       sPanel.title = std::to_string(c.fdr.discoveries) + " of " + std::to_string(np) +
                      " landmarks significant";
       // How far the group means lie apart, in mm, where they differ.
@@ -968,24 +995,8 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
                     renderSurfacePanels({qPanel, sPanel, dPanel, pPanel}, standing ? 1800 : 2200,
                                         standing ? 1000 : 600, staged.file(name), camera);
                   });
-      // The same maps on the flat 2 pi x h view of the mean (the virtual dissection's
-      // rendering of the cylinder domain).
-      CylindricalMap map;
-      map.uv = model.parameters;
-      map.length = model.length;
-      map.method = "correspondence";
-      const FlatMesh flat = unfoldToRectangle(model.mean, map);
-      const Centreline centreline = computeCentreline(model.mean, map);
-      const Eigen::MatrixX3d normals = flatSurfaceNormals(flat, vertexNormals(model.mean));
-      vtkSmartPointer<vtkPolyData> flatModel =
-          flatPolyData(flat, centrelineViewNormals(flat, normals, centreline), normals, poly, 1.0);
-      // With axes in the units a plate region is given in (angle in radians, axial position as
-      // a fraction of the length) and the ends and angle 0 named on the mean.
-      ModelOrientation orientation = modelOrientation(model);
-      if (anyLeft)
-      {
-        orientation.angleZero += " (left subjects mirrored)";
-      }
+      // The same maps on the flat 2 pi x h view of the mean.
+      vtkSmartPointer<vtkPolyData> flatModel = flatModelOf(poly);
       FlatPanel qFlat;
       qFlat.flat = flatModel;
       qFlat.overlay = "Log10Q";
@@ -1047,8 +1058,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
       SurfacePanel sPanel = rPanel;
       sPanel.cellArray = "Significant";
       sPanel.colorBarTitle = "at FDR " + fixedNumber(settings.alpha, 2);
-      sPanel.categories = {{0.0, "not significant", {0.78, 0.78, 0.78}},
-                           {1.0, "significant", {0.85, 0.12, 0.1}}};
+      sPanel.categories = significance;
       sPanel.title = std::to_string(r.fdr.discoveries) + " of " + std::to_string(np) +
                      " landmarks significant";
       const std::string name = "covariate-" + fileSafe(r.name) + ".png";
@@ -1058,20 +1068,7 @@ AnalysisResult analyzeModel(const std::string& modelFolder, const AnalysisSettin
                     renderSurfacePanels({slopePanel, rPanel, sPanel}, standing ? 1500 : 1800,
                                         standing ? 1000 : 560, staged.file(name), camera);
                   });
-      CylindricalMap map;
-      map.uv = model.parameters;
-      map.length = model.length;
-      map.method = "correspondence";
-      const FlatMesh flat = unfoldToRectangle(model.mean, map);
-      const Centreline centreline = computeCentreline(model.mean, map);
-      const Eigen::MatrixX3d normals = flatSurfaceNormals(flat, vertexNormals(model.mean));
-      vtkSmartPointer<vtkPolyData> flatModel =
-          flatPolyData(flat, centrelineViewNormals(flat, normals, centreline), normals, poly, 1.0);
-      ModelOrientation orientation = modelOrientation(model);
-      if (anyLeft)
-      {
-        orientation.angleZero += " (left subjects mirrored)";
-      }
+      vtkSmartPointer<vtkPolyData> flatModel = flatModelOf(poly);
       std::vector<FlatPanel> flats;
       for (const SurfacePanel* p : {&slopePanel, &rPanel, &sPanel})
       {
