@@ -17,6 +17,7 @@
 #include "IO/PhantomFiles.h"
 #include "Mesh/MeshTopology.h"
 #include "Phantoms/CTPhantoms.h"
+#include "Phantoms/DefectPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 
 #include <vtkImageData.h>
@@ -78,8 +79,11 @@ Usage:
   tubular topology <surface>                 print the topology of a surface and whether it
                                              is a valid tube
   tubular phantom <name> <output> [vertices] write a built-in phantom: cylinder, annulus,
-                                             cone, vessel, colon, bone (surfaces), or ct-colon,
-                                             ct-bone (CT volumes: .nrrd .nii.gz .nii .mha)
+                                             cone, vessel, colon, bone (surfaces), colon-handle
+                                             and closed-colon-handle (a fold touching the
+                                             opposite wall: genus 1, open or closed), or
+                                             ct-colon, ct-bone (CT volumes: .nrrd .nii.gz
+                                             .nii .mha)
   tubular phantom clavicles <folder> [count] [voxel mm]
                                              a population of clavicle-like label maps with
                                              subjects.csv (default 12 subjects, 1 mm voxels)
@@ -322,13 +326,28 @@ int phantom(const std::vector<std::string>& args)
          spec.vertexCount = static_cast<int>(vertices);
          return ph::colonPhantom(spec).mesh;
        }},
+      {"colon-handle",
+       [&]
+       {
+         ph::ColonSpec spec;
+         spec.vertexCount = static_cast<int>(vertices);
+         return ph::colonWithTouchingFolds(spec, false, 0.3);
+       }},
+      {"closed-colon-handle",
+       [&]
+       {
+         ph::ColonSpec spec;
+         spec.vertexCount = static_cast<int>(vertices);
+         return ph::colonWithTouchingFolds(spec, true, 0.3);
+       }},
       {"bone", [&] { return ph::boneLikeSurface(150.0, static_cast<int>(vertices)); }},
   };
   const auto found = makers.find(args[0]);
   if (found == makers.end())
   {
     std::cerr << "tubular phantom: unknown phantom '" << args[0]
-              << "' (cylinder, annulus, cone, vessel, colon, bone, ct-colon, ct-bone)\n";
+              << "' (cylinder, annulus, cone, vessel, colon, colon-handle, closed-colon-handle, "
+                 "bone, ct-colon, ct-bone)\n";
     return 2;
   }
   try

@@ -46,6 +46,7 @@ set(TUBULAR_BOUNDARY_SOURCES
   Segmentation/MaskFilters.cxx
   Segmentation/SegmentationPipeline.cxx
   Segmentation/SurfaceExtraction.cxx
+  Segmentation/SurfaceRepair.cxx
   Segmentation/VoxelMask.cxx
   Segmentation/vtkTubularSegmentationLogic.cxx
   Rendering/ChartRenderer.cxx

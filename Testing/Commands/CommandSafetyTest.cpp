@@ -211,10 +211,13 @@ TEST_F(CommandSafety, AClosedSurfaceIsPointedToOpenEndsOnlyWhenItWasNotAsked)
       test::runProcess(kTubular, {"param", path("closed.vtp"), path("out.vtp")});
   EXPECT_NE(plain.err.find("--openEnds"), std::string::npos) << plain.err;
   writeSurface(toPolyData(phantoms::torus()), path("torus.vtp"));
-  const test::ProcessResult asked =
-      test::runProcess(kTubular, {"param", path("torus.vtp"), path("out.vtp"), "--openEnds"});
+  // Refused for its handle (the repair is off), and nothing says to open what was to be opened.
+  const test::ProcessResult asked = test::runProcess(
+      kTubular, {"param", path("torus.vtp"), path("out.vtp"), "--openEnds", "--noRepair"});
   EXPECT_NE(asked.exitCode, 0);
+  EXPECT_NE(asked.err.find("genus 1"), std::string::npos) << asked.err;
   EXPECT_EQ(asked.err.find("set OpenEnds"), std::string::npos) << asked.err;
+  EXPECT_EQ(asked.err.find("open it at both ends"), std::string::npos) << asked.err;
   EXPECT_FALSE(fs::exists(path("out.vtp")));
 }
 

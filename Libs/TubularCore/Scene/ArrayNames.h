@@ -22,6 +22,9 @@ inline constexpr const char* DistortionAngle = "DistortionAngle";
 /// Field data: number of triangles reversed in the parameter domain, and of ears flipped.
 inline constexpr const char* FlippedTriangleCount = "FlippedTriangleCount";
 inline constexpr const char* FlippedEarCount = "FlippedEarCount";
+/// Field data, 1 string, on a model made from a repaired surface: what was repaired and how far
+/// the repaired surface lies from the input (absent when nothing was repaired).
+inline constexpr const char* SurfaceRepair = "SurfaceRepair";
 /// Texture coordinates of the display copy: (angle / 2*pi, axial / 2*pi), so a square texture
 /// tile covers one turn by the same axial distance.
 inline constexpr const char* TextureCoordinates = "TextureCoordinates";

@@ -7,6 +7,7 @@
 #include "Mesh/SurfaceOpening.h"
 #include "Segmentation/MaskFilters.h"
 #include "Segmentation/SurfaceExtraction.h"
+#include "Segmentation/SurfaceRepair.h"
 
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
@@ -20,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -102,6 +104,20 @@ struct ImageGrid
     double q[4];
     rasToIjk->MultiplyPoint(p, q);
     return {q[0], q[1], q[2]};
+  }
+  double smallestSpacing() const
+  {
+    double smallest = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 3; ++c)
+    {
+      double squared = 0.0;
+      for (int r = 0; r < 3; ++r)
+      {
+        squared += ijkToRas->GetElement(r, c) * ijkToRas->GetElement(r, c);
+      }
+      smallest = std::min(smallest, std::sqrt(squared));
+    }
+    return smallest;
   }
   RasPoint ras(double i, double j, double k) const
   {
@@ -412,6 +428,10 @@ SegmentationSettings labelMapSettings(std::vector<int> labels)
 std::string SegmentationResult::report() const
 {
   std::ostringstream out;
+  if (!repair.empty())
+  {
+    out << "Surface " << repair << "\n";
+  }
   for (const auto& step : steps)
   {
     out << "  " << std::left << std::setw(26) << step.name << std::right << std::fixed
@@ -672,6 +692,28 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
 
   if (settings.opening != Opening::None)
   {
+    if (settings.repairHandles && !repairableDefect(result.topology).empty() &&
+        result.topology.isClosed())
+    {
+      SurfaceRepairOptions repairOptions;
+      // Finer than the segmentation's voxels, so the repair moves the surface less than they do.
+      repairOptions.resolution = std::min(0.5, 0.5 * grid.smallestSpacing());
+      clock.begin("handle repair", 0.87);
+      SurfaceRepairReport repairReport;
+      mesh = repairSurface(mesh, repairOptions, repairReport);
+      result.repair = repairReport.summary();
+      for (const std::string& warning : repairReport.warnings)
+      {
+        result.warnings.push_back(warning);
+      }
+      result.topology = analyzeTopology(mesh);
+      clock.end(repairReport.defect + " mended at " + number(repairOptions.resolution) + " mm");
+      result.handles.clear();
+      if (result.topology.isCleanManifold() && result.topology.genus > 0)
+      {
+        result.handles = findHandleLoops(mesh);
+      }
+    }
     clock.begin("open ends", 0.9);
     const TopologyReport& t = result.topology;
     if (!t.isCleanManifold() || !t.isClosed() || t.genus != 0)
@@ -684,7 +726,8 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
       }
       else if (!result.handles.empty())
       {
-        problem += "it has " + std::to_string(result.handles.size()) +
+        problem += std::string(result.repair.empty() ? "" : "even after the repair, ") + "it has " +
+                   std::to_string(result.handles.size()) +
                    (result.handles.size() == 1 ? " handle, " : " handles, ") +
                    handleText(result.handles) +
                    "; change the threshold, close less, or separate parts that touch (carve); "

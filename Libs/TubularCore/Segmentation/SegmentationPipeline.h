@@ -68,6 +68,9 @@ struct SegmentationSettings
   std::optional<std::array<RasPoint, 2>> openingPoints;
   /// Geodesic radius (mm) of each opening; 0 chooses one from the surface's size.
   double openingRadius = 0.0;
+  /// When the surface is to be opened into a tube: mend its handles and touching sheets first
+  /// (Segmentation/SurfaceRepair.h) instead of refusing it.
+  bool repairHandles = true;
 };
 
 /// Defaults for a CT colonography lumen: air below -800 HU, the largest air component inside
@@ -97,6 +100,9 @@ struct SegmentationResult
   std::vector<SegmentationStep> steps;
   TopologyReport topology;         // of the returned surface
   std::vector<HandleLoop> handles; // of the closed surface, when it has handles
+  /// The closed surface had handles (or touching sheets) and was repaired before it was opened:
+  /// what, where and how far from the segmented surface (empty when not).
+  std::string repair;
   /// Centre of each boundary loop of the returned surface (in topology.boundaryLoopSizes order).
   std::vector<RasPoint> boundaryCentres;
   bool opened = false;

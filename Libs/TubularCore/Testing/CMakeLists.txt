@@ -38,6 +38,7 @@ tubular_add_gtest(NAME TubularBoundaryTests
 tubular_add_gtest(NAME TubularSegmentationTests
   SOURCES
     SegmentationTest.cpp
+    SurfaceRepairTest.cpp
     DicomSeriesTest.cpp
     ImageFilesTest.cpp
   LIBRARIES TubularCore ${ITK_LIBRARIES} ZLIB::ZLIB)

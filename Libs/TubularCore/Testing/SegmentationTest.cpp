@@ -622,7 +622,8 @@ TEST(Segmentation, VoxelsThatAreNotNumbersAreCountedAndPlaced)
 
 TEST(Segmentation, AHandleIsLocatedAndOpeningIsRefused)
 {
-  // A ring-shaped lumen (a torus of air) cannot be opened into a tube.
+  // A ring-shaped lumen (a torus of air) cannot be opened into a tube as it is: refused with
+  // the repair off, cut where it is narrowest and opened with it on.
   vtkNew<vtkImageData> image;
   image->SetDimensions(48, 48, 20);
   image->AllocateScalars(VTK_SHORT, 1);
@@ -637,9 +638,16 @@ TEST(Segmentation, AHandleIsLocatedAndOpeningIsRefused)
   vtkNew<vtkMatrix4x4> identity;
   SegmentationSettings settings = labelMapSettings({1});
   settings.opening = SegmentationSettings::Opening::PrincipalAxis;
+  settings.repairHandles = false;
   const std::string message = thrownMessage([&] { segmentImage(image, identity, settings); });
   EXPECT_NE(message.find("1 handle"), std::string::npos) << message;
   EXPECT_NE(message.find("near ("), std::string::npos) << message;
+  settings.repairHandles = true;
+  const SegmentationResult repaired = segmentImage(image, identity, settings);
+  EXPECT_NE(repaired.repair.find("repaired genus 1"), std::string::npos) << repaired.repair;
+  EXPECT_TRUE(repaired.opened);
+  EXPECT_EQ(repaired.topology.genus, 0);
+  EXPECT_EQ(repaired.topology.boundaryLoopSizes.size(), 2u);
   settings.opening = SegmentationSettings::Opening::None;
   const SegmentationResult closed = segmentImage(image, identity, settings);
   ASSERT_EQ(closed.handles.size(), 1u);

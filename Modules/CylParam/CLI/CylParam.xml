@@ -103,6 +103,29 @@
       <description>Centres of the two openings (default: the ends of the principal axis)</description>
     </point>
   </parameters>
+  <parameters advanced="true">
+    <label>Repair</label>
+    <description>Mending the handles and touching sheets a segmentation leaves</description>
+    <boolean>
+      <name>noRepair</name>
+      <longflag>noRepair</longflag>
+      <label>Do not repair</label>
+      <description>Refuse a surface with handles or touching sheets instead of repairing it (by default it is voxelized and extracted again, before it is opened)</description>
+      <default>false</default>
+    </boolean>
+    <double>
+      <name>repairVoxelSize</name>
+      <longflag>repairVoxelSize</longflag>
+      <label>Repair voxel size (mm)</label>
+      <description>Voxel size of the repair; 0 chooses a tenth of the surface's smallest extent, at most 0.5 mm</description>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>10</maximum>
+        <step>0.1</step>
+      </constraints>
+    </double>
+  </parameters>
   <parameters>
     <label>Results</label>
     <description>Figures of the map</description>
@@ -155,5 +178,33 @@
       <channel>output</channel>
       <default>0</default>
     </integer>
+    <boolean>
+      <name>repaired</name>
+      <label>Repaired</label>
+      <description>Whether the surface was repaired (handles or touching sheets mended)</description>
+      <channel>output</channel>
+      <default>false</default>
+    </boolean>
+    <string>
+      <name>repairDefect</name>
+      <label>Defect repaired</label>
+      <description>What the repair mended, and where the handles were (RAS mm)</description>
+      <channel>output</channel>
+      <default></default>
+    </string>
+    <double>
+      <name>repairMeanDistance</name>
+      <label>Repair mean distance (mm)</label>
+      <description>Mean distance of the repaired surface from the input</description>
+      <channel>output</channel>
+      <default>0</default>
+    </double>
+    <double>
+      <name>repairMaxDistance</name>
+      <label>Repair largest distance (mm)</label>
+      <description>Largest distance of the repaired surface from the input</description>
+      <channel>output</channel>
+      <default>0</default>
+    </double>
   </parameters>
 </executable>

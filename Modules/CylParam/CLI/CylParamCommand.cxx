@@ -43,6 +43,10 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
                            cli.text("openingRadius").c_str());
   parameters->SetParameter(vtkCylParamLogic::AllowFlippedTrianglesParameter,
                            cli.boolean("allowFlippedTriangles") ? "true" : "false");
+  parameters->SetParameter(vtkCylParamLogic::RepairParameter,
+                           cli.boolean("noRepair") ? "false" : "true");
+  parameters->SetParameter(vtkCylParamLogic::RepairVoxelSizeParameter,
+                           cli.text("repairVoxelSize").c_str());
   const auto openingPoints = cli.points("openingPoints");
   if (!openingPoints.empty())
   {
@@ -94,6 +98,10 @@ std::string execute(tubular::cli::CommandRun& run)
   {
     return logic->GetErrorMessage();
   }
+  if (logic->GetRepaired())
+  {
+    run.warn(std::string("input ") + logic->GetRepairSummary());
+  }
   run.write(output, "outputModel");
   if (wantsDisplay)
   {
@@ -107,6 +115,10 @@ std::string execute(tubular::cli::CommandRun& run)
   run.result("distortionAngle", number(logic->GetDistortionAngle()));
   run.result("flippedTriangles", std::to_string(logic->GetNumberOfFlippedTriangles()));
   run.result("flippedEars", std::to_string(logic->GetNumberOfFlippedEars()));
+  run.result("repaired", logic->GetRepaired() ? "true" : "false");
+  run.result("repairDefect", logic->GetRepairDefect());
+  run.result("repairMeanDistance", number(logic->GetRepairMeanDistance()));
+  run.result("repairMaxDistance", number(logic->GetRepairMaxDistance()));
   return "";
 }
 

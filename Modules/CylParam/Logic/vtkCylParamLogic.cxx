@@ -10,6 +10,7 @@
 #include "Scene/ParameterizedModel.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
+#include "Segmentation/SurfaceRepair.h"
 
 #include <vtkCellData.h>
 #include <vtkCommand.h>
@@ -152,9 +153,10 @@ const char* vtkCylParamLogic::GetParameterNames()
   static const std::string names = []
   {
     std::string joined;
-    for (const char* name : {MethodParameter, OpenEndsParameter, OpeningRadiusParameter,
-                             OpeningPointsParameter, FirstEndPointParameter, PinsParameter,
-                             SeamStartVertexParameter, AllowFlippedTrianglesParameter})
+    for (const char* name :
+         {MethodParameter, OpenEndsParameter, OpeningRadiusParameter, OpeningPointsParameter,
+          FirstEndPointParameter, PinsParameter, SeamStartVertexParameter,
+          AllowFlippedTrianglesParameter, RepairParameter, RepairVoxelSizeParameter})
     {
       joined += (joined.empty() ? "" : ",") + std::string(name);
     }
@@ -177,11 +179,11 @@ void vtkCylParamLogic::SetDefaultParameters(vtkTubularParameterNode* parameters)
     return;
   }
   parameters->SetModuleName("CylParam");
-  const std::pair<const char*, const char*> defaults[] = {{MethodParameter, DefaultMethod},
-                                                          {OpenEndsParameter, "false"},
-                                                          {OpeningRadiusParameter, "0"},
-                                                          {AllowFlippedTrianglesParameter, "false"},
-                                                          {SeamStartVertexParameter, "-1"}};
+  const std::pair<const char*, const char*> defaults[] = {
+      {MethodParameter, DefaultMethod}, {OpenEndsParameter, "false"},
+      {OpeningRadiusParameter, "0"},    {AllowFlippedTrianglesParameter, "false"},
+      {SeamStartVertexParameter, "-1"}, {RepairParameter, "true"},
+      {RepairVoxelSizeParameter, "0"}};
   for (const auto& [name, value] : defaults)
   {
     if (!parameters->HasParameter(name))
@@ -226,9 +228,16 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
     { this->SetProgress(fraction, stage); };
     vtkSmartPointer<vtkPolyData> triangles = tubular::trianglesOnly(input->GetPolyData());
     const tubular::TriangleMesh mesh = tubular::toTriangleMesh(triangles);
-    const tubular::TubeParameterization result = tubular::parameterizeTube(mesh, options);
+    const auto get = [parameters](const char* name) -> const char*
+    { return parameters ? parameters->GetParameter(name) : nullptr; };
+    const tubular::TubeRepairOptions repair =
+        tubular::tubeRepairOptions(get(RepairParameter), get(RepairVoxelSizeParameter));
+    tubular::SurfaceRepairReport repairReport;
+    const tubular::TubeParameterization result =
+        tubular::parameterizeRepairedTube(mesh, options, repair, repairReport);
 
     vtkSmartPointer<vtkPolyData> parameterized = tubular::parameterizedPolyData(result, triangles);
+    tubular::recordRepair(parameterized, repairReport);
     vtkSmartPointer<vtkPolyData> textured;
     if (display)
     {
@@ -256,7 +265,17 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
     this->NumberOfFlippedTriangles = static_cast<int>(result.distortion.flippedFaces.size());
     this->NumberOfDegenerateTriangles = static_cast<int>(result.distortion.degenerateFaces.size());
     this->NumberOfFlippedEars = result.tube.flippedEarCount;
-    this->Report = describe(result);
+    this->Repaired = repairReport.repaired;
+    this->RepairDefect = repairReport.repaired ? repairReport.defectAndPlace() : "";
+    this->RepairSummary = repairReport.repaired ? repairReport.summary() : "";
+    this->RepairMeanDistance = repairReport.meanDistance;
+    this->RepairMaxDistance = repairReport.maxDistance;
+    this->Report =
+        (this->Repaired ? "Surface " + this->RepairSummary + "\n" : "") + describe(result);
+    for (const std::string& warning : repairReport.warnings)
+    {
+      this->Report += "Warning: " + warning + "\n";
+    }
     this->SetProgress(1.0, "done");
     return true;
   }
@@ -267,7 +286,7 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
   catch (const tubular::TopologyError& error)
   {
     this->ErrorMessage = "CylParam: input '" + inputName + "': " + error.what();
-    if (std::string(error.what()).rfind("closed surface", 0) == 0 &&
+    if (std::string(error.what()).find("closed surface without boundary") != std::string::npos &&
         !parseBoolean(parameters ? parameters->GetParameter(OpenEndsParameter) : nullptr))
     {
       this->ErrorMessage += " (set OpenEnds: --openEnds)";

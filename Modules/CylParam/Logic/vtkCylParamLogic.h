@@ -1,7 +1,7 @@
 #pragma once
 
-#include <vtkObject.h>
 #include <atomic>
+#include <vtkObject.h>
 
 #include <string>
 
@@ -15,7 +15,10 @@ class vtkTubularParameterNode;
 /// The output model is the prepared surface (oriented outward, opened if asked, ears flipped)
 /// with the point array CylindricalCoordinates (angle, axial), the point array InputVertexId,
 /// the cell arrays of the four distortions, and in field data the cylinder length, the method
-/// and the distortion totals (names in Scene/ArrayNames.h).
+/// and the distortion totals (names in Scene/ArrayNames.h). A surface with handles or touching
+/// sheets is repaired first (Segmentation/SurfaceRepair.h) unless Repair is false: the output is
+/// then the repaired surface, InputVertexId names the nearest input vertex, and field data
+/// SurfaceRepair says what was done.
 ///
 /// Progress: vtkCommand::ProgressEvent with a double* in [0, 1]; GetProgressText() names the
 /// stage.
@@ -36,6 +39,10 @@ public:
   static constexpr const char* SeamStartVertexParameter = "SeamStartVertex"; // input id, -1
   /// true: keep a map that reverses triangles (otherwise it is a failure).
   static constexpr const char* AllowFlippedTrianglesParameter = "AllowFlippedTriangles";
+  /// true (default): a surface with handles or touching sheets is repaired (voxelized and
+  /// extracted again, before it is opened); false refuses it.
+  static constexpr const char* RepairParameter = "Repair";
+  static constexpr const char* RepairVoxelSizeParameter = "RepairVoxelSize"; // mm, 0 = automatic
 
   /// The method used when the parameter node does not name one.
   static constexpr const char* DefaultMethod = "stretch";
@@ -72,6 +79,13 @@ public:
   vtkGetMacro(NumberOfFlippedTriangles, int);
   vtkGetMacro(NumberOfDegenerateTriangles, int);
   vtkGetMacro(NumberOfFlippedEars, int);
+  /// Whether the last run repaired its input, what it mended (and where), and how far the
+  /// repaired surface lies from the input (mm).
+  vtkGetMacro(Repaired, bool);
+  const char* GetRepairDefect() const { return this->RepairDefect.c_str(); }
+  const char* GetRepairSummary() const { return this->RepairSummary.c_str(); }
+  vtkGetMacro(RepairMeanDistance, double);
+  vtkGetMacro(RepairMaxDistance, double);
 
 protected:
   vtkCylParamLogic() = default;
@@ -93,6 +107,11 @@ private:
   int NumberOfFlippedTriangles = 0;
   int NumberOfDegenerateTriangles = 0;
   int NumberOfFlippedEars = 0;
+  bool Repaired = false;
+  std::string RepairDefect;
+  std::string RepairSummary;
+  double RepairMeanDistance = 0.0;
+  double RepairMaxDistance = 0.0;
 
   vtkCylParamLogic(const vtkCylParamLogic&) = delete;
   void operator=(const vtkCylParamLogic&) = delete;

@@ -1,5 +1,7 @@
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "Mesh/MeshConnectivity.h"
+#include "Mesh/MeshGeometry.h"
 #include "Mesh/MeshTopology.h"
 #include "Phantoms/DefectPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
@@ -7,6 +9,7 @@
 #include "Scene/ArrayNames.h"
 
 #include <vtkDataArray.h>
+#include <vtkFieldData.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
@@ -48,8 +51,6 @@ std::vector<BadInput> writeBadInputs()
   };
   add("closed.vtp", phantoms::boneLikeSurface(100.0, 3000), "closed surface");
   add("three-ends.vtk", phantoms::cylinderWithSideHole(), "3 boundary loops (16, 16, 6 edges)");
-  add("handle.ply", phantoms::torusWithTwoHoles(), "genus 1");
-  add("fin.obj", phantoms::cylinderWithFin(), "non-manifold edge");
   add("two.stl", phantoms::twoCylinders(), "2 separate components");
 
   const std::string empty = scratch("empty.stl");
@@ -76,6 +77,92 @@ std::vector<BadInput> writeBadInputs()
 }
 
 } // namespace
+
+TEST(CylParamCli, RefusesAHandleOnlyWhenTheRepairIsOff)
+{
+  // A colon whose fold touches the opposite wall (a handle): refused with --noRepair (where the
+  // handle is, and the remedy that matches the command line), repaired without it.
+  const std::string input = scratch("handle.ply");
+  phantoms::ColonSpec spec;
+  spec.vertexCount = 8000;
+  writeSurface(toPolyData(phantoms::colonWithTouchingFolds(spec, false, 0.3)), input);
+  const std::string before = slurp(input);
+  const std::string output = scratch("handle-out.vtp");
+  const auto refused = runProcess(CYLPARAM_EXECUTABLE, {input, output, "--noRepair"});
+  EXPECT_NE(refused.exitCode, 0);
+  EXPECT_NE(refused.err.find(input), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("genus 1"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("handles near ("), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("the repair is off (noRepair)"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fileExists(output));
+  const std::string parameters = scratch("handle-rp.txt");
+  const auto repaired =
+      runProcess(CYLPARAM_EXECUTABLE, {input, output, "--returnparameterfile", parameters});
+  EXPECT_EQ(repaired.exitCode, 0) << repaired.err;
+  EXPECT_NE(repaired.err.find("warning: input repaired genus 1"), std::string::npos)
+      << repaired.err;
+  EXPECT_NE(slurp(parameters).find("repaired = true"), std::string::npos) << slurp(parameters);
+  EXPECT_TRUE(fileExists(output));
+  EXPECT_EQ(slurp(input), before);
+  std::remove(output.c_str());
+  std::remove(parameters.c_str());
+  std::remove(input.c_str());
+
+  // Sheets that touch (a triangle hinged on an edge): the same, mended by voxelizing.
+  const std::string fin = scratch("fin.obj");
+  writeSurface(toPolyData(phantoms::cylinderWithFin()), fin);
+  const auto finRefused = runProcess(CYLPARAM_EXECUTABLE, {fin, output, "--noRepair"});
+  EXPECT_NE(finRefused.exitCode, 0);
+  EXPECT_NE(finRefused.err.find("non-manifold edge"), std::string::npos) << finRefused.err;
+  EXPECT_FALSE(fileExists(output));
+  const auto finRepaired = runProcess(CYLPARAM_EXECUTABLE, {fin, output});
+  EXPECT_EQ(finRepaired.exitCode, 0) << finRepaired.err;
+  EXPECT_NE(finRepaired.err.find("voxelized at"), std::string::npos) << finRepaired.err;
+  std::remove(output.c_str());
+  std::remove(fin.c_str());
+}
+
+TEST(CylParamCli, AClosedColonWithAHandleIsRepairedThenOpenedAtTheGivenPoints)
+{
+  // The whole closed colon with a fold touching the opposite wall, given with --openEnds and
+  // its two ends: repaired first, then opened there, parameterized without a flipped triangle.
+  phantoms::ColonSpec spec;
+  spec.vertexCount = 12000;
+  const TriangleMesh open = phantoms::colonPhantom(spec).mesh;
+  const auto loops = boundaryLoops(open, buildConnectivity(open));
+  ASSERT_EQ(loops.size(), 2u);
+  const std::string input = scratch("closed-colon-handle.vtp");
+  writeSurface(toPolyData(phantoms::colonWithTouchingFolds(spec, true, 0.3)), input);
+  const std::string output = scratch("closed-colon-out.vtp");
+  const std::string parameters = scratch("closed-colon-rp.txt");
+  std::vector<std::string> arguments = {input, output, "--openEnds", "--returnparameterfile",
+                                        parameters};
+  for (const auto& loop : loops)
+  {
+    const Eigen::Vector3d c = loopCentroid(open, loop); // RAS; the command line is LPS
+    arguments.push_back("--openingPoint");
+    arguments.push_back(std::to_string(-c.x()) + "," + std::to_string(-c.y()) + "," +
+                        std::to_string(c.z()));
+  }
+  const auto result = runProcess(CYLPARAM_EXECUTABLE, arguments);
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  EXPECT_NE(result.err.find("warning: input repaired genus 1 (1 handle)"), std::string::npos)
+      << result.err;
+  const std::string returned = slurp(parameters);
+  EXPECT_NE(returned.find("repaired = true"), std::string::npos) << returned;
+  EXPECT_NE(returned.find("flippedTriangles = 0"), std::string::npos) << returned;
+  EXPECT_NE(returned.find("repairDefect = genus 1 (1 handle) (handle near ("), std::string::npos)
+      << returned;
+  const TriangleMesh written = toTriangleMesh(readSurface(output));
+  const TopologyReport topology = analyzeTopology(written);
+  EXPECT_EQ(topology.genus, 0);
+  EXPECT_EQ(topology.boundaryLoopSizes.size(), 2u);
+  vtkSmartPointer<vtkPolyData> model = readSurface(output);
+  EXPECT_NE(model->GetFieldData()->GetAbstractArray(arrays::SurfaceRepair), nullptr);
+  std::remove(input.c_str());
+  std::remove(output.c_str());
+  std::remove(parameters.c_str());
+}
 
 TEST(CylParamCli, RefusesBadInputsWithoutOutputAndWithoutTouchingTheInput)
 {

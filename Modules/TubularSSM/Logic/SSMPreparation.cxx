@@ -16,6 +16,7 @@
 #include "Parameterization/TubeParameterization.h"
 #include "Scene/ArrayNames.h"
 #include "Segmentation/SegmentationPipeline.h"
+#include "Segmentation/SurfaceRepair.h"
 
 #include <Eigen/Eigenvalues>
 #include <vtkCellArray.h>
@@ -70,39 +71,6 @@ double round3(double v)
 }
 
 // The connected component of each vertex (through shared faces), numbered from 0.
-std::vector<int> vertexComponents(const TriangleMesh& mesh)
-{
-  std::vector<int> parent(mesh.vertexCount());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](int v)
-  {
-    while (parent[v] != v)
-    {
-      v = parent[v] = parent[parent[v]];
-    }
-    return v;
-  };
-  for (int f = 0; f < mesh.faceCount(); ++f)
-  {
-    for (int k = 1; k < 3; ++k)
-    {
-      parent[find(mesh.F(f, k))] = find(mesh.F(f, 0));
-    }
-  }
-  std::vector<int> label(mesh.vertexCount(), -1), out(mesh.vertexCount());
-  int next = 0;
-  for (int v = 0; v < mesh.vertexCount(); ++v)
-  {
-    const int root = find(v);
-    if (label[root] < 0)
-    {
-      label[root] = next++;
-    }
-    out[v] = label[root];
-  }
-  return out;
-}
-
 TriangleMesh mirrored(const TriangleMesh& mesh)
 {
   TriangleMesh out = mesh;
@@ -237,91 +205,26 @@ TriangleMesh surfaceOfImage(const SubjectRecord& subject, const PreparationSetti
 TriangleMesh repairClosedSurface(const TriangleMesh& mesh, double resolution,
                                  nlohmann::json& report, bool decimate)
 {
-  const Eigen::Vector3d extent = mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff();
-  const double spacing = resolution > 0.0 ? resolution : std::min(0.5, extent.minCoeff() / 10.0);
-  const VoxelGrid grid = voxelizeClosedSurface(mesh, spacing);
-  vtkNew<vtkImageData> image;
-  image->SetDimensions(grid.size[0], grid.size[1], grid.size[2]);
-  vtkNew<vtkUnsignedCharArray> values;
-  values->SetNumberOfTuples(static_cast<vtkIdType>(grid.inside.size()));
-  std::copy(grid.inside.begin(), grid.inside.end(), values->GetPointer(0));
-  image->GetPointData()->SetScalars(values);
-  vtkNew<vtkMatrix4x4> ijkToRas;
-  for (int d = 0; d < 3; ++d)
+  SurfaceRepairOptions options;
+  // The voxel repair, as the population's cache entries were made with (it also mends the
+  // touching sheets and cavities of label maps).
+  options.method = SurfaceRepairOptions::Method::Voxel;
+  options.resolution = resolution;
+  options.decimate = decimate;
+  SurfaceRepairReport repair;
+  TriangleMesh out = repairSurface(mesh, options, repair);
+  report["repair"] = {{"voxelSize", round3(repair.voxelSize)},
+                      {"meanDistance", round3(repair.meanDistance)},
+                      {"maxDistance", round3(repair.maxDistance)},
+                      {"inputToRepairedMeanDistance", round3(repair.inputToRepairedMeanDistance)},
+                      {"inputToRepairedMaxDistance", round3(repair.inputToRepairedMaxDistance)},
+                      {"inputComponents", repair.inputComponents},
+                      {"droppedComponents", repair.droppedComponents},
+                      {"vertices", repair.vertices},
+                      {"verticesExtracted", repair.verticesExtracted}};
+  for (const std::string& warning : repair.warnings)
   {
-    ijkToRas->SetElement(d, d, grid.spacing);
-    ijkToRas->SetElement(d, 3, grid.origin(d));
-  }
-  SegmentationSettings settings = labelMapSettings({1});
-  settings.closingIterations = 1;
-  settings.fillCavities = true;
-  const SegmentationResult result = segmentImage(image, ijkToRas, settings);
-  TriangleMesh out = toTriangleMesh(trianglesOnly(result.surface));
-  // The voxel grid is finer than most inputs (a 0.5 mm repair of a femur makes some 20 times
-  // its vertices): back to the input's resolution before anything is parameterized, since that
-  // cost grows faster than the vertex count. The decimation keeps the topology the repair made.
-  const int extracted = out.vertexCount();
-  if (decimate && out.faceCount() > mesh.faceCount())
-  {
-    out = decimateMesh(out, mesh.faceCount());
-  }
-  // How far the repaired surface lies from the input, and the input from it: a part of the
-  // input that the repair dropped (the re-extraction keeps one component) lies far from the
-  // repaired surface, however close the repaired surface lies to the input.
-  const TriangleTree tree(mesh.V, mesh.F);
-  double sum = 0.0, largest = 0.0;
-  for (int v = 0; v < out.vertexCount(); ++v)
-  {
-    const double d = tree.closestPoint(out.V.row(v).transpose()).distance;
-    sum += d;
-    largest = std::max(largest, d);
-  }
-  const TriangleTree repairedTree(out.V, out.F);
-  const std::vector<int> component = vertexComponents(mesh);
-  const int components =
-      component.empty() ? 0 : 1 + *std::max_element(component.begin(), component.end());
-  std::vector<double> componentNearest(components, std::numeric_limits<double>::infinity());
-  std::vector<int> componentVertices(components, 0);
-  double back = 0.0, backLargest = 0.0;
-  for (int v = 0; v < mesh.vertexCount(); ++v)
-  {
-    const double d = repairedTree.closestPoint(mesh.V.row(v).transpose()).distance;
-    back += d;
-    backLargest = std::max(backLargest, d);
-    componentNearest[component[v]] = std::min(componentNearest[component[v]], d);
-    ++componentVertices[component[v]];
-  }
-  // A component none of whose vertices comes within a few voxels of the repaired surface is
-  // not in it (the closing and the voxel grid move a surface by about one voxel).
-  const double far = std::max(2.0, 4.0 * spacing);
-  int dropped = 0, droppedVertices = 0;
-  double nearestDropped = std::numeric_limits<double>::infinity();
-  for (int c = 0; c < components; ++c)
-  {
-    if (componentNearest[c] > far)
-    {
-      ++dropped;
-      droppedVertices += componentVertices[c];
-      nearestDropped = std::min(nearestDropped, componentNearest[c]);
-    }
-  }
-  report["repair"] = {
-      {"voxelSize", round3(spacing)},
-      {"meanDistance", round3(sum / std::max(1, out.vertexCount()))},
-      {"maxDistance", round3(largest)},
-      {"inputToRepairedMeanDistance", round3(back / std::max(1, mesh.vertexCount()))},
-      {"inputToRepairedMaxDistance", round3(backLargest)},
-      {"inputComponents", components},
-      {"droppedComponents", dropped},
-      {"vertices", out.vertexCount()},
-      {"verticesExtracted", extracted}};
-  if (dropped > 0)
-  {
-    report["warnings"].push_back("the repair kept one surface and dropped " +
-                                 std::to_string(dropped) + " of its " + std::to_string(components) +
-                                 " components (" + std::to_string(droppedVertices) +
-                                 " vertices, the nearest " + fixedNumber(nearestDropped, 1) +
-                                 " mm from the repaired surface): that part is not in the model");
+    report["warnings"].push_back(warning);
   }
   return out;
 }

@@ -34,6 +34,10 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
   parameters->SetParameter(vtkVirtualDissectionLogic::MethodParameter, cli.text("method").c_str());
   parameters->SetParameter(vtkVirtualDissectionLogic::MillimetresParameter,
                            cli.boolean("millimetres") ? "true" : "false");
+  parameters->SetParameter(vtkVirtualDissectionLogic::RepairParameter,
+                           cli.boolean("noRepair") ? "false" : "true");
+  parameters->SetParameter(vtkVirtualDissectionLogic::RepairVoxelSizeParameter,
+                           cli.text("repairVoxelSize").c_str());
   const auto pixel = cli.numbers("queryPixel");
   if (!pixel.empty() && pixel.size() != 2)
   {
@@ -63,6 +67,14 @@ std::string execute(tubular::cli::CommandRun& run)
     return logic->GetErrorMessage();
   }
   run.result("cylinderLength", std::to_string(logic->GetCylinderLength()));
+  run.result("repaired", logic->GetRepaired() ? "true" : "false");
+  run.result("repairDefect", logic->GetRepairDefect());
+  run.result("repairMeanDistance", std::to_string(logic->GetRepairMeanDistance()));
+  run.result("repairMaxDistance", std::to_string(logic->GetRepairMaxDistance()));
+  if (logic->GetRepaired())
+  {
+    run.warn(std::string("input ") + logic->GetRepairSummary());
+  }
   const int width = cli.integer("imageWidth"), height = cli.integer("imageHeight");
   bool queried = false;
   if (!cli.points("queryPoint").empty())

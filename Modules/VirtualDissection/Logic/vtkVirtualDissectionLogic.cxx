@@ -12,6 +12,7 @@
 #include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
+#include "Segmentation/SurfaceRepair.h"
 #include "Unfolding/Centreline.h"
 #include "Unfolding/FlatMesh.h"
 #include "Unfolding/FlatNavigation.h"
@@ -110,7 +111,8 @@ const char* vtkVirtualDissectionLogic::GetParameterNames()
   static const std::string names = []
   {
     std::string joined;
-    for (const char* name : {MethodParameter, MillimetresParameter})
+    for (const char* name :
+         {MethodParameter, MillimetresParameter, RepairParameter, RepairVoxelSizeParameter})
     {
       joined += (joined.empty() ? "" : ",") + std::string(name);
     }
@@ -139,6 +141,14 @@ void vtkVirtualDissectionLogic::SetDefaultParameters(vtkTubularParameterNode* pa
   if (!parameters->HasParameter(MillimetresParameter))
   {
     parameters->SetParameter(MillimetresParameter, "false");
+  }
+  if (!parameters->HasParameter(RepairParameter))
+  {
+    parameters->SetParameter(RepairParameter, "true");
+  }
+  if (!parameters->HasParameter(RepairVoxelSizeParameter))
+  {
+    parameters->SetParameter(RepairVoxelSizeParameter, "0");
   }
 }
 
@@ -186,6 +196,7 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
 
     tubular::TriangleMesh mesh;
     tubular::CylindricalMap map;
+    tubular::SurfaceRepairReport repairReport;
     std::string problem;
     if (!tubular::readParameterizedModel(parameterized, mesh, map, problem))
     {
@@ -199,9 +210,13 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
       options.method = tubular::methodFromName(chosen);
       options.progress = [this](double fraction, const std::string& stage)
       { this->SetProgress(0.8 * fraction, "parameterizing: " + stage); };
-      const tubular::TubeParameterization result =
-          tubular::parameterizeTube(tubular::toTriangleMesh(parameterized), options);
+      const tubular::TubeRepairOptions repair = tubular::tubeRepairOptions(
+          parameters ? parameters->GetParameter(RepairParameter) : nullptr,
+          parameters ? parameters->GetParameter(RepairVoxelSizeParameter) : nullptr);
+      const tubular::TubeParameterization result = tubular::parameterizeRepairedTube(
+          tubular::toTriangleMesh(parameterized), options, repair, repairReport);
       parameterized = tubular::parameterizedPolyData(result, parameterized);
+      tubular::recordRepair(parameterized, repairReport);
       mesh = result.tube.mesh;
       map = result.map;
     }
@@ -237,7 +252,20 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
       centrelineModel->SetAndObservePolyData(polyline(centreline));
     }
     this->CylinderLength = map.length;
+    this->Repaired = repairReport.repaired;
+    this->RepairDefect = repairReport.repaired ? repairReport.defectAndPlace() : "";
+    this->RepairSummary = repairReport.repaired ? repairReport.summary() : "";
+    this->RepairMeanDistance = repairReport.meanDistance;
+    this->RepairMaxDistance = repairReport.maxDistance;
     std::ostringstream report;
+    if (this->Repaired)
+    {
+      report << "Surface " << this->RepairSummary << "\n";
+    }
+    for (const std::string& warning : repairReport.warnings)
+    {
+      report << "Warning: " << warning << "\n";
+    }
     report << "Method: " << map.method << ", cylinder length h = " << map.length << "\n"
            << "Flat view: " << flat.plane.vertexCount() << " vertices, " << flat.plane.faceCount()
            << " triangles on a 2 pi x h rectangle" << (millimetres ? " (in millimetres)" : "")

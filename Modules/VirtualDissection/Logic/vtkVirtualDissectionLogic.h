@@ -28,6 +28,10 @@ public:
   /// Settings on the parameter node.
   static constexpr const char* MethodParameter = "Method";           // stretch|conformal|haker|none
   static constexpr const char* MillimetresParameter = "Millimetres"; // true: flat model in mm
+  /// true (default): a surface with handles or touching sheets is repaired before it is
+  /// parameterized (Segmentation/SurfaceRepair.h); false refuses it.
+  static constexpr const char* RepairParameter = "Repair";
+  static constexpr const char* RepairVoxelSizeParameter = "RepairVoxelSize"; // mm, 0 = automatic
   static constexpr const char* DefaultMethod = "stretch";
   void SetDefaultParameters(vtkTubularParameterNode* parameters);
 
@@ -83,6 +87,13 @@ public:
 
   /// Results of the last Unfold.
   vtkGetMacro(CylinderLength, double);
+  /// Whether the last Unfold repaired its input, what it mended (and where), and how far the
+  /// repaired surface lies from the input (mm).
+  vtkGetMacro(Repaired, bool);
+  const char* GetRepairDefect() const { return this->RepairDefect.c_str(); }
+  const char* GetRepairSummary() const { return this->RepairSummary.c_str(); }
+  vtkGetMacro(RepairMeanDistance, double);
+  vtkGetMacro(RepairMaxDistance, double);
   /// The names of every setting above, separated by commas (for checking scripts' settings).
   static const char* GetParameterNames();
 
@@ -109,6 +120,11 @@ private:
   std::string Report;
   std::string ProgressText;
   double CylinderLength = 0.0;
+  bool Repaired = false;
+  std::string RepairDefect;
+  std::string RepairSummary;
+  double RepairMeanDistance = 0.0;
+  double RepairMaxDistance = 0.0;
 
   vtkVirtualDissectionLogic(const vtkVirtualDissectionLogic&) = delete;
   void operator=(const vtkVirtualDissectionLogic&) = delete;

@@ -148,6 +148,54 @@ TEST(VirtualDissectionLogic, RefusesASurfaceWithThreeBoundaries)
   d.expectOutputsUntouched(earlier);
 }
 
+TEST(VirtualDissectionLogic, AColonWithTouchingFoldsIsRepairedUnlessTheRepairIsOff)
+{
+  // Folds that touch make a handle: refused with the repair off (saying where), unfolded with
+  // it on, and the flat model says what was repaired.
+  phantoms::ColonSpec spec;
+  spec.vertexCount = 12000;
+  std::array<Eigen::Vector3d, 2> ends;
+  const TriangleMesh colon = phantoms::colonWithTouchingFolds(spec, false, 0.3, &ends);
+  Dissection d(toPolyData(colon));
+  const auto earlier = d.fillOutputs();
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::RepairParameter, "false");
+  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel));
+  const std::string refusal = d.logic->GetErrorMessage();
+  EXPECT_NE(refusal.find("genus 1 (1 handle)"), std::string::npos) << refusal;
+  EXPECT_NE(refusal.find("handles near ("), std::string::npos) << refusal;
+  d.expectOutputsUntouched(earlier);
+
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::RepairParameter, "true");
+  ASSERT_TRUE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel))
+      << d.logic->GetErrorMessage();
+  EXPECT_TRUE(d.logic->GetRepaired());
+  EXPECT_NE(std::string(d.logic->GetRepairDefect()).find("genus 1 (1 handle) (handle near ("),
+            std::string::npos);
+  EXPECT_LT(d.logic->GetRepairMeanDistance(), 0.5);
+  EXPECT_NE(std::string(d.logic->GetReport()).find("Surface repaired genus 1"), std::string::npos)
+      << d.logic->GetReport();
+  // Every flat vertex stands for a surface point of the input (exact away from the bridge).
+  vtkDataArray* positions =
+      d.flat->GetPolyData()->GetPointData()->GetArray(arrays::SurfacePosition);
+  ASSERT_NE(positions, nullptr);
+  const TriangleTree tree(colon.V, colon.F);
+  int far = 0;
+  for (vtkIdType i = 0; i < positions->GetNumberOfTuples(); ++i)
+  {
+    double p[3];
+    positions->GetTuple(i, p);
+    const Eigen::Vector3d x(p[0], p[1], p[2]);
+    const Eigen::Vector3d ab = ends[1] - ends[0];
+    const double t = std::clamp((x - ends[0]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    if ((x - (ends[0] + t * ab)).norm() > 10.0)
+    {
+      EXPECT_LT(tree.closestPoint(x).distance, 1e-6) << i;
+      ++far;
+    }
+  }
+  EXPECT_GT(far, 1000);
+}
+
 TEST(VirtualDissectionLogic, FlatModelCarriesSurfacePositionsAndTheInputsCellArrays)
 {
   Dissection d(colonModel());

@@ -208,4 +208,43 @@ int faceWithDirectedEdge(const TriangleMesh& mesh, const MeshConnectivity& c, in
   return -1;
 }
 
+std::vector<int> vertexComponents(const TriangleMesh& mesh)
+{
+  std::vector<int> parent(mesh.vertexCount());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int v)
+  {
+    while (parent[v] != v)
+    {
+      v = parent[v] = parent[parent[v]];
+    }
+    return v;
+  };
+  std::vector<char> used(mesh.vertexCount(), 0);
+  for (int f = 0; f < mesh.faceCount(); ++f)
+  {
+    used[mesh.F(f, 0)] = used[mesh.F(f, 1)] = used[mesh.F(f, 2)] = 1;
+    for (int k = 1; k < 3; ++k)
+    {
+      parent[find(mesh.F(f, k))] = find(mesh.F(f, 0));
+    }
+  }
+  std::vector<int> label(mesh.vertexCount(), -1), out(mesh.vertexCount(), -1);
+  int next = 0;
+  for (int v = 0; v < mesh.vertexCount(); ++v)
+  {
+    if (!used[v])
+    {
+      continue;
+    }
+    const int root = find(v);
+    if (label[root] < 0)
+    {
+      label[root] = next++;
+    }
+    out[v] = label[root];
+  }
+  return out;
+}
+
 } // namespace tubular

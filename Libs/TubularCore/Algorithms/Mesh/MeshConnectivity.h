@@ -60,4 +60,8 @@ int previousFaceAroundVertex(const TriangleMesh& mesh, const MeshConnectivity& c
 /// The face in which the directed edge a -> b appears (in corner order), or -1.
 int faceWithDirectedEdge(const TriangleMesh& mesh, const MeshConnectivity& c, int a, int b);
 
+/// The connected component (through faces) of each vertex, numbered 0, 1, ... in the order of
+/// their first vertex; -1 for a vertex no face uses.
+std::vector<int> vertexComponents(const TriangleMesh& mesh);
+
 } // namespace tubular

@@ -396,9 +396,7 @@ std::vector<std::string> tubeProblems(const TopologyReport& r)
   const auto loops = r.boundaryLoopSizes.size();
   if (loops == 0)
   {
-    problems.push_back(
-        "closed surface without boundary; a tube has exactly 2 boundary loops (open it at "
-        "both ends first)");
+    problems.push_back("closed surface without boundary; a tube has exactly 2 boundary loops");
   }
   else if (loops != 2)
   {

@@ -121,6 +121,29 @@ std::string formatPoint(const Eigen::Vector3d& p)
 
 } // namespace
 
+DerivedMesh keepOneSheet(const TriangleMesh& mesh, const MeshConnectivity& c,
+                         std::vector<char> keep)
+{
+  // Remove faces at vertices where two sheets would touch, until none is left.
+  for (bool changed = true; changed;)
+  {
+    changed = false;
+    for (int v = 0; v < mesh.vertexCount(); ++v)
+    {
+      if (keptFanCount(c, keep, v) > 1)
+      {
+        for (int i = c.vertexFaceOffsets[v]; i < c.vertexFaceOffsets[v + 1]; ++i)
+        {
+          keep[c.vertexFaces[i]] = 0;
+        }
+        changed = true;
+      }
+    }
+    keepLargestPiece(c, keep);
+  }
+  return extractFaces(mesh, keep);
+}
+
 OpenedSurface openClosedSurface(const TriangleMesh& mesh, const OpeningOptions& options)
 {
   const MeshConnectivity c = buildConnectivity(mesh);
@@ -205,25 +228,7 @@ OpenedSurface openClosedSurface(const TriangleMesh& mesh, const OpeningOptions& 
     }
   }
 
-  // Remove faces at vertices where two sheets would touch, until none is left.
-  for (bool changed = true; changed;)
-  {
-    changed = false;
-    for (int v = 0; v < mesh.vertexCount(); ++v)
-    {
-      if (keptFanCount(c, keep, v) > 1)
-      {
-        for (int i = c.vertexFaceOffsets[v]; i < c.vertexFaceOffsets[v + 1]; ++i)
-        {
-          keep[c.vertexFaces[i]] = 0;
-        }
-        changed = true;
-      }
-    }
-    keepLargestPiece(c, keep);
-  }
-
-  result.surface = extractFaces(mesh, keep);
+  result.surface = keepOneSheet(mesh, c, std::move(keep));
   const TopologyReport opened = analyzeTopology(result.surface.mesh);
   if (opened.boundaryLoopSizes.size() != 2 || opened.genus != 0 || !opened.isCleanManifold())
   {

@@ -1,12 +1,14 @@
 #pragma once
 
 #include "Mesh/MeshCleaning.h"
+#include "Mesh/MeshConnectivity.h"
 #include "Mesh/TriangleMesh.h"
 
 #include <Eigen/Core>
 
 #include <array>
 #include <optional>
+#include <vector>
 
 namespace tubular
 {
@@ -36,5 +38,11 @@ struct OpenedSurface
 /// is one manifold with exactly two boundary loops. Throws TopologyError when the input is not
 /// a closed genus-0 manifold or the openings overlap, InvalidInputError for a bad radius.
 OpenedSurface openClosedSurface(const TriangleMesh& mesh, const OpeningOptions& options = {});
+
+/// The faces of `mesh` marked in `keep` (#F), less those that would leave two sheets touching
+/// at a vertex, and less every edge-connected piece but the largest: what remains of a surface
+/// after holes are cut into it is one manifold sheet. `c` is the connectivity of `mesh`.
+DerivedMesh keepOneSheet(const TriangleMesh& mesh, const MeshConnectivity& c,
+                         std::vector<char> keep);
 
 } // namespace tubular

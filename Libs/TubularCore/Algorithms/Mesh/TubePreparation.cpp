@@ -6,6 +6,8 @@
 #include "Mesh/MeshConnectivity.h"
 #include "Mesh/TubeOrientation.h"
 
+#include <algorithm>
+
 namespace tubular
 {
 
@@ -115,6 +117,17 @@ PreparedTube prepareTube(const TriangleMesh& input, const TubePreparationOptions
   const auto problems = tubeProblems(report);
   if (!problems.empty())
   {
+    if (report.isClosed() && options.openClosedSurface)
+    {
+      // Asked to be opened, as it should: what stops it is the rest.
+      std::vector<std::string> rest(problems.begin(), problems.end());
+      rest.erase(std::remove_if(rest.begin(), rest.end(),
+                                [](const std::string& p)
+                                { return p.rfind("closed surface", 0) == 0; }),
+                 rest.end());
+      throw TopologyError("the closed surface cannot be opened at both ends into a tube: " +
+                          joined(rest));
+    }
     throw TopologyError(joined(problems));
   }
 
