@@ -122,6 +122,35 @@
     </file>
   </parameters>
   <parameters advanced="true">
+    <label>Closed surfaces</label>
+    <description>Opening a closed colon at both ends</description>
+    <boolean>
+      <name>openEnds</name>
+      <longflag>openEnds</longflag>
+      <label>Open ends</label>
+      <description>Open a closed surface at both ends (after any repair) by removing a small disc at each</description>
+      <default>false</default>
+    </boolean>
+    <double>
+      <name>openingRadius</name>
+      <longflag>openingRadius</longflag>
+      <label>Opening radius (mm)</label>
+      <description>Radius of each removed disc (mm); 0 chooses the smallest the map needs: 1 % of the length, and at least two mean edge lengths</description>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>1000</maximum>
+        <step>0.5</step>
+      </constraints>
+    </double>
+    <point multiple="true" coordinateSystem="lps">
+      <name>openingPoints</name>
+      <longflag>openingPoint</longflag>
+      <label>Opening points</label>
+      <description>Centres of the two openings, the colon's two ends (default: the ends of the principal axis, which a winding colon rarely has there)</description>
+    </point>
+  </parameters>
+  <parameters advanced="true">
     <label>Repair</label>
     <description>Mending the handles and touching sheets a segmentation leaves</description>
     <boolean>

@@ -38,6 +38,25 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
                            cli.boolean("noRepair") ? "false" : "true");
   parameters->SetParameter(vtkVirtualDissectionLogic::RepairVoxelSizeParameter,
                            cli.text("repairVoxelSize").c_str());
+  parameters->SetParameter(vtkVirtualDissectionLogic::OpenEndsParameter,
+                           cli.boolean("openEnds") ? "true" : "false");
+  parameters->SetParameter(vtkVirtualDissectionLogic::OpeningRadiusParameter,
+                           cli.text("openingRadius").c_str());
+  const auto openingPoints = cli.points("openingPoints");
+  if (!openingPoints.empty())
+  {
+    if (openingPoints.size() != 2)
+    {
+      return "--openingPoint must be given exactly twice (once per end)";
+    }
+    std::ostringstream text;
+    text.precision(17);
+    for (const auto& lps : openingPoints) // the scene is RAS
+    {
+      text << (text.tellp() > 0 ? "," : "") << -lps[0] << "," << -lps[1] << "," << lps[2];
+    }
+    parameters->SetParameter(vtkVirtualDissectionLogic::OpeningPointsParameter, text.str().c_str());
+  }
   const auto pixel = cli.numbers("queryPixel");
   if (!pixel.empty() && pixel.size() != 2)
   {

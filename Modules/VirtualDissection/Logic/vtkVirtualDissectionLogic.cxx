@@ -112,7 +112,8 @@ const char* vtkVirtualDissectionLogic::GetParameterNames()
   {
     std::string joined;
     for (const char* name :
-         {MethodParameter, MillimetresParameter, RepairParameter, RepairVoxelSizeParameter})
+         {MethodParameter, MillimetresParameter, RepairParameter, RepairVoxelSizeParameter,
+          OpenEndsParameter, OpeningPointsParameter, OpeningRadiusParameter})
     {
       joined += (joined.empty() ? "" : ",") + std::string(name);
     }
@@ -208,8 +209,27 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
       }
       tubular::TubeParameterizationOptions options;
       options.method = tubular::methodFromName(chosen);
+      const auto get = [parameters](const char* key) -> const char*
+      { return parameters ? parameters->GetParameter(key) : nullptr; };
+      options.preparation.openClosedSurface = parseBoolean(get(OpenEndsParameter));
+      const auto radius = tubular::parseNumbers(get(OpeningRadiusParameter), "OpeningRadius", 1);
+      if (!radius.empty())
+      {
+        options.preparation.opening.radius = radius[0];
+      }
+      const auto points = tubular::parseNumbers(get(OpeningPointsParameter), "OpeningPoints", 6);
+      if (!points.empty())
+      {
+        options.preparation.opening.centres =
+            std::array<Eigen::Vector3d, 2>{Eigen::Vector3d(points[0], points[1], points[2]),
+                                           Eigen::Vector3d(points[3], points[4], points[5])};
+      }
       options.progress = [this](double fraction, const std::string& stage)
-      { this->SetProgress(0.8 * fraction, "parameterizing: " + stage); };
+      {
+        // The repair is a stage of its own in the command's times.
+        this->SetProgress(0.8 * fraction,
+                          stage.rfind("repair", 0) == 0 ? stage : "parameterizing: " + stage);
+      };
       const tubular::TubeRepairOptions repair = tubular::tubeRepairOptions(
           parameters ? parameters->GetParameter(RepairParameter) : nullptr,
           parameters ? parameters->GetParameter(RepairVoxelSizeParameter) : nullptr);
@@ -281,7 +301,13 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
   }
   catch (const tubular::Error& error)
   {
-    return this->Fail(name + error.what());
+    std::string message = name + error.what();
+    if (message.find("closed surface without boundary") != std::string::npos &&
+        !(parameters && parseBoolean(parameters->GetParameter(OpenEndsParameter))))
+    {
+      message += " (set OpenEnds: --openEnds, with --openingPoint at each end)";
+    }
+    return this->Fail(message);
   }
 }
 

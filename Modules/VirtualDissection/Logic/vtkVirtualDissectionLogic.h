@@ -32,6 +32,11 @@ public:
   /// parameterized (Segmentation/SurfaceRepair.h); false refuses it.
   static constexpr const char* RepairParameter = "Repair";
   static constexpr const char* RepairVoxelSizeParameter = "RepairVoxelSize"; // mm, 0 = automatic
+  /// A closed surface is opened at both ends when OpenEnds is true: at OpeningPoints (6 numbers,
+  /// RAS) or the ends of its principal axis, with OpeningRadius (mm, 0 = automatic).
+  static constexpr const char* OpenEndsParameter = "OpenEnds";
+  static constexpr const char* OpeningPointsParameter = "OpeningPoints";
+  static constexpr const char* OpeningRadiusParameter = "OpeningRadius";
   static constexpr const char* DefaultMethod = "stretch";
   void SetDefaultParameters(vtkTubularParameterNode* parameters);
 

@@ -1,6 +1,9 @@
 #include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "Mesh/MeshConnectivity.h"
+#include "Mesh/MeshGeometry.h"
+#include "Mesh/MeshTopology.h"
 #include "Mesh/TriangleTree.h"
 #include "Parameterization/CylindricalMap.h"
 #include "Phantoms/DefectPhantoms.h"
@@ -31,6 +34,7 @@
 #include <fstream>
 #include <map>
 #include <regex>
+#include <sstream>
 
 using namespace tubular;
 
@@ -194,6 +198,45 @@ TEST(VirtualDissectionLogic, AColonWithTouchingFoldsIsRepairedUnlessTheRepairIsO
     }
   }
   EXPECT_GT(far, 1000);
+}
+
+TEST(VirtualDissectionLogic, AClosedColonWithAHandleUnfoldsWhenAskedToBeOpenedAtItsEnds)
+{
+  phantoms::ColonSpec spec;
+  spec.vertexCount = 12000;
+  const TriangleMesh open = phantoms::colonPhantom(spec).mesh;
+  const auto loops = boundaryLoops(open, buildConnectivity(open));
+  ASSERT_EQ(loops.size(), 2u);
+  Dissection d(toPolyData(phantoms::colonWithTouchingFolds(spec, true, 0.3)));
+  // Not asked to open it: refused, pointing to the setting.
+  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel));
+  EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("--openEnds"), std::string::npos)
+      << d.logic->GetErrorMessage();
+  std::ostringstream points;
+  for (const auto& loop : loops)
+  {
+    const Eigen::Vector3d c = loopCentroid(open, loop);
+    points << (points.tellp() > 0 ? "," : "") << c.x() << "," << c.y() << "," << c.z();
+  }
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::OpenEndsParameter, "true");
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::OpeningPointsParameter,
+                             points.str().c_str());
+  ASSERT_TRUE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel))
+      << d.logic->GetErrorMessage();
+  EXPECT_TRUE(d.logic->GetRepaired());
+  // The centreline runs from one given end to the other.
+  ASSERT_GT(d.centreline->GetNumberOfControlPoints(), 2);
+  double first[3], last[3];
+  d.centreline->GetNthControlPointPosition(0, first);
+  d.centreline->GetNthControlPointPosition(d.centreline->GetNumberOfControlPoints() - 1, last);
+  const auto nearestEnd = [&](const double p[3])
+  {
+    const Eigen::Vector3d x(p[0], p[1], p[2]);
+    return std::min((x - loopCentroid(open, loops[0])).norm(),
+                    (x - loopCentroid(open, loops[1])).norm());
+  };
+  EXPECT_LT(nearestEnd(first), 15.0);
+  EXPECT_LT(nearestEnd(last), 15.0);
 }
 
 TEST(VirtualDissectionLogic, FlatModelCarriesSurfacePositionsAndTheInputsCellArrays)
