@@ -1,7 +1,8 @@
 // Benchmark: a 512 x 512 x 532 CT colonography phantom (0.78 x 0.78 x 0.8 mm, winding colon
-// with folds and polyps, gas pockets, noise) segmented into an opened colon surface with the
-// default lumen settings (target <= 20 s, <= 6 GB). The reference in the same run is a bare
-// marching cubes of the whole volume at the same threshold, without any cleaning.
+// with folds and polyps, tagged fluid 8 mm deep in two stretches, gas pockets, noise) segmented
+// into an opened colon surface with the default lumen settings (target <= 20 s, <= 6 GB). The
+// reference in the same run is a bare marching cubes of the whole volume at the same threshold,
+// without any cleaning.
 #include "BenchmarkSupport.h"
 #include "IO/ImageConversion.h"
 #include "Phantoms/CTPhantoms.h"
@@ -23,6 +24,8 @@ using tubular::benchmark::Stopwatch;
 int main(int argc, char** argv)
 {
   phantoms::CTColonSpec spec;
+  // Tagged fluid pooled in two long stretches of the colon, as after oral contrast.
+  spec.fluidDepth = 8.0;
   if (argc > 1)
   {
     const int n = std::atoi(argv[1]);

@@ -128,6 +128,175 @@ struct ImageGrid
   }
 };
 
+// Tagged fluid: the voxels of the box at or above `lower`.
+template <typename T>
+void selectAbove(const T* data, const int dims[3], const std::array<int, 6>& box, double lower,
+                 VoxelMask& mask)
+{
+  for (int k = box[4]; k <= box[5]; ++k)
+  {
+    for (int j = box[2]; j <= box[3]; ++j)
+    {
+      const T* row = data + static_cast<size_t>(dims[0]) * (j + static_cast<size_t>(dims[1]) * k);
+      std::uint8_t* out = &mask.voxels[mask.index(0, j - box[2], k - box[4])];
+      for (int i = box[0]; i <= box[1]; ++i)
+      {
+        const double value = static_cast<double>(row[i]);
+        out[i - box[0]] = value >= lower ? 1 : 0; // NaN compares false
+      }
+    }
+  }
+}
+
+struct Cleansing
+{
+  size_t fluid = 0;
+  size_t band = 0;
+};
+
+// Electronic cleansing (see SegmentationSettings::taggedFluidLower): adds to `air` the fluid
+// components that come within `reach` voxels of it along an axis, and the voxels between air
+// and that fluid (air within reach on one side along an axis, fluid on the other). Looking along
+// an axis for both keeps the band to the level between them: a wall voxel where the level meets
+// the wall has fluid below it and air beside it, not on opposite sides.
+Cleansing cleanse(VoxelMask& air, const VoxelMask& above, int reach)
+{
+  Cleansing result;
+  const std::array<int, 3>& n = air.size;
+  const std::array<long long, 3> stride = {1, n[0], static_cast<long long>(n[0]) * n[1]};
+  const auto within = [&](const VoxelMask& m, int i, int j, int k, int axis, int sign)
+  {
+    int c[3] = {i, j, k};
+    for (int step = 1; step <= reach; ++step)
+    {
+      c[axis] += sign;
+      if (c[axis] < 0 || c[axis] >= n[axis])
+      {
+        return false;
+      }
+      if (m.voxels[m.index(c[0], c[1], c[2])])
+      {
+        return true;
+      }
+    }
+    return false;
+  };
+  // Seeds: fluid voxels with air within reach along an axis; then everything connected.
+  std::vector<std::uint8_t> kept(above.voxels.size(), 0);
+  std::vector<size_t> stack;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+      {
+        const size_t v = air.index(i, j, k);
+        if (!above.voxels[v] || air.voxels[v])
+        {
+          continue;
+        }
+        bool near = false;
+        for (int axis = 0; axis < 3 && !near; ++axis)
+        {
+          near = within(air, i, j, k, axis, 1) || within(air, i, j, k, axis, -1);
+        }
+        if (near)
+        {
+          kept[v] = 1;
+          stack.push_back(v);
+        }
+      }
+  while (!stack.empty())
+  {
+    const size_t v = stack.back();
+    stack.pop_back();
+    ++result.fluid;
+    const int i = static_cast<int>(v % n[0]), j = static_cast<int>((v / n[0]) % n[1]),
+              k = static_cast<int>(v / (static_cast<size_t>(n[0]) * n[1]));
+    const int c[3] = {i, j, k};
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      for (const int sign : {-1, 1})
+      {
+        if (c[axis] + sign < 0 || c[axis] + sign >= n[axis])
+        {
+          continue;
+        }
+        const size_t w = static_cast<size_t>(static_cast<long long>(v) + sign * stride[axis]);
+        if (above.voxels[w] && !kept[w] && !air.voxels[w])
+        {
+          kept[w] = 1;
+          stack.push_back(w);
+        }
+      }
+    }
+  }
+  VoxelMask fluid(air.size, air.offset);
+  fluid.voxels = std::move(kept);
+  // The band: voxels near the kept fluid (found from the fluid's side, so only those are
+  // visited) with air on the opposite side along an axis.
+  std::vector<std::uint8_t> candidate(air.voxels.size(), 0);
+  std::vector<size_t> candidates;
+  for (size_t v = 0; v < fluid.voxels.size(); ++v)
+  {
+    if (!fluid.voxels[v])
+    {
+      continue;
+    }
+    const int c[3] = {static_cast<int>(v % n[0]), static_cast<int>((v / n[0]) % n[1]),
+                      static_cast<int>(v / (static_cast<size_t>(n[0]) * n[1]))};
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      for (const int sign : {-1, 1})
+      {
+        for (int step = 1; step <= reach; ++step)
+        {
+          const int at = c[axis] + sign * step;
+          if (at < 0 || at >= n[axis])
+          {
+            break;
+          }
+          const size_t w =
+              static_cast<size_t>(static_cast<long long>(v) + sign * step * stride[axis]);
+          if (fluid.voxels[w] || air.voxels[w])
+          {
+            break;
+          }
+          if (!candidate[w])
+          {
+            candidate[w] = 1;
+            candidates.push_back(w);
+          }
+        }
+      }
+    }
+  }
+  std::vector<size_t> band;
+  for (const size_t v : candidates)
+  {
+    const int i = static_cast<int>(v % n[0]), j = static_cast<int>((v / n[0]) % n[1]),
+              k = static_cast<int>(v / (static_cast<size_t>(n[0]) * n[1]));
+    bool between = false;
+    for (int axis = 0; axis < 3 && !between; ++axis)
+    {
+      between = (within(fluid, i, j, k, axis, 1) && within(air, i, j, k, axis, -1)) ||
+                (within(fluid, i, j, k, axis, -1) && within(air, i, j, k, axis, 1));
+    }
+    if (between)
+    {
+      band.push_back(v);
+    }
+  }
+  for (size_t v = 0; v < air.voxels.size(); ++v)
+  {
+    air.voxels[v] |= fluid.voxels[v];
+  }
+  for (const size_t v : band)
+  {
+    air.voxels[v] = 1;
+  }
+  result.band = band.size();
+  return result;
+}
+
 // The image voxel box [low, high] (inclusive) to work on.
 std::array<int, 6> workingBox(const ImageGrid& grid, const SegmentationSettings& settings)
 {
@@ -395,6 +564,9 @@ SegmentationSettings colonLumenSettings()
 {
   SegmentationSettings s;
   s.upper = -800.0;
+  // Tagged fluid lies at +300 to +1000 HU; 200 leaves room for noise and partial volume at its
+  // edge and stays well above soft tissue (40 HU).
+  s.taggedFluidLower = 200.0;
   s.component = SegmentationSettings::Component::LargestInside;
   s.repair = ManifoldRepair::Carve;
   s.fillCavities = true;
@@ -581,6 +753,23 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
                             number(range[0]) + " to " + number(range[1]) + ")");
   }
   clock.end(grouped(result.selectedVoxels) + " voxels (" + selectionText(settings) + ")");
+
+  if (settings.taggedFluidLower)
+  {
+    clock.begin("tagged fluid (cleansing)", 0.05);
+    VoxelMask above(mask.size, mask.offset);
+    switch (image->GetScalarType())
+    {
+      vtkTemplateMacro(selectAbove(static_cast<const VTK_TT*>(image->GetScalarPointer()), grid.dims,
+                                   box, *settings.taggedFluidLower, above));
+    }
+    const Cleansing cleansed = cleanse(mask, above, std::max(1, settings.fluidBandVoxels));
+    result.fluidVoxels = cleansed.fluid;
+    result.fluidBandVoxels = cleansed.band;
+    clock.end(grouped(cleansed.fluid) + " fluid voxels (from " +
+              number(*settings.taggedFluidLower) + " HU) and " + grouped(cleansed.band) +
+              " of the air-fluid band added");
+  }
 
   if (settings.minimumComponentVoxels > 1)
   {

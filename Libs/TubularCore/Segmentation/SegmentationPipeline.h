@@ -33,6 +33,13 @@ struct SegmentationSettings
   std::vector<int> labels;
   double lower = -std::numeric_limits<double>::infinity();
   double upper = std::numeric_limits<double>::infinity();
+  /// Electronic cleansing of tagged fluid (CT colonography): voxels at or above this value (HU)
+  /// that lie within `fluidBandVoxels` of the selection along an image axis, and everything
+  /// connected to them above it, join the selection, with the band of in-between values where
+  /// the selection meets them on opposite sides (the partial volume of an air-fluid level).
+  /// Unset: no cleansing.
+  std::optional<double> taggedFluidLower;
+  int fluidBandVoxels = 2;
   /// Clip to a RAS box (xmin, xmax, ymin, ymax, zmin, zmax) before anything else.
   std::optional<std::array<double, 6>> clipBox;
   /// Remove components smaller than this many voxels (0 or 1 keeps all).
@@ -73,9 +80,10 @@ struct SegmentationSettings
   bool repairHandles = true;
 };
 
-/// Defaults for a CT colonography lumen: air below -800 HU, the largest air component inside
-/// the body (or the seeded one), parts touching only diagonally separated, light smoothing,
-/// opened at its two ends.
+/// Defaults for a CT colonography lumen: air below -800 HU and tagged fluid from +200 HU with
+/// the air-fluid band between them (electronic cleansing), the largest component inside the
+/// body (or the seeded one), parts touching only diagonally separated, light smoothing, opened
+/// at its two ends.
 SegmentationSettings colonLumenSettings();
 /// Defaults for an elongated bone in CT (§5.2): above 700 HU, components under 50 voxels
 /// removed, ten dilations and erosions, the largest component, opened at the extremities of its
@@ -95,6 +103,8 @@ struct SegmentationResult
 {
   vtkSmartPointer<vtkPolyData> surface; // RAS millimetres, normals out of the object
   size_t selectedVoxels = 0;            // by the threshold or labels
+  size_t fluidVoxels = 0;               // tagged fluid added by the cleansing
+  size_t fluidBandVoxels = 0;           // of the air-fluid band added with it
   size_t componentCount = 0;            // of the selection, after small ones were removed
   size_t voxels = 0;                    // in the final mask
   std::vector<SegmentationStep> steps;

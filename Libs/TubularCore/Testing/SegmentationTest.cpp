@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -385,6 +386,92 @@ TEST(CTSegmentation, ColonLumenLiesOnTheAnalyticWall)
     EXPECT_TRUE(exact.topology.isClosed());
     EXPECT_EQ(exact.topology.genus, 0);
     EXPECT_GT(outwardFraction(exact.surface, phantom.centreline), 0.999);
+  }
+}
+
+TEST(CTSegmentation, TaggedFluidIsCleansedAndTheWallUnderItLiesAsCloseAsUnderAir)
+{
+  for (const bool prone : {false, true})
+  {
+    phantoms::CTColonSpec spec = smallColon();
+    spec.direction = tilted(false);
+    spec.fluidDepth = 0.4 * spec.radius;
+    spec.prone = prone;
+    const phantoms::CTColonPhantom phantom = phantoms::ctColonPhantom(spec);
+    ASSERT_FALSE(phantom.fluidPools.empty());
+    vtkNew<vtkMatrix4x4> ijkToRas;
+    vtkSmartPointer<vtkImageData> image = toImageData(phantom.image, ijkToRas);
+
+    const auto measure =
+        [&](vtkPolyData* surface, Distances& air, Distances& fluid, double& farFraction)
+    {
+      std::vector<double> underAir, underFluid;
+      int far = 0;
+      for (vtkIdType v = 0; v < surface->GetNumberOfPoints(); ++v)
+      {
+        double p[3];
+        surface->GetPoint(v, p);
+        const Eigen::Vector3d x(p[0], p[1], p[2]);
+        const double d = std::abs(phantom.tubeWallDistance(x));
+        far += d > 1.0;
+        bool pooled = false;
+        const double h = phantom.heightAboveBottom(x, &pooled);
+        // Away from the level itself (1 mm either side), where the wall meets the fluid's
+        // surface.
+        if (pooled && h < phantom.fluidDepth - 1.0)
+        {
+          underFluid.push_back(d);
+        }
+        else if (!pooled || h > phantom.fluidDepth + 1.0)
+        {
+          underAir.push_back(d);
+        }
+      }
+      const auto summary = [](std::vector<double> d)
+      {
+        Distances r;
+        if (d.empty())
+        {
+          return r;
+        }
+        r.mean = std::accumulate(d.begin(), d.end(), 0.0) / d.size();
+        std::sort(d.begin(), d.end());
+        r.p95 = d[static_cast<size_t>(0.95 * (d.size() - 1))];
+        r.max = d.back();
+        return r;
+      };
+      air = summary(underAir);
+      fluid = summary(underFluid);
+      farFraction = static_cast<double>(far) / surface->GetNumberOfPoints();
+      return std::make_pair(underAir.size(), underFluid.size());
+    };
+
+    const SegmentationResult cleansed = segmentImage(image, ijkToRas, colonLumenSettings());
+    EXPECT_GT(cleansed.fluidVoxels, 1000u);
+    EXPECT_GT(cleansed.fluidBandVoxels, 100u);
+    Distances air, fluid;
+    double farFraction = 0.0;
+    const auto counts = measure(cleansed.surface, air, fluid, farFraction);
+    ASSERT_GT(counts.first, 1000u);
+    ASSERT_GT(counts.second, 500u);
+    EXPECT_LE(fluid.mean, 1.5 * air.mean)
+        << "prone " << prone << ": fluid " << fluid.mean << " mm, air " << air.mean << " mm";
+    EXPECT_LE(fluid.p95, 1.5 * air.p95) << "fluid " << fluid.p95 << ", air " << air.p95;
+    // The air-fluid level left no surface of its own.
+    EXPECT_LT(farFraction, 0.005);
+    EXPECT_TRUE(cleansed.topology.isCleanManifold());
+    EXPECT_EQ(cleansed.topology.boundaryLoopSizes.size(), 2u);
+    std::printf("prone %d: wall distance under air mean %.3f p95 %.3f mm (%zu vertices), under "
+                "fluid mean %.3f p95 %.3f mm (%zu vertices); %zu fluid and %zu band voxels\n",
+                prone, air.mean, air.p95, counts.first, fluid.mean, fluid.p95, counts.second,
+                cleansed.fluidVoxels, cleansed.fluidBandVoxels);
+
+    // Without the cleansing the surface stops at the level: far from the wall.
+    SegmentationSettings plain = colonLumenSettings();
+    plain.taggedFluidLower.reset();
+    const SegmentationResult uncleansed = segmentImage(image, ijkToRas, plain);
+    measure(uncleansed.surface, air, fluid, farFraction);
+    EXPECT_GT(farFraction, 0.05);
   }
 }
 

@@ -125,7 +125,8 @@ double polylineTubeDistance(const std::vector<Eigen::Vector3d>& points,
 // Writes min(current, tube distance) into `field` (frame millimetres) for the voxels near the
 // polyline: each segment visits only its own bounding box.
 void rasterizeTube(const GridFrame& grid, const std::vector<Eigen::Vector3d>& points,
-                   const std::vector<double>& radii, double margin, std::vector<float>& field)
+                   const std::vector<double>& radii, double margin, std::vector<float>& field,
+                   std::vector<int>* nearest = nullptr)
 {
   const int nx = grid.size[0], ny = grid.size[1], nz = grid.size[2];
   forSlabs(nz,
@@ -162,10 +163,18 @@ void rasterizeTube(const GridFrame& grid, const std::vector<Eigen::Vector3d>& po
                      const double t = std::clamp((q - a).dot(ab) / ab2, 0.0, 1.0);
                      const double d =
                          (q - a - t * ab).norm() - ((1.0 - t) * radii[s] + t * radii[s + 1]);
-                     float& value =
-                         field[static_cast<size_t>(i) +
-                               static_cast<size_t>(nx) * (j + static_cast<size_t>(ny) * k)];
-                     value = std::min(value, static_cast<float>(d));
+                     const size_t index =
+                         static_cast<size_t>(i) +
+                         static_cast<size_t>(nx) * (j + static_cast<size_t>(ny) * k);
+                     float& value = field[index];
+                     if (static_cast<float>(d) < value)
+                     {
+                       value = static_cast<float>(d);
+                       if (nearest)
+                       {
+                         (*nearest)[index] = static_cast<int>(s);
+                       }
+                     }
                    }
                  }
                }
@@ -202,6 +211,44 @@ double CTColonPhantom::tubeWallDistance(const Eigen::Vector3d& ras) const
   return polylineTubeDistance(centreline, std::vector<double>(centreline.size(), radius), ras);
 }
 
+namespace
+{
+
+// The dependent direction in the cross-section of a tube with tangent `t`: gravity without its
+// component along the tube.
+Eigen::Vector3d crossSectionDown(const Eigen::Vector3d& gravity, const Eigen::Vector3d& t)
+{
+  const Eigen::Vector3d tangent = t.normalized();
+  const Eigen::Vector3d down = gravity - gravity.dot(tangent) * tangent;
+  return down.norm() > 1e-9 ? Eigen::Vector3d(down.normalized()) : gravity;
+}
+
+} // namespace
+
+double CTColonPhantom::heightAboveBottom(const Eigen::Vector3d& ras, bool* pooled) const
+{
+  size_t best = 0;
+  double bestDistance = std::numeric_limits<double>::infinity();
+  for (size_t s = 0; s + 1 < centreline.size(); ++s)
+  {
+    const Eigen::Vector3d a = centreline[s], ab = centreline[s + 1] - a;
+    const double t = std::clamp((ras - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double d = (ras - a - t * ab).norm();
+    if (d < bestDistance)
+    {
+      bestDistance = d;
+      best = s;
+    }
+  }
+  if (pooled)
+  {
+    *pooled = std::any_of(fluidPools.begin(), fluidPools.end(),
+                          [&](const auto& pool) { return best >= pool[0] && best <= pool[1]; });
+  }
+  const Eigen::Vector3d down = crossSectionDown(gravity, centreline[best + 1] - centreline[best]);
+  return radius - (ras - centreline[best]).dot(down);
+}
+
 CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& progress)
 {
   validate(spec.size, spec.spacing, spec.direction);
@@ -228,6 +275,19 @@ CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& p
   for (auto& p : line)
   {
     p -= middle;
+  }
+  // Gravity in the frame: posterior when supine, anterior when prone.
+  const Eigen::Vector3d gravityRas(0.0, spec.prone ? 1.0 : -1.0, 0.0);
+  const Eigen::Vector3d gravity = spec.direction.transpose() * gravityRas;
+  if (spec.prone && spec.proneSag != 0.0)
+  {
+    // Prone, the transverse colon (the middle of its length) sags toward the anterior wall.
+    for (size_t i = 0; i < line.size(); ++i)
+    {
+      const double u = static_cast<double>(i) / (line.size() - 1);
+      const double bump = std::exp(-0.5 * std::pow((u - 0.48) / 0.1, 2));
+      line[i] += spec.proneSag * bump * gravity;
+    }
   }
   std::vector<double> arc(line.size(), 0.0);
   for (size_t i = 1; i < line.size(); ++i)
@@ -277,6 +337,17 @@ CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& p
 
   CTColonPhantom phantom;
   phantom.radius = spec.radius;
+  phantom.gravity = gravityRas;
+  phantom.fluidDepth = std::max(0.0, spec.fluidDepth);
+  if (phantom.fluidDepth > 0.0)
+  {
+    for (const auto& pool : spec.fluidPools)
+    {
+      const auto at = [&](double u)
+      { return static_cast<size_t>(std::clamp(u, 0.0, 1.0) * (line.size() - 2)); };
+      phantom.fluidPools.push_back({at(pool[0]), at(pool[1])});
+    }
+  }
   for (const auto& p : line)
   {
     phantom.centreline.push_back(grid.toRas(p));
@@ -320,7 +391,28 @@ CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& p
 
   const size_t voxels = static_cast<size_t>(spec.size[0]) * spec.size[1] * spec.size[2];
   std::vector<float> lumen(voxels, std::numeric_limits<float>::max());
-  rasterizeTube(grid, line, radii, 2.0, lumen);
+  std::vector<int> segment;
+  if (phantom.fluidDepth > 0.0)
+  {
+    segment.assign(voxels, -1);
+  }
+  rasterizeTube(grid, line, radii, 2.0, lumen, phantom.fluidDepth > 0.0 ? &segment : nullptr);
+  // Per segment: pooled or not, and its cross-section's dependent direction.
+  std::vector<char> pooled(line.size(), 0);
+  std::vector<Eigen::Vector3d> down(line.size(), gravity);
+  for (const auto& pool : phantom.fluidPools)
+  {
+    for (size_t s = pool[0]; s <= pool[1] && s + 1 < line.size(); ++s)
+    {
+      pooled[s] = 1;
+    }
+  }
+  for (size_t s = 0; s + 1 < line.size(); ++s)
+  {
+    down[s] = crossSectionDown(gravity, line[s + 1] - line[s]);
+  }
+  const double level = phantom.fluidDepth;
+  const double blur = grid.spacing.minCoeff(); // partial volume across the air-fluid level
   report.report(0.6, "colon lumen");
 
   phantom.image.size = spec.size;
@@ -362,6 +454,7 @@ CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& p
                          air = (q - polypFrame[p]).norm() >= phantom.polypRadii[p];
                        }
                      }
+                     const bool lumenAir = air;
                      for (size_t g = 0; g < gasFrame.size() && !air; ++g)
                      {
                        air = (q - gasFrame[g]).norm() < phantom.gasPocketRadii[g];
@@ -369,6 +462,14 @@ CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& p
                      if (air)
                      {
                        value = hu::kAir;
+                       const int s = segment.empty() || !lumenAir ? -1 : segment[index];
+                       if (s >= 0 && pooled[s])
+                       {
+                         // Height above the cross-section's (unnarrowed) bottom.
+                         const double height = spec.radius - (q - line[s]).dot(down[s]);
+                         const double fluid = std::clamp((level - height) / blur + 0.5, 0.0, 1.0);
+                         value = hu::kAir + (spec.fluidValue - hu::kAir) * fluid;
+                       }
                      }
                    }
                    value += spec.noise * voxelNoise(spec.seed, index);

@@ -48,6 +48,18 @@ struct CTColonSpec
   int polyps = 5;            // sessile polyps, 3 to 7 mm in radius
   int gasPockets = 6;        // small air pockets in the abdomen, apart from the colon
   double noise = 20.0;       // HU, standard deviation of the image noise
+  /// Tagged fluid: residual fluid after oral contrast pools at the dependent side of the lumen,
+  /// `fluidDepth` mm deep in each cross-section (0: none), at `fluidValue` HU, in the stretches
+  /// of the colon listed in `fluidPools` (fractions of its length). The air-fluid level is flat
+  /// in each cross-section and blurred over about one voxel (partial volume), which gives a thin
+  /// band of soft-tissue values between air and fluid.
+  double fluidDepth = 0.0;
+  double fluidValue = 600.0;
+  std::vector<std::array<double, 2>> fluidPools = {{0.12, 0.45}, {0.6, 0.9}};
+  /// Prone instead of supine: gravity points anterior (the fluid moves to the other side of the
+  /// lumen) and the transverse colon sags anteriorly by `proneSag` mm.
+  bool prone = false;
+  double proneSag = 12.0;
   std::uint64_t seed = 11;
 };
 
@@ -67,6 +79,16 @@ struct CTColonPhantom
   std::vector<double> polypRadii;
   std::vector<Eigen::Vector3d> gasPocketCentres;
   std::vector<double> gasPocketRadii;
+  /// Tagged fluid: the depth (0: none), the pooled stretches (index ranges of `centreline`), and
+  /// the direction of gravity (RAS, unit): posterior supine, anterior prone.
+  double fluidDepth = 0.0;
+  std::vector<std::array<size_t, 2>> fluidPools;
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, -1.0, 0.0);
+
+  /// Height (mm) of a RAS point inside the lumen above the dependent bottom of the plain tube's
+  /// cross-section through its nearest centreline point, and whether that cross-section holds
+  /// fluid; a point is under fluid when it holds fluid and the height is below fluidDepth.
+  double heightAboveBottom(const Eigen::Vector3d& ras, bool* pooled = nullptr) const;
 
   /// Signed distance (mm, negative inside) from a RAS point to the wall of the plain tube: the
   /// centreline swept by `radius`, without folds or polyps. With folds and polyps turned off,
