@@ -16,6 +16,7 @@
 
 #include <filesystem>
 
+#include <cstdlib>
 #include <ostream>
 #include <sstream>
 
@@ -111,6 +112,21 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
   if (cli.text("manifoldRepair") != "preset")
   {
     p->SetParameter(Logic::ManifoldRepairParameter, cli.text("manifoldRepair").c_str());
+  }
+  const std::string fluid = cli.text("taggedFluid");
+  if (fluid != "preset")
+  {
+    char* end = nullptr;
+    std::strtod(fluid.c_str(), &end);
+    if (fluid != "none" && (fluid.empty() || *end))
+    {
+      return "--taggedFluid expects a value in HU, none, or preset; got '" + fluid + "'";
+    }
+    p->SetParameter(Logic::TaggedFluidParameter, fluid.c_str());
+  }
+  if (cli.boolean("noRepair"))
+  {
+    p->SetParameter(Logic::RepairHandlesParameter, "false");
   }
   if (cli.number("smoothing") < 0.0 && cli.number("smoothing") != -1.0)
   {

@@ -29,7 +29,7 @@
       <name>preset</name>
       <longflag>preset</longflag>
       <label>Preset</label>
-      <description>colon: air at most -800 HU, the largest air component inside the body, opened at its two ends; bone: at least 700 HU, 10 dilations and erosions, opened at the ends of its principal axis; labels: the --labels of a label map, closed surface</description>
+      <description>colon: air at most -800 HU and tagged fluid from +200 HU with the air-fluid band (electronic cleansing), the largest component inside the body, opened at its two ends; bone: at least 700 HU, 10 dilations and erosions, opened at the ends of its principal axis; labels: the --labels of a label map, closed surface</description>
       <default>colon</default>
       <element>colon</element>
       <element>bone</element>
@@ -129,6 +129,20 @@
       <element>fill</element>
       <element>carve</element>
     </string-enumeration>
+    <string>
+      <name>taggedFluid</name>
+      <longflag>taggedFluid</longflag>
+      <label>Tagged fluid (HU)</label>
+      <description>Electronic cleansing: fluid tagged by oral contrast, from this value (HU), joins the lumen together with the band between air and fluid; none turns it off; preset: the preset's (colon: 200)</description>
+      <default>preset</default>
+    </string>
+    <boolean>
+      <name>noRepair</name>
+      <longflag>noRepair</longflag>
+      <label>Do not repair handles</label>
+      <description>Refuse a surface with handles when it is to be opened (by default each handle is cut where it is narrowest and closed first)</description>
+      <default>false</default>
+    </boolean>
     <double>
       <name>smoothing</name>
       <longflag>smoothing</longflag>

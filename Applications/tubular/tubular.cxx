@@ -119,7 +119,12 @@ the file was read, 1 when it cannot be.
 constexpr const char* kPhantomHelp = R"(usage:
   tubular phantom <name> <output> [vertices]
       a built-in surface (about `vertices` vertices, default 20,000): cylinder, annulus, cone,
-      vessel, colon, bone; or a CT volume: ct-colon, ct-bone (.nrrd .nii.gz .nii .mha)
+      vessel, colon, bone, colon-handle, closed-colon-handle; or a CT volume: ct-colon,
+      ct-bone (.nrrd .nii.gz .nii .mha)
+  tubular phantom ct-colon <output> [--fluid mm] [--prone]
+      the CT colonography phantom with tagged fluid (+600 HU) pooled `mm` deep at the
+      dependent side of two long stretches of the colon (default none), scanned supine or
+      prone (the fluid on the other side, the transverse colon sagging anteriorly)
   tubular phantom clavicles <folder> [count] [voxel mm]
       clavicle-like label maps of two groups and both sides with subjects.csv (default 12, 1 mm)
   tubular phantom tubes <folder> [count] [vertices] [seed]
@@ -276,19 +281,52 @@ int phantom(const std::vector<std::string>& args)
   {
     return featureTubes(args);
   }
-  if (args.size() < 2 || args.size() > 3)
+  namespace ph = tubular::phantoms;
+  ph::CTColonSpec ctColon;
+  if (!args.empty() && args[0] == "ct-colon" && args.size() > 2)
+  {
+    // Options of the CT colon: --fluid mm, --prone.
+    std::vector<std::string> rest(args.begin() + 2, args.end());
+    for (size_t i = 0; i < rest.size(); ++i)
+    {
+      if (rest[i] == "--prone")
+      {
+        ctColon.prone = true;
+      }
+      else if (rest[i] == "--fluid" && i + 1 < rest.size())
+      {
+        char* end = nullptr;
+        const double depth = std::strtod(rest[i + 1].c_str(), &end);
+        if (rest[i + 1].empty() || *end || !(depth >= 0.0 && depth <= 20.0))
+        {
+          std::cerr << "tubular phantom ct-colon: the fluid depth must be a number of mm from 0 "
+                       "to 20, not '"
+                    << rest[i + 1] << "'\n";
+          return 2;
+        }
+        ctColon.fluidDepth = depth;
+        ++i;
+      }
+      else
+      {
+        std::cerr << "tubular phantom ct-colon: unknown option '" << rest[i]
+                  << "' (--fluid mm, --prone)\n";
+        return 2;
+      }
+    }
+  }
+  else if (args.size() < 2 || args.size() > 3)
   {
     std::cerr << "tubular phantom: expects <name> <output> [vertices]\n";
     return 2;
   }
-  namespace ph = tubular::phantoms;
   if (args[0] == "ct-colon" || args[0] == "ct-bone")
   {
     try
     {
       vtkNew<vtkMatrix4x4> ijkToRas;
       const ph::VoxelImage image =
-          args[0] == "ct-colon" ? ph::ctColonPhantom().image : ph::ctBonePhantom().image;
+          args[0] == "ct-colon" ? ph::ctColonPhantom(ctColon).image : ph::ctBonePhantom().image;
       tubular::writeImage(tubular::toImageData(image, ijkToRas), ijkToRas, args[1]);
       return 0;
     }

@@ -197,6 +197,10 @@ TEST_F(CommandSafety, NumbersOutOfRangeAreRefusedInsteadOfWrapping)
        "from 0 to 2147483647"},
       {{"phantom", "colon", path("colon.vtp"), "4294967297"}, "from 100 to 20000000"},
       {{"phantom", "colon", path("colon.vtp"), "abc"}, "from 100 to 20000000"},
+      {{"segment", path("ct.nrrd"), path("out.vtp"), "--taggedFluid", "abc"},
+       "--taggedFluid expects a value in HU"},
+      {{"phantom", "ct-colon", path("ct2.nrrd"), "--fluid", "99"}, "from 0 to 20"},
+      {{"phantom", "ct-colon", path("ct2.nrrd"), "--wet"}, "unknown option '--wet'"},
   };
   for (const auto& [arguments, reason] : cases)
   {

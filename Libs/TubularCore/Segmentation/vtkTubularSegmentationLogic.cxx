@@ -223,6 +223,22 @@ SegmentationSettings settingsFrom(vtkTubularParameterNode* parameters, bool labe
   {
     s.openingRadius = radius[0];
   }
+  if (has(Logic::TaggedFluidParameter))
+  {
+    const std::string fluid = get(Logic::TaggedFluidParameter);
+    if (fluid == "none")
+    {
+      s.taggedFluidLower.reset();
+    }
+    else
+    {
+      s.taggedFluidLower = tubular::parseNumbers(fluid.c_str(), "TaggedFluid", 1)[0];
+    }
+  }
+  if (has(Logic::RepairHandlesParameter))
+  {
+    s.repairHandles = tubular::parseBoolean(get(Logic::RepairHandlesParameter));
+  }
   return s;
 }
 
@@ -243,7 +259,7 @@ const char* vtkTubularSegmentationLogic::GetParameterNames()
           ClipBoxParameter, MinimumComponentSizeParameter, ClosingIterationsParameter,
           ComponentParameter, SeedPointParameter, FillCavitiesParameter, ManifoldRepairParameter,
           SmoothingParameter, TargetTrianglesParameter, OpeningParameter, OpeningPointsParameter,
-          OpeningRadiusParameter})
+          OpeningRadiusParameter, TaggedFluidParameter, RepairHandlesParameter})
     {
       joined += (joined.empty() ? "" : ",") + std::string(name);
     }
@@ -310,6 +326,8 @@ void vtkTubularSegmentationLogic::SetDefaultParameters(vtkTubularParameterNode* 
   set(OpeningParameter, nameOf(kOpenings, s.opening));
   set(OpeningPointsParameter, "");
   set(OpeningRadiusParameter, number(s.openingRadius));
+  set(TaggedFluidParameter, s.taggedFluidLower ? number(*s.taggedFluidLower) : "none");
+  set(RepairHandlesParameter, s.repairHandles ? "true" : "false");
 }
 
 bool vtkTubularSegmentationLogic::Segment(vtkTubularVolumeNode* input,

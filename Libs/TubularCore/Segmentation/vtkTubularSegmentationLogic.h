@@ -1,7 +1,7 @@
 #pragma once
 
-#include <vtkObject.h>
 #include <atomic>
+#include <vtkObject.h>
 
 #include <string>
 
@@ -48,6 +48,10 @@ public:
   static constexpr const char* OpeningParameter = "Opening";             // none|ends|axis|points
   static constexpr const char* OpeningPointsParameter = "OpeningPoints"; // 6 numbers, RAS
   static constexpr const char* OpeningRadiusParameter = "OpeningRadius"; // mm, 0 = automatic
+  /// Electronic cleansing: tagged fluid from this value (HU) joins the lumen; "none" = off.
+  static constexpr const char* TaggedFluidParameter = "TaggedFluid";
+  /// true (default): a surface to be opened has its handles repaired first; false refuses it.
+  static constexpr const char* RepairHandlesParameter = "RepairHandles";
 
   /// Writes every setting of `preset` onto `parameters` (values already set are kept).
   void SetDefaultParameters(vtkTubularParameterNode* parameters, const char* preset = "colon");
