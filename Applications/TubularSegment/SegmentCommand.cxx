@@ -124,6 +124,11 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
     }
     p->SetParameter(Logic::TaggedFluidParameter, fluid.c_str());
   }
+  if (cli.number("segmentMinimumVolume") >= 0.0)
+  {
+    p->SetParameter(Logic::SegmentMinimumVolumeParameter,
+                    number(cli.number("segmentMinimumVolume")).c_str());
+  }
   if (cli.boolean("noRepair"))
   {
     p->SetParameter(Logic::RepairHandlesParameter, "false");

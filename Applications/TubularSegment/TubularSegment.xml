@@ -136,6 +136,14 @@
       <description>Electronic cleansing: fluid tagged by oral contrast, from this value (HU), joins the lumen together with the band between air and fluid; none turns it off; preset: the preset's (colon: 200)</description>
       <default>preset</default>
     </string>
+    <double>
+      <name>segmentMinimumVolume</name>
+      <longflag>segmentMinimumVolume</longflag>
+      <label>Segments from (mL)</label>
+      <description>A colon collapsed in places falls into segments: with the inside component, every segment of at least this volume is kept, opened at its two ends and ordered along the colon (cell array Segment); 0 keeps the largest only; -1: the preset's (colon: 20 mL)</description>
+      <default>-1</default>
+      <constraints><minimum>-1</minimum><maximum>1000000</maximum><step>1</step></constraints>
+    </double>
     <boolean>
       <name>noRepair</name>
       <longflag>noRepair</longflag>

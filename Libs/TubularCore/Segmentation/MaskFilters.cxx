@@ -159,6 +159,43 @@ KeptComponent keepLargestComponent(VoxelMask& mask, bool avoidBorder)
                  });
 }
 
+KeptComponent keepInsideComponents(VoxelMask& mask, size_t minimumVoxels,
+                                   std::vector<size_t>& sizes)
+{
+  sizes.clear();
+  if (mask.voxels.empty())
+  {
+    return {};
+  }
+  return guarded("keeping the inside components",
+                 [&]() -> KeptComponent
+                 {
+                   Components components = label(mask);
+                   const std::uint32_t* l = components.labels->GetBufferPointer();
+                   std::vector<char> keep(components.sizes.size() + 1, 1);
+                   keep[0] = 0;
+                   forEachBorderVoxel(mask, [&](size_t v) { keep[l[v]] = 0; });
+                   bool first = true;
+                   for (std::uint32_t c = 1; c <= components.sizes.size(); ++c)
+                   {
+                     if (keep[c] && (first || components.sizes[c - 1] >= minimumVoxels))
+                     {
+                       sizes.push_back(components.sizes[c - 1]);
+                       first = false;
+                     }
+                     else
+                     {
+                       keep[c] = 0;
+                     }
+                   }
+                   for (size_t v = 0; v < mask.voxels.size(); ++v)
+                   {
+                     mask.voxels[v] = keep[l[v]];
+                   }
+                   return {sizes.empty() ? 0 : sizes.front(), components.sizes.size()};
+                 });
+}
+
 KeptComponent keepComponentAt(VoxelMask& mask, const std::array<int, 3>& voxel)
 {
   if (!mask.inside(voxel[0], voxel[1], voxel[2]) || !mask.at(voxel[0], voxel[1], voxel[2]))

@@ -30,6 +30,12 @@ struct KeptComponent
 /// Labels the mask once. voxels is 0 when no component qualifies (the mask is then cleared).
 KeptComponent keepLargestComponent(VoxelMask& mask, bool avoidBorder = false);
 
+/// Keeps the largest component that does not touch the box's outer layer and every other such
+/// component of at least `minimumVoxels` (the air segments of a colon that has collapsed in
+/// places). `sizes` receives the kept components' sizes, largest first.
+KeptComponent keepInsideComponents(VoxelMask& mask, size_t minimumVoxels,
+                                   std::vector<size_t>& sizes);
+
 /// Keeps only the component holding mask voxel `voxel`; voxels is 0 when the voxel is not set
 /// (the mask is then left as it was).
 KeptComponent keepComponentAt(VoxelMask& mask, const std::array<int, 3>& voxel);

@@ -4,13 +4,17 @@
 #include "IO/MeshConversion.h"
 #include "Mesh/Decimation.h"
 #include "Mesh/MeshConnectivity.h"
+#include "Mesh/MeshGeometry.h"
+#include "Mesh/ShortestPath.h"
 #include "Mesh/SurfaceOpening.h"
 #include "Segmentation/MaskFilters.h"
 #include "Segmentation/SurfaceExtraction.h"
 #include "Segmentation/SurfaceRepair.h"
 
+#include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
+#include <vtkIntArray.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -560,6 +564,165 @@ std::string handleText(const std::vector<HandleLoop>& handles)
 
 } // namespace
 
+// The two vertices of a connected surface farthest apart along its edges (two sweeps): the
+// ends of a tube.
+std::array<int, 2> farthestPair(const TriangleMesh& mesh, const MeshConnectivity& c)
+{
+  int a = mesh.F(0, 0);
+  for (int sweep = 0; sweep < 2; ++sweep)
+  {
+    const EdgeDistanceResult d = edgeDistances(mesh, c, {a}, {0.0});
+    int far = a;
+    for (int v = 0; v < mesh.vertexCount(); ++v)
+    {
+      if (std::isfinite(d.distance[v]) && d.distance[v] > d.distance[far])
+      {
+        far = v;
+      }
+    }
+    if (sweep == 0)
+    {
+      a = far;
+    }
+    else
+    {
+      return {a, far};
+    }
+  }
+  return {a, a};
+}
+
+std::string segmentGaps(const std::vector<SegmentationResult::Segment>& segments)
+{
+  std::string text;
+  for (size_t i = 0; i + 1 < segments.size(); ++i)
+  {
+    text += (i ? ", " : "") + number(std::round(segments[i].gapToNext * 10.0) / 10.0);
+  }
+  return text;
+}
+
+// Opens each component of a surface of several segments at its two ends (repairing its handles
+// first when asked), orders them along the colon (a chain through the nearest ends, started at
+// the end lowest along S as a tube's first end is) and joins them, segment after segment.
+TriangleMesh openSegments(const TriangleMesh& mesh, const SegmentationSettings& settings,
+                          SegmentationResult& result, std::vector<int>& segmentOfFace)
+{
+  const std::vector<int> component = vertexComponents(mesh);
+  const int count = 1 + *std::max_element(component.begin(), component.end());
+  struct Piece
+  {
+    TriangleMesh mesh;
+    std::array<Eigen::Vector3d, 2> ends;
+  };
+  std::vector<Piece> pieces;
+  for (int k = 0; k < count; ++k)
+  {
+    std::vector<char> keep(mesh.faceCount(), 0);
+    for (int f = 0; f < mesh.faceCount(); ++f)
+    {
+      keep[f] = component[mesh.F(f, 0)] == k;
+    }
+    Piece piece;
+    piece.mesh = extractFaces(mesh, keep).mesh;
+    if (piece.mesh.faceCount() < 8)
+    {
+      continue;
+    }
+    if (settings.repairHandles && !repairableDefect(analyzeTopology(piece.mesh)).empty())
+    {
+      SurfaceRepairReport repair;
+      piece.mesh = repairSurface(piece.mesh, {}, repair);
+      result.warnings.push_back("segment: " + repair.summary());
+    }
+    const MeshConnectivity c = buildConnectivity(piece.mesh);
+    const std::array<int, 2> ends = farthestPair(piece.mesh, c);
+    OpeningOptions options;
+    options.radius = settings.openingRadius;
+    options.centres = std::array<Eigen::Vector3d, 2>{piece.mesh.V.row(ends[0]).transpose(),
+                                                     piece.mesh.V.row(ends[1]).transpose()};
+    const OpenedSurface opened = openClosedSurface(piece.mesh, options);
+    piece.mesh = opened.surface.mesh;
+    piece.ends = opened.centres;
+    pieces.push_back(std::move(piece));
+  }
+  // The chain: from the end lowest along S, always on to the nearest free end.
+  std::vector<int> order;
+  std::vector<char> used(pieces.size(), 0);
+  int current = 0, entry = 0;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (size_t p = 0; p < pieces.size(); ++p)
+  {
+    for (int e = 0; e < 2; ++e)
+    {
+      if (pieces[p].ends[e].z() < lowest)
+      {
+        lowest = pieces[p].ends[e].z();
+        current = static_cast<int>(p);
+        entry = e;
+      }
+    }
+  }
+  std::vector<SegmentationResult::Segment> segments;
+  TriangleMesh joined;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3i> faces;
+  std::vector<int> segmentOf;
+  while (current >= 0)
+  {
+    used[current] = 1;
+    Piece& piece = pieces[current];
+    SegmentationResult::Segment segment;
+    const Eigen::Vector3d first = piece.ends[entry], second = piece.ends[1 - entry];
+    segment.ends = {RasPoint{first.x(), first.y(), first.z()},
+                    RasPoint{second.x(), second.y(), second.z()}};
+    segment.triangles = piece.mesh.faceCount();
+    const int offset = static_cast<int>(points.size());
+    for (int v = 0; v < piece.mesh.vertexCount(); ++v)
+    {
+      points.push_back(piece.mesh.V.row(v).transpose());
+    }
+    for (int f = 0; f < piece.mesh.faceCount(); ++f)
+    {
+      faces.emplace_back(piece.mesh.F(f, 0) + offset, piece.mesh.F(f, 1) + offset,
+                         piece.mesh.F(f, 2) + offset);
+      segmentOf.push_back(static_cast<int>(segments.size()) + 1);
+    }
+    int next = -1, nextEntry = 0;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (size_t p = 0; p < pieces.size(); ++p)
+    {
+      for (int e = 0; e < 2 && !used[p]; ++e)
+      {
+        const double d = (pieces[p].ends[e] - second).norm();
+        if (d < nearest)
+        {
+          nearest = d;
+          next = static_cast<int>(p);
+          nextEntry = e;
+        }
+      }
+    }
+    segment.gapToNext = next >= 0 ? nearest : 0.0;
+    segments.push_back(segment);
+    current = next;
+    entry = nextEntry;
+  }
+  result.segments = segments;
+  joined.V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t v = 0; v < points.size(); ++v)
+  {
+    joined.V.row(static_cast<Eigen::Index>(v)) = points[v].transpose();
+  }
+  joined.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+  {
+    joined.F.row(static_cast<Eigen::Index>(f)) = faces[f].transpose();
+  }
+  segmentOfFace = std::move(segmentOf);
+  return joined;
+}
+
 SegmentationSettings colonLumenSettings()
 {
   SegmentationSettings s;
@@ -568,6 +731,10 @@ SegmentationSettings colonLumenSettings()
   // edge and stays well above soft tissue (40 HU).
   s.taggedFluidLower = 200.0;
   s.component = SegmentationSettings::Component::LargestInside;
+  // A segment of a collapsed colon holds tens of millilitres of air even when short (a 25 mm
+  // wide lumen over 40 mm is 20 mL); gas bubbles of the small bowel and the abdomen are mostly
+  // smaller. What is kept is listed in the report, segment by segment.
+  s.segmentMinimumVolume = 20000.0;
   s.repair = ManifoldRepair::Carve;
   s.fillCavities = true;
   s.smoothing = 0.15;
@@ -629,7 +796,19 @@ std::string SegmentationResult::report() const
     out << "boundary " << b + 1 << " (" << topology.boundaryLoopSizes[b] << " edges) around "
         << point(boundaryCentres[b]) << " RAS\n";
   }
-  if (opened)
+  for (size_t i = 0; i < segments.size(); ++i)
+  {
+    out << "segment " << i + 1 << " of " << segments.size() << ": " << segments[i].triangles
+        << " triangles, from " << point(segments[i].ends[0]) << " to " << point(segments[i].ends[1])
+        << " RAS";
+    if (i + 1 < segments.size())
+    {
+      out << ", " << std::fixed << std::setprecision(1) << segments[i].gapToNext
+          << " mm to segment " << i + 2;
+    }
+    out << "\n";
+  }
+  if (opened && segments.empty())
   {
     out << "opened at " << point(openingCentres[0]) << " and " << point(openingCentres[1])
         << " RAS, radius " << std::fixed << std::setprecision(1) << openingRadius << " mm\n";
@@ -786,6 +965,7 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
   }
 
   // Components that need the image border or the seed are chosen before padding.
+  size_t segmentMinimumVoxels = 0;
   if (settings.component == Component::LargestInside || settings.component == Component::Seed)
   {
     clock.begin("choose component", 0.2);
@@ -793,6 +973,21 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
     if (settings.component == Component::Seed)
     {
       kept = keepComponentAt(mask, seedVoxel(grid, *settings.seedPoint, mask, image, settings));
+    }
+    else if (settings.segmentMinimumVolume > 0.0)
+    {
+      const double voxelVolume = std::abs(grid.ijkToRas->Determinant());
+      std::vector<size_t> sizes;
+      segmentMinimumVoxels =
+          static_cast<size_t>(std::ceil(settings.segmentMinimumVolume / voxelVolume));
+      kept = keepInsideComponents(mask, segmentMinimumVoxels, sizes);
+      result.segments.resize(sizes.size());
+      if (kept.voxels == 0)
+      {
+        throw InvalidInputError("every component of the selection (" + selectionText(settings) +
+                                ") touches the image border; give a seed point inside the "
+                                "structure");
+      }
     }
     else
     {
@@ -805,8 +1000,19 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
       }
     }
     result.componentCount = kept.components;
-    clock.end(grouped(kept.voxels) + " voxels kept of " + std::to_string(kept.components) +
-              " components");
+    if (result.segments.size() > 1)
+    {
+      clock.end(std::to_string(result.segments.size()) + " segments of at least " +
+                number(settings.segmentMinimumVolume / 1000.0) + " mL kept of " +
+                std::to_string(kept.components) + " components, the largest " +
+                grouped(kept.voxels) + " voxels");
+    }
+    else
+    {
+      result.segments.clear();
+      clock.end(grouped(kept.voxels) + " voxels kept of " + std::to_string(kept.components) +
+                " components");
+    }
   }
 
   clock.begin("crop and pad", 0.35);
@@ -828,8 +1034,19 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
     clock.begin("keep largest component", 0.45);
     const KeptComponent kept = keepLargestComponent(mask, false);
     result.componentCount = kept.components;
-    clock.end(grouped(kept.voxels) + " voxels kept of " + std::to_string(kept.components) +
-              " components");
+    if (result.segments.size() > 1)
+    {
+      clock.end(std::to_string(result.segments.size()) + " segments of at least " +
+                number(settings.segmentMinimumVolume / 1000.0) + " mL kept of " +
+                std::to_string(kept.components) + " components, the largest " +
+                grouped(kept.voxels) + " voxels");
+    }
+    else
+    {
+      result.segments.clear();
+      clock.end(grouped(kept.voxels) + " voxels kept of " + std::to_string(kept.components) +
+                " components");
+    }
   }
 
   clock.begin("manifold repair", 0.5);
@@ -837,7 +1054,15 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
   if (settings.repair == ManifoldRepair::Carve && repaired > 0 &&
       settings.component != Component::All)
   {
-    keepLargestComponent(mask, false); // separating may cut off small pieces
+    // Separating may cut off small pieces; the segments of a collapsed colon stay.
+    if (result.segments.size() > 1)
+    {
+      removeSmallComponents(mask, segmentMinimumVoxels);
+    }
+    else
+    {
+      keepLargestComponent(mask, false);
+    }
   }
   clock.end(grouped(repaired) +
             (settings.repair == ManifoldRepair::Fill ? " voxels added" : " voxels removed") +
@@ -879,7 +1104,33 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
   }
   clock.end(result.topology.isCleanManifold() ? "one manifold" : "not one manifold");
 
-  if (settings.opening != Opening::None)
+  if (settings.opening != Opening::None && result.segments.size() > 1)
+  {
+    clock.begin("open the segments", 0.9);
+    if (settings.opening == Opening::Points)
+    {
+      throw InvalidInputError(
+          "the colon fell into " + std::to_string(result.segments.size()) +
+          " segments, and two opening points name the ends of one tube: leave the opening at "
+          "the segments' ends, or raise the segments' minimum volume to keep one");
+    }
+    std::vector<int> segmentOfFace;
+    mesh = openSegments(mesh, settings, result, segmentOfFace);
+    surface = toPolyData(mesh);
+    vtkNew<vtkIntArray> segmentArray;
+    segmentArray->SetName("Segment");
+    for (const int segment : segmentOfFace)
+    {
+      segmentArray->InsertNextValue(segment);
+    }
+    surface->GetCellData()->AddArray(segmentArray);
+    result.topology = analyzeTopology(mesh);
+    result.opened = true;
+    result.openingCentres = result.segments.front().ends;
+    clock.end(std::to_string(result.segments.size()) + " segments, gaps " +
+              segmentGaps(result.segments) + " mm");
+  }
+  else if (settings.opening != Opening::None)
   {
     if (settings.repairHandles && !repairableDefect(result.topology).empty() &&
         result.topology.isClosed())

@@ -33,6 +33,11 @@ struct SegmentationSettings
   std::vector<int> labels;
   double lower = -std::numeric_limits<double>::infinity();
   double upper = std::numeric_limits<double>::infinity();
+  /// With Component::LargestInside: keep also every other inside component of at least this
+  /// volume (mm^3), as the air segments of a colon that collapsed in places; each is opened at
+  /// its own two ends, and they are ordered along the colon by their nearest ends. 0: only the
+  /// largest.
+  double segmentMinimumVolume = 0.0;
   /// Electronic cleansing of tagged fluid (CT colonography): voxels at or above this value (HU)
   /// that lie within `fluidBandVoxels` of the selection along an image axis, and everything
   /// connected to them above it, join the selection, with the band of in-between values where
@@ -82,8 +87,9 @@ struct SegmentationSettings
 
 /// Defaults for a CT colonography lumen: air below -800 HU and tagged fluid from +200 HU with
 /// the air-fluid band between them (electronic cleansing), the largest component inside the
-/// body (or the seeded one), parts touching only diagonally separated, light smoothing, opened
-/// at its two ends.
+/// body and every other of at least 20 mL (the segments of a colon that collapsed in places;
+/// or the seeded one), parts touching only diagonally separated, light smoothing, each segment
+/// opened at its two ends.
 SegmentationSettings colonLumenSettings();
 /// Defaults for an elongated bone in CT (§5.2): above 700 HU, components under 50 voxels
 /// removed, ten dilations and erosions, the largest component, opened at the extremities of its
@@ -113,6 +119,15 @@ struct SegmentationResult
   /// The closed surface had handles (or touching sheets) and was repaired before it was opened:
   /// what, where and how far from the segmented surface (empty when not).
   std::string repair;
+  /// The segments of a colon that fell into several (see segmentMinimumVolume), in colon order:
+  /// the surface's cells carry their number (1, 2, ...) in the cell array Segment.
+  struct Segment
+  {
+    int triangles = 0;
+    std::array<RasPoint, 2> ends{}; // opening centres, in colon order
+    double gapToNext = 0.0;         // mm from its second end to the next segment's first end
+  };
+  std::vector<Segment> segments;
   /// Centre of each boundary loop of the returned surface (in topology.boundaryLoopSizes order).
   std::vector<RasPoint> boundaryCentres;
   bool opened = false;

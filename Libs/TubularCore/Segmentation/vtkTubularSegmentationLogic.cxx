@@ -235,6 +235,18 @@ SegmentationSettings settingsFrom(vtkTubularParameterNode* parameters, bool labe
       s.taggedFluidLower = tubular::parseNumbers(fluid.c_str(), "TaggedFluid", 1)[0];
     }
   }
+  const auto segments =
+      tubular::parseNumbers(get(Logic::SegmentMinimumVolumeParameter), "SegmentMinimumVolume", 1);
+  if (!segments.empty())
+  {
+    if (!(segments[0] >= 0.0 && segments[0] <= 1e6))
+    {
+      throw tubular::InvalidInputError(
+          "parameter SegmentMinimumVolume expects mL from 0 (the largest segment only), got " +
+          number(segments[0]));
+    }
+    s.segmentMinimumVolume = 1000.0 * segments[0];
+  }
   if (has(Logic::RepairHandlesParameter))
   {
     s.repairHandles = tubular::parseBoolean(get(Logic::RepairHandlesParameter));
@@ -259,7 +271,8 @@ const char* vtkTubularSegmentationLogic::GetParameterNames()
           ClipBoxParameter, MinimumComponentSizeParameter, ClosingIterationsParameter,
           ComponentParameter, SeedPointParameter, FillCavitiesParameter, ManifoldRepairParameter,
           SmoothingParameter, TargetTrianglesParameter, OpeningParameter, OpeningPointsParameter,
-          OpeningRadiusParameter, TaggedFluidParameter, RepairHandlesParameter})
+          OpeningRadiusParameter, TaggedFluidParameter, SegmentMinimumVolumeParameter,
+          RepairHandlesParameter})
     {
       joined += (joined.empty() ? "" : ",") + std::string(name);
     }
@@ -327,6 +340,7 @@ void vtkTubularSegmentationLogic::SetDefaultParameters(vtkTubularParameterNode* 
   set(OpeningPointsParameter, "");
   set(OpeningRadiusParameter, number(s.openingRadius));
   set(TaggedFluidParameter, s.taggedFluidLower ? number(*s.taggedFluidLower) : "none");
+  set(SegmentMinimumVolumeParameter, number(s.segmentMinimumVolume / 1000.0));
   set(RepairHandlesParameter, s.repairHandles ? "true" : "false");
 }
 

@@ -50,6 +50,9 @@ public:
   static constexpr const char* OpeningRadiusParameter = "OpeningRadius"; // mm, 0 = automatic
   /// Electronic cleansing: tagged fluid from this value (HU) joins the lumen; "none" = off.
   static constexpr const char* TaggedFluidParameter = "TaggedFluid";
+  /// mL: with component "inside", also keep every other inside component at least this large
+  /// (the air segments of a collapsed colon), each opened at its ends; 0 keeps the largest only.
+  static constexpr const char* SegmentMinimumVolumeParameter = "SegmentMinimumVolume";
   /// true (default): a surface to be opened has its handles repaired first; false refuses it.
   static constexpr const char* RepairHandlesParameter = "RepairHandles";
 

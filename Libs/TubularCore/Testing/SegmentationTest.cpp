@@ -19,6 +19,8 @@
 #include "Segmentation/vtkTubularSegmentationLogic.h"
 
 #include <vtkCallbackCommand.h>
+#include <vtkCell.h>
+#include <vtkCellData.h>
 #include <vtkCommand.h>
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
@@ -475,6 +477,65 @@ TEST(CTSegmentation, TaggedFluidIsCleansedAndTheWallUnderItLiesAsCloseAsUnderAir
   }
 }
 
+TEST(CTSegmentation, ACollapsedColonGivesItsSegmentsInOrderWithTheirGaps)
+{
+  phantoms::CTColonSpec spec = smallColon();
+  spec.direction = tilted(true);
+  spec.collapsed = {{0.3, 0.36}, {0.62, 0.69}};
+  const phantoms::CTColonPhantom phantom = phantoms::ctColonPhantom(spec);
+  ASSERT_EQ(phantom.collapsed.size(), 2u);
+  vtkNew<vtkMatrix4x4> ijkToRas;
+  vtkSmartPointer<vtkImageData> image = toImageData(phantom.image, ijkToRas);
+  SegmentationSettings settings = colonLumenSettings();
+  // The small phantom's segments hold some 14 mL; its gas pockets at most 2.2 mL.
+  settings.segmentMinimumVolume = 3000.0;
+  const SegmentationResult result = segmentImage(image, ijkToRas, settings);
+  ASSERT_EQ(result.segments.size(), 3u) << result.report();
+  EXPECT_EQ(result.topology.componentCount, 3);
+  EXPECT_EQ(result.topology.boundaryLoopSizes.size(), 6u);
+  EXPECT_NE(result.report().find("segment 2 of 3"), std::string::npos) << result.report();
+  std::printf("%s", result.report().c_str());
+
+  // Each segment's place along the phantom's centreline: in order (one way or the other), and
+  // the gaps are the collapsed stretches.
+  const auto& line = phantom.centreline;
+  const auto arcIndex = [&](const Eigen::Vector3d& p)
+  {
+    size_t best = 0;
+    for (size_t i = 1; i < line.size(); ++i)
+    {
+      if ((line[i] - p).squaredNorm() < (line[best] - p).squaredNorm())
+      {
+        best = i;
+      }
+    }
+    return static_cast<double>(best);
+  };
+  vtkDataArray* segment = result.surface->GetCellData()->GetArray("Segment");
+  ASSERT_NE(segment, nullptr);
+  std::vector<double> sum(3, 0.0), count(3, 0.0);
+  for (vtkIdType c = 0; c < result.surface->GetNumberOfCells(); c += 7)
+  {
+    const int k = static_cast<int>(segment->GetTuple1(c)) - 1;
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, 3);
+    double p[3];
+    result.surface->GetPoint(result.surface->GetCell(c)->GetPointId(0), p);
+    sum[k] += arcIndex({p[0], p[1], p[2]});
+    count[k] += 1.0;
+  }
+  const double a = sum[0] / count[0], b = sum[1] / count[1], c = sum[2] / count[2];
+  EXPECT_TRUE((a < b && b < c) || (a > b && b > c)) << a << " " << b << " " << c;
+  const bool forward = a < b;
+  for (size_t g = 0; g < 2; ++g)
+  {
+    const auto& stretch = phantom.collapsed[forward ? g : 1 - g];
+    const double length = (line[stretch[1]] - line[stretch[0]]).norm();
+    EXPECT_NEAR(result.segments[g].gapToNext, length, 2.0 * spec.radius)
+        << "gap " << g + 1 << ", collapsed over " << length << " mm";
+  }
+}
+
 TEST(CTSegmentation, SeedChoosesTheComponentAndBadSeedsAreRefused)
 {
   const phantoms::CTColonPhantom phantom = phantoms::ctColonPhantom(smallColon());
@@ -865,7 +926,12 @@ TEST(SegmentationLogic, WorksOnSceneNodesAndLeavesTheOutputAloneOnFailure)
   EXPECT_STREQ(defaults->GetParameter(vtkTubularSegmentationLogic::ClosingIterationsParameter),
                "10");
   EXPECT_STREQ(defaults->GetParameter(vtkTubularSegmentationLogic::OpeningParameter), "axis");
-  EXPECT_EQ(defaults->GetParameterNames().size(), 16u);
+  // A bone has no tagged fluid to cleanse and no segments; handles are repaired.
+  EXPECT_STREQ(defaults->GetParameter(vtkTubularSegmentationLogic::TaggedFluidParameter), "none");
+  EXPECT_STREQ(defaults->GetParameter(vtkTubularSegmentationLogic::SegmentMinimumVolumeParameter),
+               "0");
+  EXPECT_STREQ(defaults->GetParameter(vtkTubularSegmentationLogic::RepairHandlesParameter), "true");
+  EXPECT_EQ(defaults->GetParameterNames().size(), 19u);
 }
 
 TEST(SegmentationLogic, ComparesThresholdsIntoModelsAndATable)

@@ -339,14 +339,18 @@ CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& p
   phantom.radius = spec.radius;
   phantom.gravity = gravityRas;
   phantom.fluidDepth = std::max(0.0, spec.fluidDepth);
+  const auto at = [&](double u)
+  { return static_cast<size_t>(std::clamp(u, 0.0, 1.0) * (line.size() - 2)); };
   if (phantom.fluidDepth > 0.0)
   {
     for (const auto& pool : spec.fluidPools)
     {
-      const auto at = [&](double u)
-      { return static_cast<size_t>(std::clamp(u, 0.0, 1.0) * (line.size() - 2)); };
       phantom.fluidPools.push_back({at(pool[0]), at(pool[1])});
     }
+  }
+  for (const auto& stretch : spec.collapsed)
+  {
+    phantom.collapsed.push_back({at(stretch[0]), at(stretch[1])});
   }
   for (const auto& p : line)
   {
@@ -392,11 +396,20 @@ CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& p
   const size_t voxels = static_cast<size_t>(spec.size[0]) * spec.size[1] * spec.size[2];
   std::vector<float> lumen(voxels, std::numeric_limits<float>::max());
   std::vector<int> segment;
-  if (phantom.fluidDepth > 0.0)
+  const bool segmented = phantom.fluidDepth > 0.0 || !phantom.collapsed.empty();
+  if (segmented)
   {
     segment.assign(voxels, -1);
   }
-  rasterizeTube(grid, line, radii, 2.0, lumen, phantom.fluidDepth > 0.0 ? &segment : nullptr);
+  rasterizeTube(grid, line, radii, 2.0, lumen, segmented ? &segment : nullptr);
+  std::vector<char> collapsedAt(line.size(), 0);
+  for (const auto& stretch : phantom.collapsed)
+  {
+    for (size_t s = stretch[0]; s <= stretch[1] && s < line.size(); ++s)
+    {
+      collapsedAt[s] = 1;
+    }
+  }
   // Per segment: pooled or not, and its cross-section's dependent direction.
   std::vector<char> pooled(line.size(), 0);
   std::vector<Eigen::Vector3d> down(line.size(), gravity);
@@ -446,7 +459,8 @@ CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& p
                        value = spine > spineRadius - 3.0 ? hu::kCorticalBone : hu::kCancellousBone;
                      }
                      bool air = false;
-                     if (lumen[index] < 0.0f)
+                     if (lumen[index] < 0.0f &&
+                         !(segmented && segment[index] >= 0 && collapsedAt[segment[index]]))
                      {
                        air = true;
                        for (size_t p = 0; p < polypFrame.size() && air; ++p)
@@ -462,7 +476,7 @@ CTColonPhantom ctColonPhantom(const CTColonSpec& spec, const ProgressCallback& p
                      if (air)
                      {
                        value = hu::kAir;
-                       const int s = segment.empty() || !lumenAir ? -1 : segment[index];
+                       const int s = phantom.fluidDepth > 0.0 && lumenAir ? segment[index] : -1;
                        if (s >= 0 && pooled[s])
                        {
                          // Height above the cross-section's (unnarrowed) bottom.

@@ -60,6 +60,9 @@ struct CTColonSpec
   /// lumen) and the transverse colon sags anteriorly by `proneSag` mm.
   bool prone = false;
   double proneSag = 12.0;
+  /// A poorly distended colon: stretches (fractions of its length) where the lumen has
+  /// collapsed and holds no air, so that the air falls into several segments.
+  std::vector<std::array<double, 2>> collapsed;
   std::uint64_t seed = 11;
 };
 
@@ -84,6 +87,8 @@ struct CTColonPhantom
   double fluidDepth = 0.0;
   std::vector<std::array<size_t, 2>> fluidPools;
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, -1.0, 0.0);
+  /// The collapsed stretches as index ranges of `centreline`, in order.
+  std::vector<std::array<size_t, 2>> collapsed;
 
   /// Height (mm) of a RAS point inside the lumen above the dependent bottom of the plain tube's
   /// cross-section through its nearest centreline point, and whether that cross-section holds
