@@ -43,6 +43,8 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
                            cli.text("openingRadius").c_str());
   parameters->SetParameter(vtkCylParamLogic::AllowFlippedTrianglesParameter,
                            cli.boolean("allowFlippedTriangles") ? "true" : "false");
+  parameters->SetParameter(vtkCylParamLogic::SegmentParameter,
+                           std::to_string(cli.integer("segment")).c_str());
   parameters->SetParameter(vtkCylParamLogic::RepairParameter,
                            cli.boolean("noRepair") ? "false" : "true");
   parameters->SetParameter(vtkCylParamLogic::RepairVoxelSizeParameter,

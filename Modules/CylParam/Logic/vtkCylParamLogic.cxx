@@ -226,7 +226,8 @@ bool vtkCylParamLogic::Parameterize(vtkTubularModelNode* input, vtkTubularParame
     tubular::TubeParameterizationOptions options = optionsFrom(parameters);
     options.progress = [this](double fraction, const std::string& stage)
     { this->SetProgress(fraction, stage); };
-    vtkSmartPointer<vtkPolyData> triangles = tubular::trianglesOnly(input->GetPolyData());
+    vtkSmartPointer<vtkPolyData> triangles = tubular::trianglesOnly(tubular::chosenSegment(
+        input->GetPolyData(), parameters ? parameters->GetParameter(SegmentParameter) : nullptr));
     const tubular::TriangleMesh mesh = tubular::toTriangleMesh(triangles);
     const auto get = [parameters](const char* name) -> const char*
     { return parameters ? parameters->GetParameter(name) : nullptr; };

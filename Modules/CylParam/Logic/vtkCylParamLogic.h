@@ -41,6 +41,9 @@ public:
   static constexpr const char* AllowFlippedTrianglesParameter = "AllowFlippedTriangles";
   /// true (default): a surface with handles or touching sheets is repaired (voxelized and
   /// extracted again, before it is opened); false refuses it.
+  /// A surface of several segments (cell array Segment, a colon that collapsed in places): the
+  /// one to take, 1, 2, ...; 0 (default) takes the whole surface and refuses several segments.
+  static constexpr const char* SegmentParameter = "Segment";
   static constexpr const char* RepairParameter = "Repair";
   static constexpr const char* RepairVoxelSizeParameter = "RepairVoxelSize"; // mm, 0 = automatic
 

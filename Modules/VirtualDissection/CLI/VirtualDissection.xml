@@ -151,6 +151,18 @@
     </point>
   </parameters>
   <parameters advanced="true">
+    <label>Segments</label>
+    <description>A colon that collapsed in places falls into segments</description>
+    <integer>
+      <name>segment</name>
+      <longflag>segment</longflag>
+      <label>Segment</label>
+      <description>For a surface of several segments (cell array Segment, as the colon preset of the segmentation writes them in colon order): the one to take, 1, 2, ...; 0 takes the whole surface</description>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>1000000</maximum><step>1</step></constraints>
+    </integer>
+  </parameters>
+  <parameters advanced="true">
     <label>Repair</label>
     <description>Mending the handles and touching sheets a segmentation leaves</description>
     <boolean>

@@ -34,6 +34,8 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
   parameters->SetParameter(vtkVirtualDissectionLogic::MethodParameter, cli.text("method").c_str());
   parameters->SetParameter(vtkVirtualDissectionLogic::MillimetresParameter,
                            cli.boolean("millimetres") ? "true" : "false");
+  parameters->SetParameter(vtkVirtualDissectionLogic::SegmentParameter,
+                           std::to_string(cli.integer("segment")).c_str());
   parameters->SetParameter(vtkVirtualDissectionLogic::RepairParameter,
                            cli.boolean("noRepair") ? "false" : "true");
   parameters->SetParameter(vtkVirtualDissectionLogic::RepairVoxelSizeParameter,

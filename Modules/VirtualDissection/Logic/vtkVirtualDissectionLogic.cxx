@@ -113,7 +113,7 @@ const char* vtkVirtualDissectionLogic::GetParameterNames()
     std::string joined;
     for (const char* name :
          {MethodParameter, MillimetresParameter, RepairParameter, RepairVoxelSizeParameter,
-          OpenEndsParameter, OpeningPointsParameter, OpeningRadiusParameter})
+          OpenEndsParameter, OpeningPointsParameter, OpeningRadiusParameter, SegmentParameter})
     {
       joined += (joined.empty() ? "" : ",") + std::string(name);
     }
@@ -146,6 +146,10 @@ void vtkVirtualDissectionLogic::SetDefaultParameters(vtkTubularParameterNode* pa
   if (!parameters->HasParameter(RepairParameter))
   {
     parameters->SetParameter(RepairParameter, "true");
+  }
+  if (!parameters->HasParameter(SegmentParameter))
+  {
+    parameters->SetParameter(SegmentParameter, "0");
   }
   if (!parameters->HasParameter(RepairVoxelSizeParameter))
   {
@@ -189,7 +193,8 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
   try
   {
     vtkNew<vtkTriangleFilter> triangles;
-    triangles->SetInputData(input->GetPolyData());
+    triangles->SetInputData(tubular::chosenSegment(
+        input->GetPolyData(), parameters ? parameters->GetParameter(SegmentParameter) : nullptr));
     triangles->PassLinesOff();
     triangles->PassVertsOff();
     triangles->Update();

@@ -30,6 +30,9 @@ public:
   static constexpr const char* MillimetresParameter = "Millimetres"; // true: flat model in mm
   /// true (default): a surface with handles or touching sheets is repaired before it is
   /// parameterized (Segmentation/SurfaceRepair.h); false refuses it.
+  /// A surface of several segments (cell array Segment, a colon that collapsed in places): the
+  /// one to take, 1, 2, ...; 0 (default) takes the whole surface and refuses several segments.
+  static constexpr const char* SegmentParameter = "Segment";
   static constexpr const char* RepairParameter = "Repair";
   static constexpr const char* RepairVoxelSizeParameter = "RepairVoxelSize"; // mm, 0 = automatic
   /// A closed surface is opened at both ends when OpenEnds is true: at OpeningPoints (6 numbers,

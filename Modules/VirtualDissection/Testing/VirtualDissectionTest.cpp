@@ -1,3 +1,4 @@
+#include "IO/ImageConversion.h"
 #include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
@@ -6,6 +7,7 @@
 #include "Mesh/MeshTopology.h"
 #include "Mesh/TriangleTree.h"
 #include "Parameterization/CylindricalMap.h"
+#include "Phantoms/CTPhantoms.h"
 #include "Phantoms/DefectPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 #include "RunProcess.h"
@@ -13,6 +15,7 @@
 #include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
+#include "Segmentation/SegmentationPipeline.h"
 #include "Unfolding/FlatNavigation.h"
 #include "vtkVirtualDissectionLogic.h"
 
@@ -22,6 +25,7 @@
 #include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkIntArray.h>
+#include <vtkMatrix4x4.h>
 #include <vtkPNGReader.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -237,6 +241,60 @@ TEST(VirtualDissectionLogic, AClosedColonWithAHandleUnfoldsWhenAskedToBeOpenedAt
   };
   EXPECT_LT(nearestEnd(first), 15.0);
   EXPECT_LT(nearestEnd(last), 15.0);
+}
+
+TEST(VirtualDissectionLogic, ASegmentOfACollapsedColonIsUnfoldedOnItsOwn)
+{
+  // The CT phantom collapsed in two places, segmented into three segments in colon order.
+  phantoms::CTColonSpec spec;
+  spec.size = {200, 200, 180};
+  spec.colonLength = 300.0;
+  spec.radius = 7.0;
+  spec.folds = false;
+  spec.polyps = 0;
+  spec.collapsed = {{0.3, 0.36}, {0.62, 0.69}};
+  const phantoms::CTColonPhantom phantom = phantoms::ctColonPhantom(spec);
+  vtkNew<vtkMatrix4x4> ijkToRas;
+  vtkSmartPointer<vtkImageData> image = toImageData(phantom.image, ijkToRas);
+  SegmentationSettings settings = colonLumenSettings();
+  settings.segmentMinimumVolume = 3000.0;
+  const SegmentationResult segmented = segmentImage(image, ijkToRas, settings);
+  ASSERT_EQ(segmented.segments.size(), 3u);
+
+  Dissection d(segmented.surface);
+  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel));
+  EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("3 segments"), std::string::npos)
+      << d.logic->GetErrorMessage();
+  EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("--segment 1 to 3"), std::string::npos);
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::SegmentParameter, "4");
+  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel));
+  EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("segments 1 to 3"), std::string::npos)
+      << d.logic->GetErrorMessage();
+
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::SegmentParameter, "2");
+  ASSERT_TRUE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel))
+      << d.logic->GetErrorMessage();
+  // Every flat vertex stands for a point of segment 2, and the centreline runs between its ends.
+  const TriangleMesh second = toTriangleMesh(segmentOf(segmented.surface, 2));
+  const TriangleMesh others[2] = {toTriangleMesh(segmentOf(segmented.surface, 1)),
+                                  toTriangleMesh(segmentOf(segmented.surface, 3))};
+  const TriangleTree tree(second.V, second.F);
+  const TriangleTree otherTrees[2] = {TriangleTree(others[0].V, others[0].F),
+                                      TriangleTree(others[1].V, others[1].F)};
+  vtkDataArray* positions =
+      d.flat->GetPolyData()->GetPointData()->GetArray(arrays::SurfacePosition);
+  ASSERT_NE(positions, nullptr);
+  for (vtkIdType i = 0; i < positions->GetNumberOfTuples(); i += 11)
+  {
+    double p[3];
+    positions->GetTuple(i, p);
+    const Eigen::Vector3d x(p[0], p[1], p[2]);
+    EXPECT_LT(tree.closestPoint(x).distance, 1e-6) << i;
+    EXPECT_GT(
+        std::min(otherTrees[0].closestPoint(x).distance, otherTrees[1].closestPoint(x).distance),
+        5.0)
+        << i;
+  }
 }
 
 TEST(VirtualDissectionLogic, FlatModelCarriesSurfacePositionsAndTheInputsCellArrays)
