@@ -196,6 +196,8 @@ void addResults(tubular::cli::CommandRun& run, Logic* logic)
   run.result("triangles", std::to_string(logic->GetNumberOfTriangles()));
   run.result("boundaries", std::to_string(logic->GetNumberOfBoundaries()));
   run.result("genus", std::to_string(logic->GetGenus()));
+  run.result("segments", std::to_string(logic->GetNumberOfSegments()));
+  run.result("segmentGaps", logic->GetSegmentGaps());
 }
 
 std::string compareCandidates(tubular::cli::CommandRun& run, Logic* logic,

@@ -215,5 +215,17 @@
       <channel>output</channel>
       <description>Handles of the surface (-1 when it has several parts)</description>
     </integer>
+    <integer>
+      <name>segments</name>
+      <label>Segments</label>
+      <channel>output</channel>
+      <description>Segments of a colon that collapsed in places, in colon order (0 when it is one)</description>
+    </integer>
+    <string>
+      <name>segmentGaps</name>
+      <label>Gaps between segments (mm)</label>
+      <channel>output</channel>
+      <description>The gap from each segment's second end to the next segment's first end, mm, separated by commas</description>
+    </string>
   </parameters>
 </executable>

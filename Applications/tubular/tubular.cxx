@@ -121,10 +121,11 @@ constexpr const char* kPhantomHelp = R"(usage:
       a built-in surface (about `vertices` vertices, default 20,000): cylinder, annulus, cone,
       vessel, colon, bone, colon-handle, closed-colon-handle; or a CT volume: ct-colon,
       ct-bone (.nrrd .nii.gz .nii .mha)
-  tubular phantom ct-colon <output> [--fluid mm] [--prone]
+  tubular phantom ct-colon <output> [--fluid mm] [--prone] [--collapsed]
       the CT colonography phantom with tagged fluid (+600 HU) pooled `mm` deep at the
       dependent side of two long stretches of the colon (default none), scanned supine or
-      prone (the fluid on the other side, the transverse colon sagging anteriorly)
+      prone (the fluid on the other side, the transverse colon sagging anteriorly), or
+      collapsed over two stretches of 40 mm (three air segments)
   tubular phantom clavicles <folder> [count] [voxel mm]
       clavicle-like label maps of two groups and both sides with subjects.csv (default 12, 1 mm)
   tubular phantom tubes <folder> [count] [vertices] [seed]
@@ -293,6 +294,10 @@ int phantom(const std::vector<std::string>& args)
       {
         ctColon.prone = true;
       }
+      else if (rest[i] == "--collapsed")
+      {
+        ctColon.collapsed = {{0.34, 0.38}, {0.63, 0.67}};
+      }
       else if (rest[i] == "--fluid" && i + 1 < rest.size())
       {
         char* end = nullptr;
@@ -310,7 +315,7 @@ int phantom(const std::vector<std::string>& args)
       else
       {
         std::cerr << "tubular phantom ct-colon: unknown option '" << rest[i]
-                  << "' (--fluid mm, --prone)\n";
+                  << "' (--fluid mm, --prone, --collapsed)\n";
         return 2;
       }
     }

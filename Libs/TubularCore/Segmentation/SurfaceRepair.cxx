@@ -38,6 +38,9 @@ namespace
 
 // Loops of up to this many edges are left where sheets touch; longer ones are openings.
 constexpr int kTouchingLoopEdges = 3;
+// Each handle cut costs some fifty shortest-path trees of the whole surface: more handles than
+// this (a sponge, not a tube with a few touching folds) go to the voxel repair.
+constexpr int kMostHandlesToCut = 16;
 
 std::string plural(int n, const char* one, const char* many)
 {
@@ -101,6 +104,10 @@ std::vector<HandleLoop> handlesOf(const TriangleMesh& mesh)
   if (!t.isCleanManifold() || !t.isClosed() || t.genus <= 0)
   {
     return {};
+  }
+  if (t.genus > kMostHandlesToCut)
+  {
+    return findHandleLoops(capped);
   }
   // The loops a cut would take (around each handle's narrowest place) say best where it is.
   try
@@ -313,8 +320,10 @@ TriangleMesh repairSurface(const TriangleMesh& mesh, const SurfaceRepairOptions&
   bool done = false;
   std::string cutProblem;
   const TopologyReport cappedTopology = analyzeTopology(capped);
-  if (options.method != Method::Voxel && cappedTopology.isCleanManifold() &&
-      cappedTopology.isClosed() && cappedTopology.genus > 0)
+  const bool cuttable =
+      cappedTopology.isCleanManifold() && cappedTopology.isClosed() && cappedTopology.genus > 0 &&
+      (options.method == Method::Cut || cappedTopology.genus <= kMostHandlesToCut);
+  if (options.method != Method::Voxel && cuttable)
   {
     range.report(0.1, "repair: cutting the handles");
     try

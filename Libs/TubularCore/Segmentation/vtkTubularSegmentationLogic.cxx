@@ -379,6 +379,13 @@ bool vtkTubularSegmentationLogic::Segment(vtkTubularVolumeNode* input,
     this->NumberOfTriangles = result.surface->GetNumberOfPolys();
     this->NumberOfVoxels = static_cast<long long>(result.voxels);
     this->NumberOfBoundaries = static_cast<int>(result.topology.boundaryLoopSizes.size());
+    this->NumberOfSegments = static_cast<int>(result.segments.size());
+    this->SegmentGaps.clear();
+    for (size_t i = 0; i + 1 < result.segments.size(); ++i)
+    {
+      this->SegmentGaps +=
+          (i ? "," : "") + number(std::round(result.segments[i].gapToNext * 10.0) / 10.0);
+    }
     this->NumberOfComponents = result.topology.componentCount;
     this->NumberOfHandles = static_cast<int>(result.handles.size());
     this->Genus = result.topology.genus;

@@ -89,6 +89,10 @@ public:
   vtkGetMacro(NumberOfTriangles, long long);
   vtkGetMacro(NumberOfVoxels, long long);
   vtkGetMacro(NumberOfBoundaries, int);
+  /// Segments of a colon that collapsed in places (0 when it is one), and the gaps between
+  /// consecutive ones in mm, separated by commas.
+  vtkGetMacro(NumberOfSegments, int);
+  const char* GetSegmentGaps() const { return this->SegmentGaps.c_str(); }
   vtkGetMacro(NumberOfComponents, int);
   vtkGetMacro(NumberOfHandles, int);
   vtkGetMacro(Genus, int);
@@ -108,6 +112,8 @@ private:
   long long NumberOfTriangles = 0;
   long long NumberOfVoxels = 0;
   int NumberOfBoundaries = 0;
+  int NumberOfSegments = 0;
+  std::string SegmentGaps;
   int NumberOfComponents = 0;
   int NumberOfHandles = 0;
   int Genus = -1;
