@@ -75,7 +75,10 @@
 #include <vtkRenderer.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 namespace tubular::workbench
 {
@@ -1462,14 +1465,151 @@ bool MainWindow::loadScene(const std::string& folder, std::string& error)
   {
     m.panel->setScene(scene_);
   }
+  // The modules link again what they linked (a dissection to the views), then the reading comes
+  // back as it was saved: layout, cameras, window/level.
+  for (LoadedModule& m : modules_)
+  {
+    m.module->sceneLoaded();
+  }
+  restoreViewState();
   QApplication::processEvents();
   setModified(false);
   addRecent(QString::fromStdString(folder));
   return true;
 }
 
+namespace
+{
+
+// The parameter node that keeps how the scene was being read (ModuleName "Workbench").
+constexpr const char* kViewStateModule = "Workbench";
+
+vtkTubularParameterNode* viewStateNode(vtkTubularScene* scene, bool create)
+{
+  for (int i = 0; i < scene->GetNumberOfNodes(); ++i)
+  {
+    auto* node = vtkTubularParameterNode::SafeDownCast(scene->GetNthNode(i));
+    if (node && node->GetModuleName() && std::string(node->GetModuleName()) == kViewStateModule)
+    {
+      return node;
+    }
+  }
+  if (!create)
+  {
+    return nullptr;
+  }
+  vtkNew<vtkTubularParameterNode> node;
+  node->SetName("Workbench view");
+  node->SetModuleName(kViewStateModule);
+  scene->AddNode(node);
+  return node;
+}
+
+std::string cameraText(vtkCamera* camera)
+{
+  std::ostringstream out;
+  out.precision(17);
+  const double* values[3] = {camera->GetPosition(), camera->GetFocalPoint(), camera->GetViewUp()};
+  for (const double* v : values)
+  {
+    out << v[0] << "," << v[1] << "," << v[2] << ",";
+  }
+  out << camera->GetViewAngle() << "," << camera->GetParallelScale() << ","
+      << camera->GetParallelProjection();
+  return out.str();
+}
+
+bool applyCameraText(vtkCamera* camera, const char* text)
+{
+  if (!text)
+  {
+    return false;
+  }
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ','))
+  {
+    char* end = nullptr;
+    v.push_back(std::strtod(item.c_str(), &end));
+    if (*end || !std::isfinite(v.back()))
+    {
+      return false;
+    }
+  }
+  if (v.size() != 12)
+  {
+    return false;
+  }
+  camera->SetPosition(v[0], v[1], v[2]);
+  camera->SetFocalPoint(v[3], v[4], v[5]);
+  camera->SetViewUp(v[6], v[7], v[8]);
+  camera->SetViewAngle(v[9]);
+  camera->SetParallelScale(v[10]);
+  camera->SetParallelProjection(v[11] != 0.0);
+  return true;
+}
+
+} // namespace
+
+std::string MainWindow::currentWindowLevel()
+{
+  return windowLevel_->currentText().toStdString();
+}
+
+void MainWindow::storeViewState()
+{
+  vtkTubularParameterNode* state = viewStateNode(scene_, true);
+  state->SetParameter("Layout", layout_.toStdString().c_str());
+  state->SetParameter("Camera3D", cameraText(threeD_->renderer()->GetActiveCamera()).c_str());
+  state->SetParameter("CameraFlat", cameraText(flat_->renderer()->GetActiveCamera()).c_str());
+  state->SetParameter("WindowLevel", windowLevel_->currentText().toStdString().c_str());
+  std::ostringstream crosshair;
+  crosshair.precision(17);
+  crosshair << crosshair_[0] << "," << crosshair_[1] << "," << crosshair_[2];
+  state->SetParameter("Crosshair", crosshair.str().c_str());
+}
+
+void MainWindow::restoreViewState()
+{
+  vtkTubularParameterNode* state = viewStateNode(scene_, false);
+  if (!state)
+  {
+    return;
+  }
+  if (const char* layout = state->GetParameter("Layout"); layout && *layout)
+  {
+    applyLayout(QString::fromUtf8(layout));
+  }
+  if (const char* preset = state->GetParameter("WindowLevel"); preset && *preset)
+  {
+    std::string ignored;
+    setWindowLevelPreset(preset, ignored);
+  }
+  if (const char* crosshair = state->GetParameter("Crosshair"))
+  {
+    double ras[3];
+    if (std::sscanf(crosshair, "%lf,%lf,%lf", &ras[0], &ras[1], &ras[2]) == 3)
+    {
+      setCrosshairRas(ras);
+    }
+  }
+  QApplication::processEvents(); // the views take their sizes before their cameras
+  if (applyCameraText(threeD_->renderer()->GetActiveCamera(), state->GetParameter("Camera3D")))
+  {
+    threeD_->renderer()->ResetCameraClippingRange();
+    framed3D_ = true;
+  }
+  if (applyCameraText(flat_->renderer()->GetActiveCamera(), state->GetParameter("CameraFlat")))
+  {
+    flat_->renderer()->ResetCameraClippingRange();
+  }
+  renderAll();
+}
+
 bool MainWindow::saveScene(const std::string& folder, std::string& error)
 {
+  storeViewState();
   if (!scene_->Save(folder.c_str()))
   {
     error = scene_->GetErrorMessage();

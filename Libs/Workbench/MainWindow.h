@@ -91,6 +91,7 @@ public:
                  std::string& error) override;
   std::vector<std::string> layoutNames() override;
   std::string currentLayout() override;
+  std::string currentWindowLevel() override;
   bool setLayout(const std::string& name, std::string& error) override;
   bool displayPositionOf(const std::string& view, const double lps[3], int pixel[2],
                          std::string& error) override;
@@ -168,6 +169,10 @@ private:
   /// The view named `name` (and on screen when `onScreen`), or nullptr with `error`.
   RenderView* shownView(const std::string& name, bool onScreen, std::string& error) const;
   void applyLayout(const QString& name);
+  /// The reading as it is (layout, cameras of the 3D and flat views, window/level, crosshair)
+  /// onto the scene's view-state parameter node, before a save; and back after a load.
+  void storeViewState();
+  void restoreViewState();
   void observeScene();
   void sceneChanged();
   void setModified(bool modified);

@@ -145,6 +145,9 @@ public:
                                          std::string& error) = 0;
   /// After a successful commit (GUI thread).
   virtual void afterRun(const std::vector<vtkTubularNode*>& outputs) { (void)outputs; }
+  /// Called after a scene was loaded (its nodes are in context()->scene()): a module links
+  /// again what it linked when the scene was saved, e.g. a dissection to the views.
+  virtual void sceneLoaded() {}
   /// Widgets below the generic panel (the module owns their behaviour); nullptr for none.
   virtual QWidget* createExtraPanel(QWidget* parent)
   {

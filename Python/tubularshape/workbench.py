@@ -67,6 +67,10 @@ class Application:
     def currentLayout(self):
         return _host().GetCurrentLayout()
 
+    def currentWindowLevel(self):
+        """The window/level preset of the slice views, as the toolbar names it."""
+        return _host().GetCurrentWindowLevel()
+
     def isSceneModified(self):
         return bool(_host().IsSceneModified())
 

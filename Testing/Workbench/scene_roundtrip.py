@@ -1,8 +1,10 @@
 """A scene saved by the scene storage (outside the application), loaded into the Workbench and
-saved again, gives identical files; the load marks the scene unmodified."""
+saved again, gives identical files (scene.xml adds only the view: layout, cameras,
+window/level); the load marks the scene unmodified."""
 
 import filecmp
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -71,7 +73,15 @@ wb.processEvents()
 wb.saveScene(second)
 names = sorted(os.listdir(first))
 check(names == sorted(os.listdir(second)), "the same files: %s" % names)
+view = re.compile(r'\s*<Parameter id="[^"]+"\s+name="Workbench view">.*?</Parameter>', re.S)
 for name in names:
+    if name == "scene.xml":
+        # The Workbench adds how the scene was being read (layout, cameras, window/level).
+        with open(os.path.join(first, name)) as a, open(os.path.join(second, name)) as b:
+            stored, written = a.read(), b.read()
+        check(view.search(written) is not None, "the Workbench saves the view in scene.xml")
+        check(view.sub("", written) == stored, "scene.xml is identical but for the view")
+        continue
     check(filecmp.cmp(os.path.join(first, name), os.path.join(second, name), shallow=False),
           "%s is identical" % name)
 finish()

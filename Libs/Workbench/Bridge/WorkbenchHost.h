@@ -44,6 +44,8 @@ public:
 
   virtual std::vector<std::string> layoutNames() = 0;
   virtual std::string currentLayout() = 0;
+  /// The window/level preset the slice views show (its name in the toolbar).
+  virtual std::string currentWindowLevel() = 0;
   virtual bool setLayout(const std::string& name, std::string& error) = 0;
 
   /// The widget pixel where a surface point (LPS) is drawn; false when the view does not show it.

@@ -147,6 +147,11 @@ std::string vtkTubularWorkbenchBridge::GetCurrentLayout()
   return this->NoHost() ? std::string() : this->Host->currentLayout();
 }
 
+std::string vtkTubularWorkbenchBridge::GetCurrentWindowLevel()
+{
+  return this->NoHost() ? std::string() : this->Host->currentWindowLevel();
+}
+
 bool vtkTubularWorkbenchBridge::SetLayout(const char* name)
 {
   return !this->NoHost() && this->Host->setLayout(textOf(name), this->ErrorMessage);

@@ -64,6 +64,7 @@ public:
 
   std::string GetLayoutNames();
   std::string GetCurrentLayout();
+  std::string GetCurrentWindowLevel();
   bool SetLayout(const char* name);
 
   bool DisplayPositionOf(const char* view, const double lps[3], int pixel[2]);

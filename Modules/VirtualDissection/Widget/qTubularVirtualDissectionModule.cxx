@@ -4,6 +4,7 @@
 
 #include "LogicJob.h"
 #include "Panels.h"
+#include "Scene/vtkTubularScene.h"
 #include "WorkbenchModule.h"
 
 #include "vtkVirtualDissectionLogic.h"
@@ -203,6 +204,37 @@ public:
     flatSelector_->setScene(context_->scene());
     centrelineSelector_->setScene(context_->scene());
     return section;
+  }
+
+  void sceneLoaded() override
+  {
+    // A flat model that knows its centreline (as Unfold leaves them) is linked to the views at
+    // once: a reopened dissection navigates without pressing "Show in flat view". The last one
+    // made wins, as after a run.
+    vtkTubularScene* scene = context_->scene();
+    vtkTubularModelNode* flat = nullptr;
+    vtkTubularMarkupsNode* centreline = nullptr;
+    for (int i = 0; i < scene->GetNumberOfNodes(); ++i)
+    {
+      auto* model = vtkTubularModelNode::SafeDownCast(scene->GetNthNode(i));
+      auto* line = model ? vtkTubularMarkupsNode::SafeDownCast(
+                               model->GetNodeReference("VirtualDissection.Centreline"))
+                         : nullptr;
+      if (line && model->GetPolyData())
+      {
+        flat = model;
+        centreline = line;
+      }
+    }
+    if (flatSelector_ && centrelineSelector_)
+    {
+      flatSelector_->setScene(scene);
+      centrelineSelector_->setScene(scene);
+    }
+    if (flat)
+    {
+      show(flat, centreline);
+    }
   }
 
 private:
