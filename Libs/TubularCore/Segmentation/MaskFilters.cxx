@@ -216,45 +216,13 @@ KeptComponent keepComponentAt(VoxelMask& mask, const std::array<int, 3>& voxel)
 
 size_t fillCavities(VoxelMask& mask)
 {
-  // Flood the unset voxels from the outer layer through face neighbours; what is not reached
-  // is enclosed.
-  const int sx = mask.size[0], sy = mask.size[1], sz = mask.size[2];
+  // The unset voxels the outer layer reaches through face neighbours are outside; the rest is
+  // enclosed.
   if (mask.voxels.empty())
   {
     return 0;
   }
-  std::vector<std::uint8_t> outside(mask.voxels.size(), 0);
-  std::vector<size_t> queue;
-  forEachBorderVoxel(mask,
-                     [&](size_t v)
-                     {
-                       if (!mask.voxels[v] && !outside[v])
-                       {
-                         outside[v] = 1;
-                         queue.push_back(v);
-                       }
-                     });
-  const size_t sxy = static_cast<size_t>(sx) * sy;
-  for (size_t head = 0; head < queue.size(); ++head)
-  {
-    const size_t v = queue[head];
-    const int i = static_cast<int>(v % sx), j = static_cast<int>((v / sx) % sy),
-              k = static_cast<int>(v / sxy);
-    const auto visit = [&](bool valid, size_t n)
-    {
-      if (valid && !mask.voxels[n] && !outside[n])
-      {
-        outside[n] = 1;
-        queue.push_back(n);
-      }
-    };
-    visit(i > 0, v - 1);
-    visit(i + 1 < sx, v + 1);
-    visit(j > 0, v - sx);
-    visit(j + 1 < sy, v + sx);
-    visit(k > 0, v - sxy);
-    visit(k + 1 < sz, v + sxy);
-  }
+  const std::vector<std::uint8_t> outside = reachedFromBorder(mask, 0);
   size_t filled = 0;
   for (size_t v = 0; v < mask.voxels.size(); ++v)
   {

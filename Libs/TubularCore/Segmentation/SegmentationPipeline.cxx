@@ -970,6 +970,22 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
   {
     clock.begin("choose component", 0.2);
     KeptComponent kept;
+    size_t aroundTheBody = 0;
+    if (settings.component == Component::LargestInside)
+    {
+      // What touches the border (the air around the body) goes first, by a scanline flood, so
+      // that the components are labelled in the box of what is inside, not the whole image.
+      const std::vector<std::uint8_t> border = reachedFromBorder(mask, 1);
+      for (size_t v = 0; v < mask.voxels.size(); ++v)
+      {
+        if (border[v])
+        {
+          mask.voxels[v] = 0;
+          ++aroundTheBody;
+        }
+      }
+      mask = cropToContent(mask, 1);
+    }
     if (settings.component == Component::Seed)
     {
       kept = keepComponentAt(mask, seedVoxel(grid, *settings.seedPoint, mask, image, settings));
@@ -1004,8 +1020,9 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
     {
       clock.end(std::to_string(result.segments.size()) + " segments of at least " +
                 number(settings.segmentMinimumVolume / 1000.0) + " mL kept of " +
-                std::to_string(kept.components) + " components, the largest " +
-                grouped(kept.voxels) + " voxels");
+                std::to_string(kept.components) + " components inside, the largest " +
+                grouped(kept.voxels) + " voxels; " + grouped(aroundTheBody) +
+                " voxels touching the border left out");
     }
     else
     {
@@ -1034,19 +1051,8 @@ SegmentationResult segmentImage(vtkImageData* image, vtkMatrix4x4* ijkToRas,
     clock.begin("keep largest component", 0.45);
     const KeptComponent kept = keepLargestComponent(mask, false);
     result.componentCount = kept.components;
-    if (result.segments.size() > 1)
-    {
-      clock.end(std::to_string(result.segments.size()) + " segments of at least " +
-                number(settings.segmentMinimumVolume / 1000.0) + " mL kept of " +
-                std::to_string(kept.components) + " components, the largest " +
-                grouped(kept.voxels) + " voxels");
-    }
-    else
-    {
-      result.segments.clear();
-      clock.end(grouped(kept.voxels) + " voxels kept of " + std::to_string(kept.components) +
-                " components");
-    }
+    clock.end(grouped(kept.voxels) + " voxels kept of " + std::to_string(kept.components) +
+              " components");
   }
 
   clock.begin("manifold repair", 0.5);

@@ -142,6 +142,80 @@ size_t VoxelMask::count() const
   return static_cast<size_t>(std::count(voxels.begin(), voxels.end(), std::uint8_t{1}));
 }
 
+std::vector<std::uint8_t> reachedFromBorder(const VoxelMask& mask, std::uint8_t value)
+{
+  const int sx = mask.size[0], sy = mask.size[1], sz = mask.size[2];
+  std::vector<std::uint8_t> reached(mask.voxels.size(), 0);
+  if (mask.voxels.empty())
+  {
+    return reached;
+  }
+  struct Run
+  {
+    int j, k, a, b; // voxels a..b of row (j, k)
+  };
+  std::vector<Run> stack;
+  const auto open = [&](int j, int k, int i)
+  { return mask.voxels[mask.index(i, j, k)] == value && !reached[mask.index(i, j, k)]; };
+  // Marks the maximal run through voxel i of row (j, k) and queues it.
+  const auto seed = [&](int j, int k, int i)
+  {
+    if (!open(j, k, i))
+    {
+      return;
+    }
+    int a = i, b = i;
+    while (a > 0 && open(j, k, a - 1))
+    {
+      --a;
+    }
+    while (b + 1 < sx && open(j, k, b + 1))
+    {
+      ++b;
+    }
+    std::fill(reached.begin() + static_cast<std::ptrdiff_t>(mask.index(a, j, k)),
+              reached.begin() + static_cast<std::ptrdiff_t>(mask.index(b, j, k)) + 1, 1);
+    stack.push_back({j, k, a, b});
+  };
+  for (int k = 0; k < sz; ++k)
+  {
+    for (int j = 0; j < sy; ++j)
+    {
+      if (k == 0 || j == 0 || k == sz - 1 || j == sy - 1)
+      {
+        for (int i = 0; i < sx; ++i)
+        {
+          seed(j, k, i);
+        }
+      }
+      else
+      {
+        seed(j, k, 0);
+        seed(j, k, sx - 1);
+      }
+    }
+  }
+  while (!stack.empty())
+  {
+    const Run run = stack.back();
+    stack.pop_back();
+    const int rows[4][2] = {
+        {run.j - 1, run.k}, {run.j + 1, run.k}, {run.j, run.k - 1}, {run.j, run.k + 1}};
+    for (const auto& row : rows)
+    {
+      if (row[0] < 0 || row[0] >= sy || row[1] < 0 || row[1] >= sz)
+      {
+        continue;
+      }
+      for (int i = run.a; i <= run.b; ++i)
+      {
+        seed(row[0], row[1], i);
+      }
+    }
+  }
+  return reached;
+}
+
 VoxelMask cropToContent(const VoxelMask& mask, int margin)
 {
   std::array<int, 3> low = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max(),

@@ -67,6 +67,11 @@ void forEachBorderVoxel(const VoxelMask& mask, Function fn)
   }
 }
 
+/// The voxels of value `value` (0 or 1) that the box's outer layer reaches through face
+/// neighbours of that value (#voxels, 1 where reached). A scanline flood: it visits runs along
+/// the rows, not single voxels, so reaching the air around a body costs little.
+std::vector<std::uint8_t> reachedFromBorder(const VoxelMask& mask, std::uint8_t value);
+
 /// The smallest box holding every set voxel, widened by `margin` voxels on each side (which
 /// pads the mask with zeros where the box leaves the original one). An empty mask stays empty.
 VoxelMask cropToContent(const VoxelMask& mask, int margin);
