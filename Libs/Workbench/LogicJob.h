@@ -160,6 +160,10 @@ public:
     {
       error = logic->GetErrorMessage();
     }
+    else if (warningOf)
+    {
+      warning = warningOf(logic.Get());
+    }
     return ok;
   }
   void cancel() override { logic->Cancel(); }
@@ -167,6 +171,8 @@ public:
 
   vtkSmartPointer<Logic> logic;
   std::function<bool(Logic*)> run;
+  /// Optional: the logic's warning about a successful result.
+  std::function<std::string(Logic*)> warningOf;
   std::function<std::vector<vtkTubularNode*>(vtkTubularScene*)> finish;
 
 private:

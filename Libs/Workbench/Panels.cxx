@@ -221,7 +221,8 @@ void JobRunner::done(bool ok)
   Module* module = module_;
   const double seconds = clock_.elapsed() / 1000.0;
   std::vector<vtkTubularNode*> outputs;
-  QString error = QString::fromStdString(job->error);
+  // On success the message is the job's warning (empty when there is none).
+  QString error = QString::fromStdString(ok ? job->warning : job->error);
   const bool cancelled = cancelled_ && !ok;
   if (ok)
   {
@@ -697,7 +698,9 @@ void ModulePanel::onFinished(const QString& module, bool ok, bool cancelled, con
     {
       progress_->setValue(1000);
       progress_->setFormat(tr("Completed"));
-      status_->setText(tr("Completed (%1 s)").arg(seconds, 0, 'f', 1));
+      status_->setText(
+          error.isEmpty() ? tr("Completed (%1 s)").arg(seconds, 0, 'f', 1)
+                          : tr("Completed (%1 s). Warning: %2").arg(seconds, 0, 'f', 1).arg(error));
       // The results become the selected outputs (as Slicer's "Create new" does).
       for (size_t i = 0; i < outputs_.size() && i < outputs.size(); ++i)
       {

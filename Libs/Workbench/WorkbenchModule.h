@@ -43,6 +43,9 @@ public:
 
   std::string error;
   std::string report;
+  /// After a successful execute(): what the user should know about the result (shown after
+  /// "Completed" in the panel), e.g. where a map is not to scale.
+  std::string warning;
   /// Set by the application before execute(); call it from execute() (any thread).
   std::function<void(double fraction, const std::string& text)> progress;
 };

@@ -266,5 +266,19 @@
       <channel>output</channel>
       <default>0</default>
     </double>
+    <double>
+      <name>highDistortionFraction</name>
+      <label>Wall not to scale</label>
+      <description>Fraction of the wall's area whose area distortion exceeds 2 (an area changed more than 3.7 times)</description>
+      <channel>output</channel>
+      <default>0</default>
+    </double>
+    <string>
+      <name>distortionWarning</name>
+      <label>Distortion warning</label>
+      <description>Where the flat view is not to scale (empty when under 1 % of the wall)</description>
+      <channel>output</channel>
+      <default></default>
+    </string>
   </parameters>
 </executable>

@@ -96,6 +96,12 @@ std::string execute(tubular::cli::CommandRun& run)
   {
     run.warn(std::string("input ") + logic->GetRepairSummary());
   }
+  run.result("highDistortionFraction", std::to_string(logic->GetHighDistortionFraction()));
+  run.result("distortionWarning", logic->GetDistortionWarning());
+  if (*logic->GetDistortionWarning())
+  {
+    run.warn(logic->GetDistortionWarning());
+  }
   const int width = cli.integer("imageWidth"), height = cli.integer("imageHeight");
   bool queried = false;
   if (!cli.points("queryPoint").empty())

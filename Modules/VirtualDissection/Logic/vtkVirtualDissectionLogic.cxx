@@ -3,6 +3,8 @@
 #include "Core/Cancel.h"
 #include "Core/Errors.h"
 #include "IO/MeshConversion.h"
+#include "Mesh/MeshGeometry.h"
+#include "Parameterization/Distortion.h"
 #include "Parameterization/TubeParameterization.h"
 #include "Rendering/DissectionRenderer.h"
 #include "Scene/ArrayNames.h"
@@ -31,6 +33,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 vtkStandardNewMacro(vtkVirtualDissectionLogic);
@@ -277,6 +280,49 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
       centrelineModel->SetAndObservePolyData(polyline(centreline));
     }
     this->CylinderLength = map.length;
+    // Where the map cannot be read to scale (a caecal pouch, a sharp flexure): the area
+    // distortion (gamma Gamma + 1 / gamma Gamma) / 2 above 2, an area changed more than 3.7
+    // times. The summary's area-weighted mean hides it (1.14 for a whole ascending colon whose
+    // pouch reaches 5.8).
+    {
+      const tubular::DistortionReport distortion = tubular::measureDistortion(mesh, map);
+      const Eigen::VectorXd areas = tubular::faceAreas(mesh);
+      double total = 0.0, high = 0.0, worst = 1.0;
+      double from = std::numeric_limits<double>::infinity(), to = -from;
+      for (int f = 0; f < mesh.faceCount(); ++f)
+      {
+        const double d = distortion.area(f);
+        if (!std::isfinite(d))
+        {
+          continue;
+        }
+        total += areas(f);
+        if (d > 2.0)
+        {
+          high += areas(f);
+          worst = std::max(worst, d);
+          for (int k = 0; k < 3; ++k)
+          {
+            from = std::min(from, map.uv(mesh.F(f, k), 1));
+            to = std::max(to, map.uv(mesh.F(f, k), 1));
+          }
+        }
+      }
+      this->HighDistortionFraction = total > 0.0 ? high / total : 0.0;
+      this->DistortionWarning.clear();
+      if (this->HighDistortionFraction >= 0.01)
+      {
+        std::ostringstream warning;
+        warning << std::fixed << std::setprecision(1) << "the map changes areas more than 3.7 times"
+                << " over " << 100.0 * this->HighDistortionFraction
+                << " % of the wall (area distortion up to " << worst << ", between "
+                << std::setprecision(0) << 100.0 * from / map.length << " and "
+                << 100.0 * to / map.length
+                << " % of the length from the first end): shapes there are not to scale; the "
+                   "overlay DistortionArea shows where";
+        this->DistortionWarning = warning.str();
+      }
+    }
     this->Repaired = repairReport.repaired;
     this->RepairDefect = repairReport.repaired ? repairReport.defectAndPlace() : "";
     this->RepairSummary = repairReport.repaired ? repairReport.summary() : "";
@@ -290,6 +336,10 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
     for (const std::string& warning : repairReport.warnings)
     {
       report << "Warning: " << warning << "\n";
+    }
+    if (!this->DistortionWarning.empty())
+    {
+      report << "Warning: " << this->DistortionWarning << "\n";
     }
     report << "Method: " << map.method << ", cylinder length h = " << map.length << "\n"
            << "Flat view: " << flat.plane.vertexCount() << " vertices, " << flat.plane.faceCount()

@@ -95,6 +95,11 @@ public:
 
   /// Results of the last Unfold.
   vtkGetMacro(CylinderLength, double);
+  /// Where the last Unfold's map cannot be read to scale: the fraction of the wall's area whose
+  /// area distortion exceeds 2 (an area changed more than 3.7 times), and a warning saying how
+  /// much, how bad and where along the colon ("" when under 1 % of the wall).
+  vtkGetMacro(HighDistortionFraction, double);
+  const char* GetDistortionWarning() const { return this->DistortionWarning.c_str(); }
   /// Whether the last Unfold repaired its input, what it mended (and where), and how far the
   /// repaired surface lies from the input (mm).
   vtkGetMacro(Repaired, bool);
@@ -128,6 +133,8 @@ private:
   std::string Report;
   std::string ProgressText;
   double CylinderLength = 0.0;
+  double HighDistortionFraction = 0.0;
+  std::string DistortionWarning;
   bool Repaired = false;
   std::string RepairDefect;
   std::string RepairSummary;

@@ -34,6 +34,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -295,6 +296,31 @@ TEST(VirtualDissectionLogic, ASegmentOfACollapsedColonIsUnfoldedOnItsOwn)
         5.0)
         << i;
   }
+}
+
+TEST(VirtualDissectionLogic, WarnsWhereTheMapIsNotToScale)
+{
+  // A cylinder maps to scale; a cone from radius 30 to 5 mm cannot: on a cylinder of one
+  // circumference its narrow end's areas grow about (17.5 / 5)^2 = 12 times (area distortion
+  // (12 + 1 / 12) / 2 = 6), while the mean stays moderate.
+  Dissection plain(toPolyData(phantoms::openCylinder(10.0, 60.0, 48, 60)));
+  ASSERT_TRUE(plain.logic->Unfold(plain.input, plain.parameters, plain.flat, plain.centreline))
+      << plain.logic->GetErrorMessage();
+  EXPECT_EQ(plain.logic->GetHighDistortionFraction(), 0.0);
+  EXPECT_STREQ(plain.logic->GetDistortionWarning(), "");
+
+  Dissection cone(toPolyData(phantoms::coneFrustum(30.0, 5.0, 100.0, 64, 80)));
+  cone.parameters->SetParameter(vtkVirtualDissectionLogic::MethodParameter, "conformal");
+  ASSERT_TRUE(cone.logic->Unfold(cone.input, cone.parameters, cone.flat, cone.centreline))
+      << cone.logic->GetErrorMessage();
+  EXPECT_GT(cone.logic->GetHighDistortionFraction(), 0.01);
+  const std::string warning = cone.logic->GetDistortionWarning();
+  EXPECT_NE(warning.find("not to scale"), std::string::npos) << warning;
+  // At the narrow end, the second (the first end is the lower one, z = 0, the wide one).
+  EXPECT_NE(warning.find(" and 100 % of the length"), std::string::npos) << warning;
+  EXPECT_NE(std::string(cone.logic->GetReport()).find("Warning: the map changes areas"),
+            std::string::npos);
+  std::printf("cone: %s\n", warning.c_str());
 }
 
 TEST(VirtualDissectionLogic, FlatModelCarriesSurfacePositionsAndTheInputsCellArrays)

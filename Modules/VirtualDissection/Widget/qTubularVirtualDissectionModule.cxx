@@ -159,6 +159,16 @@ public:
     const std::string inputId = input->GetID();
     job->run = [source, settings, flat, centreline](vtkVirtualDissectionLogic* logic)
     { return logic->Unfold(source, settings, flat, centreline); };
+    job->warningOf = [](vtkVirtualDissectionLogic* logic)
+    {
+      std::string warning =
+          logic->GetRepaired() ? std::string("input ") + logic->GetRepairSummary() : std::string();
+      if (*logic->GetDistortionWarning())
+      {
+        warning += (warning.empty() ? "" : "; ") + std::string(logic->GetDistortionWarning());
+      }
+      return warning;
+    };
     job->finish = [=](vtkTubularScene* scene)
     {
       vtkTubularModelNode* f = commitModel(scene, flat, flatTarget, name + " flat");
