@@ -176,15 +176,18 @@ def parameterize(scene, model, method="stretch", display=False, **settings):
     return (output, display_node) if display else output
 
 
-def unfold(scene, model, method="stretch", millimetres=False):
+def unfold(scene, model, method="stretch", millimetres=False, **settings):
     """Unfolds `model` with VirtualDissection; returns (flat model node, centreline node) and
-    the logic, whose QueryPixel/QueryPoint navigate between the flat view and 3D."""
+    the logic, whose QueryPixel/QueryPoint navigate between the flat view and 3D. Extra settings
+    go to the parameter node by name, e.g. Segment=2 (one segment of a collapsed colon),
+    Repair=False, OpenEnds=True with OpeningPoints="x1,y1,z1,x2,y2,z2" (RAS)."""
     _node(model, vtkTubularModelNode, "unfold")
     logic = vtkVirtualDissectionLogic()
     parameters = vtkTubularParameterNode()
     logic.SetDefaultParameters(parameters)
     parameters.SetParameter("Method", method)
     parameters.SetParameter("Millimetres", "true" if millimetres else "false")
+    _apply_settings(parameters, vtkVirtualDissectionLogic, settings, "VirtualDissection")
     flat = vtkTubularModelNode()
     centreline = vtkTubularMarkupsNode()
     for node in (parameters, flat, centreline):

@@ -226,6 +226,20 @@ class PythonRefusals(unittest.TestCase):
         self.assertIn("OpenEnds", str(caught.exception))
         self.assertEqual(self.scene.GetNumberOfNodes(), before)
 
+    def test_unfold_takes_the_modules_settings_by_name(self):
+        before = self.scene.GetNumberOfNodes()
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.unfold(self.scene, self.model, Segmnet=2)
+        self.assertIn("VirtualDissection has no setting 'Segmnet'", str(caught.exception))
+        self.assertIn("Segment", str(caught.exception))
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.unfold(self.scene, self.model, Segment=2)
+        self.assertIn("the surface has no segments", str(caught.exception))
+        self.assertEqual(self.scene.GetNumberOfNodes(), before)
+        flat, centreline, logic = ts.unfold(self.scene, self.model, Repair=False)
+        self.assertFalse(logic.GetRepaired())
+        self.assertGreater(centreline.GetNumberOfControlPoints(), 10)
+
     def test_a_failed_unfold_leaves_the_scene_as_it_was(self):
         before = self.scene.GetNumberOfNodes()
         with self.assertRaises(ts.TubularShapeError) as caught:
