@@ -217,6 +217,16 @@ void MainWindow::buildViews()
   {
     connect(slice, &RenderView::clicked, this,
             [this, slice](int x, int y) { onSliceClicked(slice, x, y); });
+    // One key between the two windows a CT colonography is read in: the wall and soft tissue
+    // (abdomen) and the lumen against air (lung).
+    connect(slice, &SliceView::windowToggleRequested, this,
+            [this]
+            {
+              std::string ignored;
+              setWindowLevelPreset(
+                  windowLevel_->currentText() == "CT-Abdomen" ? "CT-Lung" : "CT-Abdomen", ignored);
+              renderAll();
+            });
   }
 }
 

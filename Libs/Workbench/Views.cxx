@@ -715,6 +715,11 @@ bool SliceView::eventFilter(QObject* watched, QEvent* event)
       resetView();
       return true;
     }
+    if (key->key() == Qt::Key_W)
+    {
+      emit windowToggleRequested();
+      return true;
+    }
   }
   return RenderView::eventFilter(watched, event);
 }

@@ -118,6 +118,10 @@ public:
   /// The slice's RAS point under a widget pixel.
   void rasOfPixel(int x, int y, double ras[3]) const;
 
+signals:
+  /// W typed in the view: switch between the abdomen and lung windows.
+  void windowToggleRequested();
+
 protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
 

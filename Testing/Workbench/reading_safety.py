@@ -150,6 +150,16 @@ red.wheel(2, control=True)
 check(abs(camera.GetParallelScale() - scale0) > 1e-3 and
       abs(camera.GetFocalPoint()[2] - z0) < 1e-6, "Ctrl+wheel zooms and stays on the slice")
 
+# W in a slice view switches between the abdomen and lung windows.
+red.key("w")
+first = wb.app().currentWindowLevel()
+red.key("w")
+second = wb.app().currentWindowLevel()
+red.key("W")
+check(sorted((first, second)) == ["CT-Abdomen", "CT-Lung"] and
+      wb.app().currentWindowLevel() == first,
+      "W toggles the window: %s, %s, %s" % (first, second, wb.app().currentWindowLevel()))
+
 # A volume alone shows its box in 3D (white lines over the lavender background).
 wb.setLayout("3D only")
 volume_only = [scene.GetNthNode(i) for i in range(scene.GetNumberOfNodes())]
