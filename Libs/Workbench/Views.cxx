@@ -51,6 +51,7 @@
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkSphereSource.h>
+#include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
 #include <algorithm>
@@ -386,6 +387,8 @@ struct SliceView::Slices
   std::array<double, 3> up{0, 1, 0};
   bool haveVolume = false;
   bool crosshairPlaced = false;
+  /// The patient directions at the view's left, right, top and bottom edges.
+  std::array<vtkNew<vtkTextActor>, 4> letters;
 };
 
 SliceView::SliceView(const QString& name, Orientation orientation, QWidget* parent)
@@ -449,6 +452,49 @@ SliceView::SliceView(const QString& name, Orientation orientation, QWidget* pare
   camera()->ParallelProjectionOn();
   const double origin[3] = {0, 0, 0};
   placeCamera(origin);
+
+  // Orientation letters, as PACS show them: the camera looks along the normal with `up` up, so
+  // the screen's right is normal x up (for the axial view the patient's left: radiological).
+  {
+    const std::array<double, 3>& d = s.normal;
+    const std::array<double, 3>& u = s.up;
+    const std::array<double, 3> right = {d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2],
+                                         d[0] * u[1] - d[1] * u[0]};
+    const auto letter = [](const std::array<double, 3>& v, double sign)
+    {
+      int axis = 0;
+      for (int a = 1; a < 3; ++a)
+      {
+        if (std::abs(v[a]) > std::abs(v[axis]))
+        {
+          axis = a;
+        }
+      }
+      const bool positive = sign * v[axis] > 0.0;
+      static const char* names[3][2] = {{"L", "R"}, {"P", "A"}, {"I", "S"}};
+      return names[axis][positive ? 1 : 0];
+    };
+    const char* text[4] = {letter(right, -1.0), letter(right, 1.0), letter(u, 1.0),
+                           letter(u, -1.0)};
+    const double at[4][2] = {{0.012, 0.5}, {0.988, 0.5}, {0.5, 0.985}, {0.5, 0.015}};
+    const int horizontal[4] = {VTK_TEXT_LEFT, VTK_TEXT_RIGHT, VTK_TEXT_CENTERED, VTK_TEXT_CENTERED};
+    const int vertical[4] = {VTK_TEXT_CENTERED, VTK_TEXT_CENTERED, VTK_TEXT_TOP, VTK_TEXT_BOTTOM};
+    for (int e = 0; e < 4; ++e)
+    {
+      vtkTextActor* actor = s.letters[e];
+      actor->SetInput(text[e]);
+      actor->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+      actor->SetPosition(at[e][0], at[e][1]);
+      vtkTextProperty* property = actor->GetTextProperty();
+      property->SetFontSize(15);
+      property->BoldOn();
+      property->SetColor(0.85, 0.95, 1.0);
+      property->SetJustification(horizontal[e]);
+      property->SetVerticalJustification(vertical[e]);
+      actor->PickableOff();
+      renderer()->AddActor2D(actor);
+    }
+  }
 
   vtkNew<QuietImageStyle> style;
   style->SetInteractionModeToImage2D();

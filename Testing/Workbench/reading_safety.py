@@ -150,6 +150,20 @@ red.wheel(2, control=True)
 check(abs(camera.GetParallelScale() - scale0) > 1e-3 and
       abs(camera.GetFocalPoint()[2] - z0) < 1e-6, "Ctrl+wheel zooms and stays on the slice")
 
+# Orientation letters at the edges of the axial view, radiological: R on the left, L on the
+# right, A at the top, P at the bottom (light text over the black air around the body).
+pixels = view_pixels(red, os.path.join(out, "axial-letters.png"))
+h, w = pixels.shape[:2]
+
+
+def light(region):
+    return bool(np.any(np.all(region[..., :3] > 170, axis=-1) & (region[..., 2] > 200)))
+
+
+check(light(pixels[h // 2 - 12:h // 2 + 12, 0:18]) and light(pixels[h // 2 - 12:h // 2 + 12, w - 18:w])
+      and light(pixels[0:20, w // 2 - 10:w // 2 + 10]) and light(pixels[h - 20:h, w // 2 - 10:w // 2 + 10]),
+      "the axial view shows a letter at each edge")
+
 # W in a slice view switches between the abdomen and lung windows.
 red.key("w")
 first = wb.app().currentWindowLevel()
