@@ -1227,6 +1227,11 @@ void MainWindow::surfacePointChosen(const double ras[3], bool fromFlat,
   }
   display_->setMarker(ras, result ? result->flat : nullptr);
   setCrosshairRas(ras);
+  // The slices come to the spot, centred and close enough to judge a polyp (80 mm across).
+  for (SliceView* slice : slices_)
+  {
+    slice->centreOn(ras, 80.0);
+  }
 }
 
 void MainWindow::onFlatClicked(int x, int y)

@@ -650,6 +650,21 @@ void SliceView::setCrosshair(const double ras[3])
   render();
 }
 
+void SliceView::centreOn(const double ras[3], double field)
+{
+  Slices& s = *slices_;
+  if (!s.haveVolume)
+  {
+    return;
+  }
+  std::copy(ras, ras + 3, s.crosshair);
+  s.crosshairPlaced = true;
+  placeCamera(ras);
+  camera()->SetParallelScale(0.5 * field);
+  updateCrosshairActors();
+  render();
+}
+
 void SliceView::step(int steps)
 {
   Slices& s = *slices_;

@@ -112,6 +112,9 @@ public:
   void setWindowLevel(double window, double level);
   /// Moves the slice to the crosshair (RAS) along the view's normal and draws the crosshair.
   void setCrosshair(const double ras[3]);
+  /// Centres the view on `ras` (the slice through it) with `field` mm across its height, as a
+  /// reader confirms a finding in 2D; nothing without a volume.
+  void centreOn(const double ras[3], double field);
   /// Moves the slice by `steps` voxels along the normal.
   void step(int steps);
   void resetView();

@@ -164,6 +164,38 @@ check(light(pixels[h // 2 - 12:h // 2 + 12, 0:18]) and light(pixels[h // 2 - 12:
       and light(pixels[0:20, w // 2 - 10:w // 2 + 10]) and light(pixels[h - 20:h, w // 2 - 10:w // 2 + 10]),
       "the axial view shows a letter at each edge")
 
+# A spot chosen on a surface (a 3D click) brings the slices to it: centred, 80 mm across.
+three = wb.threeDView()
+three.key("c")
+wb.processEvents()
+centre = np.array(three.camera().GetFocalPoint()) + np.array([1.5, -2.25, 3.0])  # in the CT
+sphere = vtkSphereSource()
+sphere.SetCenter(*centre)
+sphere.SetRadius(12.0)
+sphere.SetThetaResolution(48)
+sphere.SetPhiResolution(48)
+sphere.Update()
+spot = ts.vtkTubularModelNode()
+spot.SetName("spot")
+spot.SetAndObservePolyData(sphere.GetOutput())
+scene.AddNode(spot)
+wb.processEvents()
+three.key("c")
+wb.processEvents()
+w3, h3 = three.size()
+three.click(w3 // 2, h3 // 2)
+wb.processEvents()
+marker = np.array(wb.marker())  # LPS
+ras = np.array([-marker[0], -marker[1], marker[2]])
+print("  3D click at", ras, "on the sphere around", centre)
+ok = abs(np.linalg.norm(ras - centre) - 12.0) < 0.5
+for name in ("Red", "Green", "Yellow"):
+    cam = wb.sliceView(name).camera()
+    focal = np.array(cam.GetFocalPoint())
+    ok = ok and np.linalg.norm(focal - ras) < 1e-6 and abs(cam.GetParallelScale() - 40.0) < 1e-9
+check(ok, "a spot chosen in 3D centres every slice view on it, 80 mm across")
+scene.RemoveNode(spot)
+
 # W in a slice view switches between the abdomen and lung windows.
 red.key("w")
 first = wb.app().currentWindowLevel()
