@@ -212,6 +212,12 @@ void MainWindow::buildViews()
   viewArea_->layout()->setContentsMargins(0, 0, 0, 0);
   setCentralWidget(viewArea_);
   connect(flat_, &RenderView::clicked, this, &MainWindow::onFlatClicked);
+  for (RenderView* v : {static_cast<RenderView*>(threeD_), static_cast<RenderView*>(flat_),
+                        static_cast<RenderView*>(slices_[0]), static_cast<RenderView*>(slices_[1]),
+                        static_cast<RenderView*>(slices_[2])})
+  {
+    connect(v, &RenderView::doubleClicked, this, [this, v] { toggleMaximized(v); });
+  }
   connect(threeD_, &RenderView::clicked, this, &MainWindow::on3DClicked);
   for (SliceView* slice : slices_)
   {
@@ -987,6 +993,7 @@ RenderView* MainWindow::shownView(const std::string& name, bool onScreen, std::s
 
 void MainWindow::applyLayout(const QString& name)
 {
+  beforeMaximized_.clear();
   auto* grid = static_cast<QGridLayout*>(viewArea_->layout());
   QList<RenderView*> all = {threeD_, flat_, slices_[0], slices_[1], slices_[2]};
   for (RenderView* v : all)
@@ -2055,6 +2062,81 @@ bool MainWindow::click(const std::string& name, int x, int y, std::string& error
   QApplication::processEvents();
   renderAll();
   return true;
+}
+
+bool MainWindow::doubleClick(const std::string& name, int x, int y, std::string& error)
+{
+  RenderView* v = shownView(name, true, error);
+  if (!v)
+  {
+    return false;
+  }
+  QTest::mouseDClick(v->vtkWidget(), Qt::LeftButton, Qt::NoModifier, QPoint(x, y));
+  QApplication::processEvents();
+  QApplication::processEvents();
+  renderAll();
+  return true;
+}
+
+std::vector<std::string> MainWindow::visibleViewNames()
+{
+  QApplication::processEvents();
+  std::vector<std::string> names;
+  for (RenderView* v : {static_cast<RenderView*>(threeD_), static_cast<RenderView*>(flat_),
+                        static_cast<RenderView*>(slices_[0]), static_cast<RenderView*>(slices_[1]),
+                        static_cast<RenderView*>(slices_[2])})
+  {
+    if (v->isVisible())
+    {
+      names.push_back(v->name().toStdString());
+    }
+  }
+  return names;
+}
+
+void MainWindow::toggleMaximized(RenderView* view)
+{
+  auto* grid = static_cast<QGridLayout*>(viewArea_->layout());
+  if (!beforeMaximized_.empty())
+  {
+    // Back to the layout as it was, each view where it stood (cameras untouched).
+    grid->removeWidget(view);
+    for (const GridPlace& place : beforeMaximized_)
+    {
+      grid->addWidget(place.view, place.row, place.column, place.rowSpan, place.columnSpan);
+      place.view->show();
+    }
+    beforeMaximized_.clear();
+  }
+  else
+  {
+    int shown = 0;
+    for (int i = 0; i < grid->count(); ++i)
+    {
+      shown += grid->itemAt(i)->widget() && grid->itemAt(i)->widget()->isVisible();
+    }
+    if (shown < 2)
+    {
+      return; // alone already
+    }
+    for (int i = grid->count() - 1; i >= 0; --i)
+    {
+      auto* v = qobject_cast<RenderView*>(grid->itemAt(i)->widget());
+      if (!v || !v->isVisible())
+      {
+        continue;
+      }
+      GridPlace place{v, 0, 0, 1, 1};
+      grid->getItemPosition(i, &place.row, &place.column, &place.rowSpan, &place.columnSpan);
+      beforeMaximized_.push_back(place);
+      grid->removeWidget(v);
+      v->hide();
+    }
+    grid->addWidget(view, 0, 0, grid->rowCount(), grid->columnCount());
+    view->show();
+  }
+  grid->activate();
+  renderAll();
 }
 
 std::string MainWindow::dataPanelTooltip(const std::string& name)

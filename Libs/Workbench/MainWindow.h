@@ -99,6 +99,8 @@ public:
                         std::string& error) override;
   bool viewSize(const std::string& view, int size[2], std::string& error) override;
   bool click(const std::string& view, int x, int y, std::string& error) override;
+  bool doubleClick(const std::string& view, int x, int y, std::string& error) override;
+  std::vector<std::string> visibleViewNames() override;
   bool viewKey(const std::string& view, const std::string& key, std::string& error) override;
   bool viewWheel(const std::string& view, int steps, bool control, std::string& error) override;
   bool selectInDataPanel(const std::string& name, const std::string& key,
@@ -173,6 +175,8 @@ private:
   /// onto the scene's view-state parameter node, before a save; and back after a load.
   void storeViewState();
   void restoreViewState();
+  /// Shows `view` alone in the view area, or the layout as it was when a view is alone.
+  void toggleMaximized(RenderView* view);
   void observeScene();
   void sceneChanged();
   void setModified(bool modified);
@@ -200,6 +204,13 @@ private:
   DisplayManager* display_ = nullptr;
   QWidget* viewArea_ = nullptr;
   QString layout_;
+  /// The views' places in the grid before one was maximized (empty when none is).
+  struct GridPlace
+  {
+    RenderView* view;
+    int row, column, rowSpan, columnSpan;
+  };
+  std::vector<GridPlace> beforeMaximized_;
   QStringList layouts_;
   JobRunner* runner_ = nullptr;
   std::vector<LoadedModule> modules_;

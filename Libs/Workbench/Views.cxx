@@ -346,6 +346,11 @@ bool RenderView::eventFilter(QObject* watched, QEvent* event)
       pressing_ = mouse->button() == Qt::LeftButton;
       pressed_ = mouse->pos();
     }
+    else if (event->type() == QEvent::MouseButtonDblClick &&
+             static_cast<QMouseEvent*>(event)->button() == Qt::LeftButton)
+    {
+      QTimer::singleShot(0, this, [this] { emit doubleClicked(); });
+    }
     else if (event->type() == QEvent::MouseButtonRelease)
     {
       auto* mouse = static_cast<QMouseEvent*>(event);

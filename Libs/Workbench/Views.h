@@ -77,6 +77,8 @@ public:
 signals:
   /// A left click (press and release within a few pixels), in widget pixels.
   void clicked(int x, int y);
+  /// A left double-click: the view asks to be shown alone (or no longer alone).
+  void doubleClicked();
 
 protected:
   bool eventFilter(QObject* watched, QEvent* event) override;

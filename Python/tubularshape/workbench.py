@@ -67,6 +67,10 @@ class Application:
     def currentLayout(self):
         return _host().GetCurrentLayout()
 
+    def visibleViews(self):
+        """The names of the views on screen."""
+        return _lines(_host().GetVisibleViewNames())
+
     def currentWindowLevel(self):
         """The window/level preset of the slice views, as the toolbar names it."""
         return _host().GetCurrentWindowLevel()
@@ -314,6 +318,11 @@ class View:
     def click(self, x, y):
         """A real mouse press and release at this widget pixel, through Qt events."""
         _checked(_host().Click(self.name, int(x), int(y)))
+
+    def doubleClick(self, x, y):
+        """A real mouse double-click at this widget pixel: the view is shown alone, or the
+        layout comes back."""
+        _checked(_host().DoubleClick(self.name, int(x), int(y)))
 
     def key(self, key):
         """A real key press and release in this view (it gets the keyboard focus first):

@@ -196,6 +196,21 @@ for name in ("Red", "Green", "Yellow"):
 check(ok, "a spot chosen in 3D centres every slice view on it, 80 mm across")
 scene.RemoveNode(spot)
 
+# A double-click shows a view alone; another brings the layout back, slices as they were.
+before = sorted(wb.app().visibleViews())
+scale = red.camera().GetParallelScale()
+rw, rh = red.size()
+red.doubleClick(rw // 2, rh // 2)
+alone = wb.app().visibleViews()
+big = red.size()
+red.doubleClick(big[0] // 2, big[1] // 2)
+back = sorted(wb.app().visibleViews())
+print("  views", before, "->", alone, "->", back)
+check(len(before) == 4 and alone == [red.name] and big[0] > rw and big[1] > rh and back == before
+      and abs(red.camera().GetParallelScale() - scale) < 1e-9,
+      "a double-click maximizes the axial view (%dx%d -> %dx%d) and another restores Four-Up"
+      % (rw, rh, big[0], big[1]))
+
 # W in a slice view switches between the abdomen and lung windows.
 red.key("w")
 first = wb.app().currentWindowLevel()

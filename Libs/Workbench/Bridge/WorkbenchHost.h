@@ -56,6 +56,9 @@ public:
                                 std::string& error) = 0;
   virtual bool viewSize(const std::string& view, int size[2], std::string& error) = 0;
   virtual bool click(const std::string& view, int x, int y, std::string& error) = 0;
+  virtual bool doubleClick(const std::string& view, int x, int y, std::string& error) = 0;
+  /// The views on screen, in the order of the layout's grid.
+  virtual std::vector<std::string> visibleViewNames() = 0;
   /// A real key press and release in the view, which gets the keyboard focus first ("3", "w",
   /// "Delete", "Left", "r", ...; "Ctrl+Z" with a modifier).
   virtual bool viewKey(const std::string& view, const std::string& key, std::string& error) = 0;

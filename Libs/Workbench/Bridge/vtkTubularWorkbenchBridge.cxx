@@ -181,6 +181,16 @@ bool vtkTubularWorkbenchBridge::Click(const char* view, int x, int y)
   return !this->NoHost() && this->Host->click(textOf(view), x, y, this->ErrorMessage);
 }
 
+bool vtkTubularWorkbenchBridge::DoubleClick(const char* view, int x, int y)
+{
+  return !this->NoHost() && this->Host->doubleClick(textOf(view), x, y, this->ErrorMessage);
+}
+
+std::string vtkTubularWorkbenchBridge::GetVisibleViewNames()
+{
+  return this->NoHost() ? std::string() : joined(this->Host->visibleViewNames());
+}
+
 std::string vtkTubularWorkbenchBridge::GetDataPanelTooltip(const char* name)
 {
   return this->NoHost() ? std::string() : this->Host->dataPanelTooltip(textOf(name));

@@ -71,6 +71,9 @@ public:
   bool WindowPositionOf(const char* view, const int pixel[2], int window[2]);
   bool GetViewSize(const char* view, int size[2]);
   bool Click(const char* view, int x, int y);
+  bool DoubleClick(const char* view, int x, int y);
+  /// The views on screen, one name per line.
+  std::string GetVisibleViewNames();
   /// A real key press in the view, which gets the focus first (see Host::viewKey).
   bool ViewKey(const char* view, const char* key);
   /// A real wheel turn in the view (see Host::viewWheel).
