@@ -217,6 +217,26 @@ void MainWindow::buildViews()
                         static_cast<RenderView*>(slices_[2])})
   {
     connect(v, &RenderView::doubleClicked, this, [this, v] { toggleMaximized(v); });
+    connect(v, &RenderView::findingStepRequested, this,
+            [this](int step)
+            {
+              const int count = findings_->rowCount();
+              if (count == 0)
+              {
+                statusBar()->showMessage(tr("No findings yet"), 4000);
+                return;
+              }
+              const int row = findings_->currentRow();
+              const int next = row < 0 ? (step > 0 ? 0 : count - 1) : (row + step + count) % count;
+              if (next == row)
+              {
+                goToFinding(row);
+              }
+              else
+              {
+                findings_->setCurrentCell(next, 0); // goes there (currentCellChanged)
+              }
+            });
   }
   connect(threeD_, &RenderView::clicked, this, &MainWindow::on3DClicked);
   for (SliceView* slice : slices_)
@@ -418,6 +438,15 @@ void MainWindow::buildDocks()
             if (!path.isEmpty() && !exportFindings(path.toStdString(), error))
             {
               showError(tr("Export findings"), QString::fromStdString(error));
+            }
+          });
+  connect(findings_, &QTableWidget::currentCellChanged, this,
+          [this](int row, int, int previous, int)
+          {
+            // A list being rebuilt (a finding added or removed) does not move the views.
+            if (!refreshing_ && row >= 0 && row != previous)
+            {
+              goToFinding(row);
             }
           });
   connect(findings_, &QTableWidget::cellChanged, this,
@@ -2092,6 +2121,48 @@ std::vector<std::string> MainWindow::visibleViewNames()
     }
   }
   return names;
+}
+
+void MainWindow::goToFinding(int row)
+{
+  vtkTubularMarkupsNode* node = findingsNode(false);
+  if (!node || row < 0 || row >= node->GetNumberOfControlPoints())
+  {
+    return;
+  }
+  double ras[3];
+  node->GetNthControlPointPosition(row, ras);
+  NavigationResult result;
+  std::string error;
+  if (navigator_ && navigator_->fromSurface(ras, result, error))
+  {
+    vtkCamera* camera = threeD_->camera();
+    camera->SetPosition(result.position);
+    camera->SetFocalPoint(result.focalPoint);
+    camera->SetViewUp(result.viewUp);
+    camera->SetViewAngle(result.viewAngle);
+    camera->OrthogonalizeViewUp();
+    threeD_->renderer()->ResetCameraClippingRange();
+    display_->setMarker(result.surface, result.flat);
+  }
+  else
+  {
+    threeD_->camera()->SetFocalPoint(ras);
+    threeD_->renderer()->ResetCameraClippingRange();
+    display_->setMarker(ras, nullptr);
+  }
+  setCrosshairRas(ras);
+  for (SliceView* slice : slices_)
+  {
+    slice->centreOn(ras, 80.0);
+  }
+  const char* label = node->GetNthControlPointLabel(row);
+  statusBar()->showMessage(tr("Finding %1 of %2: %3")
+                               .arg(row + 1)
+                               .arg(node->GetNumberOfControlPoints())
+                               .arg(QString::fromUtf8(label ? label : "")),
+                           6000);
+  renderAll();
 }
 
 void MainWindow::toggleMaximized(RenderView* view)

@@ -177,6 +177,9 @@ private:
   void restoreViewState();
   /// Shows `view` alone in the view area, or the layout as it was when a view is alone.
   void toggleMaximized(RenderView* view);
+  /// Goes to finding `row` of the findings list: the marker, the 3D camera (through the
+  /// dissection when one is linked) and the slices come to it.
+  void goToFinding(int row);
   void observeScene();
   void sceneChanged();
   void setModified(bool modified);

@@ -346,6 +346,14 @@ bool RenderView::eventFilter(QObject* watched, QEvent* event)
       pressing_ = mouse->button() == Qt::LeftButton;
       pressed_ = mouse->pos();
     }
+    else if (event->type() == QEvent::KeyPress &&
+             (static_cast<QKeyEvent*>(event)->key() == Qt::Key_N ||
+              static_cast<QKeyEvent*>(event)->key() == Qt::Key_P) &&
+             static_cast<QKeyEvent*>(event)->modifiers() == Qt::NoModifier)
+    {
+      emit findingStepRequested(static_cast<QKeyEvent*>(event)->key() == Qt::Key_N ? 1 : -1);
+      return true;
+    }
     else if (event->type() == QEvent::MouseButtonDblClick &&
              static_cast<QMouseEvent*>(event)->button() == Qt::LeftButton)
     {

@@ -79,6 +79,8 @@ signals:
   void clicked(int x, int y);
   /// A left double-click: the view asks to be shown alone (or no longer alone).
   void doubleClicked();
+  /// N or P typed in the view: go to the next (+1) or previous (-1) finding.
+  void findingStepRequested(int step);
 
 protected:
   bool eventFilter(QObject* watched, QEvent* event) override;

@@ -106,6 +106,21 @@ pixels = image(shot2)
 wfx, wfy = flat.windowPositionOf((fx, fy))
 check(marker_near(pixels, wfx, wfy), "the marker from the 3D click shows in the flat view")
 
+# Findings: n and p in a view go from one to the next; the 3D camera comes to each.
+other_polyp = np.unique(cells[labels == 2].ravel())
+second = points[other_polyp[np.argmin(np.linalg.norm(points[other_polyp] - points[other_polyp].mean(axis=0), axis=1))]]
+wb.addFinding(lps(polyp), "polyp 1")
+wb.addFinding(lps(second), "polyp 2")
+wb.processEvents()
+three = wb.threeDView()
+visits = []
+for key in ("n", "n", "n", "p"):
+    three.key(key)
+    focal = np.array(three.camera().GetFocalPoint())
+    visits.append(1 if np.linalg.norm(focal - polyp) < 2.0 else 2 if np.linalg.norm(focal - second) < 2.0 else 0)
+print("  findings visited:", visits)
+check(visits == [1, 2, 1, 2], "n and p step through the findings, the 3D camera on each: %s" % visits)
+
 # The distortion overlay is switchable.
 wb.setOverlay("DistortionArea")
 wb.grabWindow(os.path.join(out, "workflow-overlay.png"))
