@@ -51,7 +51,7 @@ check(scene.GetFirstNodeByName("Colon phantom") is not None, "... and only that"
 # VTK's own keys: the 3D view looks the same after "3", "w", "s", "e" and "f" as before.
 three = wb.threeDView()
 before = view_pixels(three, os.path.join(out, "keys-before.png"))
-for key in ("3", "w", "s", "e", "f", "p"):
+for key in ("3", "w", "s", "e", "f"):  # p is the previous finding now
     three.key(key)
 after = view_pixels(three, os.path.join(out, "keys-after.png"))
 changed = np.mean(np.abs(after - before).sum(axis=2) > 30)
