@@ -1262,12 +1262,7 @@ void MainWindow::surfacePointChosen(const double ras[3], bool fromFlat,
     return;
   }
   display_->setMarker(ras, result ? result->flat : nullptr);
-  setCrosshairRas(ras);
-  // The slices come to the spot, centred and close enough to judge a polyp (80 mm across).
-  for (SliceView* slice : slices_)
-  {
-    slice->centreOn(ras, 80.0);
-  }
+  slicesTo(ras);
 }
 
 void MainWindow::onFlatClicked(int x, int y)
@@ -1291,13 +1286,7 @@ void MainWindow::onFlatClicked(int x, int y)
   }
   if (!ruler_->isChecked() && !pendingPoint_)
   {
-    vtkCamera* camera = threeD_->camera();
-    camera->SetPosition(result.position);
-    camera->SetFocalPoint(result.focalPoint);
-    camera->SetViewUp(result.viewUp);
-    camera->SetViewAngle(result.viewAngle);
-    camera->OrthogonalizeViewUp();
-    threeD_->renderer()->ResetCameraClippingRange();
+    lookAt(result);
     lastNavigation_ = clock.nsecsElapsed() * 1e-9;
     if (result.fallback)
     {
@@ -2079,32 +2068,35 @@ bool MainWindow::viewSize(const std::string& name, int size[2], std::string& err
   return true;
 }
 
-bool MainWindow::click(const std::string& name, int x, int y, std::string& error)
+bool MainWindow::mouseInView(const std::string& name, int x, int y, bool twice, std::string& error)
 {
   RenderView* v = shownView(name, true, error);
   if (!v)
   {
     return false;
   }
-  QTest::mouseClick(v->vtkWidget(), Qt::LeftButton, Qt::NoModifier, QPoint(x, y));
+  if (twice)
+  {
+    QTest::mouseDClick(v->vtkWidget(), Qt::LeftButton, Qt::NoModifier, QPoint(x, y));
+  }
+  else
+  {
+    QTest::mouseClick(v->vtkWidget(), Qt::LeftButton, Qt::NoModifier, QPoint(x, y));
+  }
   QApplication::processEvents();
   QApplication::processEvents();
   renderAll();
   return true;
 }
 
+bool MainWindow::click(const std::string& name, int x, int y, std::string& error)
+{
+  return mouseInView(name, x, y, false, error);
+}
+
 bool MainWindow::doubleClick(const std::string& name, int x, int y, std::string& error)
 {
-  RenderView* v = shownView(name, true, error);
-  if (!v)
-  {
-    return false;
-  }
-  QTest::mouseDClick(v->vtkWidget(), Qt::LeftButton, Qt::NoModifier, QPoint(x, y));
-  QApplication::processEvents();
-  QApplication::processEvents();
-  renderAll();
-  return true;
+  return mouseInView(name, x, y, true, error);
 }
 
 std::vector<std::string> MainWindow::visibleViewNames()
@@ -2123,6 +2115,27 @@ std::vector<std::string> MainWindow::visibleViewNames()
   return names;
 }
 
+void MainWindow::lookAt(const NavigationResult& result)
+{
+  vtkCamera* camera = threeD_->camera();
+  camera->SetPosition(result.position);
+  camera->SetFocalPoint(result.focalPoint);
+  camera->SetViewUp(result.viewUp);
+  camera->SetViewAngle(result.viewAngle);
+  camera->OrthogonalizeViewUp();
+  threeD_->renderer()->ResetCameraClippingRange();
+}
+
+void MainWindow::slicesTo(const double ras[3])
+{
+  setCrosshairRas(ras);
+  // Centred on the spot and close enough to judge a polyp (80 mm across).
+  for (SliceView* slice : slices_)
+  {
+    slice->centreOn(ras, 80.0);
+  }
+}
+
 void MainWindow::goToFinding(int row)
 {
   vtkTubularMarkupsNode* node = findingsNode(false);
@@ -2136,13 +2149,7 @@ void MainWindow::goToFinding(int row)
   std::string error;
   if (navigator_ && navigator_->fromSurface(ras, result, error))
   {
-    vtkCamera* camera = threeD_->camera();
-    camera->SetPosition(result.position);
-    camera->SetFocalPoint(result.focalPoint);
-    camera->SetViewUp(result.viewUp);
-    camera->SetViewAngle(result.viewAngle);
-    camera->OrthogonalizeViewUp();
-    threeD_->renderer()->ResetCameraClippingRange();
+    lookAt(result);
     display_->setMarker(result.surface, result.flat);
   }
   else
@@ -2151,11 +2158,7 @@ void MainWindow::goToFinding(int row)
     threeD_->renderer()->ResetCameraClippingRange();
     display_->setMarker(ras, nullptr);
   }
-  setCrosshairRas(ras);
-  for (SliceView* slice : slices_)
-  {
-    slice->centreOn(ras, 80.0);
-  }
+  slicesTo(ras);
   const char* label = node->GetNthControlPointLabel(row);
   statusBar()->showMessage(tr("Finding %1 of %2: %3")
                                .arg(row + 1)

@@ -180,6 +180,12 @@ private:
   /// Goes to finding `row` of the findings list: the marker, the 3D camera (through the
   /// dissection when one is linked) and the slices come to it.
   void goToFinding(int row);
+  /// The 3D camera as a navigation answer places it.
+  void lookAt(const NavigationResult& result);
+  /// The crosshair and every slice view, centred, at a spot.
+  void slicesTo(const double ras[3]);
+  /// A real left click (or double-click) in a shown view, for scripts.
+  bool mouseInView(const std::string& name, int x, int y, bool twice, std::string& error);
   void observeScene();
   void sceneChanged();
   void setModified(bool modified);

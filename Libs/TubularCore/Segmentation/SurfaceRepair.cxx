@@ -469,7 +469,11 @@ TubeParameterization parameterizeRepairedTube(const TriangleMesh& input,
     std::string message;
     for (const std::string& problem : tubeProblems(topology))
     {
-      message += (message.empty() ? "" : "; ") + problem;
+      // A closed surface asked to be opened is not a problem in itself.
+      if (!(options.preparation.openClosedSurface && problem.rfind("closed surface", 0) == 0))
+      {
+        message += (message.empty() ? "" : "; ") + problem;
+      }
     }
     const std::string where = handleLocations(input);
     if (!where.empty())
