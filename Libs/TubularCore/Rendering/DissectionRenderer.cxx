@@ -1,5 +1,7 @@
 #include "Rendering/DissectionRenderer.h"
 
+#include "Scene/FlatModel.h"
+
 #include "Core/Errors.h"
 #include "Rendering/RenderingSupport.h"
 #include "Scene/ArrayNames.h"
@@ -28,6 +30,7 @@
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
+#include <algorithm>
 #include <sstream>
 
 namespace tubular
@@ -154,6 +157,57 @@ void addFlatAxes(vtkRenderer* renderer, const FlatImageLayout& layout, double le
   }
 }
 
+// Each strip's frame and its segment's number above it, in colon order left to right (a flat
+// view of several strips: the angle and axial ticks of one rectangle would not say which is
+// which).
+void addStripFrames(vtkRenderer* renderer, const FlatImageLayout& layout,
+                    const std::vector<FlatStrip>& strips, int panelWidth, int panelHeight)
+{
+  const int font = std::max(11, std::min(panelWidth, panelHeight) / 36);
+  const bool oneSegment =
+      std::all_of(strips.begin(), strips.end(),
+                  [&](const FlatStrip& s) { return s.segment == strips.front().segment; });
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  for (const FlatStrip& strip : strips)
+  {
+    const Eigen::Vector2d low = strip.offset - layout.origin;
+    const Eigen::Vector2d high = low + strip.scale * Eigen::Vector2d(kTwoPi, strip.to - strip.from);
+    const double x0 = layout.left + low.x() * layout.pixelsPerUnit;
+    const double x1 = layout.left + high.x() * layout.pixelsPerUnit;
+    const double y0 = layout.bottom + low.y() * layout.pixelsPerUnit;
+    const double y1 = layout.bottom + high.y() * layout.pixelsPerUnit;
+    const vtkIdType corner[4] = {
+        points->InsertNextPoint(x0, y0, 0.0), points->InsertNextPoint(x1, y0, 0.0),
+        points->InsertNextPoint(x1, y1, 0.0), points->InsertNextPoint(x0, y1, 0.0)};
+    for (int k = 0; k < 4; ++k)
+    {
+      const vtkIdType ids[2] = {corner[k], corner[(k + 1) % 4]};
+      lines->InsertNextCell(2, ids);
+    }
+    // One segment in pieces: which part of its length each strip shows; several segments:
+    // which segment.
+    const auto percent = [&](double axial)
+    { return std::to_string(static_cast<int>(std::lround(100.0 * axial / strip.length))); };
+    const std::string label = oneSegment ? percent(strip.from) + "-" + percent(strip.to) + " %"
+                                         : "segment " + std::to_string(strip.segment);
+    renderer->AddViewProp(pixelText(label, 0.5 * (x0 + x1), y1 + 0.9 * font + 4.0, font, 0));
+  }
+  vtkNew<vtkPolyData> frame;
+  frame->SetPoints(points);
+  frame->SetLines(lines);
+  vtkNew<vtkPolyDataMapper2D> mapper;
+  mapper->SetInputData(frame);
+  vtkNew<vtkActor2D> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(0.85, 0.85, 0.85);
+  renderer->AddViewProp(actor);
+  renderer->AddViewProp(pixelText(
+      oneSegment ? "from the first end (bottom left) to the second (top right), strip after strip"
+                 : "each segment from its first end (bottom); colon order from left to right",
+      0.5 * panelWidth, layout.bottom - 1.5 * font, font, 0));
+}
+
 } // namespace
 
 void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int panelHeight,
@@ -170,14 +224,16 @@ void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int p
   for (int i = 0; i < count; ++i)
   {
     const FlatPanel& panel = panels[i];
-    const double length = fieldValue(panel.flat, arrays::CylinderLength);
+    const auto extent = flatExtent(panel.flat);
+    const std::vector<FlatStrip> strips = readFlatStrips(panel.flat);
+    const double length = extent[1].y() - extent[0].y();
     const double scale = fieldValue(panel.flat, arrays::FlatScale);
     // With axes, the rectangle lies inside margins for the tick labels, the title and the bar.
     const int marginLeft = panel.axes ? std::max(60, panelWidth / 7) : 0;
     const int marginRight = panel.axes ? std::max(20, panelWidth / 25) : 0;
     const int marginTop = panel.axes ? std::max(70, panelHeight / 9) : 0;
     const int marginBottom = panel.axes ? std::max(150, panelHeight / 4) : 0;
-    FlatImageLayout layout = layoutFlatImage(length, panelWidth - marginLeft - marginRight,
+    FlatImageLayout layout = layoutFlatImage(extent, panelWidth - marginLeft - marginRight,
                                              panelHeight - marginTop - marginBottom);
     layout.left += marginLeft;
     layout.bottom += marginBottom;
@@ -247,9 +303,13 @@ void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int p
       }
       renderer->AddViewProp(bar);
     }
-    if (panel.axes)
+    if (panel.axes && strips.empty())
     {
       addFlatAxes(renderer, layout, length, panel, panelWidth, panelHeight);
+    }
+    else if (panel.axes)
+    {
+      addStripFrames(renderer, layout, strips, panelWidth, panelHeight);
     }
     if (!panel.title.empty())
     {
@@ -269,10 +329,10 @@ void renderFlatViews(const std::vector<FlatPanel>& panels, int panelWidth, int p
     const double unit = scale / layout.pixelsPerUnit;
     vtkCamera* camera = renderer->GetActiveCamera();
     camera->ParallelProjectionOn();
-    const double centreX = (0.5 * panelWidth - layout.left) * unit;
-    const double centreY = (0.5 * panelHeight - layout.bottom) * unit;
+    const double centreX = scale * layout.origin.x() + (0.5 * panelWidth - layout.left) * unit;
+    const double centreY = scale * layout.origin.y() + (0.5 * panelHeight - layout.bottom) * unit;
     camera->SetFocalPoint(centreX, centreY, 0.0);
-    camera->SetPosition(centreX, centreY, 10.0 * (kTwoPi + length) * scale);
+    camera->SetPosition(centreX, centreY, 10.0 * (layout.size.x() + length) * scale);
     camera->SetViewUp(0.0, 1.0, 0.0);
     camera->SetParallelScale(0.5 * panelHeight * unit);
     renderer->ResetCameraClippingRange();

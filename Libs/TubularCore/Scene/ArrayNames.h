@@ -35,6 +35,14 @@ inline constexpr const char* SurfacePosition = "SurfacePosition";
 inline constexpr const char* SurfaceNormal = "SurfaceNormal";
 /// Field data of a flat model: millimetres per parameter unit (1 when not scaled).
 inline constexpr const char* FlatScale = "FlatScale";
+/// Field data of a flat model that shows several strips side by side (segments of a collapsed
+/// colon, or a colon cut into pieces): 9 components per strip, in layout order: segment (1, 2,
+/// ...), offset x and y and scale (the strip's (angle, axial) lies at offset + scale * (angle,
+/// axial - from), in plane units = the model's coordinates / FlatScale), from, to, the segment's
+/// cylinder length h, and its samples in the centreline (first, count). CylindricalCoordinates
+/// then hold each vertex's own (angle, axial); the cell array Strip (1, 2, ...) each face's strip.
+inline constexpr const char* FlatStrips = "FlatStrips";
+inline constexpr const char* Strip = "Strip";
 
 /// Point arrays of a shape model (TubularSSM's model.vtp): mode j as a displacement of each
 /// landmark, in mm at one standard deviation, named "Mode1", "Mode2", ... Like every vector

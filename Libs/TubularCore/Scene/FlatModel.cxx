@@ -1,5 +1,6 @@
 #include "Scene/FlatModel.h"
 
+#include "Core/Errors.h"
 #include "IO/MeshConversion.h"
 #include "Scene/ArrayNames.h"
 
@@ -8,9 +9,13 @@
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
+#include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+
+#include <algorithm>
+#include <limits>
 
 namespace tubular
 {
@@ -37,6 +42,15 @@ vtkSmartPointer<vtkPolyData> flatPolyData(const FlatMesh& flat, const Eigen::Mat
                                           const Eigen::MatrixX3d& surfaceNormals,
                                           vtkPolyData* parameterized, double scale)
 {
+  return flatPolyData(flat, shading, surfaceNormals, std::vector<vtkPolyData*>{parameterized},
+                      scale);
+}
+
+vtkSmartPointer<vtkPolyData> flatPolyData(const FlatMesh& flat, const Eigen::MatrixX3d& shading,
+                                          const Eigen::MatrixX3d& surfaceNormals,
+                                          const std::vector<vtkPolyData*>& parameterized,
+                                          double scale)
+{
   TriangleMesh scaled = flat.plane;
   scaled.V *= scale;
   vtkSmartPointer<vtkPolyData> output = toPolyData(scaled);
@@ -58,18 +72,34 @@ vtkSmartPointer<vtkPolyData> flatPolyData(const FlatMesh& flat, const Eigen::Mat
   uv->SetNumberOfTuples(flat.plane.vertexCount());
   for (int v = 0; v < flat.plane.vertexCount(); ++v)
   {
-    uv->SetTuple2(v, flat.plane.V(v, 0), flat.plane.V(v, 1));
+    const Eigen::Vector2d local = flat.localOf(v);
+    uv->SetTuple2(v, local.x(), local.y());
   }
   points->AddArray(uv);
 
-  if (parameterized)
+  // Cell data: each face's from the face it lies in, of its strip's piece; with several pieces,
+  // the arrays all of them have.
+  std::vector<vtkPolyData*> sources = parameterized;
+  sources.erase(std::remove(sources.begin(), sources.end(), nullptr), sources.end());
+  if (!sources.empty())
   {
-    vtkCellData* in = parameterized->GetCellData();
+    if (sources.size() != parameterized.size() ||
+        parameterized.size() != std::max<size_t>(1, flat.strips.size()))
+    {
+      throw InvalidInputError("a flat model needs one parameterized piece per strip");
+    }
+    vtkDataSetAttributes::FieldList list(static_cast<int>(sources.size()));
+    list.InitializeFieldList(sources[0]->GetCellData());
+    for (size_t i = 1; i < sources.size(); ++i)
+    {
+      list.IntersectFieldList(sources[i]->GetCellData());
+    }
     vtkCellData* out = output->GetCellData();
-    out->CopyAllocate(in, flat.plane.faceCount());
+    out->CopyAllocate(list, flat.plane.faceCount());
     for (int f = 0; f < flat.plane.faceCount(); ++f)
     {
-      out->CopyData(in, flat.sourceFace[f], f);
+      const int piece = flat.stripOf(f);
+      out->CopyData(list, sources[piece]->GetCellData(), piece, flat.sourceFace[f], f);
     }
   }
   vtkFieldData* fields = output->GetFieldData();
@@ -82,7 +112,76 @@ vtkSmartPointer<vtkPolyData> flatPolyData(const FlatMesh& flat, const Eigen::Mat
     array->InsertNextValue(value);
     fields->AddArray(array);
   }
+  if (!flat.strips.empty())
+  {
+    vtkNew<vtkDoubleArray> table;
+    table->SetName(arrays::FlatStrips);
+    table->SetNumberOfComponents(9);
+    for (const FlatStrip& strip : flat.strips)
+    {
+      const double row[9] = {double(strip.segment),
+                             strip.offset.x(),
+                             strip.offset.y(),
+                             strip.scale,
+                             strip.from,
+                             strip.to,
+                             strip.length,
+                             double(strip.centrelineFirst),
+                             double(strip.centrelineCount)};
+      table->InsertNextTuple(row);
+    }
+    fields->AddArray(table);
+    vtkNew<vtkIntArray> strips;
+    strips->SetName(arrays::Strip);
+    strips->SetNumberOfTuples(flat.plane.faceCount());
+    for (int f = 0; f < flat.plane.faceCount(); ++f)
+    {
+      strips->SetValue(f, flat.stripOf(f) + 1);
+    }
+    output->GetCellData()->AddArray(strips);
+  }
   return output;
+}
+
+std::vector<FlatStrip> readFlatStrips(vtkPolyData* model)
+{
+  std::vector<FlatStrip> strips;
+  vtkDataArray* table = model ? model->GetFieldData()->GetArray(arrays::FlatStrips) : nullptr;
+  if (!table || table->GetNumberOfComponents() != 9)
+  {
+    return strips;
+  }
+  for (vtkIdType i = 0; i < table->GetNumberOfTuples(); ++i)
+  {
+    double row[9];
+    table->GetTuple(i, row);
+    FlatStrip strip;
+    strip.segment = static_cast<int>(row[0]);
+    strip.offset = {row[1], row[2]};
+    strip.scale = row[3];
+    strip.from = row[4];
+    strip.to = row[5];
+    strip.length = row[6];
+    strip.centrelineFirst = static_cast<int>(row[7]);
+    strip.centrelineCount = static_cast<int>(row[8]);
+    if (!(strip.scale > 0.0) || !(strip.to > strip.from) || !(strip.length > 0.0) ||
+        strip.centrelineFirst < 0 || strip.centrelineCount < 0)
+    {
+      throw InvalidInputError(std::string("the flat model's ") + arrays::FlatStrips +
+                              " table is damaged (strip " + std::to_string(i + 1) + ")");
+    }
+    strips.push_back(strip);
+  }
+  return strips;
+}
+
+std::array<Eigen::Vector2d, 2> flatExtent(vtkPolyData* model)
+{
+  FlatMesh box;
+  box.strips = readFlatStrips(model);
+  vtkDataArray* length = model ? model->GetFieldData()->GetArray(arrays::CylinderLength) : nullptr;
+  box.length = length ? length->GetComponent(0, 0) : 0.0;
+  return box.extent();
 }
 
 bool readFlatModel(vtkPolyData* model, FlatMesh& flat, Eigen::MatrixX3d& surfaceNormals,
@@ -119,6 +218,45 @@ bool readFlatModel(vtkPolyData* model, FlatMesh& flat, Eigen::MatrixX3d& surface
   flat.surfaceEdge.assign(n, {-1, -1});
   flat.surfaceWeight.assign(n, 0.0);
   flat.sourceFace.assign(flat.plane.faceCount(), -1);
+  flat.strips = readFlatStrips(model);
+  if (!flat.strips.empty())
+  {
+    vtkDataArray* uv = model->GetPointData()->GetArray(arrays::CylindricalCoordinates);
+    if (!uv || uv->GetNumberOfComponents() != 2)
+    {
+      problem = std::string("the flat model has strips but no ") + arrays::CylindricalCoordinates;
+      return false;
+    }
+    flat.local.resize(n, 2);
+    for (vtkIdType v = 0; v < n; ++v)
+    {
+      flat.local.row(v) << uv->GetComponent(v, 0), uv->GetComponent(v, 1);
+    }
+    // Each face's strip: the one whose rectangle holds its centre (the nearest otherwise).
+    flat.faceStrip.assign(flat.plane.faceCount(), 0);
+    for (int f = 0; f < flat.plane.faceCount(); ++f)
+    {
+      Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+      for (int k = 0; k < 3; ++k)
+      {
+        centre += flat.plane.V.row(flat.plane.F(f, k)).head<2>().transpose() / 3.0;
+      }
+      double nearest = std::numeric_limits<double>::infinity();
+      for (size_t s = 0; s < flat.strips.size(); ++s)
+      {
+        const FlatStrip& strip = flat.strips[s];
+        const Eigen::Vector2d low = strip.offset;
+        const Eigen::Vector2d high =
+            low + strip.scale * Eigen::Vector2d(kTwoPi, strip.to - strip.from);
+        const double outside = (centre.cwiseMax(low).cwiseMin(high) - centre).norm();
+        if (outside < nearest)
+        {
+          nearest = outside;
+          flat.faceStrip[f] = static_cast<int>(s);
+        }
+      }
+    }
+  }
   return true;
 }
 

@@ -5,7 +5,9 @@
 #include <Eigen/Core>
 #include <vtkSmartPointer.h>
 
+#include <array>
 #include <string>
+#include <vector>
 
 class vtkPolyData;
 
@@ -19,6 +21,21 @@ namespace tubular
 vtkSmartPointer<vtkPolyData> flatPolyData(const FlatMesh& flat, const Eigen::MatrixX3d& shading,
                                           const Eigen::MatrixX3d& surfaceNormals,
                                           vtkPolyData* parameterized, double scale);
+/// The same for a flat mesh of several strips (layOutStrips): one parameterized piece per strip,
+/// whose cell data its faces carry (the arrays every piece has), and the strip table and the
+/// cell array Strip.
+vtkSmartPointer<vtkPolyData> flatPolyData(const FlatMesh& flat, const Eigen::MatrixX3d& shading,
+                                          const Eigen::MatrixX3d& surfaceNormals,
+                                          const std::vector<vtkPolyData*>& parameterized,
+                                          double scale);
+
+/// The strips of a flat model of several (empty for a single rectangle). Throws
+/// InvalidInputError for a damaged table.
+std::vector<FlatStrip> readFlatStrips(vtkPolyData* model);
+
+/// The box of a flat model's plane in plane units (its coordinates / FlatScale): [0, 2*pi] x
+/// [0, h] for a single rectangle.
+std::array<Eigen::Vector2d, 2> flatExtent(vtkPolyData* model);
 
 /// Reads a flat model back (plane in parameter units, surface points, normals). Returns false,
 /// with the reason in `problem`, when the model is not a flat model.

@@ -283,3 +283,110 @@ TEST(FlatNavigation, LayoutFitsTheRectangleAndCountsPixelsFromTheTopLeft)
   EXPECT_EQ(pixel.y(), 0);
   EXPECT_THROW(layoutFlatImage(1.0, 0, 0), InvalidInputError);
 }
+
+TEST(FlatStrips, ClippingKeepsEveryBitOfAreaBetweenTheLevelsAndNothingElse)
+{
+  // A cylinder of radius 2 and length 13 mm (h = 6.5) with rings at irregular heights, clipped
+  // between levels that cross faces (not at rings): the part's plane area is 2*pi*(to - from)
+  // exactly, its surface area r * (its plane area), and its points lie on the input surface.
+  const double radius = 2.0, length = 13.0;
+  const Unfolded u =
+      unfold(phantoms::openCylinder(radius, length, 37, 29), ParameterizationMethod::Stretch);
+  const double h = u.flat.length;
+  ASSERT_NEAR(h, length / radius, 0.02 * h);
+  const double from = 0.313 * h, to = 0.777 * h;
+  const FlatClip clip = clipFlatMesh(u.flat, from, to);
+  double plane = 0.0, surface = 0.0;
+  for (int f = 0; f < clip.flat.plane.faceCount(); ++f)
+  {
+    EXPECT_GT(signedArea2D(clip.flat, f), 0.0) << f; // still counter-clockwise, none degenerate
+    plane += signedArea2D(clip.flat, f);
+    surface += surfaceArea3D(clip.flat, f);
+  }
+  EXPECT_NEAR(plane, kTwoPi * (to - from), 1e-9 * plane);
+  double all = 0.0, allSurface = 0.0;
+  for (int f = 0; f < u.flat.plane.faceCount(); ++f)
+  {
+    all += signedArea2D(u.flat, f);
+    allSurface += surfaceArea3D(u.flat, f);
+  }
+  // The stretch map of a cylinder is uniform: the part's share of the surface is its share of h.
+  EXPECT_NEAR(surface / allSurface, (to - from) / h, 0.01);
+  EXPECT_NEAR(clip.flat.plane.V.col(1).minCoeff(), from, 1e-12);
+  EXPECT_NEAR(clip.flat.plane.V.col(1).maxCoeff(), to, 1e-12);
+  const TriangleTree tree(u.map.tube.mesh.V, u.map.tube.mesh.F);
+  for (int v = 0; v < clip.flat.plane.vertexCount(); v += 3)
+  {
+    EXPECT_LT(tree.closestPoint(clip.flat.surface.row(v).transpose()).distance, 1e-9) << v;
+  }
+  // Carried per-vertex data: the plane positions themselves come back.
+  Eigen::MatrixX3d positions = u.flat.plane.V;
+  const Eigen::MatrixX3d carried = clip.carry(positions, false);
+  EXPECT_LT((carried - clip.flat.plane.V).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_THROW(clipFlatMesh(u.flat, to, from), InvalidInputError);
+}
+
+TEST(FlatStrips, NavigationFindsEachStripsOwnCentrelineAndNothingBetweenStrips)
+{
+  // Two cylinders of radii 2 and 5 mm laid side by side (scales 1 and 2.5), the second turned
+  // half a turn: each strip's point lies on its own cylinder and its centreline point on that
+  // cylinder's axis.
+  const Unfolded thin =
+      unfold(phantoms::openCylinder(2.0, 20.0, 32, 40), ParameterizationMethod::Stretch);
+  Unfolded wide =
+      unfold(phantoms::openCylinder(5.0, 30.0, 48, 30), ParameterizationMethod::Stretch);
+  wide.flat.surface.col(0).array() += 100.0; // 100 mm to the right
+  const Eigen::MatrixX3d thinNormals =
+      flatSurfaceNormals(thin.flat, vertexNormals(thin.map.tube.mesh));
+  Eigen::MatrixX3d wideNormals = flatSurfaceNormals(wide.flat, vertexNormals(wide.map.tube.mesh));
+  Centreline wideLine = computeCentreline(wide.map.tube.mesh, wide.map.map);
+  for (Eigen::Index i = 0; i < wideLine.points.rows(); ++i)
+  {
+    wideLine.points(i, 0) += 100.0;
+  }
+  turnFlatMesh(wide.flat);
+  Centreline turned;
+  turned.points = wideLine.points.colwise().reverse();
+  for (auto it = wideLine.axial.rbegin(); it != wideLine.axial.rend(); ++it)
+  {
+    turned.axial.push_back(wide.flat.length - *it);
+  }
+  const FlatMesh joined = layOutStrips({&thin.flat, &wide.flat}, {1, 2}, {1.0, 2.5}, 0.3);
+  ASSERT_EQ(joined.strips.size(), 2u);
+  EXPECT_NEAR(joined.strips[1].offset.x(), kTwoPi + 0.3, 1e-12);
+  Eigen::MatrixX3d normals(thinNormals.rows() + wideNormals.rows(), 3);
+  normals << thinNormals, wideNormals;
+  const FlatNavigator navigator(
+      joined, {computeCentreline(thin.map.tube.mesh, thin.map.map), turned}, normals);
+  for (int k = 0; k < 2; ++k)
+  {
+    const FlatStrip& strip = joined.strips[k];
+    const double radius = k == 0 ? 2.0 : 5.0, axisX = k == 0 ? 0.0 : 100.0;
+    for (double a : {0.21, 0.5, 0.93})
+    {
+      for (double t : {0.1, 0.55, 0.9})
+      {
+        const Eigen::Vector2d local(a * kTwoPi, strip.from + t * (strip.to - strip.from));
+        const auto hit = navigator.hitAtParameter(strip.place(local));
+        ASSERT_TRUE(hit.has_value());
+        EXPECT_EQ(hit->strip, k);
+        EXPECT_LT((hit->local - local).norm(), 1e-9);
+        const Eigen::Vector3d centre = navigator.centrelinePoint(*hit);
+        EXPECT_NEAR(std::hypot(hit->point.x() - axisX, hit->point.y()), radius, 0.02 * radius);
+        EXPECT_NEAR(std::hypot(centre.x() - axisX, centre.y()), 0.0, 0.02 * radius);
+        EXPECT_NEAR(centre.z(), hit->point.z(), 0.05 * radius);
+        const Eigen::Vector2d back = navigator.parameterOfPoint(hit->point);
+        EXPECT_LT((back - strip.place(local)).norm(), 1e-6);
+      }
+    }
+  }
+  // The turned strip: its first end (bottom) is the cylinder's second.
+  const auto bottom = navigator.hitAtParameter(joined.strips[1].place({1.0, 0.01}));
+  ASSERT_TRUE(bottom.has_value());
+  EXPECT_NEAR(bottom->point.z(), wideLine.points(wideLine.points.rows() - 1, 2), 0.5);
+  // Between the strips, and above the shorter one, nothing.
+  EXPECT_FALSE(navigator.hitAtParameter({kTwoPi + 0.15, 1.0}).has_value());
+  const double thinTop = joined.strips[0].to - joined.strips[0].from;
+  EXPECT_LT(thinTop, joined.length);
+  EXPECT_FALSE(navigator.hitAtParameter({1.0, 0.5 * (thinTop + joined.length)}).has_value());
+}

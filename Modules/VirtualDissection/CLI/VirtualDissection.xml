@@ -66,9 +66,25 @@
       <name>millimetres</name>
       <longflag>millimetres</longflag>
       <label>Flat model in millimetres</label>
-      <description>Scale the flat model uniformly to millimetres (sqrt of surface area over 2 pi h)</description>
+            <description>Scale the flat model uniformly to millimetres (sqrt of surface area over 2 pi h)</description>
       <default>false</default>
     </boolean>
+    <integer>
+      <name>strips</name>
+      <longflag>strips</longflag>
+      <label>Strips</label>
+      <description>Show one segment in this many strips of equal length side by side, so that a long colon fills a landscape view (1: one rectangle; 0: as many as fill a 16:10 view best). A surface of several segments shows one strip per segment.</description>
+      <default>1</default>
+      <constraints><minimum>0</minimum><maximum>12</maximum><step>1</step></constraints>
+    </integer>
+    <double>
+      <name>stripOverlap</name>
+      <longflag>stripOverlap</longflag>
+      <label>Strip overlap (mm)</label>
+      <description>How far neighbouring strips overlap, so that a lesion on a strip's end is seen whole on the next</description>
+      <default>15</default>
+      <constraints><minimum>0</minimum><maximum>1000</maximum><step>1</step></constraints>
+    </double>
     <integer>
       <name>imageWidth</name>
       <longflag>imageWidth</longflag>
@@ -157,7 +173,7 @@
       <name>segment</name>
       <longflag>segment</longflag>
       <label>Segment</label>
-      <description>For a surface of several segments (cell array Segment, as the colon preset of the segmentation writes them in colon order): the one to take, 1, 2, ...; 0 takes the whole surface</description>
+      <description>For a surface of several segments (cell array Segment, as the colon preset of the segmentation writes them in colon order): the one to take, 1, 2, ...; 0 takes them all, each unfolded on its own and laid out in its own strip, side by side in colon order in one flat model (its strip table FlatStrips, cell array Strip)</description>
       <default>0</default>
       <constraints><minimum>0</minimum><maximum>1000000</maximum><step>1</step></constraints>
     </integer>
@@ -277,6 +293,27 @@
       <name>distortionWarning</name>
       <label>Distortion warning</label>
       <description>Where the flat view is not to scale (empty when under 1 % of the wall)</description>
+      <channel>output</channel>
+      <default></default>
+    </string>
+    <integer>
+      <name>segments</name>
+      <label>Segments</label>
+      <description>How many segments were unfolded (each in its own strip)</description>
+      <channel>output</channel>
+      <default>0</default>
+    </integer>
+    <string>
+      <name>segmentLengths</name>
+      <label>Segment lengths</label>
+      <description>Each segment's length along its centreline (mm), in colon order</description>
+      <channel>output</channel>
+      <default></default>
+    </string>
+    <string>
+      <name>segmentGaps</name>
+      <label>Gaps between segments</label>
+      <description>The distance (mm) from each segment's second end to the next one's first end: where the colon collapsed and was not seen</description>
       <channel>output</channel>
       <default></default>
     </string>

@@ -36,6 +36,10 @@ std::string fillParameters(const tubular::cli::CliModule& cli, vtkTubularParamet
                            cli.boolean("millimetres") ? "true" : "false");
   parameters->SetParameter(vtkVirtualDissectionLogic::SegmentParameter,
                            std::to_string(cli.integer("segment")).c_str());
+  parameters->SetParameter(vtkVirtualDissectionLogic::StripsParameter,
+                           std::to_string(cli.integer("strips")).c_str());
+  parameters->SetParameter(vtkVirtualDissectionLogic::StripOverlapParameter,
+                           cli.text("stripOverlap").c_str());
   parameters->SetParameter(vtkVirtualDissectionLogic::RepairParameter,
                            cli.boolean("noRepair") ? "false" : "true");
   parameters->SetParameter(vtkVirtualDissectionLogic::RepairVoxelSizeParameter,
@@ -88,6 +92,9 @@ std::string execute(tubular::cli::CommandRun& run)
     return logic->GetErrorMessage();
   }
   run.result("cylinderLength", std::to_string(logic->GetCylinderLength()));
+  run.result("segments", std::to_string(logic->GetSegmentCount()));
+  run.result("segmentLengths", logic->GetSegmentLengths());
+  run.result("segmentGaps", logic->GetSegmentGaps());
   run.result("repaired", logic->GetRepaired() ? "true" : "false");
   run.result("repairDefect", logic->GetRepairDefect());
   run.result("repairMeanDistance", std::to_string(logic->GetRepairMeanDistance()));

@@ -46,7 +46,6 @@ struct vtkVirtualDissectionLogic::Navigation
   tubular::FlatMesh flat;
   Eigen::MatrixX3d normals;
   double scale = 1.0;
-  tubular::Centreline centreline;
   std::unique_ptr<tubular::FlatNavigator> navigator;
 };
 
@@ -64,30 +63,37 @@ namespace
 
 using tubular::parseBoolean;
 
-tubular::Centreline centrelineFromNode(vtkTubularMarkupsNode* node, double length)
+// Control points first to first + count - 1 (count < 0: to the last) of the node, sampled
+// evenly in the axial coordinate from 0 to `length`.
+tubular::Centreline centrelineFromNode(vtkTubularMarkupsNode* node, double length, int first = 0,
+                                       int count = -1)
 {
   tubular::Centreline line;
-  const int n = node->GetNumberOfControlPoints();
+  const int n = count < 0 ? node->GetNumberOfControlPoints() - first : count;
   line.points.resize(n, 3);
   for (int i = 0; i < n; ++i)
   {
     double p[3];
-    node->GetNthControlPointPosition(i, p);
+    node->GetNthControlPointPosition(first + i, p);
     line.points.row(i) << p[0], p[1], p[2];
     line.axial.push_back(n > 1 ? length * i / (n - 1) : 0.0);
   }
   return line;
 }
 
-vtkSmartPointer<vtkPolyData> polyline(const tubular::Centreline& line)
+// One polyline per segment's centreline.
+vtkSmartPointer<vtkPolyData> polylines(const std::vector<tubular::Centreline>& centrelines)
 {
   vtkNew<vtkPoints> points;
   vtkNew<vtkCellArray> lines;
-  lines->InsertNextCell(static_cast<int>(line.points.rows()));
-  for (Eigen::Index i = 0; i < line.points.rows(); ++i)
+  for (const tubular::Centreline& line : centrelines)
   {
-    points->InsertNextPoint(line.points(i, 0), line.points(i, 1), line.points(i, 2));
-    lines->InsertCellPoint(i);
+    lines->InsertNextCell(static_cast<int>(line.points.rows()));
+    for (Eigen::Index i = 0; i < line.points.rows(); ++i)
+    {
+      lines->InsertCellPoint(
+          points->InsertNextPoint(line.points(i, 0), line.points(i, 1), line.points(i, 2)));
+    }
   }
   auto polyData = vtkSmartPointer<vtkPolyData>::New();
   polyData->SetPoints(points);
@@ -116,7 +122,8 @@ const char* vtkVirtualDissectionLogic::GetParameterNames()
     std::string joined;
     for (const char* name :
          {MethodParameter, MillimetresParameter, RepairParameter, RepairVoxelSizeParameter,
-          OpenEndsParameter, OpeningPointsParameter, OpeningRadiusParameter, SegmentParameter})
+          OpenEndsParameter, OpeningPointsParameter, OpeningRadiusParameter, SegmentParameter,
+          StripsParameter, StripOverlapParameter})
     {
       joined += (joined.empty() ? "" : ",") + std::string(name);
     }
@@ -158,6 +165,14 @@ void vtkVirtualDissectionLogic::SetDefaultParameters(vtkTubularParameterNode* pa
   {
     parameters->SetParameter(RepairVoxelSizeParameter, "0");
   }
+  if (!parameters->HasParameter(StripsParameter))
+  {
+    parameters->SetParameter(StripsParameter, "1");
+  }
+  if (!parameters->HasParameter(StripOverlapParameter))
+  {
+    parameters->SetParameter(StripOverlapParameter, "15");
+  }
 }
 
 void vtkVirtualDissectionLogic::SetProgress(double fraction, const std::string& text)
@@ -176,6 +191,88 @@ bool vtkVirtualDissectionLogic::Fail(const std::string& message)
   return false;
 }
 
+namespace
+{
+
+constexpr int kMaximumStrips = 12;
+
+// One segment unfolded: its parameterized surface, its flat mesh and centreline, and what the
+// report says of it.
+struct Piece
+{
+  int segment = 1;
+  vtkSmartPointer<vtkPolyData> parameterized;
+  tubular::TriangleMesh mesh;
+  tubular::CylindricalMap map;
+  tubular::SurfaceRepairReport repair;
+  tubular::FlatMesh flat;
+  tubular::Centreline centreline;
+  Eigen::MatrixX3d surfaceNormals, shading;
+  double millimetres = 1.0; // mm per parameter unit
+  // Where the map changes areas more than 3.7 times: area, of the wall's, the worst value, and
+  // the axial range (parameter units, from the first end).
+  double area = 0.0, highArea = 0.0, worst = 1.0;
+  double from = std::numeric_limits<double>::infinity(), to = -from;
+
+  double centrelineLength() const
+  {
+    double length = 0.0;
+    for (Eigen::Index i = 1; i < centreline.points.rows(); ++i)
+    {
+      length += (centreline.points.row(i) - centreline.points.row(i - 1)).norm();
+    }
+    return length;
+  }
+  Eigen::Vector3d firstEnd() const { return centreline.points.row(0).transpose(); }
+  Eigen::Vector3d secondEnd() const
+  {
+    return centreline.points.row(centreline.points.rows() - 1).transpose();
+  }
+  // Half a turn in the plane: the second end becomes the first.
+  void turn()
+  {
+    tubular::turnFlatMesh(flat);
+    tubular::Centreline turned;
+    const Eigen::Index n = centreline.points.rows();
+    turned.points = centreline.points.colwise().reverse();
+    for (Eigen::Index i = n - 1; i >= 0; --i)
+    {
+      turned.axial.push_back(map.length - centreline.axial[static_cast<size_t>(i)]);
+    }
+    centreline = std::move(turned);
+    const double low = map.length - to, high = map.length - from;
+    from = low;
+    to = high;
+  }
+};
+
+// The segments' order along the colon is the surface's (TubularSegment numbers them so); each
+// segment's first end is the one that faces the segment before it (the first segment's, the end
+// away from the second).
+void orientAlongTheColon(std::vector<Piece>& pieces)
+{
+  if (pieces.size() < 2)
+  {
+    return;
+  }
+  const auto nearest = [](const Eigen::Vector3d& p, const Piece& piece)
+  { return std::min((p - piece.firstEnd()).norm(), (p - piece.secondEnd()).norm()); };
+  if (nearest(pieces[0].firstEnd(), pieces[1]) < nearest(pieces[0].secondEnd(), pieces[1]))
+  {
+    pieces[0].turn();
+  }
+  for (size_t i = 1; i < pieces.size(); ++i)
+  {
+    const Eigen::Vector3d previous = pieces[i - 1].secondEnd();
+    if ((previous - pieces[i].secondEnd()).norm() < (previous - pieces[i].firstEnd()).norm())
+    {
+      pieces[i].turn();
+    }
+  }
+}
+
+} // namespace
+
 bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
                                        vtkTubularParameterNode* parameters,
                                        vtkTubularModelNode* flatNode,
@@ -193,76 +290,268 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
     return this->Fail("no output nodes for the flat model and the centreline");
   }
   const std::string name = std::string("input '") + input->GetName() + "': ";
+  const auto get = [parameters](const char* key) -> const char*
+  { return parameters ? parameters->GetParameter(key) : nullptr; };
   try
   {
-    vtkNew<vtkTriangleFilter> triangles;
-    triangles->SetInputData(tubular::chosenSegment(
-        input->GetPolyData(), parameters ? parameters->GetParameter(SegmentParameter) : nullptr));
-    triangles->PassLinesOff();
-    triangles->PassVertsOff();
-    triangles->Update();
-    vtkSmartPointer<vtkPolyData> parameterized = triangles->GetOutput();
-
-    tubular::TriangleMesh mesh;
-    tubular::CylindricalMap map;
-    tubular::SurfaceRepairReport repairReport;
-    std::string problem;
-    if (!tubular::readParameterizedModel(parameterized, mesh, map, problem))
+    // A twentieth of a turn (of the mean segment) between strips.
+    const double gap = 0.05 * tubular::kTwoPi;
+    const auto stripCount = tubular::parseNumbers(get(StripsParameter), "Strips", 1);
+    const auto overlap = tubular::parseNumbers(get(StripOverlapParameter), "StripOverlap", 1);
+    int strips = stripCount.empty() ? 1 : static_cast<int>(std::lround(stripCount[0]));
+    const double overlapMm = overlap.empty() ? 15.0 : overlap[0];
+    if (!stripCount.empty() && (stripCount[0] != std::round(stripCount[0]) || stripCount[0] < 0.0 ||
+                                stripCount[0] > kMaximumStrips))
     {
-      const char* method = parameters ? parameters->GetParameter(MethodParameter) : nullptr;
-      const std::string chosen = method && *method ? method : DefaultMethod;
-      if (chosen == "none")
-      {
-        return this->Fail(name + problem + ", and no parameterization method was chosen");
-      }
-      tubular::TubeParameterizationOptions options;
-      options.method = tubular::methodFromName(chosen);
-      const auto get = [parameters](const char* key) -> const char*
-      { return parameters ? parameters->GetParameter(key) : nullptr; };
-      options.preparation.openClosedSurface = parseBoolean(get(OpenEndsParameter));
-      const auto radius = tubular::parseNumbers(get(OpeningRadiusParameter), "OpeningRadius", 1);
-      if (!radius.empty())
-      {
-        options.preparation.opening.radius = radius[0];
-      }
-      const auto points = tubular::parseNumbers(get(OpeningPointsParameter), "OpeningPoints", 6);
-      if (!points.empty())
-      {
-        options.preparation.opening.centres =
-            std::array<Eigen::Vector3d, 2>{Eigen::Vector3d(points[0], points[1], points[2]),
-                                           Eigen::Vector3d(points[3], points[4], points[5])};
-      }
-      options.progress = [this](double fraction, const std::string& stage)
-      {
-        // The repair is a stage of its own in the command's times.
-        this->SetProgress(0.8 * fraction,
-                          stage.rfind("repair", 0) == 0 ? stage : "parameterizing: " + stage);
-      };
-      const tubular::TubeRepairOptions repair = tubular::tubeRepairOptions(
-          parameters ? parameters->GetParameter(RepairParameter) : nullptr,
-          parameters ? parameters->GetParameter(RepairVoxelSizeParameter) : nullptr);
-      const tubular::TubeParameterization result = tubular::parameterizeRepairedTube(
-          tubular::toTriangleMesh(parameterized), options, repair, repairReport);
-      parameterized = tubular::parameterizedPolyData(result, parameterized);
-      tubular::recordRepair(parameterized, repairReport);
-      mesh = result.tube.mesh;
-      map = result.map;
+      throw tubular::InvalidInputError("Strips must be a whole number from 0 (automatic) to " +
+                                       std::to_string(kMaximumStrips) + ", not " +
+                                       get(StripsParameter));
     }
-    this->SetProgress(0.8, "cutting and flattening");
-    const tubular::FlatMesh flat = tubular::unfoldToRectangle(mesh, map);
-    this->SetProgress(0.9, "centreline and shading");
-    const tubular::Centreline centreline = tubular::computeCentreline(mesh, map);
-    const Eigen::MatrixX3d surfaceNormals =
-        tubular::flatSurfaceNormals(flat, tubular::vertexNormals(mesh));
-    const Eigen::MatrixX3d shading =
-        tubular::centrelineViewNormals(flat, surfaceNormals, centreline);
-    const bool millimetres =
-        parameters && parseBoolean(parameters->GetParameter(MillimetresParameter));
-    const double scale = millimetres ? tubular::millimetreScale(mesh, map) : 1.0;
+    if (!(overlapMm >= 0.0))
+    {
+      throw tubular::InvalidInputError(std::string("StripOverlap must be 0 mm or more, not ") +
+                                       get(StripOverlapParameter));
+    }
+    // The segments to unfold: the one asked for, or, with Segment 0, every segment of a colon
+    // that collapsed in places, each in its own strip in colon order.
+    std::vector<std::pair<int, vtkSmartPointer<vtkPolyData>>> surfaces;
+    const std::string segmentText = get(SegmentParameter) ? get(SegmentParameter) : "";
+    const int segmentCount = tubular::segmentCount(input->GetPolyData());
+    if (segmentCount > 1 && (segmentText.empty() || segmentText == "0"))
+    {
+      if (!tubular::parseNumbers(get(OpeningPointsParameter), "OpeningPoints", 6).empty())
+      {
+        throw tubular::InvalidInputError(
+            "the surface holds " + std::to_string(segmentCount) +
+            " segments and OpeningPoints name the two ends of one: take one segment (--segment 1 "
+            "to " +
+            std::to_string(segmentCount) + ")");
+      }
+      for (int s = 1; s <= segmentCount; ++s)
+      {
+        surfaces.emplace_back(s, tubular::segmentOf(input->GetPolyData(), s));
+      }
+    }
+    else
+    {
+      const int chosen = segmentText.empty() ? 0 : std::atoi(segmentText.c_str());
+      surfaces.emplace_back(std::max(1, chosen),
+                            tubular::chosenSegment(input->GetPolyData(), segmentText.c_str()));
+    }
 
-    flatNode->SetAndObservePolyData(
-        tubular::flatPolyData(flat, shading, surfaceNormals, parameterized, scale));
-    flatNode->SetAttribute("VirtualDissection.Method", map.method.c_str());
+    const int count = static_cast<int>(surfaces.size());
+    std::vector<Piece> pieces(surfaces.size());
+    for (int i = 0; i < count; ++i)
+    {
+      Piece& piece = pieces[i];
+      piece.segment = surfaces[i].first;
+      const std::string stage =
+          count > 1 ? "segment " + std::to_string(i + 1) + " of " + std::to_string(count) + ": "
+                    : "";
+      const double start = 0.9 * i / count, span = 0.9 / count;
+      vtkNew<vtkTriangleFilter> triangles;
+      triangles->SetInputData(surfaces[i].second);
+      triangles->PassLinesOff();
+      triangles->PassVertsOff();
+      triangles->Update();
+      piece.parameterized = triangles->GetOutput();
+      std::string problem;
+      if (!tubular::readParameterizedModel(piece.parameterized, piece.mesh, piece.map, problem))
+      {
+        const char* method = get(MethodParameter);
+        const std::string chosen = method && *method ? method : DefaultMethod;
+        if (chosen == "none")
+        {
+          throw tubular::InvalidInputError(
+              (count > 1 ? "segment " + std::to_string(piece.segment) + ": " : std::string()) +
+              problem + ", and no parameterization method was chosen");
+        }
+        tubular::TubeParameterizationOptions options;
+        options.method = tubular::methodFromName(chosen);
+        options.preparation.openClosedSurface = parseBoolean(get(OpenEndsParameter));
+        const auto radius = tubular::parseNumbers(get(OpeningRadiusParameter), "OpeningRadius", 1);
+        if (!radius.empty())
+        {
+          options.preparation.opening.radius = radius[0];
+        }
+        const auto points = tubular::parseNumbers(get(OpeningPointsParameter), "OpeningPoints", 6);
+        if (!points.empty())
+        {
+          options.preparation.opening.centres =
+              std::array<Eigen::Vector3d, 2>{Eigen::Vector3d(points[0], points[1], points[2]),
+                                             Eigen::Vector3d(points[3], points[4], points[5])};
+        }
+        options.progress = [this, &stage, start, span](double fraction, const std::string& what)
+        {
+          // The repair is a stage of its own in the command's times.
+          this->SetProgress(start + 0.85 * span * fraction,
+                            stage +
+                                (what.rfind("repair", 0) == 0 ? what : "parameterizing: " + what));
+        };
+        const tubular::TubeRepairOptions repair =
+            tubular::tubeRepairOptions(get(RepairParameter), get(RepairVoxelSizeParameter));
+        try
+        {
+          const tubular::TubeParameterization result = tubular::parameterizeRepairedTube(
+              tubular::toTriangleMesh(piece.parameterized), options, repair, piece.repair);
+          piece.parameterized = tubular::parameterizedPolyData(result, piece.parameterized);
+          tubular::recordRepair(piece.parameterized, piece.repair);
+          piece.mesh = result.tube.mesh;
+          piece.map = result.map;
+        }
+        catch (const tubular::InvalidInputError& error)
+        {
+          if (count == 1)
+          {
+            throw;
+          }
+          throw tubular::InvalidInputError("segment " + std::to_string(piece.segment) + ": " +
+                                           error.what());
+        }
+      }
+      this->SetProgress(start + 0.85 * span, stage + "cutting and flattening");
+      piece.flat = tubular::unfoldToRectangle(piece.mesh, piece.map);
+      this->SetProgress(start + 0.93 * span, stage + "centreline and shading");
+      piece.centreline = tubular::computeCentreline(piece.mesh, piece.map);
+      piece.surfaceNormals =
+          tubular::flatSurfaceNormals(piece.flat, tubular::vertexNormals(piece.mesh));
+      piece.shading =
+          tubular::centrelineViewNormals(piece.flat, piece.surfaceNormals, piece.centreline);
+      piece.millimetres = tubular::millimetreScale(piece.mesh, piece.map);
+      // Where the map cannot be read to scale (a caecal pouch, a sharp flexure): the area
+      // distortion (gamma Gamma + 1 / gamma Gamma) / 2 above 2, an area changed more than 3.7
+      // times. The summary's area-weighted mean hides it (1.14 for a whole ascending colon whose
+      // pouch reaches 5.8).
+      const tubular::DistortionReport distortion =
+          tubular::measureDistortion(piece.mesh, piece.map);
+      const Eigen::VectorXd areas = tubular::faceAreas(piece.mesh);
+      for (int f = 0; f < piece.mesh.faceCount(); ++f)
+      {
+        const double d = distortion.area(f);
+        if (!std::isfinite(d))
+        {
+          continue;
+        }
+        piece.area += areas(f);
+        if (d > 2.0)
+        {
+          piece.highArea += areas(f);
+          piece.worst = std::max(piece.worst, d);
+          for (int k = 0; k < 3; ++k)
+          {
+            piece.from = std::min(piece.from, piece.map.uv(piece.mesh.F(f, k), 1));
+            piece.to = std::max(piece.to, piece.map.uv(piece.mesh.F(f, k), 1));
+          }
+        }
+      }
+    }
+    orientAlongTheColon(pieces);
+
+    const bool millimetres = parseBoolean(get(MillimetresParameter));
+    vtkSmartPointer<vtkPolyData> flatModel;
+    std::vector<tubular::Centreline> centrelines;
+    if (count == 1 && strips == 0)
+    {
+      // As many strips as show the wall largest in a 16:10 view.
+      const Piece& piece = pieces.front();
+      const double h = piece.map.length, margin = overlapMm / piece.millimetres;
+      double best = 0.0;
+      for (int n = 1; n <= kMaximumStrips; ++n)
+      {
+        const double width = n * tubular::kTwoPi + (n - 1) * gap;
+        const double height = std::min(h, h / n + 2.0 * margin);
+        const double pixels = std::min(16.0 / width, 10.0 / height);
+        if (pixels > best * 1.0001)
+        {
+          best = pixels;
+          strips = n;
+        }
+      }
+    }
+    if (count == 1 && strips > 1)
+    {
+      const Piece& piece = pieces.front();
+      const double h = piece.map.length, margin = overlapMm / piece.millimetres;
+      std::vector<tubular::FlatClip> parts;
+      for (int k = 0; k < strips; ++k)
+      {
+        parts.push_back(tubular::clipFlatMesh(piece.flat, std::max(0.0, k * h / strips - margin),
+                                              std::min(h, (k + 1) * h / strips + margin)));
+      }
+      std::vector<const tubular::FlatMesh*> flats;
+      std::vector<vtkPolyData*> sources;
+      Eigen::MatrixX3d shading(0, 3), normals(0, 3);
+      for (const tubular::FlatClip& part : parts)
+      {
+        flats.push_back(&part.flat);
+        sources.push_back(piece.parameterized);
+        const Eigen::MatrixX3d partShading = part.carry(piece.shading, true);
+        const Eigen::MatrixX3d partNormals = part.carry(piece.surfaceNormals, true);
+        shading.conservativeResize(shading.rows() + partShading.rows(), 3);
+        shading.bottomRows(partShading.rows()) = partShading;
+        normals.conservativeResize(normals.rows() + partNormals.rows(), 3);
+        normals.bottomRows(partNormals.rows()) = partNormals;
+      }
+      tubular::FlatMesh joined = tubular::layOutStrips(
+          flats, std::vector<int>(strips, piece.segment), std::vector<double>(strips, 1.0), gap);
+      for (tubular::FlatStrip& strip : joined.strips)
+      {
+        strip.centrelineFirst = 0;
+        strip.centrelineCount = static_cast<int>(piece.centreline.points.rows());
+      }
+      flatModel = tubular::flatPolyData(joined, shading, normals, sources,
+                                        millimetres ? piece.millimetres : 1.0);
+      centrelines.push_back(piece.centreline);
+    }
+    else if (count == 1)
+    {
+      const Piece& piece = pieces.front();
+      flatModel = tubular::flatPolyData(piece.flat, piece.shading, piece.surfaceNormals,
+                                        piece.parameterized, millimetres ? piece.millimetres : 1.0);
+      centrelines.push_back(piece.centreline);
+    }
+    else
+    {
+      // Side by side in colon order, each strip scaled by its own millimetres per unit over the
+      // mean, so that lengths and widths compare between strips (a narrow segment's strip is
+      // narrower); the plane's units are then the mean segment's, or millimetres.
+      double mean = 0.0;
+      for (const Piece& piece : pieces)
+      {
+        mean += piece.millimetres / count;
+      }
+      std::vector<const tubular::FlatMesh*> flats;
+      std::vector<int> segments;
+      std::vector<double> scales;
+      std::vector<vtkPolyData*> sources;
+      Eigen::MatrixX3d shading(0, 3), normals(0, 3);
+      for (const Piece& piece : pieces)
+      {
+        flats.push_back(&piece.flat);
+        segments.push_back(piece.segment);
+        scales.push_back(piece.millimetres / mean);
+        sources.push_back(piece.parameterized);
+        shading.conservativeResize(shading.rows() + piece.shading.rows(), 3);
+        shading.bottomRows(piece.shading.rows()) = piece.shading;
+        normals.conservativeResize(normals.rows() + piece.surfaceNormals.rows(), 3);
+        normals.bottomRows(piece.surfaceNormals.rows()) = piece.surfaceNormals;
+      }
+      tubular::FlatMesh joined = tubular::layOutStrips(flats, segments, scales, gap);
+      int first = 0;
+      for (size_t i = 0; i < pieces.size(); ++i)
+      {
+        joined.strips[i].centrelineFirst = first;
+        joined.strips[i].centrelineCount = static_cast<int>(pieces[i].centreline.points.rows());
+        first += joined.strips[i].centrelineCount;
+        centrelines.push_back(pieces[i].centreline);
+      }
+      flatModel =
+          tubular::flatPolyData(joined, shading, normals, sources, millimetres ? mean : 1.0);
+    }
+    this->SetProgress(0.97, "writing the outputs");
+
+    flatNode->SetAndObservePolyData(flatModel);
+    flatNode->SetAttribute("VirtualDissection.Method", pieces.front().map.method.c_str());
     if (flatNode->GetScene() && input->GetScene())
     {
       flatNode->SetNodeReferenceID("VirtualDissection.Input", input->GetID());
@@ -270,82 +559,131 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
     }
     centrelineNode->SetMarkupType("Curve");
     centrelineNode->RemoveAllControlPoints();
-    for (Eigen::Index i = 0; i < centreline.points.rows(); ++i)
+    for (const tubular::Centreline& centreline : centrelines)
     {
-      centrelineNode->AddControlPoint(centreline.points(i, 0), centreline.points(i, 1),
-                                      centreline.points(i, 2));
+      for (Eigen::Index i = 0; i < centreline.points.rows(); ++i)
+      {
+        centrelineNode->AddControlPoint(centreline.points(i, 0), centreline.points(i, 1),
+                                        centreline.points(i, 2));
+      }
     }
     if (centrelineModel)
     {
-      centrelineModel->SetAndObservePolyData(polyline(centreline));
+      centrelineModel->SetAndObservePolyData(polylines(centrelines));
     }
-    this->CylinderLength = map.length;
-    // Where the map cannot be read to scale (a caecal pouch, a sharp flexure): the area
-    // distortion (gamma Gamma + 1 / gamma Gamma) / 2 above 2, an area changed more than 3.7
-    // times. The summary's area-weighted mean hides it (1.14 for a whole ascending colon whose
-    // pouch reaches 5.8).
+
+    // The report: the segments, their gaps, the repairs, where the map is not to scale.
+    this->CylinderLength = 0.0;
+    this->SegmentLengths.clear();
+    this->SegmentGaps.clear();
+    double area = 0.0, highArea = 0.0, worst = 1.0;
+    for (size_t i = 0; i < pieces.size(); ++i)
     {
-      const tubular::DistortionReport distortion = tubular::measureDistortion(mesh, map);
-      const Eigen::VectorXd areas = tubular::faceAreas(mesh);
-      double total = 0.0, high = 0.0, worst = 1.0;
-      double from = std::numeric_limits<double>::infinity(), to = -from;
-      for (int f = 0; f < mesh.faceCount(); ++f)
+      this->CylinderLength += pieces[i].map.length;
+      this->SegmentLengths.push_back(pieces[i].centrelineLength());
+      if (i > 0)
       {
-        const double d = distortion.area(f);
-        if (!std::isfinite(d))
+        this->SegmentGaps.push_back((pieces[i].firstEnd() - pieces[i - 1].secondEnd()).norm());
+      }
+      area += pieces[i].area;
+      highArea += pieces[i].highArea;
+      worst = std::max(worst, pieces[i].worst);
+    }
+    this->HighDistortionFraction = area > 0.0 ? highArea / area : 0.0;
+    this->DistortionWarning.clear();
+    if (this->HighDistortionFraction >= 0.01)
+    {
+      std::ostringstream warning;
+      warning << std::fixed << std::setprecision(1) << "the map changes areas more than 3.7 times"
+              << " over " << 100.0 * this->HighDistortionFraction
+              << " % of the wall (area distortion up to " << worst << ", ";
+      bool firstPlace = true;
+      for (const Piece& piece : pieces)
+      {
+        if (piece.highArea <= 0.0)
         {
           continue;
         }
-        total += areas(f);
-        if (d > 2.0)
-        {
-          high += areas(f);
-          worst = std::max(worst, d);
-          for (int k = 0; k < 3; ++k)
-          {
-            from = std::min(from, map.uv(mesh.F(f, k), 1));
-            to = std::max(to, map.uv(mesh.F(f, k), 1));
-          }
-        }
+        warning << (firstPlace ? "" : "; ") << std::setprecision(0)
+                << (count > 1 ? "in segment " + std::to_string(piece.segment) + " " : "")
+                << "between " << 100.0 * piece.from / piece.map.length << " and "
+                << 100.0 * piece.to / piece.map.length << " % of the length from the first end";
+        firstPlace = false;
       }
-      this->HighDistortionFraction = total > 0.0 ? high / total : 0.0;
-      this->DistortionWarning.clear();
-      if (this->HighDistortionFraction >= 0.01)
-      {
-        std::ostringstream warning;
-        warning << std::fixed << std::setprecision(1) << "the map changes areas more than 3.7 times"
-                << " over " << 100.0 * this->HighDistortionFraction
-                << " % of the wall (area distortion up to " << worst << ", between "
-                << std::setprecision(0) << 100.0 * from / map.length << " and "
-                << 100.0 * to / map.length
-                << " % of the length from the first end): shapes there are not to scale; the "
-                   "overlay DistortionArea shows where";
-        this->DistortionWarning = warning.str();
-      }
+      warning << "): shapes there are not to scale; the overlay DistortionArea shows where";
+      this->DistortionWarning = warning.str();
     }
-    this->Repaired = repairReport.repaired;
-    this->RepairDefect = repairReport.repaired ? repairReport.defectAndPlace() : "";
-    this->RepairSummary = repairReport.repaired ? repairReport.summary() : "";
-    this->RepairMeanDistance = repairReport.meanDistance;
-    this->RepairMaxDistance = repairReport.maxDistance;
+    this->Repaired = false;
+    this->RepairDefect.clear();
+    this->RepairSummary.clear();
+    this->RepairMeanDistance = this->RepairMaxDistance = 0.0;
+    double repairedVertices = 0.0;
     std::ostringstream report;
-    if (this->Repaired)
+    for (const Piece& piece : pieces)
     {
-      report << "Surface " << this->RepairSummary << "\n";
-    }
-    for (const std::string& warning : repairReport.warnings)
-    {
-      report << "Warning: " << warning << "\n";
+      const std::string which =
+          count > 1 ? "segment " + std::to_string(piece.segment) + ": " : std::string();
+      if (piece.repair.repaired)
+      {
+        const double weight = std::max(1, piece.repair.vertices);
+        this->RepairMeanDistance =
+            (this->RepairMeanDistance * repairedVertices + piece.repair.meanDistance * weight) /
+            (repairedVertices + weight);
+        repairedVertices += weight;
+        this->RepairMaxDistance = std::max(this->RepairMaxDistance, piece.repair.maxDistance);
+        this->RepairDefect += (this->Repaired ? "; " : "") + which + piece.repair.defectAndPlace();
+        this->RepairSummary += (this->Repaired ? "; " : "") + which + piece.repair.summary();
+        this->Repaired = true;
+        report << "Surface " << which << piece.repair.summary() << "\n";
+      }
+      for (const std::string& warning : piece.repair.warnings)
+      {
+        report << "Warning: " << which << warning << "\n";
+      }
     }
     if (!this->DistortionWarning.empty())
     {
       report << "Warning: " << this->DistortionWarning << "\n";
     }
-    report << "Method: " << map.method << ", cylinder length h = " << map.length << "\n"
-           << "Flat view: " << flat.plane.vertexCount() << " vertices, " << flat.plane.faceCount()
-           << " triangles on a 2 pi x h rectangle" << (millimetres ? " (in millimetres)" : "")
-           << "\n"
-           << "Centreline: " << centreline.points.rows() << " points\n";
+    const tubular::FlatMesh& shown = pieces.front().flat;
+    if (count == 1)
+    {
+      report << "Method: " << pieces.front().map.method
+             << ", cylinder length h = " << pieces.front().map.length << "\n"
+             << "Flat view: " << shown.plane.vertexCount() << " vertices, "
+             << shown.plane.faceCount() << " triangles on a 2 pi x h rectangle"
+             << (millimetres ? " (in millimetres)" : "") << "\n"
+             << "Centreline: " << pieces.front().centreline.points.rows() << " points\n";
+      if (strips > 1)
+      {
+        report << std::fixed << std::setprecision(1) << "Shown in " << strips
+               << " strips of equal length side by side, the first end at the bottom left, "
+               << "each overlapping the next by " << overlapMm << " mm\n";
+      }
+    }
+    else
+    {
+      if (strips != 1)
+      {
+        report << "Strips: one per segment (the surface holds " << count << " segments)\n";
+      }
+      report << "Method: " << pieces.front().map.method << "; " << count
+             << " segments, each in its own strip, side by side in colon order"
+             << (millimetres ? " (in millimetres)" : "") << ":\n";
+      for (size_t i = 0; i < pieces.size(); ++i)
+      {
+        report << std::fixed << std::setprecision(1) << "  segment " << pieces[i].segment << ": "
+               << this->SegmentLengths[i]
+               << " mm along its centreline (h = " << std::setprecision(3) << pieces[i].map.length
+               << "), " << pieces[i].flat.plane.faceCount() << " triangles";
+        if (i + 1 < pieces.size())
+        {
+          report << std::setprecision(1) << "; then a gap of " << this->SegmentGaps[i]
+                 << " mm (collapsed, not seen)";
+        }
+        report << "\n";
+      }
+    }
     this->Report = report.str();
     this->SetProgress(1.0, "done");
     return true;
@@ -358,7 +696,7 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
   {
     std::string message = name + error.what();
     if (message.find("closed surface without boundary") != std::string::npos &&
-        !(parameters && parseBoolean(parameters->GetParameter(OpenEndsParameter))))
+        !parseBoolean(get(OpenEndsParameter)))
     {
       message += " (set OpenEnds: --openEnds, with --openingPoint at each end)";
     }
@@ -385,14 +723,8 @@ bool vtkVirtualDissectionLogic::RenderFlatView(vtkTubularModelNode* flat, int wi
       panel.range = {1.0, 3.0};
       panel.logScale = true;
     }
-    double length = this->CylinderLength;
-    vtkDataArray* stored =
-        flat->GetPolyData()->GetFieldData()->GetArray(tubular::arrays::CylinderLength);
-    if (stored)
-    {
-      length = stored->GetComponent(0, 0);
-    }
-    const tubular::FlatImageLayout layout = tubular::layoutFlatImage(length, width, height);
+    const tubular::FlatImageLayout layout =
+        tubular::layoutFlatImage(tubular::flatExtent(flat->GetPolyData()), width, height);
     tubular::renderFlatViews({panel}, layout.width, layout.height, path);
     return true;
   }
@@ -436,9 +768,26 @@ vtkVirtualDissectionLogic::NavigationFor(vtkTubularModelNode* flatNode,
     throw tubular::InvalidInputError(std::string("centreline '") + centrelineNode->GetName() +
                                      "' has fewer than two points");
   }
-  navigation->centreline = centrelineFromNode(centrelineNode, navigation->flat.length);
+  std::vector<tubular::Centreline> centrelines;
+  if (navigation->flat.strips.empty())
+  {
+    centrelines.push_back(centrelineFromNode(centrelineNode, navigation->flat.length));
+  }
+  for (const tubular::FlatStrip& strip : navigation->flat.strips)
+  {
+    if (strip.centrelineCount < 2 ||
+        strip.centrelineFirst + strip.centrelineCount > centrelineNode->GetNumberOfControlPoints())
+    {
+      throw tubular::InvalidInputError(
+          std::string("centreline '") + centrelineNode->GetName() + "' has " +
+          std::to_string(centrelineNode->GetNumberOfControlPoints()) +
+          " points, fewer than the strips of flat model '" + flatNode->GetName() + "' need");
+    }
+    centrelines.push_back(centrelineFromNode(centrelineNode, strip.length, strip.centrelineFirst,
+                                             strip.centrelineCount));
+  }
   navigation->navigator = std::make_unique<tubular::FlatNavigator>(
-      navigation->flat, navigation->centreline, navigation->normals);
+      navigation->flat, std::move(centrelines), navigation->normals);
   navigation->flatNode = flatNode;
   navigation->centrelineNode = centrelineNode;
   navigation->flatTime = flatNode->GetMTime();
@@ -455,7 +804,7 @@ void answer(Result& query, const Navigation& navigation, const tubular::SurfaceH
             int y)
 {
   query.hit = hit;
-  query.centrelinePoint = navigation.centreline.at(hit.parameter.y());
+  query.centrelinePoint = navigation.navigator->centrelinePoint(hit);
   query.camera = navigation.navigator->cameraFor(hit);
   query.pixel = {x, y};
   query.valid = true;
@@ -476,7 +825,7 @@ bool vtkVirtualDissectionLogic::QueryPixel(vtkTubularModelNode* flat,
   {
     const Navigation* navigation = this->NavigationFor(flat, centreline);
     const tubular::FlatImageLayout layout =
-        tubular::layoutFlatImage(navigation->flat.length, width, height);
+        tubular::layoutFlatImage(navigation->flat.extent(), width, height);
     if (x < 0 || y < 0 || x >= layout.width || y >= layout.height)
     {
       return this->Fail("pixel " + std::to_string(x) + "," + std::to_string(y) +
@@ -552,7 +901,7 @@ bool vtkVirtualDissectionLogic::QueryPoint(vtkTubularModelNode* flat,
   {
     const Navigation* navigation = this->NavigationFor(flat, centreline);
     const tubular::FlatImageLayout layout =
-        tubular::layoutFlatImage(navigation->flat.length, width, height);
+        tubular::layoutFlatImage(navigation->flat.extent(), width, height);
     const Eigen::Vector2d parameter =
         navigation->navigator->parameterOfPoint(Eigen::Vector3d(point[0], point[1], point[2]));
     const Eigen::Vector2i pixel = layout.pixelOfParameter(parameter.x(), parameter.y());
@@ -645,4 +994,46 @@ void vtkVirtualDissectionLogic::GetPixel(int pixel[2]) const
 {
   pixel[0] = this->Query->pixel.x();
   pixel[1] = this->Query->pixel.y();
+}
+
+int vtkVirtualDissectionLogic::GetStrip() const
+{
+  return this->Query->hit.strip;
+}
+
+int vtkVirtualDissectionLogic::GetSegment() const
+{
+  const auto& strips = this->Cache ? this->Cache->flat.strips : std::vector<tubular::FlatStrip>();
+  const int strip = this->Query->hit.strip;
+  return strip >= 0 && strip < static_cast<int>(strips.size()) ? strips[strip].segment : 1;
+}
+
+void vtkVirtualDissectionLogic::GetStripParameter(double parameter[2]) const
+{
+  parameter[0] = this->Query->hit.local.x();
+  parameter[1] = this->Query->hit.local.y();
+}
+
+namespace
+{
+std::string joined(const std::vector<double>& values)
+{
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(2);
+  for (size_t i = 0; i < values.size(); ++i)
+  {
+    text << (i ? "," : "") << values[i];
+  }
+  return text.str();
+}
+} // namespace
+
+std::string vtkVirtualDissectionLogic::GetSegmentLengths() const
+{
+  return joined(this->SegmentLengths);
+}
+
+std::string vtkVirtualDissectionLogic::GetSegmentGaps() const
+{
+  return joined(this->SegmentGaps);
 }

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <memory>
 #include <string>
+#include <vector>
 
 class vtkPolyData;
 class vtkTubularMarkupsNode;
@@ -31,8 +32,16 @@ public:
   /// true (default): a surface with handles or touching sheets is repaired before it is
   /// parameterized (Segmentation/SurfaceRepair.h); false refuses it.
   /// A surface of several segments (cell array Segment, a colon that collapsed in places): the
-  /// one to take, 1, 2, ...; 0 (default) takes the whole surface and refuses several segments.
+  /// one to take, 1, 2, ...; 0 (default) takes them all, each unfolded on its own and shown in
+  /// its own strip, side by side in colon order (the strip table FlatStrips of the flat model,
+  /// Scene/ArrayNames.h), each strip's first end the one facing the segment before it.
   static constexpr const char* SegmentParameter = "Segment";
+  /// One segment shown in several strips side by side, of equal lengths, so that a long colon
+  /// fills a landscape view: how many (1, default: one rectangle; 0: as many as fill a 16:10
+  /// view best), and by how much neighbouring strips overlap (mm, default 15), so that a lesion
+  /// on a strip's end is seen whole on the next.
+  static constexpr const char* StripsParameter = "Strips";
+  static constexpr const char* StripOverlapParameter = "StripOverlap";
   static constexpr const char* RepairParameter = "Repair";
   static constexpr const char* RepairVoxelSizeParameter = "RepairVoxelSize"; // mm, 0 = automatic
   /// A closed surface is opened at both ends when OpenEnds is true: at OpeningPoints (6 numbers,
@@ -67,9 +76,10 @@ public:
   /// (RAS); also sets the surface point, centreline point and camera for it.
   bool QueryPoint(vtkTubularModelNode* flat, vtkTubularMarkupsNode* centreline, int width,
                   int height, const double point[3]);
-  /// The surface point at (angle, axial) of the flat model's rectangle (in parameter units,
-  /// not scaled), its centreline point and camera, as QueryPixel does for a pixel. Fails outside
-  /// the rectangle.
+  /// The surface point at a point of the flat model's plane (in plane units, not scaled:
+  /// (angle, axial) for a single rectangle, the laid-out position for strips), its centreline
+  /// point and camera, as QueryPixel does for a pixel. Fails outside the rectangle or between
+  /// strips.
   bool QueryParameter(vtkTubularModelNode* flat, vtkTubularMarkupsNode* centreline, double angle,
                       double axial);
 
@@ -84,8 +94,14 @@ public:
   void GetCameraViewUp(double direction[3]) const;
   bool GetCameraFallback() const;
   void GetPixel(int pixel[2]) const;
-  /// (angle, axial) of the last query's surface point.
+  /// The flat plane point of the last query's surface point: (angle, axial) for a single
+  /// rectangle, its laid-out position for strips (in the units QueryParameter takes).
   void GetParameter(double parameter[2]) const;
+  /// The strip of the last query (0 for a single rectangle), the segment it shows (1, 2, ...),
+  /// and (angle, axial) on that segment's own cylinder.
+  int GetStrip() const;
+  int GetSegment() const;
+  void GetStripParameter(double parameter[2]) const;
   /// The flat model's scale: its vertices are (angle, axial, 0) times this (1, or mm per unit).
   double GetFlatScale(vtkTubularModelNode* flat);
 
@@ -93,8 +109,14 @@ public:
   /// then fails with a message that says it was cancelled and leaves its outputs untouched.
   void Cancel() { this->CancelRequested = true; }
 
-  /// Results of the last Unfold.
+  /// Results of the last Unfold: the cylinder length h (with several segments, the sum of theirs).
   vtkGetMacro(CylinderLength, double);
+  /// The segments unfolded (1, or each of a collapsed colon's), each one's length along its
+  /// centreline (mm) and the gaps between them (mm, from one's second end to the next's first),
+  /// as comma-separated numbers.
+  int GetSegmentCount() const { return static_cast<int>(this->SegmentLengths.size()); }
+  std::string GetSegmentLengths() const;
+  std::string GetSegmentGaps() const;
   /// Where the last Unfold's map cannot be read to scale: the fraction of the wall's area whose
   /// area distortion exceeds 2 (an area changed more than 3.7 times), and a warning saying how
   /// much, how bad and where along the colon ("" when under 1 % of the wall).
@@ -133,6 +155,7 @@ private:
   std::string Report;
   std::string ProgressText;
   double CylinderLength = 0.0;
+  std::vector<double> SegmentLengths, SegmentGaps;
   double HighDistortionFraction = 0.0;
   std::string DistortionWarning;
   bool Repaired = false;

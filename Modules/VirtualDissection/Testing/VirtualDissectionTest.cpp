@@ -12,6 +12,7 @@
 #include "Phantoms/TubePhantoms.h"
 #include "RunProcess.h"
 #include "Scene/ArrayNames.h"
+#include "Scene/FlatModel.h"
 #include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularParameterNode.h"
@@ -19,6 +20,7 @@
 #include "Unfolding/FlatNavigation.h"
 #include "vtkVirtualDissectionLogic.h"
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
@@ -244,29 +246,47 @@ TEST(VirtualDissectionLogic, AClosedColonWithAHandleUnfoldsWhenAskedToBeOpenedAt
   EXPECT_LT(nearestEnd(last), 15.0);
 }
 
+namespace
+{
+// The CT phantom collapsed in two places (over 18 and 21 mm), segmented into three segments in
+// colon order.
+struct CollapsedColon
+{
+  phantoms::CTColonSpec spec;
+  phantoms::CTColonPhantom phantom;
+  SegmentationResult segmented;
+};
+
+const CollapsedColon& collapsedColon()
+{
+  static const CollapsedColon colon = []
+  {
+    CollapsedColon c;
+    phantoms::CTColonSpec& spec = c.spec;
+    spec.size = {200, 200, 180};
+    spec.colonLength = 300.0;
+    spec.radius = 7.0;
+    spec.folds = false;
+    spec.polyps = 0;
+    spec.collapsed = {{0.3, 0.36}, {0.62, 0.69}};
+    c.phantom = phantoms::ctColonPhantom(spec);
+    vtkNew<vtkMatrix4x4> ijkToRas;
+    vtkSmartPointer<vtkImageData> image = toImageData(c.phantom.image, ijkToRas);
+    SegmentationSettings settings = colonLumenSettings();
+    settings.segmentMinimumVolume = 3000.0;
+    c.segmented = segmentImage(image, ijkToRas, settings);
+    return c;
+  }();
+  return colon;
+}
+} // namespace
+
 TEST(VirtualDissectionLogic, ASegmentOfACollapsedColonIsUnfoldedOnItsOwn)
 {
-  // The CT phantom collapsed in two places, segmented into three segments in colon order.
-  phantoms::CTColonSpec spec;
-  spec.size = {200, 200, 180};
-  spec.colonLength = 300.0;
-  spec.radius = 7.0;
-  spec.folds = false;
-  spec.polyps = 0;
-  spec.collapsed = {{0.3, 0.36}, {0.62, 0.69}};
-  const phantoms::CTColonPhantom phantom = phantoms::ctColonPhantom(spec);
-  vtkNew<vtkMatrix4x4> ijkToRas;
-  vtkSmartPointer<vtkImageData> image = toImageData(phantom.image, ijkToRas);
-  SegmentationSettings settings = colonLumenSettings();
-  settings.segmentMinimumVolume = 3000.0;
-  const SegmentationResult segmented = segmentImage(image, ijkToRas, settings);
+  const SegmentationResult& segmented = collapsedColon().segmented;
   ASSERT_EQ(segmented.segments.size(), 3u);
 
   Dissection d(segmented.surface);
-  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel));
-  EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("3 segments"), std::string::npos)
-      << d.logic->GetErrorMessage();
-  EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("--segment 1 to 3"), std::string::npos);
   d.parameters->SetParameter(vtkVirtualDissectionLogic::SegmentParameter, "4");
   EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel));
   EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("segments 1 to 3"), std::string::npos)
@@ -296,6 +316,242 @@ TEST(VirtualDissectionLogic, ASegmentOfACollapsedColonIsUnfoldedOnItsOwn)
         5.0)
         << i;
   }
+}
+
+TEST(VirtualDissectionLogic, ACollapsedColonIsShownAsOneStripPerSegmentInColonOrder)
+{
+  const CollapsedColon& colon = collapsedColon();
+  const SegmentationResult& segmented = colon.segmented;
+  ASSERT_EQ(segmented.segments.size(), 3u);
+  Dissection d(segmented.surface);
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::MillimetresParameter, "true");
+  ASSERT_TRUE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel))
+      << d.logic->GetErrorMessage();
+  std::printf("%s", d.logic->GetReport());
+  EXPECT_EQ(d.logic->GetSegmentCount(), 3);
+  vtkPolyData* flat = d.flat->GetPolyData();
+  const std::vector<FlatStrip> strips = readFlatStrips(flat);
+  ASSERT_EQ(strips.size(), 3u);
+
+  TriangleMesh segment[3];
+  std::vector<TriangleTree> trees;
+  for (int k = 0; k < 3; ++k)
+  {
+    segment[k] = toTriangleMesh(segmentOf(segmented.surface, k + 1));
+    trees.emplace_back(segment[k].V, segment[k].F);
+  }
+  vtkDataArray* positions = flat->GetPointData()->GetArray(arrays::SurfacePosition);
+  vtkDataArray* strip = flat->GetCellData()->GetArray(arrays::Strip);
+  ASSERT_NE(strip, nullptr);
+  const TriangleMesh plane = toTriangleMesh(flat);
+  std::vector<double> flatArea(3, 0.0);
+  for (int f = 0; f < plane.faceCount(); ++f)
+  {
+    const int k = static_cast<int>(strip->GetTuple1(f)) - 1;
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, 3);
+    const Eigen::Vector3d a = plane.V.row(plane.F(f, 0)), b = plane.V.row(plane.F(f, 1)),
+                          c = plane.V.row(plane.F(f, 2));
+    flatArea[k] += 0.5 * (b - a).cross(c - a).norm();
+    if (f % 13 == 0)
+    {
+      // The face's surface points lie on its strip's segment, not on another.
+      double p[3];
+      positions->GetTuple(plane.F(f, 0), p);
+      EXPECT_LT(trees[k].closestPoint(Eigen::Vector3d(p[0], p[1], p[2])).distance, 1e-6) << f;
+    }
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    // In colon order from left to right, each in millimetres: a strip's area is its segment's.
+    EXPECT_EQ(strips[k].segment, k + 1);
+    if (k > 0)
+    {
+      EXPECT_GT(strips[k].offset.x(), strips[k - 1].offset.x() + strips[k - 1].scale * kTwoPi);
+    }
+    EXPECT_NEAR(flatArea[k], surfaceArea(segment[k]), 1e-5 * surfaceArea(segment[k])) << k;
+  }
+
+  // Each segment's first end faces the segment before it: its centreline runs from the
+  // segmentation's first opening to its second (found independently, from the mask).
+  for (int k = 0; k < 3; ++k)
+  {
+    double first[3], last[3];
+    d.centreline->GetNthControlPointPosition(strips[k].centrelineFirst, first);
+    d.centreline->GetNthControlPointPosition(
+        strips[k].centrelineFirst + strips[k].centrelineCount - 1, last);
+    const auto& ends = segmented.segments[k].ends;
+    const auto distance = [](const double* a, const RasPoint& b)
+    {
+      return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) +
+                       std::pow(a[2] - b[2], 2));
+    };
+    EXPECT_LT(distance(first, ends[0]), 0.5 * colon.spec.radius) << "segment " << k + 1;
+    EXPECT_LT(distance(last, ends[1]), 0.5 * colon.spec.radius) << "segment " << k + 1;
+  }
+  // The gaps: the collapsed stretches (18 and 21 mm of the phantom's centreline, in the
+  // order the segments run) plus what the openings took off the ends.
+  std::vector<double> gaps;
+  std::istringstream text(d.logic->GetSegmentGaps());
+  for (std::string item; std::getline(text, item, ',');)
+  {
+    gaps.push_back(std::stod(item));
+  }
+  ASSERT_EQ(gaps.size(), 2u) << d.logic->GetSegmentGaps();
+  const auto& line = colon.phantom.centreline;
+  const auto nearestIndex = [&](const RasPoint& p)
+  {
+    size_t best = 0;
+    for (size_t i = 1; i < line.size(); ++i)
+    {
+      if ((line[i] - Eigen::Vector3d(p[0], p[1], p[2])).squaredNorm() <
+          (line[best] - Eigen::Vector3d(p[0], p[1], p[2])).squaredNorm())
+      {
+        best = i;
+      }
+    }
+    return best;
+  };
+  const bool forward =
+      nearestIndex(segmented.segments[0].ends[0]) < nearestIndex(segmented.segments[2].ends[0]);
+  for (size_t g = 0; g < 2; ++g)
+  {
+    const auto& stretch = colon.phantom.collapsed[forward ? g : 1 - g];
+    const double collapsed = (line[stretch[1]] - line[stretch[0]]).norm();
+    EXPECT_GT(gaps[g], collapsed) << g;
+    EXPECT_LT(gaps[g], collapsed + 2.0 * colon.spec.radius) << g;
+    EXPECT_NEAR(gaps[g], segmented.segments[g].gapToNext, 1.0) << g;
+  }
+
+  // Navigation in each strip: its middle is a point of its segment, seen from its centreline,
+  // and that point brings the flat view back to the same strip and place.
+  const double scale = d.logic->GetFlatScale(d.flat);
+  for (int k = 0; k < 3; ++k)
+  {
+    const FlatStrip& s = strips[k];
+    const Eigen::Vector2d middle =
+        s.offset + s.scale * Eigen::Vector2d(0.37 * kTwoPi, 0.5 * (s.to - s.from));
+    ASSERT_TRUE(d.logic->QueryParameter(d.flat, d.centreline, middle.x(), middle.y()))
+        << d.logic->GetErrorMessage();
+    EXPECT_EQ(d.logic->GetStrip(), k);
+    EXPECT_EQ(d.logic->GetSegment(), k + 1);
+    double point[3], centre[3], local[2];
+    d.logic->GetSurfacePoint(point);
+    d.logic->GetCentrelinePoint(centre);
+    d.logic->GetStripParameter(local);
+    EXPECT_NEAR(local[0], 0.37 * kTwoPi, 1e-6);
+    EXPECT_NEAR(local[1], 0.5 * (s.from + s.to), 1e-6);
+    const Eigen::Vector3d x(point[0], point[1], point[2]);
+    EXPECT_LT(trees[k].closestPoint(x).distance, 1e-6);
+    EXPECT_GT(std::min(trees[(k + 1) % 3].closestPoint(x).distance,
+                       trees[(k + 2) % 3].closestPoint(x).distance),
+              5.0);
+    const double radius = (x - Eigen::Vector3d(centre[0], centre[1], centre[2])).norm();
+    EXPECT_NEAR(radius, colon.spec.radius, 0.25 * colon.spec.radius) << "strip " << k;
+    EXPECT_FALSE(d.logic->GetCameraFallback());
+    ASSERT_TRUE(d.logic->QueryPoint(d.flat, d.centreline, 900, 0, point));
+    EXPECT_EQ(d.logic->GetStrip(), k);
+    double back[2];
+    d.logic->GetParameter(back);
+    EXPECT_LT((Eigen::Vector2d(back[0], back[1]) - middle).norm(), 1e-3 * s.scale * kTwoPi);
+  }
+  // Between two strips there is no wall.
+  const double between =
+      0.5 * (strips[0].offset.x() + strips[0].scale * kTwoPi + strips[1].offset.x());
+  EXPECT_FALSE(d.logic->QueryParameter(d.flat, d.centreline, between, 1.0));
+  EXPECT_GT(scale, 1.0); // millimetres
+
+  // The centreline model: one polyline per segment, not a line across the gaps.
+  EXPECT_EQ(d.centrelineModel->GetPolyData()->GetNumberOfLines(), 3);
+}
+
+TEST(VirtualDissectionLogic, ALongColonIsLaidOutInOverlappingStripsOfEqualLength)
+{
+  Dissection d(colonModel());
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::StripsParameter, "3");
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::StripOverlapParameter, "15");
+  ASSERT_TRUE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel))
+      << d.logic->GetErrorMessage();
+  EXPECT_NE(std::string(d.logic->GetReport()).find("3 strips"), std::string::npos)
+      << d.logic->GetReport();
+  vtkPolyData* flat = d.flat->GetPolyData();
+  const std::vector<FlatStrip> strips = readFlatStrips(flat);
+  ASSERT_EQ(strips.size(), 3u);
+  // By hand: thirds of h, each widened by 15 mm (15 / (mm per unit) in h's units) into its
+  // neighbours, the mm scale being sqrt(A / (2 pi h)).
+  const double h = d.logic->GetCylinderLength();
+  const double mm = std::sqrt(surfaceArea(colon().mesh) / (kTwoPi * h));
+  const double margin = 15.0 / mm;
+  const double from[3] = {0.0, h / 3 - margin, 2 * h / 3 - margin};
+  const double to[3] = {h / 3 + margin, 2 * h / 3 + margin, h};
+  vtkDataArray* strip = flat->GetCellData()->GetArray(arrays::Strip);
+  ASSERT_NE(strip, nullptr);
+  const TriangleMesh plane = toTriangleMesh(flat);
+  std::vector<double> area(3, 0.0);
+  for (int f = 0; f < plane.faceCount(); ++f)
+  {
+    const Eigen::Vector3d a = plane.V.row(plane.F(f, 0)), b = plane.V.row(plane.F(f, 1)),
+                          c = plane.V.row(plane.F(f, 2));
+    area[static_cast<int>(strip->GetTuple1(f)) - 1] += 0.5 * (b - a).cross(c - a).z();
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    EXPECT_NEAR(strips[k].from, from[k], 1e-9 * h) << k;
+    EXPECT_NEAR(strips[k].to, to[k], 1e-9 * h) << k;
+    EXPECT_EQ(strips[k].segment, 1);
+    EXPECT_DOUBLE_EQ(strips[k].offset.y(), 0.0); // all start at the bottom
+    // Cut, not cropped: the strip's plane area is its rectangle's, to the rounding.
+    EXPECT_NEAR(area[k], kTwoPi * (to[k] - from[k]), 1e-9 * area[k]) << k;
+  }
+  // A spot in an overlap is the same spot of the wall in both strips.
+  for (int k = 0; k < 2; ++k)
+  {
+    const Eigen::Vector2d spot(1.3, (k + 1) * h / 3 + 0.4 * margin);
+    double first[3], second[3], centre[3];
+    const Eigen::Vector2d a = strips[k].place(spot), b = strips[k + 1].place(spot);
+    ASSERT_TRUE(d.logic->QueryParameter(d.flat, d.centreline, a.x(), a.y()));
+    EXPECT_EQ(d.logic->GetStrip(), k);
+    d.logic->GetSurfacePoint(first);
+    d.logic->GetCentrelinePoint(centre);
+    ASSERT_TRUE(d.logic->QueryParameter(d.flat, d.centreline, b.x(), b.y()));
+    EXPECT_EQ(d.logic->GetStrip(), k + 1);
+    d.logic->GetSurfacePoint(second);
+    EXPECT_LT(
+        Eigen::Vector3d(first[0] - second[0], first[1] - second[1], first[2] - second[2]).norm(),
+        1e-6);
+    double again[3];
+    d.logic->GetCentrelinePoint(again);
+    EXPECT_LT(
+        Eigen::Vector3d(centre[0] - again[0], centre[1] - again[1], centre[2] - again[2]).norm(),
+        1e-9);
+  }
+  // Between the strips: no wall.
+  EXPECT_FALSE(
+      d.logic->QueryParameter(d.flat, d.centreline, 0.5 * (kTwoPi + strips[1].offset.x()), 1.0));
+
+  // Automatic: more than one strip for this long colon, and no more than fill the view best.
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::StripsParameter, "0");
+  ASSERT_TRUE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline, d.centrelineModel));
+  const size_t automatic = readFlatStrips(d.flat->GetPolyData()).size();
+  const auto pixels = [&](double n)
+  {
+    return std::min(16.0 / (n * kTwoPi + (n - 1) * 0.05 * kTwoPi),
+                    10.0 / std::min(h, h / n + 2.0 * margin));
+  };
+  EXPECT_GT(automatic, 1u);
+  EXPECT_GE(pixels(automatic), pixels(automatic - 1));
+  EXPECT_GE(pixels(automatic), pixels(automatic + 1));
+
+  for (const char* bad : {"2.5", "-1", "13", "many"})
+  {
+    d.parameters->SetParameter(vtkVirtualDissectionLogic::StripsParameter, bad);
+    EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline));
+    EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("Strips"), std::string::npos) << bad;
+  }
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::StripsParameter, "2");
+  d.parameters->SetParameter(vtkVirtualDissectionLogic::StripOverlapParameter, "-4");
+  EXPECT_FALSE(d.logic->Unfold(d.input, d.parameters, d.flat, d.centreline));
+  EXPECT_NE(std::string(d.logic->GetErrorMessage()).find("StripOverlap"), std::string::npos);
 }
 
 TEST(VirtualDissectionLogic, WarnsWhereTheMapIsNotToScale)

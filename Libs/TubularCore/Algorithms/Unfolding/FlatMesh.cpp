@@ -261,4 +261,268 @@ FlatMesh unfoldToRectangle(const TriangleMesh& mesh, const CylindricalMap& map)
   return flat;
 }
 
+bool FlatStrip::holds(const Eigen::Vector2d& layout, double tolerance) const
+{
+  const Eigen::Vector2d low = offset, high = offset + scale * Eigen::Vector2d(kTwoPi, to - from);
+  return layout.x() >= low.x() - tolerance && layout.x() <= high.x() + tolerance &&
+         layout.y() >= low.y() - tolerance && layout.y() <= high.y() + tolerance;
+}
+
+std::array<Eigen::Vector2d, 2> FlatMesh::extent() const
+{
+  if (strips.empty())
+  {
+    return {Eigen::Vector2d::Zero(), Eigen::Vector2d(kTwoPi, length)};
+  }
+  Eigen::Vector2d low = strips.front().offset, high = low;
+  for (const FlatStrip& strip : strips)
+  {
+    low = low.cwiseMin(strip.offset);
+    high =
+        high.cwiseMax(strip.offset + strip.scale * Eigen::Vector2d(kTwoPi, strip.to - strip.from));
+  }
+  return {low, high};
+}
+
+FlatMesh layOutStrips(const std::vector<const FlatMesh*>& pieces, const std::vector<int>& segments,
+                      const std::vector<double>& scales, double gap)
+{
+  if (pieces.empty() || segments.size() != pieces.size() || scales.size() != pieces.size())
+  {
+    throw InvalidInputError("strips to lay out need one segment number and scale per piece");
+  }
+  FlatMesh joined;
+  int vertices = 0, faces = 0;
+  for (const FlatMesh* piece : pieces)
+  {
+    vertices += piece->plane.vertexCount();
+    faces += piece->plane.faceCount();
+  }
+  joined.plane.V.resize(vertices, 3);
+  joined.plane.F.resize(faces, 3);
+  joined.surface.resize(vertices, 3);
+  joined.local.resize(vertices, 2);
+  joined.surfaceVertex.reserve(vertices);
+  joined.surfaceEdge.reserve(vertices);
+  joined.surfaceWeight.reserve(vertices);
+  joined.sourceFace.reserve(faces);
+  joined.faceStrip.reserve(faces);
+  double left = 0.0;
+  int v0 = 0, f0 = 0;
+  for (size_t i = 0; i < pieces.size(); ++i)
+  {
+    const FlatMesh& piece = *pieces[i];
+    if (!piece.strips.empty() || piece.plane.vertexCount() == 0 || !(scales[i] > 0.0))
+    {
+      throw InvalidInputError("a strip to lay out must be one non-empty rectangle with a "
+                              "positive scale");
+    }
+    FlatStrip strip;
+    strip.segment = segments[i];
+    strip.scale = scales[i];
+    strip.length = piece.length;
+    strip.from = piece.plane.V.col(1).minCoeff();
+    strip.to = piece.plane.V.col(1).maxCoeff();
+    strip.offset = {left, 0.0};
+    left += strip.scale * kTwoPi + gap;
+    const int n = piece.plane.vertexCount();
+    for (int v = 0; v < n; ++v)
+    {
+      const Eigen::Vector2d local(piece.plane.V(v, 0), piece.plane.V(v, 1));
+      const Eigen::Vector2d placed = strip.place(local);
+      joined.plane.V.row(v0 + v) << placed.x(), placed.y(), 0.0;
+      joined.local.row(v0 + v) = local.transpose();
+    }
+    joined.surface.middleRows(v0, n) = piece.surface;
+    joined.surfaceVertex.insert(joined.surfaceVertex.end(), piece.surfaceVertex.begin(),
+                                piece.surfaceVertex.end());
+    joined.surfaceEdge.insert(joined.surfaceEdge.end(), piece.surfaceEdge.begin(),
+                              piece.surfaceEdge.end());
+    joined.surfaceWeight.insert(joined.surfaceWeight.end(), piece.surfaceWeight.begin(),
+                                piece.surfaceWeight.end());
+    const int m = piece.plane.faceCount();
+    joined.plane.F.middleRows(f0, m) = piece.plane.F.array() + v0;
+    joined.sourceFace.insert(joined.sourceFace.end(), piece.sourceFace.begin(),
+                             piece.sourceFace.end());
+    joined.faceStrip.insert(joined.faceStrip.end(), m, static_cast<int>(i));
+    joined.strips.push_back(strip);
+    v0 += n;
+    f0 += m;
+  }
+  const auto box = joined.extent();
+  joined.length = box[1].y() - box[0].y();
+  return joined;
+}
+
+void turnFlatMesh(FlatMesh& flat)
+{
+  if (!flat.strips.empty())
+  {
+    throw InvalidInputError("only a single rectangle can be turned");
+  }
+  flat.plane.V.col(0) = (kTwoPi - flat.plane.V.col(0).array()).matrix();
+  flat.plane.V.col(1) = (flat.length - flat.plane.V.col(1).array()).matrix();
+}
+
+Eigen::MatrixX3d FlatClip::carry(const Eigen::MatrixX3d& perVertex, bool unit) const
+{
+  Eigen::MatrixX3d out(static_cast<Eigen::Index>(from.size()), 3);
+  for (size_t v = 0; v < from.size(); ++v)
+  {
+    Eigen::Vector3d row = (1.0 - weight[v]) * perVertex.row(from[v][0]).transpose() +
+                          weight[v] * perVertex.row(from[v][1]).transpose();
+    if (unit && row.norm() > 0.0)
+    {
+      row.normalize();
+    }
+    out.row(static_cast<Eigen::Index>(v)) = row.transpose();
+  }
+  return out;
+}
+
+FlatClip clipFlatMesh(const FlatMesh& flat, double from, double to)
+{
+  if (!flat.strips.empty() || !(to > from))
+  {
+    throw InvalidInputError("only a single rectangle is clipped, between two increasing levels");
+  }
+  FlatClip clip;
+  std::vector<int> copied(flat.plane.vertexCount(), -1);
+  // Points on an edge at one of the two levels, by (lower vertex, higher vertex, level).
+  std::map<std::array<int, 3>, int> crossings;
+  std::vector<Eigen::Vector2d> planar;
+  const auto copyOf = [&](int v)
+  {
+    if (copied[v] < 0)
+    {
+      copied[v] = static_cast<int>(clip.from.size());
+      clip.from.push_back({v, v});
+      clip.weight.push_back(0.0);
+      planar.emplace_back(flat.plane.V(v, 0), flat.plane.V(v, 1));
+    }
+    return copied[v];
+  };
+  const auto crossing = [&](int a, int b, int level)
+  {
+    const std::array<int, 3> key = {std::min(a, b), std::max(a, b), level};
+    auto found = crossings.find(key);
+    if (found != crossings.end())
+    {
+      return found->second;
+    }
+    const double y = level == 0 ? from : to;
+    const int p = key[0], q = key[1];
+    const double t = (y - flat.plane.V(p, 1)) / (flat.plane.V(q, 1) - flat.plane.V(p, 1));
+    if (!(t > 1e-12) || !(t < 1.0 - 1e-12)) // at a vertex: that vertex
+    {
+      const int at = copyOf(t < 0.5 ? p : q);
+      crossings.emplace(key, at);
+      return at;
+    }
+    const int id = static_cast<int>(clip.from.size());
+    clip.from.push_back({p, q});
+    clip.weight.push_back(t);
+    planar.emplace_back((1.0 - t) * flat.plane.V(p, 0) + t * flat.plane.V(q, 0), y);
+    crossings.emplace(key, id);
+    return id;
+  };
+  // A polygon vertex: an input vertex, or a crossing of the edge (a, b) at a level.
+  struct Corner
+  {
+    int a, b, level; // level -1: the input vertex a
+    double y;
+  };
+  std::vector<std::array<int, 3>> faces;
+  std::vector<int> sourceFace;
+  for (int f = 0; f < flat.plane.faceCount(); ++f)
+  {
+    std::vector<Corner> polygon;
+    for (int k = 0; k < 3; ++k)
+    {
+      const int v = flat.plane.F(f, k);
+      polygon.push_back({v, v, -1, flat.plane.V(v, 1)});
+    }
+    // Clip against y >= from, then y <= to (Sutherland-Hodgman); a crossing is made only on
+    // an input edge, since the first clip's crossings lie on the first level.
+    for (int level = 0; level < 2; ++level)
+    {
+      const auto inside = [&](const Corner& c) { return level == 0 ? c.y >= from : c.y <= to; };
+      std::vector<Corner> out;
+      for (size_t i = 0; i < polygon.size(); ++i)
+      {
+        const Corner& p = polygon[i];
+        const Corner& q = polygon[(i + 1) % polygon.size()];
+        if (inside(p))
+        {
+          out.push_back(p);
+        }
+        if (inside(p) != inside(q))
+        {
+          // A crossed side lies on an input edge: between two input vertices, or from a
+          // crossing of the first level along that crossing's edge (the first level's own
+          // side, between two of its crossings, never reaches the second level).
+          const bool vertices = p.level < 0 && q.level < 0;
+          const int ea = vertices ? p.a : (p.level >= 0 ? p.a : q.a);
+          const int eb = vertices ? q.a : (p.level >= 0 ? p.b : q.b);
+          out.push_back({ea, eb, level, level == 0 ? from : to});
+        }
+      }
+      polygon = std::move(out);
+      if (polygon.size() < 3)
+      {
+        break;
+      }
+    }
+    if (polygon.size() < 3)
+    {
+      continue;
+    }
+    std::vector<int> ids;
+    for (const Corner& c : polygon)
+    {
+      ids.push_back(c.level < 0 ? copyOf(c.a) : crossing(c.a, c.b, c.level));
+    }
+    for (size_t i = 1; i + 1 < ids.size(); ++i)
+    {
+      if (ids[0] != ids[i] && ids[i] != ids[i + 1] && ids[0] != ids[i + 1])
+      {
+        faces.push_back({ids[0], ids[i], ids[i + 1]});
+        sourceFace.push_back(flat.sourceFace.empty() ? f : flat.sourceFace[f]);
+      }
+    }
+  }
+  FlatMesh& part = clip.flat;
+  const int n = static_cast<int>(clip.from.size());
+  part.length = flat.length;
+  part.plane.V = Vertices::Zero(n, 3);
+  part.surface.resize(n, 3);
+  part.surfaceVertex.assign(n, -1);
+  part.surfaceEdge.assign(n, {-1, -1});
+  part.surfaceWeight.assign(n, 0.0);
+  for (int v = 0; v < n; ++v)
+  {
+    const auto [p, q] = clip.from[v];
+    const double t = clip.weight[v];
+    part.plane.V(v, 0) = planar[v].x();
+    part.plane.V(v, 1) = planar[v].y();
+    part.surface.row(v) = (1.0 - t) * flat.surface.row(p) + t * flat.surface.row(q);
+    if (p == q)
+    {
+      part.surfaceVertex[v] = flat.surfaceVertex.empty() ? -1 : flat.surfaceVertex[p];
+      if (!flat.surfaceEdge.empty())
+      {
+        part.surfaceEdge[v] = flat.surfaceEdge[p];
+        part.surfaceWeight[v] = flat.surfaceWeight[p];
+      }
+    }
+  }
+  part.plane.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+  {
+    part.plane.F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+  }
+  part.sourceFace = std::move(sourceFace);
+  return clip;
+}
+
 } // namespace tubular

@@ -13,53 +13,83 @@ namespace tubular
 Eigen::Vector2d FlatImageLayout::parameterOfPixel(int x, int y) const
 {
   const double fromLeft = x + 0.5, fromBottom = height - (y + 0.5);
-  return {(fromLeft - left) / pixelsPerUnit, (fromBottom - bottom) / pixelsPerUnit};
+  return origin +
+         Eigen::Vector2d((fromLeft - left) / pixelsPerUnit, (fromBottom - bottom) / pixelsPerUnit);
 }
 
-Eigen::Vector2i FlatImageLayout::pixelOfParameter(double angle, double axial) const
+Eigen::Vector2i FlatImageLayout::pixelOfParameter(double x, double y) const
 {
-  const double fromLeft = left + angle * pixelsPerUnit;
-  const double fromBottom = bottom + axial * pixelsPerUnit;
+  const double fromLeft = left + (x - origin.x()) * pixelsPerUnit;
+  const double fromBottom = bottom + (y - origin.y()) * pixelsPerUnit;
   return {static_cast<int>(std::floor(fromLeft)),
           static_cast<int>(std::floor(height - fromBottom))};
 }
 
 FlatImageLayout layoutFlatImage(double length, int width, int height)
 {
-  if (width < 0 || height < 0 || (width == 0 && height == 0) || !(length > 0.0))
+  return layoutFlatImage({Eigen::Vector2d::Zero(), Eigen::Vector2d(kTwoPi, length)}, width, height);
+}
+
+FlatImageLayout layoutFlatImage(const std::array<Eigen::Vector2d, 2>& extent, int width, int height)
+{
+  const Eigen::Vector2d size = extent[1] - extent[0];
+  if (width < 0 || height < 0 || (width == 0 && height == 0) || !(size.x() > 0.0) ||
+      !(size.y() > 0.0))
   {
     throw InvalidInputError("a flat view needs a positive width or height (got " +
                             std::to_string(width) + " x " + std::to_string(height) + ")");
   }
   FlatImageLayout layout;
-  layout.length = length;
+  layout.length = size.y();
+  layout.origin = extent[0];
+  layout.size = size;
   if (height == 0)
   {
-    height = std::max(1, static_cast<int>(std::lround(width * length / kTwoPi)));
+    height = std::max(1, static_cast<int>(std::lround(width * size.y() / size.x())));
   }
   if (width == 0)
   {
-    width = std::max(1, static_cast<int>(std::lround(height * kTwoPi / length)));
+    width = std::max(1, static_cast<int>(std::lround(height * size.x() / size.y())));
   }
   layout.width = width;
   layout.height = height;
-  layout.pixelsPerUnit = std::min(width / kTwoPi, height / length);
-  layout.left = 0.5 * (width - kTwoPi * layout.pixelsPerUnit);
-  layout.bottom = 0.5 * (height - length * layout.pixelsPerUnit);
+  layout.pixelsPerUnit = std::min(width / size.x(), height / size.y());
+  layout.left = 0.5 * (width - size.x() * layout.pixelsPerUnit);
+  layout.bottom = 0.5 * (height - size.y() * layout.pixelsPerUnit);
   return layout;
 }
 
 FlatNavigator::FlatNavigator(const FlatMesh& flat, const Centreline& centreline,
                              const Eigen::MatrixX3d& surfaceNormals)
-    : flat_(flat), centreline_(centreline), normals_(surfaceNormals),
+    : FlatNavigator(flat, std::vector<Centreline>{centreline}, surfaceNormals)
+{
+}
+
+FlatNavigator::FlatNavigator(const FlatMesh& flat, std::vector<Centreline> centrelines,
+                             const Eigen::MatrixX3d& surfaceNormals)
+    : flat_(flat), centrelines_(std::move(centrelines)), normals_(surfaceNormals),
       surfaceTree_(flat.surface, flat.plane.F)
 {
+  const size_t wanted = std::max<size_t>(1, flat.strips.size());
+  if (centrelines_.size() != wanted)
+  {
+    throw InvalidInputError("the flat view has " + std::to_string(wanted) + " strip(s) but " +
+                            std::to_string(centrelines_.size()) + " centreline(s)");
+  }
+  const auto box = flat.extent();
+  origin_ = box[0];
+  size_ = (box[1] - box[0]).cwiseMax(Eigen::Vector2d::Constant(1e-12));
   const int m = flat.plane.faceCount();
   // About two faces per cell, with square-ish cells.
   const double cellsWanted = std::max(1.0, m / 2.0);
-  columns_ = std::max(1, static_cast<int>(std::sqrt(cellsWanted * kTwoPi / flat.length)));
+  columns_ = std::max(1, static_cast<int>(std::sqrt(cellsWanted * size_.x() / size_.y())));
   rows_ = std::max(1, static_cast<int>(cellsWanted / columns_));
   cells_.assign(static_cast<size_t>(columns_) * rows_, {});
+  const auto column = [this](double x) {
+    return std::clamp(static_cast<int>((x - origin_.x()) / size_.x() * columns_), 0, columns_ - 1);
+  };
+  const auto row = [this](double y)
+  { return std::clamp(static_cast<int>((y - origin_.y()) / size_.y() * rows_), 0, rows_ - 1); };
   for (int f = 0; f < m; ++f)
   {
     double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
@@ -71,10 +101,8 @@ FlatNavigator::FlatNavigator(const FlatMesh& flat, const Centreline& centreline,
         hi[d] = std::max(hi[d], flat.plane.V(flat.plane.F(f, k), d));
       }
     }
-    const int c0 = std::clamp(static_cast<int>(lo[0] / kTwoPi * columns_), 0, columns_ - 1);
-    const int c1 = std::clamp(static_cast<int>(hi[0] / kTwoPi * columns_), 0, columns_ - 1);
-    const int r0 = std::clamp(static_cast<int>(lo[1] / flat.length * rows_), 0, rows_ - 1);
-    const int r1 = std::clamp(static_cast<int>(hi[1] / flat.length * rows_), 0, rows_ - 1);
+    const int c0 = column(lo[0]), c1 = column(hi[0]);
+    const int r0 = row(lo[1]), r1 = row(hi[1]);
     for (int r = r0; r <= r1; ++r)
     {
       for (int c = c0; c <= c1; ++c)
@@ -85,19 +113,38 @@ FlatNavigator::FlatNavigator(const FlatMesh& flat, const Centreline& centreline,
   }
 }
 
+const Centreline& FlatNavigator::centrelineOf(int strip) const
+{
+  return centrelines_[std::clamp<size_t>(strip, 0, centrelines_.size() - 1)];
+}
+
+Eigen::Vector3d FlatNavigator::centrelinePoint(const SurfaceHit& hit) const
+{
+  return centrelineOf(hit.strip).at(hit.local.y());
+}
+
 FlatNavigator::~FlatNavigator() = default;
 
 std::optional<SurfaceHit> FlatNavigator::hitAtParameter(const Eigen::Vector2d& parameter) const
 {
   const double angle = parameter.x(), axial = parameter.y();
-  const double tolerance = 1e-9 * std::max(kTwoPi, flat_.length);
-  if (angle < -tolerance || angle > kTwoPi + tolerance || axial < -tolerance ||
-      axial > flat_.length + tolerance)
+  const double tolerance = 1e-9 * size_.maxCoeff();
+  if (angle < origin_.x() - tolerance || angle > origin_.x() + size_.x() + tolerance ||
+      axial < origin_.y() - tolerance || axial > origin_.y() + size_.y() + tolerance)
   {
     return std::nullopt;
   }
-  const int c = std::clamp(static_cast<int>(angle / kTwoPi * columns_), 0, columns_ - 1);
-  const int r = std::clamp(static_cast<int>(axial / flat_.length * rows_), 0, rows_ - 1);
+  // Between strips, or above a short one: no surface.
+  if (!flat_.strips.empty() &&
+      std::none_of(flat_.strips.begin(), flat_.strips.end(),
+                   [&](const FlatStrip& s) { return s.holds(parameter, tolerance); }))
+  {
+    return std::nullopt;
+  }
+  const int c =
+      std::clamp(static_cast<int>((angle - origin_.x()) / size_.x() * columns_), 0, columns_ - 1);
+  const int r =
+      std::clamp(static_cast<int>((axial - origin_.y()) / size_.y() * rows_), 0, rows_ - 1);
   // The containing face, or the one whose barycentric coordinates fail least (on edges).
   double bestScore = -1e300;
   SurfaceHit best;
@@ -129,13 +176,16 @@ std::optional<SurfaceHit> FlatNavigator::hitAtParameter(const Eigen::Vector2d& p
     return std::nullopt;
   }
   best.parameter = parameter;
+  best.strip = flat_.stripOf(best.flatFace);
   best.point.setZero();
   best.outwardNormal.setZero();
+  best.local.setZero();
   for (int k = 0; k < 3; ++k)
   {
     const int v = flat_.plane.F(best.flatFace, k);
     best.point += best.barycentric[k] * flat_.surface.row(v).transpose();
     best.outwardNormal += best.barycentric[k] * normals_.row(v).transpose();
+    best.local += best.barycentric[k] * flat_.localOf(v);
   }
   best.outwardNormal.normalize();
   return best;
@@ -171,7 +221,8 @@ CameraPose FlatNavigator::cameraFor(const SurfaceHit& hit) const
 {
   CameraPose pose;
   pose.focalPoint = hit.point;
-  const Eigen::Vector3d centre = centreline_.at(hit.parameter.y());
+  const Centreline& centreline = centrelineOf(hit.strip);
+  const Eigen::Vector3d centre = centreline.at(hit.local.y());
   pose.position = centre;
   if (!sees(centre, hit.point))
   {
@@ -192,7 +243,7 @@ CameraPose FlatNavigator::cameraFor(const SurfaceHit& hit) const
   {
     view.normalize();
   }
-  Eigen::Vector3d up = centreline_.tangent(hit.parameter.y());
+  Eigen::Vector3d up = centreline.tangent(hit.local.y());
   up -= up.dot(view) * view;
   if (up.norm() < 1e-6)
   {

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <array>
+
 #include <memory>
 #include <optional>
 #include <vector>
@@ -13,37 +15,48 @@
 namespace tubular
 {
 
-/// Where the 2*pi x h rectangle lies in an image of the flat view. Pixels count from the
-/// top-left corner; the angle runs along the width and the axial coordinate up the height, the
-/// first end at the bottom. The rectangle is scaled uniformly and centred.
+/// Where the flat plane lies in an image of the flat view. Pixels count from the top-left
+/// corner; the plane's x (the angle, for a single rectangle) runs along the width and its y (the
+/// axial coordinate) up the height, the first end at the bottom. The plane's box (lower left
+/// `origin`, `size`) is scaled uniformly and centred.
 struct FlatImageLayout
 {
   int width = 0;
   int height = 0;
   double pixelsPerUnit = 1.0;
-  /// Image coordinates (pixels from the left edge, from the bottom edge) of angle 0, axial 0.
+  /// Image coordinates (pixels from the left edge, from the bottom edge) of the box's lower left.
   double left = 0.0;
   double bottom = 0.0;
+  /// The box's height in plane units (h for a single rectangle).
   double length = 0.0;
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  Eigen::Vector2d size = Eigen::Vector2d::Zero();
 
-  /// (angle, axial) at the centre of pixel (x, y).
+  /// The plane point (angle, axial for a single rectangle) at the centre of pixel (x, y).
   Eigen::Vector2d parameterOfPixel(int x, int y) const;
-  /// The pixel (x, y) whose area contains (angle, axial).
-  Eigen::Vector2i pixelOfParameter(double angle, double axial) const;
+  /// The pixel (x, y) whose area contains the plane point (x, y).
+  Eigen::Vector2i pixelOfParameter(double x, double y) const;
 };
 
-/// The layout for a flat view of length h in an image of width x height pixels; a zero width
-/// or height is chosen from the other to fit the rectangle exactly. Throws InvalidInputError
-/// when both are zero or one is negative.
+/// The layout for a flat view of length h (the 2*pi x h rectangle) in an image of width x
+/// height pixels; a zero width or height is chosen from the other to fit the rectangle exactly.
+/// Throws InvalidInputError when both are zero or one is negative.
 FlatImageLayout layoutFlatImage(double length, int width, int height);
+/// The same for a plane whose box is `extent` (lower left, upper right), e.g. several strips.
+FlatImageLayout layoutFlatImage(const std::array<Eigen::Vector2d, 2>& extent, int width,
+                                int height);
 
 /// A point of the surface found from the flat view.
 struct SurfaceHit
 {
   int flatFace = -1;
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
-  Eigen::Vector2d parameter = Eigen::Vector2d::Zero(); // (angle, axial)
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();     // on the surface, RAS mm
+  /// The plane point: (angle, axial) for a single rectangle, the laid-out position for strips.
+  Eigen::Vector2d parameter = Eigen::Vector2d::Zero();
+  /// The strip (0 for a single rectangle) and (angle, axial) on its segment's own cylinder.
+  int strip = 0;
+  Eigen::Vector2d local = Eigen::Vector2d::Zero();
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(); // on the surface, RAS mm
   Eigen::Vector3d outwardNormal = Eigen::Vector3d::Zero();
 };
 
@@ -60,18 +73,25 @@ struct CameraPose
 };
 
 /// Links the flat view and the surface: flat point -> surface point, its centreline point and a
-/// camera; surface point -> flat point. Keeps references to its arguments.
+/// camera; surface point -> flat point. Keeps references to the flat mesh and the normals.
 class FlatNavigator
 {
 public:
   /// `surfaceNormals`: outward unit normals per flat vertex (see flatSurfaceNormals()).
   FlatNavigator(const FlatMesh& flat, const Centreline& centreline,
                 const Eigen::MatrixX3d& surfaceNormals);
+  /// For a flat mesh of several strips: one centreline per strip, each over its segment's own
+  /// axial coordinate.
+  FlatNavigator(const FlatMesh& flat, std::vector<Centreline> centrelines,
+                const Eigen::MatrixX3d& surfaceNormals);
   ~FlatNavigator();
 
-  /// The surface point at (angle, axial), or nothing outside the rectangle.
+  /// The surface point at a plane point ((angle, axial) for a single rectangle), or nothing
+  /// outside the rectangle or between strips.
   std::optional<SurfaceHit> hitAtParameter(const Eigen::Vector2d& parameter) const;
-  /// (angle, axial) of the surface point nearest `point`.
+  /// The centreline point of a hit (on its strip's centreline).
+  Eigen::Vector3d centrelinePoint(const SurfaceHit& hit) const;
+  /// The plane point of the surface point nearest `point`.
   Eigen::Vector2d parameterOfPoint(const Eigen::Vector3d& point) const;
   /// A camera at the centreline point c(t) of the hit looking at it, view up along the
   /// centreline (towards the second end). Where the centreline point does not see the target,
@@ -81,11 +101,14 @@ public:
   bool sees(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) const;
 
 private:
+  const Centreline& centrelineOf(int strip) const;
+
   const FlatMesh& flat_;
-  const Centreline& centreline_;
+  std::vector<Centreline> centrelines_;
   const Eigen::MatrixX3d& normals_;
   TriangleTree surfaceTree_;
-  // A uniform grid over the rectangle listing the flat faces that overlap each cell.
+  // A uniform grid over the plane's box listing the flat faces that overlap each cell.
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero(), size_ = Eigen::Vector2d::Ones();
   int columns_ = 1, rows_ = 1;
   std::vector<std::vector<int>> cells_;
 };
