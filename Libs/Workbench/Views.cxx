@@ -2,11 +2,13 @@
 
 #include "Rendering/RenderingSupport.h"
 #include "Scene/ArrayNames.h"
+#include "Scene/FlatModel.h"
 #include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularModelNode.h"
 #include "Scene/vtkTubularScene.h"
 #include "Scene/vtkTubularVolumeNode.h"
 
+#include <Eigen/Geometry>
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QKeyEvent>
@@ -18,6 +20,7 @@
 #include <QWheelEvent>
 
 #include <vtkActor.h>
+#include <vtkActor2D.h>
 #include <vtkAppendPolyData.h>
 #include <vtkBillboardTextActor3D.h>
 #include <vtkCallbackCommand.h>
@@ -27,6 +30,7 @@
 #include <vtkCellPicker.h>
 #include <vtkDataArray.h>
 #include <vtkDiskSource.h>
+#include <vtkFieldData.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkImageData.h>
 #include <vtkImageProperty.h>
@@ -44,7 +48,9 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
+#include <vtkPolyDataMapper2D.h>
 #include <vtkProperty.h>
+#include <vtkProperty2D.h>
 #include <vtkQuadricClustering.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderWindowInteractor.h>
@@ -106,6 +112,38 @@ double opacity(vtkTubularNode* node)
   char* end = nullptr;
   const double v = std::strtod(value, &end);
   return end != value && std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 1.0;
+}
+
+double millimetresPerFlatUnit(vtkPolyData* flat)
+{
+  // The mean areal scale: sqrt(surface area / flat area) over the whole model.
+  vtkDataArray* surface = flat ? flat->GetPointData()->GetArray(arrays::SurfacePosition) : nullptr;
+  vtkCellArray* polys = flat ? flat->GetPolys() : nullptr;
+  if (!surface || !polys)
+  {
+    return 0.0;
+  }
+  double real = 0.0, plane = 0.0;
+  vtkIdType count = 0;
+  const vtkIdType* ids = nullptr;
+  for (polys->InitTraversal(); polys->GetNextCell(count, ids);)
+  {
+    if (count != 3)
+    {
+      continue;
+    }
+    double p[3][3], q[3][3];
+    for (int k = 0; k < 3; ++k)
+    {
+      surface->GetTuple(ids[k], p[k]);
+      flat->GetPoint(ids[k], q[k]);
+    }
+    const Eigen::Vector3d a(p[0]), b(p[1]), c(p[2]);
+    real += 0.5 * (b - a).cross(c - a).norm();
+    plane += 0.5 * std::abs((q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) -
+                            (q[1][1] - q[0][1]) * (q[2][0] - q[0][0]));
+  }
+  return plane > 0.0 ? std::sqrt(real / plane) : 0.0;
 }
 
 bool isFlatModel(vtkTubularNode* node)
@@ -940,9 +978,12 @@ void FlatView::frame(vtkPolyData* flat)
   const double halfWidth = 0.5 * (b[1] - b[0]), halfHeight = 0.5 * (b[3] - b[2]);
   // Upright (the axial coordinate up the view) or lying (along it, the first end on the left):
   // whichever shows the rectangle larger in this view.
-  const double upright = std::max(halfHeight, halfWidth / aspect);
+    const double upright = std::max(halfHeight, halfWidth / aspect);
   const double lying = std::max(halfWidth, halfHeight / aspect);
-  if (upright <= lying)
+  // Strips stand side by side, as laid out: turned, they would stack, and their order and
+  // labels would read down the view.
+  const bool strips = flat->GetFieldData()->GetArray(arrays::FlatStrips) != nullptr;
+  if (strips || upright <= lying)
   {
     camera()->SetViewUp(0, 1, 0);
   }
@@ -950,7 +991,7 @@ void FlatView::frame(vtkPolyData* flat)
   {
     camera()->SetViewUp(-1, 0, 0);
   }
-  camera()->SetParallelScale(1.04 * std::min(upright, lying));
+    camera()->SetParallelScale(1.04 * (strips ? upright : std::min(upright, lying)));
   camera()->SetClippingRange(1.0, 2000.0);
 }
 
@@ -999,7 +1040,53 @@ struct DisplayManager::Private
   bool markerInFlat = false;
   double sceneSize = 100.0;
   std::vector<vtkActor*> flatGlyphs; // scaled with the flat view's zoom
+  // The flat view's millimetre scale bar: a line of a round length at the bottom left, its
+  // length in mm; the shown flat model's millimetres per world unit (0: no bar).
+  vtkNew<vtkPoints> scaleBarPoints;
+  vtkNew<vtkActor2D> scaleBar;
+  vtkNew<vtkTextActor> scaleBarText;
+  double millimetresPerUnit = 0.0;
+
+  void updateScaleBar();
 };
+
+void DisplayManager::Private::updateScaleBar()
+{
+  vtkRenderer* renderer = flatView->renderer();
+  const int* size = renderer->GetSize();
+  if (!(millimetresPerUnit > 0.0) || size[1] <= 0 || !shownFlat)
+  {
+    scaleBar->SetVisibility(false);
+    scaleBarText->SetVisibility(false);
+    return;
+  }
+  // Parallel projection: the view's height is twice the parallel scale.
+  const double mmPerPixel =
+      millimetresPerUnit * 2.0 * flatView->camera()->GetParallelScale() / size[1];
+  // The round length (1, 2 or 5 times a power of ten) nearest a sixth of the view's width.
+  const double wanted = mmPerPixel * size[0] / 6.0;
+  const double power = std::pow(10.0, std::floor(std::log10(wanted)));
+  double length = power;
+  for (double step : {2.0, 5.0, 10.0})
+  {
+    if (std::abs(step * power - wanted) < std::abs(length - wanted))
+    {
+      length = step * power;
+    }
+  }
+  const double pixels = length / mmPerPixel, x0 = 16.0, y0 = 14.0;
+  scaleBarPoints->SetPoint(0, x0, y0 + 5.0, 0.0);
+  scaleBarPoints->SetPoint(1, x0, y0, 0.0);
+  scaleBarPoints->SetPoint(2, x0 + pixels, y0, 0.0);
+  scaleBarPoints->SetPoint(3, x0 + pixels, y0 + 5.0, 0.0);
+  scaleBarPoints->Modified();
+  std::ostringstream text;
+  text << length << " mm";
+  scaleBarText->SetInput(text.str().c_str());
+  scaleBarText->SetPosition(x0 + pixels + 6.0, y0 - 4.0);
+  scaleBar->SetVisibility(true);
+  scaleBarText->SetVisibility(true);
+}
 
 DisplayManager::DisplayManager(ThreeDView* threeD, FlatView* flat, std::array<SliceView*, 3> slices,
                                QObject* parent)
@@ -1056,6 +1143,26 @@ DisplayManager::DisplayManager(ThreeDView* threeD, FlatView* flat, std::array<Sl
   flat->renderer()->AddActor(d->markerFlat);
   flat->renderer()->AddActor(d->markerFlatRing);
 
+  {
+    d->scaleBarPoints->SetNumberOfPoints(4);
+    vtkNew<vtkCellArray> lines;
+    const vtkIdType ids[4] = {0, 1, 2, 3};
+    lines->InsertNextCell(4, ids);
+    vtkNew<vtkPolyData> bar;
+    bar->SetPoints(d->scaleBarPoints);
+    bar->SetLines(lines);
+    vtkNew<vtkPolyDataMapper2D> mapper;
+    mapper->SetInputData(bar);
+    d->scaleBar->SetMapper(mapper);
+    d->scaleBar->GetProperty()->SetColor(0.95, 0.95, 0.95);
+    d->scaleBar->GetProperty()->SetLineWidth(2.0);
+    d->scaleBarText->GetTextProperty()->SetFontSize(13);
+    d->scaleBarText->GetTextProperty()->SetColor(0.95, 0.95, 0.95);
+    d->scaleBar->SetVisibility(false);
+    d->scaleBarText->SetVisibility(false);
+    flat->renderer()->AddViewProp(d->scaleBar);
+    flat->renderer()->AddViewProp(d->scaleBarText);
+  }
   // Flat glyphs keep their size on screen as the view zooms.
   d->flatRenderCallback->SetClientData(d.get());
   d->flatRenderCallback->SetCallback(
@@ -1069,6 +1176,7 @@ DisplayManager::DisplayManager(ThreeDView* threeD, FlatView* flat, std::array<Sl
         {
           actor->SetScale(0.7 * scale);
         }
+        p->updateScaleBar();
       });
   flat->renderer()->AddObserver(vtkCommand::StartEvent, d->flatRenderCallback);
   // The 3D marker too keeps its size on screen: a few percent of the view's height at its depth.
@@ -1421,6 +1529,39 @@ void DisplayManager::update()
         entry.flatActor = actor;
         entry.propsFlat.push_back(actor.Get());
         d->flatView->renderer()->AddActor(actor);
+        d->millimetresPerUnit = display::millimetresPerFlatUnit(flat);
+        // Several strips: each one's segment (or, one segment in pieces, its part of the
+        // length) above it.
+        const std::vector<FlatStrip> strips = readFlatStrips(flat);
+        const double scale = [flat]
+        {
+          vtkDataArray* f = flat->GetFieldData()->GetArray(arrays::FlatScale);
+          return f && f->GetNumberOfTuples() ? f->GetTuple1(0) : 1.0;
+        }();
+        for (const FlatStrip& strip : strips)
+        {
+          const bool oneSegment = strips.front().segment == strips.back().segment;
+          std::ostringstream label;
+          if (oneSegment)
+          {
+            label << std::lround(100.0 * strip.from / strip.length) << "-"
+                  << std::lround(100.0 * strip.to / strip.length) << " %";
+          }
+          else
+          {
+            label << "segment " << strip.segment;
+          }
+          const Eigen::Vector2d top = strip.place({0.5 * kTwoPi, strip.to});
+          vtkNew<vtkBillboardTextActor3D> text;
+          text->SetInput(label.str().c_str());
+          text->SetPosition(scale * top.x(), scale * top.y(), 0.5);
+          text->GetTextProperty()->SetColor(0.92, 0.92, 0.92);
+          text->GetTextProperty()->SetFontSize(15);
+          text->GetTextProperty()->SetJustificationToCentered();
+          text->SetDisplayOffset(0, 6);
+          entry.propsFlat.push_back(text.Get());
+          d->flatView->renderer()->AddViewProp(text);
+        }
         // The overlay choices: the flat model's scalar arrays.
         QComboBox* choices = d->flatView->overlaySelector();
         choices->clear();

@@ -345,9 +345,16 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
     {
       Piece& piece = pieces[i];
       piece.segment = surfaces[i].first;
-      const std::string stage =
-          count > 1 ? "segment " + std::to_string(i + 1) + " of " + std::to_string(count) + ": "
+            // "parameterizing (segment 2 of 3): ...": one stage per kind in the command's times.
+      const std::string which =
+          count > 1 ? " (segment " + std::to_string(i + 1) + " of " + std::to_string(count) + ")"
                     : "";
+      const auto stage = [&which](const std::string& text)
+      {
+        const size_t colon = text.find(": ");
+        return colon == std::string::npos ? text + which
+                                          : text.substr(0, colon) + which + text.substr(colon);
+      };
       const double start = 0.9 * i / count, span = 0.9 / count;
       vtkNew<vtkTriangleFilter> triangles;
       triangles->SetInputData(surfaces[i].second);
@@ -381,12 +388,11 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
               std::array<Eigen::Vector3d, 2>{Eigen::Vector3d(points[0], points[1], points[2]),
                                              Eigen::Vector3d(points[3], points[4], points[5])};
         }
-        options.progress = [this, &stage, start, span](double fraction, const std::string& what)
+                options.progress = [this, &stage, start, span](double fraction, const std::string& what)
         {
           // The repair is a stage of its own in the command's times.
           this->SetProgress(start + 0.85 * span * fraction,
-                            stage +
-                                (what.rfind("repair", 0) == 0 ? what : "parameterizing: " + what));
+                            stage(what.rfind("repair", 0) == 0 ? what : "parameterizing: " + what));
         };
         const tubular::TubeRepairOptions repair =
             tubular::tubeRepairOptions(get(RepairParameter), get(RepairVoxelSizeParameter));
@@ -409,9 +415,9 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
                                            error.what());
         }
       }
-      this->SetProgress(start + 0.85 * span, stage + "cutting and flattening");
+      this->SetProgress(start + 0.85 * span, stage("cutting and flattening"));
       piece.flat = tubular::unfoldToRectangle(piece.mesh, piece.map);
-      this->SetProgress(start + 0.93 * span, stage + "centreline and shading");
+      this->SetProgress(start + 0.93 * span, stage("centreline and shading"));
       piece.centreline = tubular::computeCentreline(piece.mesh, piece.map);
       piece.surfaceNormals =
           tubular::flatSurfaceNormals(piece.flat, tubular::vertexNormals(piece.mesh));
