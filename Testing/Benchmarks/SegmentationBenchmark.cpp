@@ -1,6 +1,6 @@
 // Benchmark: a 512 x 512 x 532 CT colonography phantom (0.78 x 0.78 x 0.8 mm, winding colon
 // with folds and polyps, tagged fluid 8 mm deep in two stretches, gas pockets, noise) segmented
-// into an opened colon surface with the default lumen settings (target <= 20 s, <= 6 GB). The
+// into an opened colon surface with the default lumen settings (target <= 10 s with the fluid, <= 6 GB). The
 // reference in the same run is a bare marching cubes of the whole volume at the same threshold,
 // without any cleaning.
 #include "BenchmarkSupport.h"
@@ -26,10 +26,12 @@ int main(int argc, char** argv)
   phantoms::CTColonSpec spec;
   // Tagged fluid pooled in two long stretches of the colon, as after oral contrast.
   spec.fluidDepth = 8.0;
+    // SegmentationBenchmark [n [slices]]: n x n x slices voxels (default 512 x 512 x 532; a
+  // real CT colonography scan has 500 to 700 slices).
   if (argc > 1)
   {
     const int n = std::atoi(argv[1]);
-    spec.size = {n, n, n * 532 / 512};
+    spec.size = {n, n, argc > 2 ? std::atoi(argv[2]) : n * 532 / 512};
   }
   Stopwatch phantomTime;
   const phantoms::CTColonPhantom phantom = phantoms::ctColonPhantom(spec);
@@ -79,8 +81,8 @@ int main(int argc, char** argv)
               result.topology.componentCount);
   std::printf("ratio pipeline / bare marching cubes: %.2f\n", total / reference);
   std::printf("peak memory: %.2f GB\n", peak);
-  const bool met = total <= 20.0 && peak <= 6.0 && tubeProblems(result.topology).empty();
-  std::printf("%s (targets: <= 20 s, <= 6 GB, a valid tube)\n",
+  const bool met = total <= 10.0 && peak <= 6.0 && tubeProblems(result.topology).empty();
+  std::printf("%s (targets: <= 10 s, <= 6 GB, a valid tube)\n",
               met ? "targets met" : "TARGETS MISSED");
   return met ? 0 : 1;
 }
