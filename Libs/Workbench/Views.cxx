@@ -1,5 +1,6 @@
 #include "Views.h"
 
+#include "Core/Errors.h"
 #include "Rendering/RenderingSupport.h"
 #include "Scene/ArrayNames.h"
 #include "Scene/FlatModel.h"
@@ -1532,7 +1533,15 @@ void DisplayManager::update()
         d->millimetresPerUnit = display::millimetresPerFlatUnit(flat);
         // Several strips: each one's segment (or, one segment in pieces, its part of the
         // length) above it.
-        const std::vector<FlatStrip> strips = readFlatStrips(flat);
+                std::vector<FlatStrip> strips;
+        try
+        {
+          strips = readFlatStrips(flat);
+        }
+        catch (const Error&)
+        {
+          // A damaged strip table: the wall still shows; the navigation says what is wrong.
+        }
         const double scale = [flat]
         {
           vtkDataArray* f = flat->GetFieldData()->GetArray(arrays::FlatScale);
