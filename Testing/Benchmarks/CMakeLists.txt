@@ -41,3 +41,7 @@ target_link_libraries(RepairBenchmark PRIVATE TubularCore)
 target_include_directories(RepairBenchmark PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Support)
 target_compile_definitions(RepairBenchmark PRIVATE TUBULAR_COMMAND="$<TARGET_FILE:tubular>")
 add_dependencies(RepairBenchmark tubular)
+
+add_executable(PolypBenchmark PolypBenchmark.cpp)
+target_link_libraries(PolypBenchmark PRIVATE TubularCore)
+

@@ -3,6 +3,7 @@
 # linked into the TubularCore library.
 
 set(TUBULAR_ALGORITHM_SOURCES
+  Detection/PolypDetection.cpp
   Mesh/BoundaryEars.cpp
   Mesh/Decimation.cpp
   Mesh/DescentLine.cpp
@@ -46,6 +47,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Phantoms/CTPhantoms.cpp
   Phantoms/DefectPhantoms.cpp
   Phantoms/FeatureTubes.cpp
+  Phantoms/PolypPhantoms.cpp
   Phantoms/SweptTube.cpp
   Phantoms/TubePhantoms.cpp
   Unfolding/Centreline.cpp

@@ -9,6 +9,7 @@ tubular_add_gtest(NAME TubularAlgorithmsTests
     PhantomsTest.cpp
     StretchCylindricalTest.cpp
     UnfoldingTest.cpp
+    PolypDetectionTest.cpp
   LIBRARIES TubularCore VTK::IOImage nlohmann_json::nlohmann_json)
 
 tubular_add_gtest(NAME TubularShapeAlgorithmsTests

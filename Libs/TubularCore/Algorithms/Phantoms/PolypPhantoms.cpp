@@ -1,0 +1,170 @@
+#include "Phantoms/PolypPhantoms.h"
+
+#include "Core/Errors.h"
+#include "Core/Random.h"
+#include "Parameterization/CylindricalMap.h"
+#include "Phantoms/SmoothCurve.h"
+#include "Phantoms/SweptTube.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tubular::phantoms
+{
+
+namespace
+{
+
+double angleDifference(double a, double b)
+{
+  return std::remainder(a - b, kTwoPi);
+}
+
+// Height of a spherical cap of base radius a and height h at distance r from its axis.
+double capHeight(double a, double h, double r)
+{
+  if (r >= a)
+  {
+    return 0.0;
+  }
+  const double sphere = (a * a + h * h) / (2.0 * h);
+  return std::sqrt(sphere * sphere - r * r) - (sphere - h);
+}
+
+} // namespace
+
+DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
+{
+  if (spec.vertexCount < 1000 || !(spec.length > 0.0) || !(spec.radius > 0.0) || spec.polyps < 0 ||
+      !(spec.minimumSize > 0.0) || spec.maximumSize < spec.minimumSize)
+  {
+    throw InvalidInputError("a detection phantom needs at least 1000 vertices, a positive size "
+                            "and polyp sizes from a positive minimum up to the maximum");
+  }
+  const double R = spec.radius, L = spec.length;
+  const SmoothCurve curve = colonCentreline(L);
+  Random random(spec.seed);
+  DetectionColonPhantom phantom;
+  phantom.teniaAngle = random.uniform(0.0, kTwoPi / 3.0);
+  const double sector = kTwoPi / 3.0;
+  // Where in its third of the circumference an angle lies: 0 at one tenia, 1 at the next.
+  const auto sectorOf = [&](double theta, double& within)
+  {
+    const double from = std::fmod(theta - phantom.teniaAngle + 2.0 * kTwoPi, kTwoPi);
+    const int j = std::min(2, static_cast<int>(from / sector));
+    within = from / sector - j;
+    return j;
+  };
+  // Folds: each third its own irregular row, none within 20 mm of the ends.
+  std::vector<std::vector<double>> folds(3);
+  for (int j = 0; j < 3; ++j)
+  {
+    double s = (20.0 + random.uniform(0.0, spec.foldSpacing)) / L;
+    while (s < 1.0 - 20.0 / L)
+    {
+      folds[j].push_back(s);
+      phantom.folds.emplace_back(s, j);
+      s += spec.foldSpacing * random.uniform(0.65, 1.35) / L;
+    }
+  }
+  const auto foldProfile = [&](double theta, double s)
+  {
+    double within = 0.0;
+    const int j = sectorOf(theta, within);
+    double inward = 0.0;
+    const double across = std::pow(std::sin(M_PI * within), 0.8); // crescent: none at the teniae
+    for (double f : folds[j])
+    {
+      const double d = (s - f) * L / spec.foldHalfWidth;
+      if (std::abs(d) < 6.0)
+      {
+        inward = std::max(inward, spec.foldHeight * across * std::exp(-d * d));
+      }
+    }
+    return inward;
+  };
+  // Polyps: spread along the colon away from the ends; some next to a fold.
+  for (int k = 0; k < spec.polyps; ++k)
+  {
+    SessilePolyp polyp;
+    polyp.size = random.uniform(spec.minimumSize, spec.maximumSize);
+    polyp.height = 0.5 * polyp.size * random.uniform(0.45, 0.8);
+    // Not on a tenia: between a quarter and three quarters of a third.
+    const int j = static_cast<int>(random.uniform(0.0, 3.0)) % 3;
+    const double within = random.uniform(0.25, 0.75);
+    polyp.angle = std::fmod(phantom.teniaAngle + (j + within) * sector, kTwoPi);
+    const double s = 0.07 + 0.86 * (k + random.uniform(0.2, 0.8)) / std::max(1, spec.polyps);
+    // Between two folds of its third near s: next to one (its base 1 to 2 mm from the fold's
+    // foot, two half widths from its crest), or midway; either way at least 1 mm clear of the
+    // other fold's foot, in the nearest gap wide enough (a polyp wedged between two folds that
+    // overlap it is another lesion).
+    const std::vector<double>& row = folds[j];
+    polyp.nextToFold = random.uniform() < spec.nextToFoldShare;
+    const double clear = (2.0 * spec.foldHalfWidth + 0.5 * polyp.size + 1.0) / L;
+    const double offset =
+        (2.0 * spec.foldHalfWidth + 0.5 * polyp.size + random.uniform(1.0, 2.0)) / L;
+    std::vector<std::pair<double, double>> gaps;
+    for (size_t g = 0; g + 1 < row.size(); ++g)
+    {
+      gaps.emplace_back(row[g], row[g + 1]);
+    }
+    std::sort(gaps.begin(), gaps.end(),
+              [s](const auto& x, const auto& y) {
+                return std::abs(0.5 * (x.first + x.second) - s) <
+                       std::abs(0.5 * (y.first + y.second) - s);
+              });
+    polyp.position = -1.0;
+    for (const auto& [before, after] : gaps)
+    {
+      const double at = polyp.nextToFold
+                            ? ((s - before < after - s) ? before + offset : after - offset)
+                            : 0.5 * (before + after);
+      if (at - before >= std::min(offset, clear) - 1e-12 &&
+          after - at >= std::min(offset, clear) - 1e-12 && at > 30.0 / L && at < 1.0 - 30.0 / L)
+      {
+        polyp.position = at;
+        break;
+      }
+    }
+    if (polyp.position < 0.0)
+    {
+      throw InvalidInputError("the detection phantom's folds leave no room for a polyp of " +
+                              std::to_string(polyp.size) + " mm: fewer polyps or wider folds");
+    }
+    phantom.polyps.push_back(polyp);
+  }
+  const auto radius = [&](double theta, double s)
+  {
+    double inward = foldProfile(theta, s);
+    for (int t = 0; t < 3; ++t)
+    {
+      const double d =
+          angleDifference(theta, phantom.teniaAngle + t * sector) * R / spec.teniaHalfWidth;
+      inward += spec.teniaHeight * std::exp(-d * d);
+    }
+    for (const SessilePolyp& polyp : phantom.polyps)
+    {
+      const double r =
+          std::hypot((s - polyp.position) * L, angleDifference(theta, polyp.angle) * R);
+      inward += capHeight(0.5 * polyp.size, polyp.height, r);
+    }
+    return R - inward;
+  };
+
+  SweepSpec sweep;
+  const double circumference = kTwoPi * R;
+  sweep.around =
+      std::max(12, static_cast<int>(std::round(std::sqrt(spec.vertexCount * circumference / L))));
+  sweep.along = std::max(8, (spec.vertexCount + sweep.around - 1) / sweep.around);
+  sweep.centre = [&curve](double s) { return curve(s); };
+  sweep.radius = radius;
+  phantom.mesh = sweepTube(sweep);
+  const std::vector<SweepFrame> frames = sweepFrames(sweep);
+  for (SessilePolyp& polyp : phantom.polyps)
+  {
+    polyp.top = sweepPoint(sweep, frames, polyp.angle, polyp.position);
+  }
+  return phantom;
+}
+
+} // namespace tubular::phantoms

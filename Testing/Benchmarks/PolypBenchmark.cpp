@@ -1,0 +1,100 @@
+// Benchmark: polyp candidates on phantom colons (folds between three teniae, sessile polyps of 4
+// to 12 mm, some next to a fold). Prints the sensitivity for polyps of 6 mm and more and the
+// false candidates per colon over ten colons, and the time on a colon of 250,000 vertices
+// (target <= 5 s), with its stages; the reference in the same run is the per-vertex normals and
+// one-ring mean of the same mesh (a pass over its neighbourhoods at the smallest scale).
+#include "BenchmarkSupport.h"
+#include "Detection/PolypDetection.h"
+#include "Phantoms/PolypPhantoms.h"
+#include "Unfolding/ShadingNormals.h"
+
+#include <algorithm>
+#include <cstdio>
+
+using namespace tubular;
+using tubular::benchmark::peakMemoryGB;
+using tubular::benchmark::Stopwatch;
+
+int main()
+{
+  int reportable = 0, found = 0, falseCandidates = 0, colons = 0, polyps = 0;
+  double worstSize = 0.0;
+  std::printf("%-6s %8s %10s %8s %8s %8s\n", "colon", "polyps", ">= 6 mm", "found", "false",
+              "seconds");
+  for (std::uint64_t seed = 1; seed <= 10; ++seed)
+  {
+    phantoms::DetectionColonSpec spec;
+    spec.vertexCount = 120000;
+    spec.polyps = 9;
+    spec.seed = seed;
+    const phantoms::DetectionColonPhantom phantom = phantoms::detectionColonPhantom(spec);
+    Stopwatch time;
+    const PolypDetection detection = detectPolyps(phantom.mesh);
+    const double seconds = time.seconds();
+    std::vector<char> used(detection.candidates.size(), 0);
+    int colonReportable = 0, colonFound = 0;
+    for (const phantoms::SessilePolyp& polyp : phantom.polyps)
+    {
+      const double reach = std::max(5.0, 0.5 * polyp.size + 2.0);
+      int best = -1;
+      for (size_t c = 0; c < detection.candidates.size(); ++c)
+      {
+        const double d = (detection.candidates[c].top - polyp.top).norm();
+        if (d < reach && (best < 0 || d < (detection.candidates[best].top - polyp.top).norm()))
+        {
+          best = static_cast<int>(c);
+        }
+      }
+      if (best >= 0)
+      {
+        used[best] = 1;
+      }
+      if (polyp.size >= 6.0)
+      {
+        ++colonReportable;
+        if (best >= 0)
+        {
+          ++colonFound;
+          worstSize = std::max(worstSize, std::abs(detection.candidates[best].size - polyp.size));
+        }
+      }
+    }
+    const int colonFalse = static_cast<int>(std::count(used.begin(), used.end(), 0));
+    std::printf("%-6d %8zu %10d %8d %8d %8.2f\n", static_cast<int>(seed), phantom.polyps.size(),
+                colonReportable, colonFound, colonFalse, seconds);
+    reportable += colonReportable;
+    found += colonFound;
+    falseCandidates += colonFalse;
+    polyps += static_cast<int>(phantom.polyps.size());
+    ++colons;
+  }
+  std::printf("\n%d colons, %d polyps (%d of 6 mm or more): sensitivity %.1f %% (%d found), "
+              "%.2f false candidates per colon, sizes within %.1f mm\n",
+              colons, polyps, reportable, 100.0 * found / std::max(1, reportable), found,
+              static_cast<double>(falseCandidates) / colons, worstSize);
+
+  phantoms::DetectionColonSpec spec;
+  spec.vertexCount = 250000;
+  spec.polyps = 9;
+  spec.seed = 5;
+  const phantoms::DetectionColonPhantom large = phantoms::detectionColonPhantom(spec);
+  Stopwatch referenceTime;
+  const Eigen::MatrixX3d normals = vertexNormals(large.mesh);
+  const double reference = referenceTime.seconds();
+  Stopwatch time;
+  const PolypDetection detection = detectPolyps(large.mesh);
+  const double seconds = time.seconds();
+  std::printf("\ncolon of %d vertices, %d triangles: %zu candidates in %.2f s\n",
+              large.mesh.vertexCount(), large.mesh.faceCount(), detection.candidates.size(),
+              seconds);
+  for (const auto& [stage, s] : detection.stageSeconds)
+  {
+    std::printf("  %-24s %6.2f s\n", stage.c_str(), s);
+  }
+  std::printf("reference (vertex normals of the same mesh): %.3f s; ratio %.1f\n", reference,
+              seconds / std::max(1e-9, reference));
+  std::printf("peak memory: %.2f GB\n", peakMemoryGB());
+  const bool met = seconds <= 5.0;
+  std::printf("%s (target: <= 5 s on 250,000 vertices)\n", met ? "target met" : "TARGET MISSED");
+  return met ? 0 : 1;
+}
