@@ -979,7 +979,7 @@ void FlatView::frame(vtkPolyData* flat)
   const double halfWidth = 0.5 * (b[1] - b[0]), halfHeight = 0.5 * (b[3] - b[2]);
   // Upright (the axial coordinate up the view) or lying (along it, the first end on the left):
   // whichever shows the rectangle larger in this view.
-    const double upright = std::max(halfHeight, halfWidth / aspect);
+  const double upright = std::max(halfHeight, halfWidth / aspect);
   const double lying = std::max(halfWidth, halfHeight / aspect);
   // Strips stand side by side, as laid out: turned, they would stack, and their order and
   // labels would read down the view.
@@ -992,7 +992,7 @@ void FlatView::frame(vtkPolyData* flat)
   {
     camera()->SetViewUp(-1, 0, 0);
   }
-    camera()->SetParallelScale(1.04 * (strips ? upright : std::min(upright, lying)));
+  camera()->SetParallelScale(1.04 * (strips ? upright : std::min(upright, lying)));
   camera()->SetClippingRange(1.0, 2000.0);
 }
 
@@ -1533,7 +1533,7 @@ void DisplayManager::update()
         d->millimetresPerUnit = display::millimetresPerFlatUnit(flat);
         // Several strips: each one's segment (or, one segment in pieces, its part of the
         // length) above it.
-                std::vector<FlatStrip> strips;
+        std::vector<FlatStrip> strips;
         try
         {
           strips = readFlatStrips(flat);
@@ -1547,22 +1547,12 @@ void DisplayManager::update()
           vtkDataArray* f = flat->GetFieldData()->GetArray(arrays::FlatScale);
           return f && f->GetNumberOfTuples() ? f->GetTuple1(0) : 1.0;
         }();
-        for (const FlatStrip& strip : strips)
+        for (size_t k = 0; k < strips.size(); ++k)
         {
-          const bool oneSegment = strips.front().segment == strips.back().segment;
-          std::ostringstream label;
-          if (oneSegment)
-          {
-            label << std::lround(100.0 * strip.from / strip.length) << "-"
-                  << std::lround(100.0 * strip.to / strip.length) << " %";
-          }
-          else
-          {
-            label << "segment " << strip.segment;
-          }
+          const FlatStrip& strip = strips[k];
           const Eigen::Vector2d top = strip.place({0.5 * kTwoPi, strip.to});
           vtkNew<vtkBillboardTextActor3D> text;
-          text->SetInput(label.str().c_str());
+          text->SetInput(stripLabel(strips, k).c_str());
           text->SetPosition(scale * top.x(), scale * top.y(), 0.5);
           text->GetTextProperty()->SetColor(0.92, 0.92, 0.92);
           text->GetTextProperty()->SetFontSize(15);

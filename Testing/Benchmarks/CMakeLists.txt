@@ -44,4 +44,5 @@ add_dependencies(RepairBenchmark tubular)
 
 add_executable(PolypBenchmark PolypBenchmark.cpp)
 target_link_libraries(PolypBenchmark PRIVATE TubularCore)
+target_include_directories(PolypBenchmark PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Support)
 

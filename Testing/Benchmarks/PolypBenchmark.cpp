@@ -6,6 +6,7 @@
 #include "BenchmarkSupport.h"
 #include "Detection/PolypDetection.h"
 #include "Phantoms/PolypPhantoms.h"
+#include "PolypMatching.h"
 #include "Unfolding/ShadingNormals.h"
 
 #include <algorithm>
@@ -31,35 +32,9 @@ int main()
     Stopwatch time;
     const PolypDetection detection = detectPolyps(phantom.mesh);
     const double seconds = time.seconds();
-    std::vector<char> used(detection.candidates.size(), 0);
-    int colonReportable = 0, colonFound = 0;
-    for (const phantoms::SessilePolyp& polyp : phantom.polyps)
-    {
-      const double reach = std::max(5.0, 0.5 * polyp.size + 2.0);
-      int best = -1;
-      for (size_t c = 0; c < detection.candidates.size(); ++c)
-      {
-        const double d = (detection.candidates[c].top - polyp.top).norm();
-        if (d < reach && (best < 0 || d < (detection.candidates[best].top - polyp.top).norm()))
-        {
-          best = static_cast<int>(c);
-        }
-      }
-      if (best >= 0)
-      {
-        used[best] = 1;
-      }
-      if (polyp.size >= 6.0)
-      {
-        ++colonReportable;
-        if (best >= 0)
-        {
-          ++colonFound;
-          worstSize = std::max(worstSize, std::abs(detection.candidates[best].size - polyp.size));
-        }
-      }
-    }
-    const int colonFalse = static_cast<int>(std::count(used.begin(), used.end(), 0));
+    const tubular::testing::PolypMatch m = tubular::testing::matchPolyps(phantom, detection);
+    const int colonReportable = m.reportable, colonFound = m.found, colonFalse = m.falseCandidates;
+    worstSize = std::max(worstSize, m.worstSizeError);
     std::printf("%-6d %8zu %10d %8d %8d %8.2f\n", static_cast<int>(seed), phantom.polyps.size(),
                 colonReportable, colonFound, colonFalse, seconds);
     reportable += colonReportable;

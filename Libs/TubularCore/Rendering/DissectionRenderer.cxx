@@ -83,6 +83,21 @@ vtkSmartPointer<vtkTextActor> pixelText(const std::string& text, double x, doubl
   return actor;
 }
 
+// Light 2D lines (pixels of the panel, from its bottom left).
+void addLines(vtkRenderer* renderer, vtkPoints* points, vtkCellArray* lines)
+{
+  vtkNew<vtkPolyData> frame;
+  frame->SetPoints(points);
+  frame->SetLines(lines);
+  vtkNew<vtkPolyDataMapper2D> mapper;
+  mapper->SetInputData(frame);
+  vtkNew<vtkActor2D> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(0.85, 0.85, 0.85);
+  actor->GetProperty()->SetLineWidth(1.0);
+  renderer->AddViewProp(actor);
+}
+
 // Ticks and labels around the rectangle of `layout` (pixels of the panel, from its bottom left).
 void addFlatAxes(vtkRenderer* renderer, const FlatImageLayout& layout, double length,
                  const FlatPanel& panel, int panelWidth, int panelHeight)
@@ -123,16 +138,7 @@ void addFlatAxes(vtkRenderer* renderer, const FlatImageLayout& layout, double le
       renderer->AddViewProp(pixelText(label.str(), x0 - 11.0, y, font, 1));
     }
   }
-  vtkNew<vtkPolyData> frame;
-  frame->SetPoints(points);
-  frame->SetLines(lines);
-  vtkNew<vtkPolyDataMapper2D> mapper;
-  mapper->SetInputData(frame);
-  vtkNew<vtkActor2D> actor;
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetColor(0.85, 0.85, 0.85);
-  actor->GetProperty()->SetLineWidth(1.0);
-  renderer->AddViewProp(actor);
+  addLines(renderer, points, lines);
   // Axis titles and the ends' names.
   // The angle's meaning on a line of its own: a narrow panel would cut it off beside the title.
   renderer->AddViewProp(pixelText("angle around the axis (rad)" +
@@ -185,23 +191,10 @@ void addStripFrames(vtkRenderer* renderer, const FlatImageLayout& layout,
       const vtkIdType ids[2] = {corner[k], corner[(k + 1) % 4]};
       lines->InsertNextCell(2, ids);
     }
-    // One segment in pieces: which part of its length each strip shows; several segments:
-    // which segment.
-    const auto percent = [&](double axial)
-    { return std::to_string(static_cast<int>(std::lround(100.0 * axial / strip.length))); };
-    const std::string label = oneSegment ? percent(strip.from) + "-" + percent(strip.to) + " %"
-                                         : "segment " + std::to_string(strip.segment);
-    renderer->AddViewProp(pixelText(label, 0.5 * (x0 + x1), y1 + 0.9 * font + 4.0, font, 0));
+    renderer->AddViewProp(pixelText(stripLabel(strips, &strip - strips.data()), 0.5 * (x0 + x1),
+                                    y1 + 0.9 * font + 4.0, font, 0));
   }
-  vtkNew<vtkPolyData> frame;
-  frame->SetPoints(points);
-  frame->SetLines(lines);
-  vtkNew<vtkPolyDataMapper2D> mapper;
-  mapper->SetInputData(frame);
-  vtkNew<vtkActor2D> actor;
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetColor(0.85, 0.85, 0.85);
-  renderer->AddViewProp(actor);
+  addLines(renderer, points, lines);
   renderer->AddViewProp(pixelText(
       oneSegment ? "from the first end (bottom left) to the second (top right), strip after strip"
                  : "each segment from its first end (bottom); colon order from left to right",

@@ -15,6 +15,7 @@
 #include <vtkPolyData.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace tubular
@@ -173,6 +174,20 @@ std::vector<FlatStrip> readFlatStrips(vtkPolyData* model)
     strips.push_back(strip);
   }
   return strips;
+}
+
+std::string stripLabel(const std::vector<FlatStrip>& strips, size_t k)
+{
+  const FlatStrip& strip = strips.at(k);
+  const bool oneSegment = std::all_of(
+      strips.begin(), strips.end(), [&](const FlatStrip& s) { return s.segment == strip.segment; });
+  if (!oneSegment)
+  {
+    return "segment " + std::to_string(strip.segment);
+  }
+  const auto percent = [&](double axial)
+  { return std::to_string(static_cast<int>(std::lround(100.0 * axial / strip.length))); };
+  return percent(strip.from) + "-" + percent(strip.to) + " %";
 }
 
 std::array<Eigen::Vector2d, 2> flatExtent(vtkPolyData* model)

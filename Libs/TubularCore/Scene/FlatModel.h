@@ -33,6 +33,10 @@ vtkSmartPointer<vtkPolyData> flatPolyData(const FlatMesh& flat, const Eigen::Mat
 /// InvalidInputError for a damaged table.
 std::vector<FlatStrip> readFlatStrips(vtkPolyData* model);
 
+/// What strip k shows, for its label: "segment 2" among several segments' strips, "32-68 %" (of
+/// the length) among one segment's.
+std::string stripLabel(const std::vector<FlatStrip>& strips, size_t k);
+
 /// The box of a flat model's plane in plane units (its coordinates / FlatScale): [0, 2*pi] x
 /// [0, h] for a single rectangle.
 std::array<Eigen::Vector2d, 2> flatExtent(vtkPolyData* model);

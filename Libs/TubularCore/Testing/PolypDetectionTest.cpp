@@ -3,6 +3,7 @@
 #include "Mesh/MeshGeometry.h"
 #include "Phantoms/PolypPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
+#include "PolypMatching.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -105,75 +106,37 @@ TEST(SurfaceCurvature, ACylinderIsARutAndASphereACapByHand)
 namespace
 {
 
-struct Score
+// Prints each polyp and what found it, and every false candidate.
+tubular::testing::PolypMatch score(const phantoms::DetectionColonPhantom& phantom,
+                          const PolypDetection& detection)
 {
-  int found = 0, reportable = 0, falseCandidates = 0;
-  double worstSizeError = 0.0;
-};
-
-// Matches candidates to the phantom's polyps: a polyp of `minimum` mm or more is found when a
-// candidate lies within max(5 mm, size / 2 + 2 mm) of its top; every other candidate is false
-// (a candidate on a smaller polyp is neither).
-Score score(const phantoms::DetectionColonPhantom& phantom, const PolypDetection& detection,
-            double minimum, bool print)
-{
-  Score s;
-  std::vector<char> used(detection.candidates.size(), 0);
-  for (const phantoms::SessilePolyp& polyp : phantom.polyps)
+  const tubular::testing::PolypMatch m = tubular::testing::matchPolyps(phantom, detection);
+  for (size_t p = 0; p < phantom.polyps.size(); ++p)
   {
-    const double reach = std::max(5.0, 0.5 * polyp.size + 2.0);
-    int best = -1;
-    for (size_t c = 0; c < detection.candidates.size(); ++c)
-    {
-      const double d = (detection.candidates[c].top - polyp.top).norm();
-      if (d < reach && (best < 0 || d < (detection.candidates[best].top - polyp.top).norm()))
-      {
-        best = static_cast<int>(c);
-      }
-    }
+    const phantoms::SessilePolyp& polyp = phantom.polyps[p];
+    const int best = m.candidateOf[p];
+    std::printf("  polyp at (%.1f %.1f %.1f) %.1f mm (height %.1f)%s: %s", polyp.top.x(),
+                polyp.top.y(), polyp.top.z(), polyp.size, polyp.height,
+                polyp.nextToFold ? " next to a fold" : "", best >= 0 ? "found" : "MISSED");
     if (best >= 0)
     {
-      used[best] = 1;
+      std::printf(", measured %.1f mm, height %.1f, at %.1f mm", detection.candidates[best].size,
+                  detection.candidates[best].height,
+                  (detection.candidates[best].top - polyp.top).norm());
     }
-    if (print)
-    {
-      std::printf("  polyp at (%.1f %.1f %.1f) %.1f mm (height %.1f)%s: %s", polyp.top.x(),
-                  polyp.top.y(), polyp.top.z(), polyp.size, polyp.height,
-                  polyp.nextToFold ? " next to a fold" : "", best >= 0 ? "found" : "MISSED");
-      if (best >= 0)
-      {
-        std::printf(", measured %.1f mm, height %.1f, at %.1f mm", detection.candidates[best].size,
-                    detection.candidates[best].height,
-                    (detection.candidates[best].top - polyp.top).norm());
-      }
-      std::printf("\n");
-    }
-    if (polyp.size >= minimum)
-    {
-      ++s.reportable;
-      if (best >= 0)
-      {
-        ++s.found;
-        s.worstSizeError =
-            std::max(s.worstSizeError, std::abs(detection.candidates[best].size - polyp.size));
-      }
-    }
+    std::printf("\n");
   }
   for (size_t c = 0; c < detection.candidates.size(); ++c)
   {
-    if (!used[c])
+    if (!m.used[c])
     {
-      ++s.falseCandidates;
-      if (print)
-      {
-        const PolypCandidate& k = detection.candidates[c];
-        std::printf("  false candidate at (%.1f, %.1f, %.1f): %.1f mm, height %.1f, elongation "
-                    "%.2f, score %.2f\n",
-                    k.top.x(), k.top.y(), k.top.z(), k.size, k.height, k.elongation, k.score);
-      }
+      const PolypCandidate& k = detection.candidates[c];
+      std::printf("  false candidate at (%.1f, %.1f, %.1f): %.1f mm, height %.1f, elongation "
+                  "%.2f, score %.2f\n",
+                  k.top.x(), k.top.y(), k.top.z(), k.size, k.height, k.elongation, k.score);
     }
   }
-  return s;
+  return m;
 }
 
 } // namespace
@@ -190,7 +153,7 @@ TEST(PolypDetection, FindsThePolypsOfSixMillimetresAndMoreWithFewFalseCandidates
               "isolated\n",
               detection.regions, detection.nearAnOpening, detection.elongated, detection.tooFlat,
               detection.tooSmall, detection.notIsolated);
-  const Score s = score(phantom, detection, 6.0, true);
+  const tubular::testing::PolypMatch s = score(phantom, detection);
   ASSERT_GE(s.reportable, 6);
   // Today's detector: at least 8 in 10 of the reportable polyps (the target is all of them: a
   // polyp near the tight bends of the sigmoid is still missed), no more than 3 false candidates,
