@@ -3,6 +3,7 @@
 #include "CylParamCommand.h"
 #include "Demo.h"
 #include "PlateDesignCommand.h"
+#include "PolypCandidatesCommand.h"
 #include "SegmentCommand.h"
 #include "TubularSSMAnalysisCommand.h"
 #include "TubularSSMCommand.h"
@@ -18,6 +19,7 @@
 #include "Mesh/MeshTopology.h"
 #include "Phantoms/CTPhantoms.h"
 #include "Phantoms/DefectPhantoms.h"
+#include "Phantoms/PolypPhantoms.h"
 #include "Phantoms/TubePhantoms.h"
 
 #include <vtkImageData.h>
@@ -54,6 +56,10 @@ Usage:
   tubular unfold <input> <flat> [options]    unfold a colon to a flat dissection view and
                                              navigate it (the options of VirtualDissection;
                                              see 'tubular unfold --help')
+    tubular polyps <colon> <candidates.mrk.json> [options]
+                                             polyp candidates on a colon surface, in rank
+                                             order with their sizes (the options of
+                                             PolypCandidates; see 'tubular polyps --help')
   tubular segment <image> <surface> [options]
                                              segment a CT volume or label map into a clean
                                              surface, opened at both ends for a tube (the
@@ -79,9 +85,11 @@ Usage:
   tubular topology <surface>                 print the topology of a surface and whether it
                                              is a valid tube
   tubular phantom <name> <output> [vertices] write a built-in phantom: cylinder, annulus,
-                                             cone, vessel, colon, bone (surfaces), colon-handle
+                                                                                          cone, vessel, colon, bone (surfaces), colon-handle
                                              and closed-colon-handle (a fold touching the
-                                             opposite wall: genus 1, open or closed), or
+                                             opposite wall: genus 1, open or closed),
+                                             polyp-colon (crescent folds between three
+                                             teniae, 9 sessile polyps of 4-12 mm), or
                                              ct-colon, ct-bone (CT volumes: .nrrd .nii.gz
                                              .nii .mha)
   tubular phantom clavicles <folder> [count] [voxel mm]
@@ -119,7 +127,7 @@ the file was read, 1 when it cannot be.
 constexpr const char* kPhantomHelp = R"(usage:
   tubular phantom <name> <output> [vertices]
       a built-in surface (about `vertices` vertices, default 20,000): cylinder, annulus, cone,
-      vessel, colon, bone, colon-handle, closed-colon-handle; or a CT volume: ct-colon,
+            vessel, colon, bone, colon-handle, closed-colon-handle, polyp-colon; or a CT volume: ct-colon,
       ct-bone (.nrrd .nii.gz .nii .mha)
   tubular phantom ct-colon <output> [--fluid mm] [--prone] [--collapsed]
       the CT colonography phantom with tagged fluid (+600 HU) pooled `mm` deep at the
@@ -384,13 +392,21 @@ int phantom(const std::vector<std::string>& args)
          return ph::colonWithTouchingFolds(spec, true, 0.3);
        }},
       {"bone", [&] { return ph::boneLikeSurface(150.0, static_cast<int>(vertices)); }},
+      {"polyp-colon",
+       [&]
+       {
+         ph::DetectionColonSpec spec;
+         spec.vertexCount = static_cast<int>(vertices);
+         spec.polyps = 9;
+         return ph::detectionColonPhantom(spec).mesh;
+       }},
   };
   const auto found = makers.find(args[0]);
   if (found == makers.end())
   {
     std::cerr << "tubular phantom: unknown phantom '" << args[0]
               << "' (cylinder, annulus, cone, vessel, colon, colon-handle, closed-colon-handle, "
-                 "bone, ct-colon, ct-bone)\n";
+                 "polyp-colon, bone, ct-colon, ct-bone)\n";
     return 2;
   }
   try
@@ -489,7 +505,7 @@ int main(int argc, char** argv)
     return 0;
   }
   std::vector<std::string> rest(argv + 2, argv + argc);
-  if (command == "param" || command == "unfold" || command == "segment")
+  if (command == "param" || command == "unfold" || command == "segment" || command == "polyps")
   {
     const std::string program = "tubular " + command;
     std::vector<const char*> forwarded = {program.c_str()};
@@ -499,6 +515,7 @@ int main(int argc, char** argv)
     }
     const auto run = command == "param"    ? runCylParamCommand
                      : command == "unfold" ? runVirtualDissectionCommand
+                     : command == "polyps" ? runPolypCandidatesCommand
                                            : runSegmentCommand;
     return run(static_cast<int>(forwarded.size()), forwarded.data(),
                tubular::cli::OutputStyle::Shell, std::cout, std::cerr);

@@ -12,6 +12,17 @@ target_link_libraries(VirtualDissectionCommand PUBLIC VirtualDissectionLogic)
 tubular_add_cli_module(NAME VirtualDissection XML CLI/VirtualDissection.xml
   SOURCES CLI/VirtualDissection.cxx LIBRARIES VirtualDissectionCommand)
 
+# PolypCandidates: computer-aided detection of polyps on the colon surface, a CLI of its own.
+tubular_embed_cli_xml(${CMAKE_CURRENT_BINARY_DIR}/PolypCandidatesXml.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/CLI/PolypCandidates.xml kPolypCandidatesXml)
+add_library(PolypCandidatesCommand STATIC CLI/PolypCandidatesCommand.cxx)
+target_include_directories(PolypCandidatesCommand PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/CLI
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(PolypCandidatesCommand PUBLIC VirtualDissectionLogic)
+
+tubular_add_cli_module(NAME PolypCandidates XML CLI/PolypCandidates.xml
+  SOURCES CLI/PolypCandidates.cxx LIBRARIES PolypCandidatesCommand)
+
 # The module's panel in the Workbench (a Qt plugin).
 tubular_add_workbench_module(NAME VirtualDissection SOURCES Widget/qTubularVirtualDissectionModule.cxx LIBRARIES VirtualDissectionLogic)
 

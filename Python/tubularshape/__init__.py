@@ -37,7 +37,7 @@ from .PlateDesignLogic import *  # noqa: F401,F403
 from .TubularCore import vtkTubularModelNode, vtkTubularMarkupsNode, vtkTubularParameterNode
 from .TubularCore import vtkTubularSegmentationLogic
 from .CylParamLogic import vtkCylParamLogic
-from .VirtualDissectionLogic import vtkVirtualDissectionLogic
+from .VirtualDissectionLogic import vtkVirtualDissectionLogic, vtkPolypCandidatesLogic
 from .TubularSSMLogic import vtkTubularSSMLogic, vtkTubularSSMAnalysisLogic
 from .PlateDesignLogic import vtkPlateDesignLogic
 from .TubularCore import vtkTubularShapeModelNode, vtkTubularPlateSetNode
@@ -194,6 +194,30 @@ def unfold(scene, model, method="stretch", millimetres=False, **settings):
         scene.AddNode(node)
     _run(scene, (parameters, flat, centreline), logic.Unfold(model, parameters, flat, centreline), logic)
     return flat, centreline, logic
+
+
+def polyp_candidates(scene, model, minimum_size=6.0, sensitivity="medium", features=False,
+                     **settings):
+    """Polyp candidates on a colon surface (PolypCandidates): returns (candidates markups node,
+    model node with the ShapeIndex, Curvedness and PolypLikelihood point arrays or None, logic).
+    The candidates are labelled in rank order; each point's description gives its size (mm, the
+    diameter at its base), height and score. Extra settings by name, e.g. Segment=2."""
+    _node(model, vtkTubularModelNode, "polyp_candidates")
+    logic = vtkPolypCandidatesLogic()
+    parameters = vtkTubularParameterNode()
+    logic.SetDefaultParameters(parameters)
+    parameters.SetParameter("MinimumSize", str(float(minimum_size)))
+    parameters.SetParameter("Sensitivity", str(sensitivity))
+    _apply_settings(parameters, vtkPolypCandidatesLogic, settings, "PolypCandidates")
+    candidates = vtkTubularMarkupsNode()
+    candidates.SetName("Polyp candidates")
+    featured = vtkTubularModelNode() if features else None
+    for node in (parameters, candidates, featured):
+        if node is not None:
+            scene.AddNode(node)
+    _run(scene, (parameters, candidates, featured),
+         logic.Detect(model, parameters, candidates, featured), logic)
+    return candidates, featured, logic
 
 
 def coordinates(model):

@@ -103,6 +103,61 @@ vtkSmartPointer<vtkPolyData> flatPolyData(const FlatMesh& flat, const Eigen::Mat
       out->CopyData(list, sources[piece]->GetCellData(), piece, flat.sourceFace[f], f);
     }
   }
+  // The pieces' per-vertex scalars (curvature, likelihoods, ...), interpolated along the input
+  // edge each flat vertex lies on, so that the flat view can show them.
+  if (!sources.empty() && static_cast<int>(flat.surfaceEdge.size()) == flat.plane.vertexCount())
+  {
+    std::vector<int> pieceOf(flat.plane.vertexCount(), 0);
+    for (int f = 0; f < flat.plane.faceCount(); ++f)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        pieceOf[flat.plane.F(f, k)] = flat.stripOf(f);
+      }
+    }
+    vtkPointData* first = sources[0]->GetPointData();
+    for (int a = 0; a < first->GetNumberOfArrays(); ++a)
+    {
+      vtkDataArray* array = first->GetArray(a);
+      // Measurements only (floating point): ids and labels do not interpolate.
+      if (!array || !array->GetName() || array->GetNumberOfComponents() != 1 ||
+          points->GetArray(array->GetName()) ||
+          (!array->IsA("vtkFloatArray") && !array->IsA("vtkDoubleArray")))
+      {
+        continue;
+      }
+      std::vector<vtkDataArray*> perPiece;
+      for (vtkPolyData* source : sources)
+      {
+        vtkDataArray* same = source->GetPointData()->GetArray(array->GetName());
+        perPiece.push_back(same && same->GetNumberOfComponents() == 1 ? same : nullptr);
+      }
+      if (std::find(perPiece.begin(), perPiece.end(), nullptr) != perPiece.end())
+      {
+        continue;
+      }
+      vtkNew<vtkDoubleArray> carried;
+      carried->SetName(array->GetName());
+      carried->SetNumberOfTuples(flat.plane.vertexCount());
+      bool complete = true;
+      for (int v = 0; v < flat.plane.vertexCount() && complete; ++v)
+      {
+        vtkDataArray* from = perPiece[pieceOf[v]];
+        const auto [i, j] = flat.surfaceEdge[v];
+        if (i < 0 || j < 0 || i >= from->GetNumberOfTuples() || j >= from->GetNumberOfTuples())
+        {
+          complete = false;
+          break;
+        }
+        const double w = flat.surfaceWeight[v];
+        carried->SetValue(v, (1.0 - w) * from->GetTuple1(i) + w * from->GetTuple1(j));
+      }
+      if (complete)
+      {
+        points->AddArray(carried);
+      }
+    }
+  }
   vtkFieldData* fields = output->GetFieldData();
   for (const auto& [name, value] :
        {std::pair<const char*, double>{arrays::CylinderLength, flat.length},

@@ -1,6 +1,7 @@
 tubular_add_gtest(NAME VirtualDissectionTests
-  SOURCES VirtualDissectionTest.cpp
+  SOURCES VirtualDissectionTest.cpp PolypCandidatesTest.cpp
   LIBRARIES VirtualDissectionLogic VTK::IOImage)
 target_compile_definitions(VirtualDissectionTests PRIVATE
-  VIRTUALDISSECTION_EXECUTABLE="$<TARGET_FILE:VirtualDissection>")
-add_dependencies(VirtualDissectionTests VirtualDissection)
+  VIRTUALDISSECTION_EXECUTABLE="$<TARGET_FILE:VirtualDissection>"
+  POLYPCANDIDATES_EXECUTABLE="$<TARGET_FILE:PolypCandidates>")
+add_dependencies(VirtualDissectionTests VirtualDissection PolypCandidates)

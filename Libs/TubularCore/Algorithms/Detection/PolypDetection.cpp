@@ -183,6 +183,61 @@ std::pair<double, double> principalCurvatures(const Quadric& q)
   return {-(mean - root), -(mean + root)};
 }
 
+// Each connected part oriented out of the lumen it encloses on its own (the segments of a
+// collapsed colon are separate parts).
+void orientEachPartOutward(TriangleMesh& mesh)
+{
+  const std::vector<int> part = vertexComponents(mesh);
+  const int parts = part.empty() ? 0 : *std::max_element(part.begin(), part.end()) + 1;
+  if (parts <= 1)
+  {
+    orientOutward(mesh);
+    return;
+  }
+  std::vector<std::vector<int>> faces(parts);
+  for (int f = 0; f < mesh.faceCount(); ++f)
+  {
+    const int p = part[mesh.F(f, 0)];
+    if (p >= 0)
+    {
+      faces[p].push_back(f);
+    }
+  }
+  std::vector<int> local(mesh.vertexCount(), -1);
+  for (int p = 0; p < parts; ++p)
+  {
+    TriangleMesh piece;
+    std::vector<int> global;
+    piece.F.resize(static_cast<Eigen::Index>(faces[p].size()), 3);
+    for (size_t i = 0; i < faces[p].size(); ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        const int v = mesh.F(faces[p][i], k);
+        if (local[v] < 0)
+        {
+          local[v] = static_cast<int>(global.size());
+          global.push_back(v);
+        }
+        piece.F(static_cast<Eigen::Index>(i), k) = local[v];
+      }
+    }
+    piece.V.resize(static_cast<Eigen::Index>(global.size()), 3);
+    for (size_t i = 0; i < global.size(); ++i)
+    {
+      piece.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(global[i]);
+    }
+    orientOutward(piece);
+    for (size_t i = 0; i < faces[p].size(); ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        mesh.F(faces[p][i], k) = global[piece.F(static_cast<Eigen::Index>(i), k)];
+      }
+    }
+  }
+}
+
 double smoothstep(double x, double from, double to)
 {
   const double t = std::clamp((x - from) / (to - from), 0.0, 1.0);
@@ -337,7 +392,7 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
   // openings), then turned.
   report(0.0, "orienting");
   TriangleMesh mesh = input;
-  orientOutward(mesh);
+  orientEachPartOutward(mesh);
   const Eigen::MatrixX3d inward = -vertexNormals(mesh);
   stage("orienting", 0.05);
 
@@ -571,7 +626,7 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
         }
       }
     }
-        // Where the hill's descent stopped: at its base all around for a polyp; at a saddle still
+    // Where the hill's descent stopped: at its base all around for a polyp; at a saddle still
     // above half its height where it is the end of a fold or a bump on a ridge, which goes on
     // beyond (rising again).
     int stops = 0, saddle = 0;

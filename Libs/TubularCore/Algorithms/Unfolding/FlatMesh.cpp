@@ -515,6 +515,21 @@ FlatClip clipFlatMesh(const FlatMesh& flat, double from, double to)
         part.surfaceWeight[v] = flat.surfaceWeight[p];
       }
     }
+    else if (!flat.surfaceVertex.empty() && flat.surfaceVertex[p] >= 0 &&
+             flat.surfaceVertex[q] >= 0)
+    {
+      // A point on the input edge between two copied vertices.
+      part.surfaceEdge[v] = {flat.surfaceVertex[p], flat.surfaceVertex[q]};
+      part.surfaceWeight[v] = t;
+    }
+    else if (!flat.surfaceEdge.empty())
+    {
+      // Between a copied vertex and a point of the angle-0 cut (or two such points): for
+      // per-vertex data, the nearer of the two (the surface point itself is exact).
+      const int nearer = t < 0.5 ? p : q;
+      part.surfaceEdge[v] = flat.surfaceEdge[nearer];
+      part.surfaceWeight[v] = flat.surfaceWeight[nearer];
+    }
   }
   part.plane.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
   for (size_t f = 0; f < faces.size(); ++f)
