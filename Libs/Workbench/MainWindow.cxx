@@ -2145,6 +2145,15 @@ void MainWindow::goToFinding(int row)
   }
   double ras[3];
   node->GetNthControlPointPosition(row, ras);
+  const char* label = node->GetNthControlPointLabel(row);
+  goToSurfacePoint(ras, tr("Finding %1 of %2: %3")
+                            .arg(row + 1)
+                            .arg(node->GetNumberOfControlPoints())
+                            .arg(QString::fromUtf8(label ? label : "")));
+}
+
+void MainWindow::goToSurfacePoint(const double ras[3], const QString& what)
+{
   NavigationResult result;
   std::string error;
   if (navigator_ && navigator_->fromSurface(ras, result, error))
@@ -2159,13 +2168,21 @@ void MainWindow::goToFinding(int row)
     display_->setMarker(ras, nullptr);
   }
   slicesTo(ras);
-  const char* label = node->GetNthControlPointLabel(row);
-  statusBar()->showMessage(tr("Finding %1 of %2: %3")
-                               .arg(row + 1)
-                               .arg(node->GetNumberOfControlPoints())
-                               .arg(QString::fromUtf8(label ? label : "")),
-                           6000);
+  if (!what.isEmpty())
+  {
+    statusBar()->showMessage(what, 6000);
+  }
   renderAll();
+}
+
+void MainWindow::addFindingAt(const double ras[3], const std::string& name, const std::string& note)
+{
+  const double lps[3] = {-ras[0], -ras[1], ras[2]};
+  std::string error;
+  if (!addFinding(lps, name, note, error))
+  {
+    statusBar()->showMessage(QString::fromStdString(error), 6000);
+  }
 }
 
 void MainWindow::toggleMaximized(RenderView* view)

@@ -138,6 +138,8 @@ public:
   void showDissection(vtkTubularModelNode* flat, vtkTubularModelNode* surface,
                       Navigator* navigator) override;
   void frameModel(vtkTubularModelNode* model) override;
+  void goToSurfacePoint(const double ras[3], const QString& what) override;
+  void addFindingAt(const double ras[3], const std::string& name, const std::string& note) override;
   void requestRender() override;
 
   void renderAll();

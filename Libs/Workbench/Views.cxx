@@ -1638,15 +1638,29 @@ void DisplayManager::update()
         const std::array<double, 3> rgb = display::colour(node);
         if (type == "Fiducial")
         {
+          // Polyp candidates and the like: rings in the flat view (so the wall under them
+          // shows), and a reviewed-away point ("rejected: ..." in its description) not at all.
+          const char* glyphName = markups->GetAttribute(display::Glyph);
+          const bool rings = glyphName && std::string(glyphName) == "ring";
           for (int i = 0; i < n; ++i)
           {
+            const char* description = markups->GetNthControlPointDescription(i);
+            if (description && std::string(description).rfind("rejected: ", 0) == 0)
+            {
+              continue;
+            }
             vtkNew<vtkActor> ball;
             vtkNew<vtkPolyDataMapper> mapper;
             mapper->SetInputConnection(d->sphere->GetOutputPort());
             ball->SetMapper(mapper);
             ball->SetPosition(points[i].data());
             ball->SetScale(glyphRadius);
-            ball->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+                        ball->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+            if (rings)
+            {
+              // A candidate's ball must not hide the lesion it marks in a close-up.
+              ball->GetProperty()->SetOpacity(0.3);
+            }
             ball->PickableOff();
             entry.props3D.push_back(ball.Get());
             d->threeD->renderer()->AddActor(ball);
@@ -1665,7 +1679,8 @@ void DisplayManager::update()
             {
               vtkNew<vtkActor> dot;
               vtkNew<vtkPolyDataMapper> dotMapper;
-              dotMapper->SetInputConnection(d->disk->GetOutputPort());
+              dotMapper->SetInputConnection(rings ? d->ring->GetOutputPort()
+                                                  : d->disk->GetOutputPort());
               dot->SetMapper(dotMapper);
               dot->SetPosition(flat[0], flat[1], 0.5);
               unlit(dot, rgb);
@@ -1776,7 +1791,9 @@ void DisplayManager::update()
       if (markups)
       {
         if (auto* actor = vtkActor::SafeDownCast(prop);
-            actor && actor->GetMapper() && actor->GetMapper()->GetInputAlgorithm() == d->disk.Get())
+            actor && actor->GetMapper() &&
+            (actor->GetMapper()->GetInputAlgorithm() == d->disk.Get() ||
+             actor->GetMapper()->GetInputAlgorithm() == d->ring.Get()))
         {
           d->flatGlyphs.push_back(actor);
         }

@@ -41,6 +41,8 @@ namespace display
 inline constexpr const char* Visible = "Display.Visible"; // "1" | "0"
 inline constexpr const char* Color = "Display.Color";     // "r,g,b" in [0, 1]
 inline constexpr const char* Opacity = "Display.Opacity"; // [0, 1]
+/// A point list's glyph in the flat view: "ring" (polyp candidates) or a filled disc (default).
+inline constexpr const char* Glyph = "Display.Glyph";
 bool visible(vtkTubularNode* node);
 std::array<double, 3> colour(vtkTubularNode* node);
 double opacity(vtkTubularNode* node);

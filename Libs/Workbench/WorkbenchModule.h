@@ -128,6 +128,13 @@ public:
   /// Shows a model in the 3D view and frames it.
   virtual void frameModel(vtkTubularModelNode* model) = 0;
   virtual void requestRender() = 0;
+  /// Brings the marker, the 3D camera (through the linked dissection, else its focal point)
+  /// and the slices to a surface point (RAS), as choosing a finding does; `what` goes to the
+  /// status bar.
+  virtual void goToSurfacePoint(const double ras[3], const QString& what) = 0;
+  /// Adds a finding (to the findings list) at a surface point (RAS).
+  virtual void addFindingAt(const double ras[3], const std::string& name,
+                            const std::string& note) = 0;
 };
 
 class Module

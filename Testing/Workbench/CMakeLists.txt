@@ -14,6 +14,12 @@ foreach(test colon_workflow console logic_error scene_roundtrip layouts cli_pane
     FAIL_REGULAR_EXPRESSION "FAIL ")
 endforeach()
 
+add_test(NAME Workbench.polyp_candidates
+  COMMAND TubularWorkbench --testing --python-script ${TUBULAR_WB_DIR}/polyp_candidates.py
+    ${TUBULAR_WB_OUT}/polyp_candidates $<TARGET_FILE:tubular> --exit-after-script)
+set_tests_properties(Workbench.polyp_candidates PROPERTIES LABELS "workbench;gui" TIMEOUT 600
+  FAIL_REGULAR_EXPRESSION "FAIL ")
+
 foreach(mode script-exit no-display startup)
   add_test(NAME Workbench.driver.${mode}
     COMMAND ${Python3_EXECUTABLE} ${TUBULAR_WB_DIR}/workbench_driver.py ${mode}
