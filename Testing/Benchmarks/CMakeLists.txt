@@ -45,4 +45,6 @@ add_dependencies(RepairBenchmark tubular)
 add_executable(PolypBenchmark PolypBenchmark.cpp)
 target_link_libraries(PolypBenchmark PRIVATE TubularCore)
 target_include_directories(PolypBenchmark PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Support)
+target_compile_definitions(PolypBenchmark PRIVATE TUBULAR_COMMAND="$<TARGET_FILE:tubular>")
+add_dependencies(PolypBenchmark tubular)
 

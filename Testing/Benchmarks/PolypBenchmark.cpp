@@ -5,12 +5,20 @@
 // one-ring mean of the same mesh (a pass over its neighbourhoods at the smallest scale).
 #include "BenchmarkSupport.h"
 #include "Detection/PolypDetection.h"
+#include "IO/MeshConversion.h"
+#include "IO/MeshIO.h"
 #include "Phantoms/PolypPhantoms.h"
 #include "PolypMatching.h"
+#include "RunProcess.h"
 #include "Unfolding/ShadingNormals.h"
 
 #include <algorithm>
+#include <vtkPolyData.h>
+
 #include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <unistd.h>
 
 using namespace tubular;
 using tubular::benchmark::peakMemoryGB;
@@ -35,6 +43,27 @@ int main()
     const tubular::testing::PolypMatch m = tubular::testing::matchPolyps(phantom, detection);
     const int colonReportable = m.reportable, colonFound = m.found, colonFalse = m.falseCandidates;
     worstSize = std::max(worstSize, m.worstSizeError);
+    // Why each missed polyp was missed: the dropped region nearest its top, if any.
+    for (size_t p = 0; p < phantom.polyps.size(); ++p)
+    {
+      const phantoms::SessilePolyp& polyp = phantom.polyps[p];
+      if (polyp.size < 6.0 || m.candidateOf[p] >= 0)
+      {
+        continue;
+      }
+      std::string why = "no cap-like region";
+      double nearest = std::max(5.0, 0.5 * polyp.size + 2.0);
+      for (const auto& [apex, reason] : detection.dropped)
+      {
+        if ((apex - polyp.top).norm() < nearest)
+        {
+          nearest = (apex - polyp.top).norm();
+          why = reason;
+        }
+      }
+      std::printf("         missed: %.1f mm polyp (height %.1f)%s: %s\n", polyp.size, polyp.height,
+                  polyp.nextToFold ? " next to a fold" : "", why.c_str());
+    }
     std::printf("%-6d %8zu %10d %8d %8d %8.2f\n", static_cast<int>(seed), phantom.polyps.size(),
                 colonReportable, colonFound, colonFalse, seconds);
     reportable += colonReportable;
@@ -69,7 +98,26 @@ int main()
   std::printf("reference (vertex normals of the same mesh): %.3f s; ratio %.1f\n", reference,
               seconds / std::max(1e-9, reference));
   std::printf("peak memory: %.2f GB\n", peakMemoryGB());
-  const bool met = seconds <= 5.0;
+  // The whole command as a user runs it, file to file.
+  const std::string folder = "/tmp/tubular-polyp-benchmark-" + std::to_string(::getpid());
+  std::system(("mkdir -p " + folder).c_str());
+  const std::string input = folder + "/colon.vtp", output = folder + "/candidates.mrk.json";
+  writeSurface(toPolyData(large.mesh), input);
+  Stopwatch wall;
+  const test::ProcessResult run = test::runProcess(TUBULAR_COMMAND, {"polyps", input, output});
+  const double command = wall.seconds();
+  std::system(("rm -rf " + folder).c_str());
+  if (run.exitCode != 0)
+  {
+    std::printf("the command failed: %s\n", run.err.c_str());
+    return 1;
+  }
+  std::printf("whole command (tubular polyps, file to file): %.2f s\n", command);
+  for (const auto& [name, s] : tubular::benchmark::stageTimes(run.out))
+  {
+    std::printf("    %-40s %8.2f\n", name.c_str(), s);
+  }
+  const bool met = seconds <= 5.0 && command <= 5.0;
   std::printf("%s (target: <= 5 s on 250,000 vertices)\n", met ? "target met" : "TARGET MISSED");
   return met ? 0 : 1;
 }

@@ -155,16 +155,15 @@ TEST(PolypDetection, FindsThePolypsOfSixMillimetresAndMoreWithFewFalseCandidates
               detection.tooSmall, detection.notIsolated);
   const tubular::testing::PolypMatch s = score(phantom, detection);
   ASSERT_GE(s.reportable, 6);
-  // Today's detector: at least 8 in 10 of the reportable polyps (the target is all of them: a
-  // polyp near the tight bends of the sigmoid is still missed), no more than 3 false candidates,
-  // sizes within 2 mm (the target is 1.5).
-  EXPECT_GE(s.found, (8 * s.reportable + 9) / 10) << s.found << " of " << s.reportable;
+    // Every reportable polyp, no more than 3 false candidates; sizes within 2 mm (the target is
+  // 1.5: a large dome between folds measures up to 1.8 mm small here).
+  EXPECT_EQ(s.found, s.reportable);
   EXPECT_LE(s.falseCandidates, 3);
   EXPECT_LE(s.worstSizeError, 2.0);
-  // Ranked: by score, every candidate of 6 mm or more, a top on the wall.
+    // Ranked by score; none measured more than 1 mm under the minimum size (its uncertainty).
   for (size_t c = 0; c < detection.candidates.size(); ++c)
   {
-    EXPECT_GE(detection.candidates[c].size, 6.0);
+    EXPECT_GE(detection.candidates[c].size, 5.0);
     if (c > 0)
     {
       EXPECT_LE(detection.candidates[c].score, detection.candidates[c - 1].score);

@@ -40,7 +40,7 @@
       <name>minimumSize</name>
       <longflag>minimumSize</longflag>
       <label>Minimum size (mm)</label>
-      <description>Candidates whose base is smaller are dropped; 6 mm is the size from which CT colonography reports polyps</description>
+      <description>Candidates whose base measures more than 1 mm less are dropped (the size is measured to about 1 mm); 6 mm is the size from which CT colonography reports polyps</description>
       <default>6</default>
       <constraints><minimum>0</minimum><maximum>100</maximum><step>0.5</step></constraints>
     </double>

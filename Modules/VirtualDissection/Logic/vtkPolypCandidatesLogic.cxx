@@ -253,7 +253,8 @@ bool vtkPolypCandidatesLogic::Detect(vtkTubularModelNode* input,
     this->Regions = regions;
     std::ostringstream report;
     report << found.size() << " polyp candidate" << (found.size() == 1 ? "" : "s") << " of "
-           << options.minimumSize << " mm or more (sensitivity "
+           << options.minimumSize
+           << " mm or more, to the 1 mm the size is measured to (sensitivity "
            << (sensitivity.empty() ? "medium" : sensitivity) << ")\n";
     for (size_t i = 0; i < found.size(); ++i)
     {

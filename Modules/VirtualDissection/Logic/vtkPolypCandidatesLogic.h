@@ -24,7 +24,8 @@ public:
   vtkTypeMacro(vtkPolypCandidatesLogic, vtkObject);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// mm, default 6: smaller candidates are dropped (the size from which polyps are reported).
+  /// mm, default 6: candidates measured more than 1 mm smaller are dropped (6 mm: the size from
+  /// which polyps are reported; the size is measured to about 1 mm).
   static constexpr const char* MinimumSizeParameter = "MinimumSize";
   /// low | medium (default) | high: fewer false candidates, or more polyps found.
   static constexpr const char* SensitivityParameter = "Sensitivity";

@@ -88,7 +88,7 @@ TEST(PolypCandidatesLogic, WritesTheCandidatesInRankOrderWithTheirSizesAndTheFea
         description, m, std::regex("size ([0-9.]+) mm, height ([0-9.]+) mm, score ([0-9.]+)")))
         << description;
     const double size = std::stod(m[1]), score = std::stod(m[3]);
-    EXPECT_GE(size, 6.0);
+    EXPECT_GE(size, 5.0);       // the minimum size, less the measurement's 1 mm
     EXPECT_LE(score, previous); // rank order
     previous = score;
     double p[3];

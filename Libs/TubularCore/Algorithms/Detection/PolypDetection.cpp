@@ -244,6 +244,9 @@ double smoothstep(double x, double from, double to)
   return t * t * (3.0 - 2.0 * t);
 }
 
+// How well the base's diameter is measured (mm).
+constexpr double kSizeUncertainty = 1.0;
+
 // Seed and growth thresholds by sensitivity level (see detectPolyps for why).
 struct Thresholds
 {
@@ -552,6 +555,7 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
     if (!fitted || ring.size() < 12)
     {
       ++result.notIsolated;
+      result.dropped.emplace_back(mesh.V.row(apex).transpose(), "no wall around it");
       continue;
     }
     // Heights above the wall; the top is the cap-like region's highest point (a fold beside it
@@ -572,13 +576,14 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
     if (top < 0)
     {
       ++result.notIsolated;
+      result.dropped.emplace_back(mesh.V.row(apex).transpose(), "no top");
       continue;
     }
     const double topHeight = height[patch[top]];
     // The hill: what is reached from the top going down (0.01 mm of noise allowed), above a
     // quarter of its height (and 0.3 mm: how well a quadric follows a folded wall); a fold
     // beside it rises again beyond the saddle between them and is not taken.
-    const double level = std::max(0.3, 0.25 * topHeight);
+    const double level = std::max(0.3, 0.4 * topHeight);
     ++raisedMark;
     std::vector<int> raised{patch[top]};
     inRaised[patch[top]] = raisedMark;
@@ -642,9 +647,12 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
         }
       }
     }
-    if (reachesRing || saddle > 0.05 * stops)
+        if (reachesRing || saddle > 0.1 * stops)
     {
       ++result.notIsolated; // a fold or a tenia running on, or more than the detector's scale
+      result.dropped.emplace_back(mesh.V.row(apex).transpose(),
+                                  reachesRing ? "not isolated: runs on to the ring"
+                                              : "not isolated: a saddle above half its height");
       continue;
     }
     // Size: the hill's area above half its height (faces clipped there; robust to how well the
@@ -693,6 +701,7 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
     if (!(area > 0.0))
     {
       ++result.tooFlat;
+      result.dropped.emplace_back(mesh.V.row(apex).transpose(), "flat");
       continue;
     }
     mean /= area;
@@ -718,12 +727,14 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
     if (nearest < 10.0)
     {
       ++result.nearAnOpening;
+      result.dropped.emplace_back(mesh.V.row(apex).transpose(), "at an opening");
       continue;
     }
     // Elongated: a fold's or a tenia's stretch of ridge, not a dome (a round base is 1).
     if (candidate.elongation > thresholds.maximumElongation)
     {
       ++result.elongated;
+      result.dropped.emplace_back(mesh.V.row(apex).transpose(), "elongated");
       continue;
     }
     // Flat: a sessile polyp stands at least about a third of its radius high; lower bumps are
@@ -731,11 +742,19 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
     if (candidate.height < std::max(0.8, 0.15 * candidate.size))
     {
       ++result.tooFlat;
+      result.dropped.emplace_back(mesh.V.row(apex).transpose(), "flat");
       continue;
     }
-    if (candidate.size < options.minimumSize)
+        // The size is measured to about a millimetre (on the phantoms from 1.1 mm under to 1.6 mm
+    // over): a candidate is dropped only when it measures more than 1 mm under the minimum, so
+    // that a 6 mm polyp measured 5.4 mm is still shown (with its measured size).
+    if (candidate.size < options.minimumSize - kSizeUncertainty)
     {
       ++result.tooSmall;
+            result.dropped.emplace_back(mesh.V.row(apex).transpose(),
+                                  "under the minimum size (" +
+                                      std::to_string(candidate.size).substr(0, 4) + " mm, " +
+                                      std::to_string(candidate.height).substr(0, 4) + " high)");
       continue;
     }
     double likelihood = 0.0;

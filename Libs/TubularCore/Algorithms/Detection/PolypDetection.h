@@ -28,8 +28,8 @@ SurfaceCurvature surfaceCurvature(const TriangleMesh& mesh, const Eigen::MatrixX
 /// Computer-aided detection of polyps on a colon surface (an open tube or a closed colon).
 struct PolypDetectionOptions
 {
-  /// Candidates whose base is smaller are dropped (mm): 6 mm is the size from which CT
-  /// colonography reports polyps.
+    /// Candidates whose base measures more than 1 mm less are dropped (mm; the size is measured
+  /// to about 1 mm): 6 mm is the size from which CT colonography reports polyps.
   double minimumSize = 6.0;
   /// 1 (fewer false candidates), 2 (default) or 3 (more polyps found, more false candidates).
   int sensitivity = 2;
@@ -60,6 +60,8 @@ struct PolypDetection
   /// Cap-like regions looked at, and why the others were dropped.
   int regions = 0;
   int nearAnOpening = 0, elongated = 0, tooFlat = 0, tooSmall = 0, notIsolated = 0;
+  /// Each dropped region's apex and why it was dropped.
+  std::vector<std::pair<Eigen::Vector3d, std::string>> dropped;
   std::vector<std::pair<std::string, double>> stageSeconds;
 };
 
