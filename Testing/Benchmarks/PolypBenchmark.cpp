@@ -28,6 +28,7 @@ int main()
 {
   int reportable = 0, found = 0, falseCandidates = 0, colons = 0, polyps = 0;
   double worstSize = 0.0;
+  std::vector<double> sizeErrors; // measured - true, mm
   std::printf("%-6s %8s %10s %8s %8s %8s\n", "colon", "polyps", ">= 6 mm", "found", "false",
               "seconds");
   for (std::uint64_t seed = 1; seed <= 10; ++seed)
@@ -43,6 +44,13 @@ int main()
     const tubular::testing::PolypMatch m = tubular::testing::matchPolyps(phantom, detection);
     const int colonReportable = m.reportable, colonFound = m.found, colonFalse = m.falseCandidates;
     worstSize = std::max(worstSize, m.worstSizeError);
+    for (size_t p = 0; p < phantom.polyps.size(); ++p)
+    {
+      if (m.candidateOf[p] >= 0 && phantom.polyps[p].size >= 6.0)
+      {
+        sizeErrors.push_back(detection.candidates[m.candidateOf[p]].size - phantom.polyps[p].size);
+      }
+    }
     // Why each missed polyp was missed: the dropped region nearest its top, if any.
     for (size_t p = 0; p < phantom.polyps.size(); ++p)
     {
@@ -76,6 +84,23 @@ int main()
               "%.2f false candidates per colon, sizes within %.1f mm\n",
               colons, polyps, reportable, 100.0 * found / std::max(1, reportable), found,
               static_cast<double>(falseCandidates) / colons, worstSize);
+  if (!sizeErrors.empty())
+  {
+    std::vector<double> absolute;
+    for (double e : sizeErrors)
+    {
+      absolute.push_back(std::abs(e));
+    }
+    std::sort(absolute.begin(), absolute.end());
+    std::sort(sizeErrors.begin(), sizeErrors.end());
+    std::printf(
+        "size error of the polyps found (measured - true): from %.1f to %.1f mm; |error| "
+        "median %.2f, 90th percentile %.2f mm; within 1.5 mm: %.0f %%\n",
+        sizeErrors.front(), sizeErrors.back(), absolute[absolute.size() / 2],
+        absolute[std::min(absolute.size() - 1, absolute.size() * 9 / 10)],
+        100.0 * std::count_if(absolute.begin(), absolute.end(), [](double e) { return e <= 1.5; }) /
+            absolute.size());
+  }
 
   phantoms::DetectionColonSpec spec;
   spec.vertexCount = 250000;

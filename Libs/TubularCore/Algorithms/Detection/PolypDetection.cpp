@@ -647,7 +647,7 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
         }
       }
     }
-        if (reachesRing || saddle > 0.1 * stops)
+    if (reachesRing || saddle > 0.1 * stops)
     {
       ++result.notIsolated; // a fold or a tenia running on, or more than the detector's scale
       result.dropped.emplace_back(mesh.V.row(apex).transpose(),
@@ -655,9 +655,10 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
                                               : "not isolated: a saddle above half its height");
       continue;
     }
-    // Size: the hill's area above half its height (faces clipped there; robust to how well the
-    // quadric follows the wall far out), r50 = sqrt(area / pi); a spherical cap of height h
-    // whose half-height circle has radius r50 has base radius sqrt(2 r50^2 - h^2 / 2).
+    // Size: the hill's area above 30 % of its height (faces clipped there; above the wall
+    // model's errors near the base, below the top's), r = sqrt(area / pi); a spherical cap of
+    // base radius a and height h is r^2 = (1 - f) (a^2 + f h^2) wide at the fraction f of its
+    // height, so a = sqrt(r^2 / 0.7 - 0.3 h^2).
     double area = 0.0;
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
@@ -692,7 +693,7 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
       {
         continue;
       }
-      const double a = areaAbove(p[0], p[1], p[2], h[0], h[1], h[2], 0.5 * topHeight);
+      const double a = areaAbove(p[0], p[1], p[2], h[0], h[1], h[2], 0.3 * topHeight);
       const Eigen::Vector2d c = (p[0] + p[1] + p[2]) / 3.0;
       area += a;
       mean += a * c;
@@ -715,7 +716,7 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
     candidate.inward = normal;
     candidate.height = topHeight;
     candidate.size =
-        2.0 * std::sqrt(std::max(area / M_PI, 2.0 * area / M_PI - 0.5 * topHeight * topHeight));
+        2.0 * std::sqrt(std::max(area / M_PI, area / M_PI / 0.7 - 0.3 * topHeight * topHeight));
     candidate.elongation = std::sqrt(high / low);
     candidate.region = raised;
     double nearest = std::numeric_limits<double>::infinity();
@@ -745,13 +746,13 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
       result.dropped.emplace_back(mesh.V.row(apex).transpose(), "flat");
       continue;
     }
-        // The size is measured to about a millimetre (on the phantoms from 1.1 mm under to 1.6 mm
+    // The size is measured to about a millimetre (on the phantoms from 1.1 mm under to 1.6 mm
     // over): a candidate is dropped only when it measures more than 1 mm under the minimum, so
     // that a 6 mm polyp measured 5.4 mm is still shown (with its measured size).
     if (candidate.size < options.minimumSize - kSizeUncertainty)
     {
       ++result.tooSmall;
-            result.dropped.emplace_back(mesh.V.row(apex).transpose(),
+      result.dropped.emplace_back(mesh.V.row(apex).transpose(),
                                   "under the minimum size (" +
                                       std::to_string(candidate.size).substr(0, 4) + " mm, " +
                                       std::to_string(candidate.height).substr(0, 4) + " high)");
