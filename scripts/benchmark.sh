@@ -9,7 +9,7 @@ cd "$root/benchmark-output"
 for benchmark in CommandBenchmark ConformalBenchmark StretchBenchmark DissectionBenchmark SegmentationBenchmark RepairBenchmark PolypBenchmark SSMBenchmark PlatesBenchmark GroupTestsBenchmark WorkbenchBenchmark; do
   echo "== $benchmark"
   # The dissection benchmark renders: give it a virtual display.
-    xvfb-run -a -s "-screen 0 1920x1080x24 -noreset" "$root/build/bin/$benchmark" || status=1
+  xvfb-run -a -s "-screen 0 1920x1080x24 -noreset" "$root/build/bin/$benchmark" || status=1
 done
 echo "== SegmentationBenchmark 512 700 (the longest real scans)"
 "$root/build/bin/SegmentationBenchmark" 512 700 || status=1

@@ -240,6 +240,23 @@ class PythonRefusals(unittest.TestCase):
         self.assertFalse(logic.GetRepaired())
         self.assertGreater(centreline.GetNumberOfControlPoints(), 10)
 
+    def test_polyp_candidates_on_a_plain_tube_finds_none_and_checks_its_settings(self):
+        # A smooth cylinder has no cap anywhere: no candidate; the features are written per vertex
+        # (a rut inside a tube: shape index -0.5).
+        before = self.scene.GetNumberOfNodes()
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.polyp_candidates(self.scene, self.model, MinimumSise=4)
+        self.assertIn("PolypCandidates has no setting 'MinimumSise'", str(caught.exception))
+        with self.assertRaises(ts.TubularShapeError) as caught:
+            ts.polyp_candidates(self.scene, self.model, sensitivity="extreme")
+        self.assertIn("Sensitivity must be low, medium or high", str(caught.exception))
+        self.assertEqual(self.scene.GetNumberOfNodes(), before)
+        candidates, features, logic = ts.polyp_candidates(self.scene, self.model, features=True)
+        self.assertEqual(candidates.GetNumberOfControlPoints(), 0)
+        self.assertEqual(logic.GetNumberOfCandidates(), 0)
+        index = features.GetPolyData().GetPointData().GetArray("ShapeIndex")
+        self.assertEqual(index.GetNumberOfTuples(), self.model.GetPolyData().GetNumberOfPoints())
+
     def test_a_failed_unfold_leaves_the_scene_as_it_was(self):
         before = self.scene.GetNumberOfNodes()
         with self.assertRaises(ts.TubularShapeError) as caught:
