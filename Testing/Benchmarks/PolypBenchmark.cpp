@@ -28,7 +28,8 @@ int main()
 {
   int reportable = 0, found = 0, falseCandidates = 0, colons = 0, polyps = 0;
   double worstSize = 0.0;
-  std::vector<double> sizeErrors; // measured - true, mm
+    std::vector<double> sizeErrors; // measured - true, mm
+  int levelFound[4] = {0, 0, 0, 0}, levelFalse[4] = {0, 0, 0, 0};
   std::printf("%-6s %8s %10s %8s %8s %8s\n", "colon", "polyps", ">= 6 mm", "found", "false",
               "seconds");
   for (std::uint64_t seed = 1; seed <= 10; ++seed)
@@ -39,7 +40,17 @@ int main()
     spec.seed = seed;
     const phantoms::DetectionColonPhantom phantom = phantoms::detectionColonPhantom(spec);
     Stopwatch time;
-    const PolypDetection detection = detectPolyps(phantom.mesh);
+        const PolypDetection detection = detectPolyps(phantom.mesh);
+    // The other sensitivity levels on the same colon: the trade-off.
+    for (int level : {1, 3})
+    {
+      PolypDetectionOptions options;
+      options.sensitivity = level;
+      const tubular::testing::PolypMatch other =
+          tubular::testing::matchPolyps(phantom, detectPolyps(phantom.mesh, options));
+      levelFound[level] += other.found;
+      levelFalse[level] += other.falseCandidates;
+    }
     const double seconds = time.seconds();
     const tubular::testing::PolypMatch m = tubular::testing::matchPolyps(phantom, detection);
     const int colonReportable = m.reportable, colonFound = m.found, colonFalse = m.falseCandidates;
@@ -69,8 +80,20 @@ int main()
           why = reason;
         }
       }
-      std::printf("         missed: %.1f mm polyp (height %.1f)%s: %s\n", polyp.size, polyp.height,
-                  polyp.nextToFold ? " next to a fold" : "", why.c_str());
+            int top = 0;
+      for (int v = 0; v < phantom.mesh.vertexCount(); ++v)
+      {
+        if ((phantom.mesh.V.row(v).transpose() - polyp.top).norm() <
+            (phantom.mesh.V.row(top).transpose() - polyp.top).norm())
+        {
+          top = v;
+        }
+      }
+      std::printf("         missed: %.1f mm polyp (height %.1f)%s: %s (at its top: shape index "
+                  "%.2f, curvedness %.3f /mm)\n",
+                  polyp.size, polyp.height, polyp.nextToFold ? " next to a fold" : "",
+                  why.c_str(), detection.curvature.shapeIndex[top],
+                  detection.curvature.curvedness[top]);
     }
     std::printf("%-6d %8zu %10d %8d %8d %8.2f\n", static_cast<int>(seed), phantom.polyps.size(),
                 colonReportable, colonFound, colonFalse, seconds);
@@ -84,6 +107,12 @@ int main()
               "%.2f false candidates per colon, sizes within %.1f mm\n",
               colons, polyps, reportable, 100.0 * found / std::max(1, reportable), found,
               static_cast<double>(falseCandidates) / colons, worstSize);
+    for (int level : {1, 3})
+  {
+    std::printf("sensitivity %s: %.1f %% found, %.2f false candidates per colon\n",
+                level == 1 ? "low " : "high", 100.0 * levelFound[level] / std::max(1, reportable),
+                static_cast<double>(levelFalse[level]) / colons);
+  }
   if (!sizeErrors.empty())
   {
     std::vector<double> absolute;

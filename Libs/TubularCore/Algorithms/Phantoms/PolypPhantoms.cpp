@@ -119,7 +119,17 @@ DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
       const double at = polyp.nextToFold
                             ? ((s - before < after - s) ? before + offset : after - offset)
                             : 0.5 * (before + after);
-      if (at - before >= std::min(offset, clear) - 1e-12 &&
+      // Nor on another polyp: bases at least 3 mm apart (two polyps in one gap of one third
+      // would otherwise stack into one odd lesion).
+      const bool apart =
+          std::all_of(phantom.polyps.begin(), phantom.polyps.end(),
+                      [&](const SessilePolyp& other)
+                      {
+                        return std::hypot((at - other.position) * L,
+                                          angleDifference(polyp.angle, other.angle) * R) >=
+                               0.5 * (polyp.size + other.size) + 3.0;
+                      });
+      if (apart && at - before >= std::min(offset, clear) - 1e-12 &&
           after - at >= std::min(offset, clear) - 1e-12 && at > 30.0 / L && at < 1.0 - 30.0 / L)
       {
         polyp.position = at;
