@@ -108,7 +108,7 @@ namespace
 
 // Prints each polyp and what found it, and every false candidate.
 tubular::testing::PolypMatch score(const phantoms::DetectionColonPhantom& phantom,
-                          const PolypDetection& detection)
+                                   const PolypDetection& detection)
 {
   const tubular::testing::PolypMatch m = tubular::testing::matchPolyps(phantom, detection);
   for (size_t p = 0; p < phantom.polyps.size(); ++p)
@@ -155,12 +155,11 @@ TEST(PolypDetection, FindsThePolypsOfSixMillimetresAndMoreWithFewFalseCandidates
               detection.tooSmall, detection.notIsolated);
   const tubular::testing::PolypMatch s = score(phantom, detection);
   ASSERT_GE(s.reportable, 6);
-    // Every reportable polyp, no more than 3 false candidates; sizes within 2 mm (the target is
-  // 1.5: a large dome between folds measures up to 1.8 mm small here).
+  // Every reportable polyp, no more than 3 false candidates, sizes within 1.5 mm.
   EXPECT_EQ(s.found, s.reportable);
   EXPECT_LE(s.falseCandidates, 3);
-  EXPECT_LE(s.worstSizeError, 2.0);
-    // Ranked by score; none measured more than 1 mm under the minimum size (its uncertainty).
+  EXPECT_LE(s.worstSizeError, 1.5);
+  // Ranked by score; none measured more than 1 mm under the minimum size (its uncertainty).
   for (size_t c = 0; c < detection.candidates.size(); ++c)
   {
     EXPECT_GE(detection.candidates[c].size, 5.0);

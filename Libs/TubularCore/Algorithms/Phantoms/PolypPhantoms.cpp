@@ -6,6 +6,8 @@
 #include "Phantoms/SmoothCurve.h"
 #include "Phantoms/SweptTube.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 
@@ -143,7 +145,24 @@ DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
     }
     phantom.polyps.push_back(polyp);
   }
-  const auto radius = [&](double theta, double s)
+  SweepSpec sweep;
+  const double circumference = kTwoPi * R;
+  sweep.around =
+      std::max(12, static_cast<int>(std::round(std::sqrt(spec.vertexCount * circumference / L))));
+  sweep.along = std::max(8, (spec.vertexCount + sweep.around - 1) / sweep.around);
+  sweep.centre = [&curve](double s) { return curve(s); };
+  // A polyp's footprint is a disc on the wall itself: distances are taken between points of the
+  // plain wall (radius R), not along the centreline, which the wall inside a bend is shorter
+  // than (a round polyp there would be squeezed into a ridge).
+  const std::vector<SweepFrame> plainFrames = sweepFrames(sweep);
+  const auto plainWall = [&](double theta, double s)
+  { return Eigen::Vector3d(curve(s) + R * sweepDirection(plainFrames, theta, s)); };
+  std::vector<Eigen::Vector3d> bases;
+  for (const SessilePolyp& polyp : phantom.polyps)
+  {
+    bases.push_back(plainWall(polyp.angle, polyp.position));
+  }
+  sweep.radius = [&](double theta, double s)
   {
     double inward = foldProfile(theta, s);
     for (int t = 0; t < 3; ++t)
@@ -152,22 +171,18 @@ DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
           angleDifference(theta, phantom.teniaAngle + t * sector) * R / spec.teniaHalfWidth;
       inward += spec.teniaHeight * std::exp(-d * d);
     }
-    for (const SessilePolyp& polyp : phantom.polyps)
+    for (size_t k = 0; k < phantom.polyps.size(); ++k)
     {
-      const double r =
-          std::hypot((s - polyp.position) * L, angleDifference(theta, polyp.angle) * R);
-      inward += capHeight(0.5 * polyp.size, polyp.height, r);
+      const SessilePolyp& polyp = phantom.polyps[k];
+      // Beyond two sizes along the centreline no bend brings the wall back within its base.
+      if (std::abs(s - polyp.position) * L > 2.0 * polyp.size + 5.0)
+      {
+        continue;
+      }
+      inward += capHeight(0.5 * polyp.size, polyp.height, (plainWall(theta, s) - bases[k]).norm());
     }
     return R - inward;
   };
-
-  SweepSpec sweep;
-  const double circumference = kTwoPi * R;
-  sweep.around =
-      std::max(12, static_cast<int>(std::round(std::sqrt(spec.vertexCount * circumference / L))));
-  sweep.along = std::max(8, (spec.vertexCount + sweep.around - 1) / sweep.around);
-  sweep.centre = [&curve](double s) { return curve(s); };
-  sweep.radius = radius;
   phantom.mesh = sweepTube(sweep);
   const std::vector<SweepFrame> frames = sweepFrames(sweep);
   for (SessilePolyp& polyp : phantom.polyps)
