@@ -19,7 +19,7 @@ set_tests_properties(DependencyRule PROPERTIES LABELS unit)
 add_test(NAME Python.CliDescription
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/Python/test_cli_description.py)
 set_tests_properties(Python.CliDescription PROPERTIES SKIP_RETURN_CODE 77 LABELS python
-  ENVIRONMENT "TUBULAR_CYLPARAM=$<TARGET_FILE:CylParam>;TUBULAR_VIRTUALDISSECTION=$<TARGET_FILE:VirtualDissection>;TUBULAR_SEGMENT=$<TARGET_FILE:TubularSegment>;TUBULAR_COMMAND=$<TARGET_FILE:tubular>")
+  ENVIRONMENT "TUBULAR_CYLPARAM=$<TARGET_FILE:CylParam>;TUBULAR_VIRTUALDISSECTION=$<TARGET_FILE:VirtualDissection>;TUBULAR_SEGMENT=$<TARGET_FILE:TubularSegment>;TUBULAR_POLYPCANDIDATES=$<TARGET_FILE:PolypCandidates>;TUBULAR_COMMAND=$<TARGET_FILE:tubular>")
 
 add_subdirectory(Workbench)
 

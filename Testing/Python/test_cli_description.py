@@ -1,4 +1,4 @@
-"""The CLI executables (CylParam, VirtualDissection, TubularSegment) describe themselves
+"""The CLI executables (CylParam, VirtualDissection, PolypCandidates, TubularSegment) describe themselves
 correctly to 3D Slicer.
 
 Checked with Python's own XML parser, independent of the one the module uses: the --xml output
@@ -19,9 +19,11 @@ import xml.etree.ElementTree as ET
 CYLPARAM = os.environ["TUBULAR_CYLPARAM"]
 VIRTUALDISSECTION = os.environ["TUBULAR_VIRTUALDISSECTION"]
 SEGMENT = os.environ["TUBULAR_SEGMENT"]
+POLYPCANDIDATES = os.environ["TUBULAR_POLYPCANDIDATES"]
 TUBULAR = os.environ["TUBULAR_COMMAND"]
 MODULES = {"CylParam": (CYLPARAM, ["inputModel", "outputModel"], "cylinderLength"),
            "VirtualDissection": (VIRTUALDISSECTION, ["inputModel", "flatModel"], "surfacePointRAS"),
+           "PolypCandidates": (POLYPCANDIDATES, ["inputModel", "candidates"], "candidateCount"),
            "TubularSegment": (SEGMENT, ["inputVolume", "outputModel"], "triangles")}
 
 VALUE_TAGS = {
@@ -59,7 +61,7 @@ class CommandHelp(unittest.TestCase):
                     ("ssm", "fit"): "usage: tubular ssm fit <model folder> <subject> <output folder>",
                     ("param",): "--method", ("unfold",): "--method", ("segment",): "--labels",
                     ("ssm", "build"): "--subjectTable", ("ssm", "analyze"): "--subjectTable",
-                    ("plates",): "--regionBox"}
+                    ("plates",): "--regionBox", ("polyps",): "--sensitivity"}
         with tempfile.TemporaryDirectory() as folder:
             for words, text in expected.items():
                 for flag in ("--help", "-h"):
