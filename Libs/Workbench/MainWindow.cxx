@@ -1261,6 +1261,7 @@ void MainWindow::surfacePointChosen(const double ras[3], bool fromFlat,
     (void)fromFlat;
     return;
   }
+  display_->setMarkerScale(result ? result->localScale : 0.0);
   display_->setMarker(ras, result ? result->flat : nullptr);
   slicesTo(ras);
 }
@@ -2159,6 +2160,7 @@ void MainWindow::goToSurfacePoint(const double ras[3], const QString& what)
   if (navigator_ && navigator_->fromSurface(ras, result, error))
   {
     lookAt(result);
+    display_->setMarkerScale(result.localScale);
     display_->setMarker(result.surface, result.flat);
   }
   else

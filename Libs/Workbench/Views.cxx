@@ -1047,6 +1047,7 @@ struct DisplayManager::Private
   vtkNew<vtkActor2D> scaleBar;
   vtkNew<vtkTextActor> scaleBarText;
   double millimetresPerUnit = 0.0;
+  double markerMillimetresPerUnit = 0.0;
 
   void updateScaleBar();
 };
@@ -1081,7 +1082,19 @@ void DisplayManager::Private::updateScaleBar()
   scaleBarPoints->SetPoint(2, x0 + pixels, y0, 0.0);
   scaleBarPoints->SetPoint(3, x0 + pixels, y0 + 5.0, 0.0);
   scaleBarPoints->Modified();
+  // Where the map shrinks (a dome, a pouch) or stretches the wall, at the marker: a line above.
   std::ostringstream text;
+  if (markerInFlat && markerMillimetresPerUnit > 0.0)
+  {
+    const double ratio = markerMillimetresPerUnit / millimetresPerUnit;
+    if (ratio > 1.15 || ratio < 1.0 / 1.15)
+    {
+      text.precision(2);
+      text << "at the marker: shown " << (ratio > 1.0 ? ratio : 1.0 / ratio) << "x "
+           << (ratio > 1.0 ? "smaller" : "larger") << "\n";
+      text.precision(6);
+    }
+  }
   text << length << " mm";
   scaleBarText->SetInput(text.str().c_str());
   scaleBarText->SetPosition(x0 + pixels + 6.0, y0 - 4.0);
@@ -1159,6 +1172,8 @@ DisplayManager::DisplayManager(ThreeDView* threeD, FlatView* flat, std::array<Sl
     d->scaleBar->GetProperty()->SetLineWidth(2.0);
     d->scaleBarText->GetTextProperty()->SetFontSize(13);
     d->scaleBarText->GetTextProperty()->SetColor(0.95, 0.95, 0.95);
+    d->scaleBarText->GetTextProperty()->SetBackgroundColor(0.1, 0.1, 0.12);
+    d->scaleBarText->GetTextProperty()->SetBackgroundOpacity(0.65);
     d->scaleBar->SetVisibility(false);
     d->scaleBarText->SetVisibility(false);
     flat->renderer()->AddViewProp(d->scaleBar);
@@ -1388,6 +1403,11 @@ void DisplayManager::setMarker(const double ras[3], const double* flat)
     d->markerFlatPoint[1] = flat[1];
   }
   update();
+}
+
+void DisplayManager::setMarkerScale(double millimetresPerUnit)
+{
+  d->markerMillimetresPerUnit = millimetresPerUnit;
 }
 
 bool DisplayManager::marker(double ras[3]) const
@@ -1655,7 +1675,7 @@ void DisplayManager::update()
             ball->SetMapper(mapper);
             ball->SetPosition(points[i].data());
             ball->SetScale(glyphRadius);
-                        ball->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+            ball->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
             if (rings)
             {
               // A candidate's ball must not hide the lesion it marks in a close-up.

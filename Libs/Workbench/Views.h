@@ -206,7 +206,10 @@ public:
   bool setOverlay(const std::string& arrayName, std::string& error);
   std::string overlay() const;
   /// The navigation marker in both views (RAS, and its flat point when known).
-  void setMarker(const double ras[3], const double* flat);
+    void setMarker(const double ras[3], const double* flat);
+  /// The flat view's scale at the marker (mm of wall per flat model unit; 0: unknown): the
+  /// scale bar says how much smaller or larger than on average the wall there is shown.
+  void setMarkerScale(double millimetresPerUnit);
   bool marker(double ras[3]) const;
   vtkTubularVolumeNode* backgroundVolume() const;
 

@@ -101,8 +101,10 @@ struct NavigationResult
   double position[3] = {0, 0, 0};
   double focalPoint[3] = {0, 0, 0};
   double viewUp[3] = {0, 0, 1};
-  double viewAngle = 60.0;
+    double viewAngle = 60.0;
   bool fallback = false;
+  /// mm of wall per flat model unit at the spot (0: unknown): the flat view's local scale.
+  double localScale = 0.0;
 };
 
 class Navigator

@@ -20,6 +20,7 @@
 #include "Unfolding/FlatNavigation.h"
 #include "Unfolding/ShadingNormals.h"
 
+#include <Eigen/Geometry>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
@@ -47,6 +48,8 @@ struct vtkVirtualDissectionLogic::Navigation
   Eigen::MatrixX3d normals;
   double scale = 1.0;
   std::unique_ptr<tubular::FlatNavigator> navigator;
+  /// Faces around each flat vertex, for the local scale.
+  std::vector<std::vector<int>> vertexFaces;
 };
 
 struct vtkVirtualDissectionLogic::QueryResult
@@ -56,6 +59,7 @@ struct vtkVirtualDissectionLogic::QueryResult
   Eigen::Vector3d centrelinePoint = Eigen::Vector3d::Zero();
   tubular::CameraPose camera;
   Eigen::Vector2i pixel = Eigen::Vector2i::Zero();
+  double localScale = 0.0;
 };
 
 namespace
@@ -345,7 +349,7 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
     {
       Piece& piece = pieces[i];
       piece.segment = surfaces[i].first;
-            // "parameterizing (segment 2 of 3): ...": one stage per kind in the command's times.
+      // "parameterizing (segment 2 of 3): ...": one stage per kind in the command's times.
       const std::string which =
           count > 1 ? " (segment " + std::to_string(i + 1) + " of " + std::to_string(count) + ")"
                     : "";
@@ -388,7 +392,7 @@ bool vtkVirtualDissectionLogic::Unfold(vtkTubularModelNode* input,
               std::array<Eigen::Vector3d, 2>{Eigen::Vector3d(points[0], points[1], points[2]),
                                              Eigen::Vector3d(points[3], points[4], points[5])};
         }
-                options.progress = [this, &stage, start, span](double fraction, const std::string& what)
+        options.progress = [this, &stage, start, span](double fraction, const std::string& what)
         {
           // The repair is a stage of its own in the command's times.
           this->SetProgress(start + 0.85 * span * fraction,
@@ -794,6 +798,14 @@ vtkVirtualDissectionLogic::NavigationFor(vtkTubularModelNode* flatNode,
   }
   navigation->navigator = std::make_unique<tubular::FlatNavigator>(
       navigation->flat, std::move(centrelines), navigation->normals);
+  navigation->vertexFaces.assign(navigation->flat.plane.vertexCount(), {});
+  for (int f = 0; f < navigation->flat.plane.faceCount(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      navigation->vertexFaces[navigation->flat.plane.F(f, k)].push_back(f);
+    }
+  }
   navigation->flatNode = flatNode;
   navigation->centrelineNode = centrelineNode;
   navigation->flatTime = flatNode->GetMTime();
@@ -814,6 +826,29 @@ void answer(Result& query, const Navigation& navigation, const tubular::SurfaceH
   query.camera = navigation.navigator->cameraFor(hit);
   query.pixel = {x, y};
   query.valid = true;
+  // The local scale: wall area over plane area of the faces that share a corner with the hit's.
+  std::vector<int> around;
+  for (int k = 0; k < 3; ++k)
+  {
+    const auto& faces = navigation.vertexFaces[navigation.flat.plane.F(hit.flatFace, k)];
+    around.insert(around.end(), faces.begin(), faces.end());
+  }
+  std::sort(around.begin(), around.end());
+  around.erase(std::unique(around.begin(), around.end()), around.end());
+  double wall = 0.0, plane = 0.0;
+  for (int f : around)
+  {
+    const auto& F = navigation.flat.plane.F;
+    const Eigen::Vector3d a = navigation.flat.surface.row(F(f, 0)),
+                          b = navigation.flat.surface.row(F(f, 1)),
+                          c = navigation.flat.surface.row(F(f, 2));
+    wall += 0.5 * (b - a).cross(c - a).norm();
+    const Eigen::Vector3d p = navigation.flat.plane.V.row(F(f, 0)),
+                          q = navigation.flat.plane.V.row(F(f, 1)),
+                          r = navigation.flat.plane.V.row(F(f, 2));
+    plane += 0.5 * std::abs((q - p).cross(r - p).z());
+  }
+  query.localScale = plane > 0.0 ? std::sqrt(wall / plane) : 0.0;
 }
 } // namespace
 
@@ -1000,6 +1035,11 @@ void vtkVirtualDissectionLogic::GetPixel(int pixel[2]) const
 {
   pixel[0] = this->Query->pixel.x();
   pixel[1] = this->Query->pixel.y();
+}
+
+double vtkVirtualDissectionLogic::GetLocalScale() const
+{
+  return this->Query->valid ? this->Query->localScale : 0.0;
 }
 
 int vtkVirtualDissectionLogic::GetStrip() const

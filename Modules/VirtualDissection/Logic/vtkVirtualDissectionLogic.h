@@ -102,6 +102,10 @@ public:
   int GetStrip() const;
   int GetSegment() const;
   void GetStripParameter(double parameter[2]) const;
+    /// How much wall one unit of the flat plane (QueryParameter's units) stands for at the last
+  /// query's spot: mm per unit, from the areas of the faces around it. The flat view is not to
+  /// one scale: a dome's flat image is smaller than plain wall's (the map shrinks it).
+  double GetLocalScale() const;
   /// The flat model's scale: its vertices are (angle, axial, 0) times this (1, or mm per unit).
   double GetFlatScale(vtkTubularModelNode* flat);
 

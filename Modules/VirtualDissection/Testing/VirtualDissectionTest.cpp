@@ -828,3 +828,36 @@ TEST(VirtualDissectionCli, RefusesAModelWithThreeBoundariesWithoutWritingAnythin
   EXPECT_FALSE(test::fileExists(flat));
   std::remove(input.c_str());
 }
+
+TEST(VirtualDissectionLogic, TheLocalScaleIsThatOfTheMapAtTheSpot)
+{
+  // A cylinder maps to one scale: sqrt(A / (2 pi h)) mm per unit everywhere (its radius).
+  Dissection tube(toPolyData(phantoms::openCylinder(10.0, 60.0, 48, 60)));
+  ASSERT_TRUE(tube.logic->Unfold(tube.input, tube.parameters, tube.flat, tube.centreline));
+  const double h = tube.logic->GetCylinderLength();
+  for (const double axial : {0.23 * h, 0.5 * h, 0.81 * h})
+  {
+    ASSERT_TRUE(tube.logic->QueryParameter(tube.flat, tube.centreline, 2.0, axial));
+    EXPECT_NEAR(tube.logic->GetLocalScale(), 10.0, 0.15) << axial;
+  }
+  // The conformal map of a surface of revolution scales it by its local radius (angle s, axial
+  // t = integral of ds / r): on a cone from radius 15 to 7 mm the flat view's scale at a spot is
+  // that spot's distance from the axis.
+  Dissection cone(toPolyData(phantoms::coneFrustum(15.0, 7.0, 60.0, 96, 120)));
+  cone.parameters->SetParameter(vtkVirtualDissectionLogic::MethodParameter, "conformal");
+  ASSERT_TRUE(cone.logic->Unfold(cone.input, cone.parameters, cone.flat, cone.centreline))
+      << cone.logic->GetErrorMessage();
+  const double length = cone.logic->GetCylinderLength();
+  double smallest = 1e9, largest = 0.0;
+  for (const double axial : {0.1, 0.3, 0.5, 0.7, 0.9})
+  {
+    ASSERT_TRUE(cone.logic->QueryParameter(cone.flat, cone.centreline, 1.7, axial * length));
+    double p[3];
+    cone.logic->GetSurfacePoint(p);
+    const double radius = std::hypot(p[0], p[1]);
+    EXPECT_NEAR(cone.logic->GetLocalScale(), radius, 0.03 * radius) << axial;
+    smallest = std::min(smallest, radius);
+    largest = std::max(largest, radius);
+  }
+  EXPECT_GT(largest / smallest, 1.6); // the scale does change along the view
+}
