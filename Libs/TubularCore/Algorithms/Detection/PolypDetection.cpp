@@ -299,12 +299,13 @@ double areaAbove(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen
 
 } // namespace
 
-SurfaceCurvature surfaceCurvature(const TriangleMesh& mesh, const Eigen::MatrixX3d& normals,
-                                  double radius)
+namespace
+{
+
+SurfaceCurvature curvatureAlong(const TriangleMesh& mesh, const Eigen::MatrixX3d& normals,
+                                double radius, const Adjacency& neighbours)
 {
   const int n = mesh.vertexCount();
-  const MeshConnectivity connectivity = buildConnectivity(mesh);
-  const Adjacency neighbours = adjacency(connectivity, n);
   BallGatherer ball(mesh, neighbours);
   SurfaceCurvature c;
   c.k1 = Eigen::VectorXd::Zero(n);
@@ -351,6 +352,15 @@ SurfaceCurvature surfaceCurvature(const TriangleMesh& mesh, const Eigen::MatrixX
   return c;
 }
 
+} // namespace
+
+SurfaceCurvature surfaceCurvature(const TriangleMesh& mesh, const Eigen::MatrixX3d& normals,
+                                  double radius)
+{
+  return curvatureAlong(mesh, normals, radius,
+                        adjacency(buildConnectivity(mesh), mesh.vertexCount()));
+}
+
 PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptions& options)
 {
   using Clock = std::chrono::steady_clock;
@@ -364,7 +374,11 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
     throw InvalidInputError("the minimum size must be 0 mm or more, the sensitivity 1, 2 or 3 "
                             "and the curvature radius 0 (automatic) or more");
   }
-  const TopologyReport topology = analyzeTopology(input);
+  // One set of tables for the whole run: turning faces over leaves edges and incidences as they
+  // are.
+  const MeshConnectivity connectivity = buildConnectivity(input);
+  const Adjacency neighbours = adjacency(connectivity, input.vertexCount());
+  const TopologyReport topology = analyzeTopology(input, connectivity);
   if (topology.nonManifoldEdgeCount > 0 || !topology.orientable)
   {
     throw InvalidInputError("the surface is not an orientable manifold (" +
@@ -404,7 +418,7 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
   // smallest polyp reported (6 mm across).
   const double radius = options.curvatureRadius > 0.0 ? options.curvatureRadius : 2.5;
   report(0.05, "curvature");
-  result.curvature = surfaceCurvature(mesh, inward, radius);
+  result.curvature = curvatureAlong(mesh, inward, radius, neighbours);
   const Eigen::VectorXd& si = result.curvature.shapeIndex;
   const Eigen::VectorXd& cv = result.curvature.curvedness;
   stage("curvature", 0.6);
@@ -422,8 +436,6 @@ PolypDetection detectPolyps(const TriangleMesh& input, const PolypDetectionOptio
   // Regions: seeds (cap-like and curved enough, by the sensitivity) grown through vertices that
   // are still dome-like (shape index >= 0.6, above a ridge's 0.5, curvedness >= 0.05 /mm).
   const Thresholds thresholds = thresholdsFor(options.sensitivity);
-  const MeshConnectivity connectivity = buildConnectivity(mesh);
-  const Adjacency neighbours = adjacency(connectivity, n);
   std::vector<int> regionOf(n, -1);
   std::vector<std::vector<int>> regions;
   for (int v = 0; v < n; ++v)
