@@ -30,6 +30,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Parameterization/StretchCylindrical.cpp
   Parameterization/TubeParameterization.cpp
   Plates/PlateClustering.cpp
+  Registration/ColonRegistration.cpp
   Plates/SolidPlate.cpp
   Shape/Correspondence.cpp
   Shape/CorrespondenceObjective.cpp
@@ -48,6 +49,7 @@ set(TUBULAR_ALGORITHM_SOURCES
   Phantoms/DefectPhantoms.cpp
   Phantoms/FeatureTubes.cpp
   Phantoms/PolypPhantoms.cpp
+  Phantoms/RegistrationPhantoms.cpp
   Phantoms/SweptTube.cpp
   Phantoms/TubePhantoms.cpp
   Unfolding/Centreline.cpp

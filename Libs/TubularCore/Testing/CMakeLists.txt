@@ -10,6 +10,7 @@ tubular_add_gtest(NAME TubularAlgorithmsTests
     StretchCylindricalTest.cpp
     UnfoldingTest.cpp
     PolypDetectionTest.cpp
+    ColonRegistrationTest.cpp
   LIBRARIES TubularCore VTK::IOImage nlohmann_json::nlohmann_json)
 
 tubular_add_gtest(NAME TubularShapeAlgorithmsTests

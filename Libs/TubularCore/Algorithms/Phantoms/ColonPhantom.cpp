@@ -71,7 +71,7 @@ std::vector<Eigen::Vector2d> fingerRings(const Polyp& polyp, double stalk, doubl
 
 } // namespace
 
-SmoothCurve colonCentreline(double length)
+SmoothCurve colonCentreline(double length, double wobble, std::uint64_t seed)
 {
   // Control points in RAS millimetres: cecum low on the right, up the ascending colon, across
   // the transverse colon (sagging), down the descending colon, an S-shaped sigmoid, rectum.
@@ -79,6 +79,17 @@ SmoothCurve colonCentreline(double length)
       {70, 10, -80},  {80, 15, -20},  {75, 20, 40},  {55, 35, 70},  {20, 50, 45},
       {-20, 50, 40},  {-55, 35, 70},  {-78, 15, 55}, {-82, 10, 0},  {-75, 10, -60},
       {-45, 30, -90}, {-10, 20, -70}, {10, 5, -100}, {0, -20, -130}};
+  if (wobble > 0.0)
+  {
+    Random random(seed);
+    for (auto& p : control)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        p[k] += random.uniform(-wobble, wobble);
+      }
+    }
+  }
   const double scale = length / SmoothCurve(control).length();
   for (auto& p : control)
   {

@@ -35,7 +35,7 @@ double capHeight(double a, double h, double r)
 
 } // namespace
 
-DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
+ColonMaterial colonMaterial(const DetectionColonSpec& spec)
 {
   if (spec.vertexCount < 1000 || !(spec.length > 0.0) || !(spec.radius > 0.0) || spec.polyps < 0 ||
       !(spec.minimumSize > 0.0) || spec.maximumSize < spec.minimumSize)
@@ -44,47 +44,22 @@ DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
                             "and polyp sizes from a positive minimum up to the maximum");
   }
   const double R = spec.radius, L = spec.length;
-  const SmoothCurve curve = colonCentreline(L);
   Random random(spec.seed);
-  DetectionColonPhantom phantom;
-  phantom.teniaAngle = random.uniform(0.0, kTwoPi / 3.0);
+  ColonMaterial material;
+  material.spec = spec;
+  material.teniaAngle = random.uniform(0.0, kTwoPi / 3.0);
   const double sector = kTwoPi / 3.0;
-  // Where in its third of the circumference an angle lies: 0 at one tenia, 1 at the next.
-  const auto sectorOf = [&](double theta, double& within)
-  {
-    const double from = std::fmod(theta - phantom.teniaAngle + 2.0 * kTwoPi, kTwoPi);
-    const int j = std::min(2, static_cast<int>(from / sector));
-    within = from / sector - j;
-    return j;
-  };
   // Folds: each third its own irregular row, none within 20 mm of the ends.
-  std::vector<std::vector<double>> folds(3);
+  material.folds.resize(3);
   for (int j = 0; j < 3; ++j)
   {
     double s = (20.0 + random.uniform(0.0, spec.foldSpacing)) / L;
     while (s < 1.0 - 20.0 / L)
     {
-      folds[j].push_back(s);
-      phantom.folds.emplace_back(s, j);
+      material.folds[j].push_back(s);
       s += spec.foldSpacing * random.uniform(0.65, 1.35) / L;
     }
   }
-  const auto foldProfile = [&](double theta, double s)
-  {
-    double within = 0.0;
-    const int j = sectorOf(theta, within);
-    double inward = 0.0;
-    const double across = std::pow(std::sin(M_PI * within), 0.8); // crescent: none at the teniae
-    for (double f : folds[j])
-    {
-      const double d = (s - f) * L / spec.foldHalfWidth;
-      if (std::abs(d) < 6.0)
-      {
-        inward = std::max(inward, spec.foldHeight * across * std::exp(-d * d));
-      }
-    }
-    return inward;
-  };
   // Polyps: spread along the colon away from the ends; some next to a fold.
   for (int k = 0; k < spec.polyps; ++k)
   {
@@ -94,13 +69,13 @@ DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
     // Not on a tenia: between a quarter and three quarters of a third.
     const int j = static_cast<int>(random.uniform(0.0, 3.0)) % 3;
     const double within = random.uniform(0.25, 0.75);
-    polyp.angle = std::fmod(phantom.teniaAngle + (j + within) * sector, kTwoPi);
+    polyp.angle = std::fmod(material.teniaAngle + (j + within) * sector, kTwoPi);
     const double s = 0.07 + 0.86 * (k + random.uniform(0.2, 0.8)) / std::max(1, spec.polyps);
     // Between two folds of its third near s: next to one (its base 1 to 2 mm from the fold's
     // foot, two half widths from its crest), or midway; either way at least 1 mm clear of the
     // other fold's foot, in the nearest gap wide enough (a polyp wedged between two folds that
     // overlap it is another lesion).
-    const std::vector<double>& row = folds[j];
+    const std::vector<double>& row = material.folds[j];
     polyp.nextToFold = random.uniform() < spec.nextToFoldShare;
     const double clear = (2.0 * spec.foldHalfWidth + 0.5 * polyp.size + 1.0) / L;
     const double offset =
@@ -124,7 +99,7 @@ DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
       // Nor on another polyp: bases at least 3 mm apart (two polyps in one gap of one third
       // would otherwise stack into one odd lesion).
       const bool apart =
-          std::all_of(phantom.polyps.begin(), phantom.polyps.end(),
+          std::all_of(material.polyps.begin(), material.polyps.end(),
                       [&](const SessilePolyp& other)
                       {
                         return std::hypot((at - other.position) * L,
@@ -143,7 +118,70 @@ DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
       throw InvalidInputError("the detection phantom's folds leave no room for a polyp of " +
                               std::to_string(polyp.size) + " mm: fewer polyps or wider folds");
     }
-    phantom.polyps.push_back(polyp);
+    material.polyps.push_back(polyp);
+  }
+  return material;
+}
+
+int ColonMaterial::sector(double theta, double& within) const
+{
+  const double third = kTwoPi / 3.0;
+  const double from = wrapAngle(theta - teniaAngle);
+  const int j = std::clamp(static_cast<int>(from / third), 0, 2);
+  within = from / third - j;
+  return j;
+}
+
+double ColonMaterial::inward(double theta, double s,
+                             const std::function<double(size_t)>& polypDistance) const
+{
+  const double R = spec.radius, L = spec.length;
+  double within = 0.0;
+  const int j = sector(theta, within);
+  double fold = 0.0;
+  const double across = std::pow(std::sin(M_PI * within), 0.8); // crescent: none at the teniae
+  for (double f : folds[j])
+  {
+    const double d = (s - f) * L / spec.foldHalfWidth;
+    if (std::abs(d) < 6.0)
+    {
+      fold = std::max(fold, spec.foldHeight * across * std::exp(-d * d));
+    }
+  }
+  double inward = fold;
+  for (int t = 0; t < 3; ++t)
+  {
+    const double d =
+        angleDifference(theta, teniaAngle + t * kTwoPi / 3.0) * R / spec.teniaHalfWidth;
+    inward += spec.teniaHeight * std::exp(-d * d);
+  }
+  for (size_t k = 0; k < polyps.size(); ++k)
+  {
+    const SessilePolyp& polyp = polyps[k];
+    // Beyond two sizes along the centreline no bend brings the wall back within its base.
+    if (std::abs(s - polyp.position) * L > 2.0 * polyp.size + 5.0)
+    {
+      continue;
+    }
+    inward += capHeight(0.5 * polyp.size, polyp.height, polypDistance(k));
+  }
+  return inward;
+}
+
+DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
+{
+  const ColonMaterial material = colonMaterial(spec);
+  const double R = spec.radius, L = spec.length;
+  const SmoothCurve curve = colonCentreline(L);
+  DetectionColonPhantom phantom;
+  phantom.teniaAngle = material.teniaAngle;
+  phantom.polyps = material.polyps;
+  for (int j = 0; j < 3; ++j)
+  {
+    for (double f : material.folds[j])
+    {
+      phantom.folds.emplace_back(f, j);
+    }
   }
   SweepSpec sweep;
   const double circumference = kTwoPi * R;
@@ -164,24 +202,8 @@ DetectionColonPhantom detectionColonPhantom(const DetectionColonSpec& spec)
   }
   sweep.radius = [&](double theta, double s)
   {
-    double inward = foldProfile(theta, s);
-    for (int t = 0; t < 3; ++t)
-    {
-      const double d =
-          angleDifference(theta, phantom.teniaAngle + t * sector) * R / spec.teniaHalfWidth;
-      inward += spec.teniaHeight * std::exp(-d * d);
-    }
-    for (size_t k = 0; k < phantom.polyps.size(); ++k)
-    {
-      const SessilePolyp& polyp = phantom.polyps[k];
-      // Beyond two sizes along the centreline no bend brings the wall back within its base.
-      if (std::abs(s - polyp.position) * L > 2.0 * polyp.size + 5.0)
-      {
-        continue;
-      }
-      inward += capHeight(0.5 * polyp.size, polyp.height, (plainWall(theta, s) - bases[k]).norm());
-    }
-    return R - inward;
+    return R - material.inward(theta, s,
+                               [&](size_t k) { return (plainWall(theta, s) - bases[k]).norm(); });
   };
   phantom.mesh = sweepTube(sweep);
   const std::vector<SweepFrame> frames = sweepFrames(sweep);

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace tubular::phantoms
@@ -50,6 +51,24 @@ struct DetectionColonPhantom
   std::vector<std::pair<double, int>> folds;
   double teniaAngle = 0.0; // of the first tenia; the others at +-120 degrees
 };
+
+/// The detection phantom's wall in its own coordinates (theta around, s along in [0, 1] of
+/// spec.length): its teniae, folds and polyps (their tops unset), drawn from spec.seed. The
+/// registration phantoms place this one material colon in two scans.
+struct ColonMaterial
+{
+  DetectionColonSpec spec;
+  double teniaAngle = 0.0;
+  std::vector<std::vector<double>> folds; // crests per third of the circumference, in s
+  std::vector<SessilePolyp> polyps;
+  /// Which third of the circumference theta lies in, and where in it (0 at one tenia, 1 at the
+  /// next).
+  int sector(double theta, double& within) const;
+  /// How far the wall at (theta, s) stands in from the plain wall (mm): folds, teniae and the
+  /// polyps' caps, polyp k's cap read at the footprint distance polypDistance(k) (mm).
+  double inward(double theta, double s, const std::function<double(size_t k)>& polypDistance) const;
+};
+ColonMaterial colonMaterial(const DetectionColonSpec& spec);
 
 /// Deterministic for a given spec; the same spec with another vertexCount is the same colon
 /// meshed at another resolution.

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
 namespace tubular::phantoms
@@ -67,6 +68,8 @@ private:
 
 /// The centreline of the colon phantoms, `length` mm long, in RAS millimetres around the origin:
 /// cecum low on the right, ascending, transverse (sagging), descending and sigmoid colon, rectum.
-SmoothCurve colonCentreline(double length);
+/// With `wobble` > 0, each control point is moved by up to `wobble` mm in each direction
+/// (seeded): the same colon lying otherwise in another scan.
+SmoothCurve colonCentreline(double length, double wobble = 0.0, std::uint64_t seed = 0);
 
 } // namespace tubular::phantoms

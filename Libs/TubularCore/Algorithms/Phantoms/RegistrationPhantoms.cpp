@@ -1,0 +1,167 @@
+#include "Phantoms/RegistrationPhantoms.h"
+
+#include "Core/Errors.h"
+#include "Core/Random.h"
+#include "Parameterization/CylindricalMap.h"
+#include "Phantoms/SmoothCurve.h"
+#include "Phantoms/SweptTube.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+namespace tubular::phantoms
+{
+
+namespace
+{
+
+// Everything a placed scan needs after placeColonScan returns (its point function keeps it).
+struct Placed
+{
+  ColonMaterial material;
+  ColonScanPlacement placement;
+  double stretchPhase = 0.0, twistPhase = 0.0, distensionPhase = 0.0;
+  std::vector<double> table; // g(sigma) at sigma = from + (to - from) k / (n - 1)
+  std::unique_ptr<SmoothCurve> curve;
+  SweepSpec sweep;
+  std::vector<SweepFrame> frames;
+
+  // Material arc length: g'(sigma) = 1 + stretch cos(2 pi 3 sigma + phase).
+  double g(double sigma) const
+  {
+    const double k = kTwoPi * 3.0;
+    return sigma + placement.stretch / k * std::sin(k * sigma + stretchPhase);
+  }
+  double twist(double sigma) const
+  {
+    return placement.twist * std::sin(kTwoPi * 0.8 * sigma + twistPhase);
+  }
+  double distension(double sigma) const
+  {
+    return 1.0 + placement.distension * std::cos(kTwoPi * 1.5 * sigma + distensionPhase);
+  }
+  double sign() const { return placement.reversed ? -1.0 : 1.0; }
+  // Ring parameter t of the sweep (0 at its first ring) for material sigma, and back.
+  double ringOf(double sigma) const
+  {
+    const double t = (g(std::clamp(sigma, placement.from, placement.to)) - table.front()) /
+                     (table.back() - table.front());
+    return placement.reversed ? 1.0 - t : t;
+  }
+  double materialOf(double t) const
+  {
+    const double forward = placement.reversed ? 1.0 - t : t;
+    const double target =
+        table.front() + std::clamp(forward, 0.0, 1.0) * (table.back() - table.front());
+    const auto it = std::lower_bound(table.begin(), table.end(), target);
+    const size_t i = std::clamp<size_t>(it - table.begin(), 1, table.size() - 1);
+    const double a = table[i - 1], b = table[i];
+    const double w = b > a ? (target - a) / (b - a) : 0.0;
+    const double step = (placement.to - placement.from) / (table.size() - 1);
+    return placement.from + step * (i - 1 + w);
+  }
+  // The scan's angle of material angle phi at material sigma.
+  double angleOf(double phi, double sigma) const
+  {
+    return sign() * (phi + twist(sigma)) + placement.roll;
+  }
+  double materialAngle(double theta, double sigma) const
+  {
+    return sign() * (theta - placement.roll) - twist(sigma);
+  }
+  Eigen::Vector3d turned(Eigen::Vector3d p) const
+  {
+    if (placement.turnedOver)
+    {
+      p.x() = -p.x();
+      p.y() = -p.y();
+    }
+    return p;
+  }
+};
+
+double angleDifference(double a, double b)
+{
+  return std::remainder(a - b, kTwoPi);
+}
+
+} // namespace
+
+ColonScan placeColonScan(const ColonMaterial& material, const ColonScanPlacement& placement)
+{
+  if (!(placement.from >= 0.0 && placement.to <= 1.0 && placement.to - placement.from > 0.2) ||
+      !(placement.stretch >= 0.0 && placement.stretch < 0.5) ||
+      !(placement.distension >= 0.0 && placement.distension < 0.5) || placement.vertexCount < 1000)
+  {
+    throw InvalidInputError("a colon scan holds more than a fifth of the colon, stretches and "
+                            "distends by less than half and has at least 1000 vertices");
+  }
+  auto placed = std::make_shared<Placed>();
+  Placed& p = *placed;
+  p.material = material;
+  p.placement = placement;
+  Random random(placement.seed * 7919 + 13);
+  p.stretchPhase = random.uniform(0.0, kTwoPi);
+  p.twistPhase = random.uniform(0.0, kTwoPi);
+  p.distensionPhase = random.uniform(0.0, kTwoPi);
+  const int n = 4097;
+  for (int k = 0; k < n; ++k)
+  {
+    p.table.push_back(p.g(placement.from + (placement.to - placement.from) * k / (n - 1.0)));
+  }
+  const double L = material.spec.length, R = material.spec.radius;
+  const double length = L * (p.table.back() - p.table.front()) * (1.0 + placement.lengthChange);
+  // The scan's centreline: the material's part from..to of a colon curve of the whole length.
+  const double whole = length / (placement.to - placement.from);
+  p.curve = std::make_unique<SmoothCurve>(colonCentreline(whole, placement.wobble, placement.seed));
+  const double circumference = kTwoPi * R;
+  p.sweep.around = std::max(
+      12, static_cast<int>(std::round(std::sqrt(placement.vertexCount * circumference / length))));
+  p.sweep.along = std::max(8, (placement.vertexCount + p.sweep.around - 1) / p.sweep.around);
+  p.sweep.staggered = placement.staggered;
+  Placed* self = placed.get();
+  p.sweep.centre = [self](double t)
+  {
+    const double forward = self->placement.reversed ? 1.0 - t : t;
+    const double on = self->placement.from + forward * (self->placement.to - self->placement.from);
+    return (*self->curve)(on);
+  };
+  p.sweep.radius = [self, L, R](double theta, double t)
+  {
+    const double sigma = self->materialOf(t);
+    const double phi = self->materialAngle(theta, sigma);
+    const double radius = R * self->distension(sigma);
+    return radius -
+           self->material.inward(phi, sigma,
+                                 [&](size_t k)
+                                 {
+                                   const SessilePolyp& polyp = self->material.polyps[k];
+                                   return std::hypot((sigma - polyp.position) * L,
+                                                     angleDifference(phi, polyp.angle) * radius);
+                                 });
+  };
+  p.frames = sweepFrames(p.sweep);
+  ColonScan scan;
+  scan.mesh = sweepTube(p.sweep);
+  if (placement.turnedOver)
+  {
+    scan.mesh.V.col(0) *= -1.0;
+    scan.mesh.V.col(1) *= -1.0;
+  }
+  scan.point = [placed](double theta, double s)
+  {
+    const double sigma = std::clamp(s, placed->placement.from, placed->placement.to);
+    return placed->turned(sweepPoint(placed->sweep, placed->frames, placed->angleOf(theta, sigma),
+                                     placed->ringOf(sigma)));
+  };
+  scan.holds = [placed](double s)
+  { return s >= placed->placement.from && s <= placed->placement.to; };
+  for (const SessilePolyp& polyp : material.polyps)
+  {
+    scan.polypTops.push_back(scan.point(polyp.angle, polyp.position));
+  }
+  return scan;
+}
+
+} // namespace tubular::phantoms

@@ -1,0 +1,1041 @@
+#include "Registration/ColonRegistration.h"
+
+#include "Core/Errors.h"
+#include "Core/Parallel.h"
+#include "Mesh/TriangleTree.h"
+#include "Parameterization/Distortion.h"
+#include "Shape/Minimizer.h"
+#include "Shape/ParameterLocator.h"
+#include "Spline/Reparameterization.h"
+#include "Unfolding/Centreline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <functional>
+#include <limits>
+#include <numeric>
+
+namespace tubular
+{
+
+namespace
+{
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point since)
+{
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// Gaussian smoothing of a sequence (sigma in samples), weights renormalized at the ends.
+std::vector<double> smoothed(const std::vector<double>& x, double sigma)
+{
+  const int n = static_cast<int>(x.size());
+  const int reach = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
+  std::vector<double> kernel(2 * reach + 1);
+  for (int k = -reach; k <= reach; ++k)
+  {
+    kernel[k + reach] = std::exp(-0.5 * k * k / (sigma * sigma));
+  }
+  std::vector<double> out(n, 0.0);
+  for (int i = 0; i < n; ++i)
+  {
+    double sum = 0.0, weight = 0.0;
+    for (int k = std::max(-reach, -i); k <= std::min(reach, n - 1 - i); ++k)
+    {
+      sum += kernel[k + reach] * x[i + k];
+      weight += kernel[k + reach];
+    }
+    out[i] = sum / weight;
+  }
+  return out;
+}
+
+// Blurs an image (rows around, periodic; columns along) with a Gaussian of sigma samples.
+Eigen::MatrixXd blurred(const Eigen::MatrixXd& image, double sigma)
+{
+  if (!(sigma > 0.0))
+  {
+    return image;
+  }
+  const int rows = static_cast<int>(image.rows()), cols = static_cast<int>(image.cols());
+  const int reach = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
+  std::vector<double> kernel(2 * reach + 1);
+  double total = 0.0;
+  for (int k = -reach; k <= reach; ++k)
+  {
+    total += kernel[k + reach] = std::exp(-0.5 * k * k / (sigma * sigma));
+  }
+  Eigen::MatrixXd around(rows, cols);
+  for (int j = 0; j < cols; ++j)
+  {
+    for (int i = 0; i < rows; ++i)
+    {
+      double sum = 0.0;
+      for (int k = -reach; k <= reach; ++k)
+      {
+        sum += kernel[k + reach] * image(((i + k) % rows + rows) % rows, j);
+      }
+      around(i, j) = sum / total;
+    }
+  }
+  Eigen::MatrixXd out(rows, cols);
+  for (int i = 0; i < rows; ++i)
+  {
+    std::vector<double> row(cols);
+    for (int j = 0; j < cols; ++j)
+    {
+      row[j] = around(i, j);
+    }
+    const std::vector<double> s = smoothed(row, sigma);
+    for (int j = 0; j < cols; ++j)
+    {
+      out(i, j) = s[j];
+    }
+  }
+  return out;
+}
+
+} // namespace
+
+// One scan as the registration reads it.
+struct RegistrationScan
+{
+  const TriangleMesh* mesh = nullptr;
+  const CylindricalMap* map = nullptr;
+  Centreline centreline;
+  std::vector<double> arc; // arc length at each centreline sample (mm)
+  double length = 0.0;     // of the centreline (mm)
+  double meanRadius = 0.0;
+  double step = 1.0; // mm between rings of the image
+  int around = 0, rings = 0;
+  Eigen::MatrixXd radius;    // around x rings: the wall's distance from the centreline (mm)
+  std::vector<double> trend; // per ring: the smoothed mean radius (mm)
+  Eigen::MatrixXd feature;   // radius / trend - 1
+
+  double arcOfAxial(double z) const
+  {
+    const auto& a = centreline.axial;
+    if (z <= a.front())
+    {
+      return 0.0;
+    }
+    if (z >= a.back())
+    {
+      return length;
+    }
+    const size_t i = std::upper_bound(a.begin(), a.end(), z) - a.begin();
+    const double w = (z - a[i - 1]) / (a[i] - a[i - 1]);
+    return arc[i - 1] + w * (arc[i] - arc[i - 1]);
+  }
+  double axialOfArc(double s) const
+  {
+    const auto& a = centreline.axial;
+    if (s <= 0.0)
+    {
+      return a.front();
+    }
+    if (s >= length)
+    {
+      return a.back();
+    }
+    const size_t i = std::upper_bound(arc.begin(), arc.end(), s) - arc.begin();
+    const double span = arc[i] - arc[i - 1];
+    const double w = span > 0.0 ? (s - arc[i - 1]) / span : 0.0;
+    return a[i - 1] + w * (a[i] - a[i - 1]);
+  }
+};
+
+using Scan = RegistrationScan;
+
+namespace
+{
+
+Scan readScan(const TriangleMesh& mesh, const CylindricalMap& map,
+              const ColonRegistrationOptions& options, const std::string& which)
+{
+  if (mesh.faceCount() == 0 || map.uv.rows() != mesh.vertexCount() || !(map.length > 0.0))
+  {
+    throw InvalidInputError("the " + which +
+                            " colon needs a mesh with faces and a map of each "
+                            "vertex onto the cylinder");
+  }
+  Scan scan;
+  scan.mesh = &mesh;
+  scan.map = &map;
+  scan.centreline = computeCentreline(mesh, map, std::max(64, static_cast<int>(map.length * 20)));
+  scan.arc.assign(scan.centreline.axial.size(), 0.0);
+  for (size_t i = 1; i < scan.arc.size(); ++i)
+  {
+    scan.arc[i] = scan.arc[i - 1] + (scan.centreline.points.row(static_cast<Eigen::Index>(i)) -
+                                     scan.centreline.points.row(static_cast<Eigen::Index>(i - 1)))
+                                        .norm();
+  }
+  scan.length = scan.arc.back();
+  if (!(scan.length >= 100.0))
+  {
+    throw InvalidInputError("the " + which + " colon is " + std::to_string(scan.length) +
+                            " mm long along its centreline: registration needs at least 100 mm "
+                            "(folds to align)");
+  }
+  scan.step = options.axialStep;
+  scan.around = options.around;
+  scan.rings = static_cast<int>(std::floor(scan.length / scan.step)) + 1;
+  scan.radius.resize(scan.around, scan.rings);
+  const shape::ParameterLocator locator(mesh, map);
+  parallelFor(scan.rings, 0,
+              [&](int j)
+              {
+                const double z = scan.axialOfArc(j * scan.step);
+                const Eigen::Vector3d c = scan.centreline.at(z);
+                for (int i = 0; i < scan.around; ++i)
+                {
+                  const shape::ParameterHit hit = locator.locate(kTwoPi * i / scan.around, z);
+                  scan.radius(i, j) = (hit.point - c).norm();
+                }
+              });
+  std::vector<double> mean(scan.rings);
+  for (int j = 0; j < scan.rings; ++j)
+  {
+    mean[j] = scan.radius.col(j).mean();
+  }
+  scan.trend = smoothed(mean, 30.0 / scan.step);
+  scan.meanRadius = std::accumulate(mean.begin(), mean.end(), 0.0) / scan.rings;
+  // The feature: the radius over the trend, less what changes slowly along the colon. The
+  // slow part is the scan's pose, not the wall: where the colon bends, a ring of the map is cut
+  // obliquely (an ellipse) and lies off the centreline towards the bend's outside; and the
+  // teniae, alike in every third, would leave the turn undecided by thirds of a turn. What
+  // remains, the folds (a crescent in one third: the turn's first harmonics tell the thirds
+  // apart), the polyps and the teniae's local changes, moves with the wall.
+  const double slow = 15.0; // mm
+  scan.feature.resize(scan.around, scan.rings);
+  for (int i = 0; i < scan.around; ++i)
+  {
+    std::vector<double> row(scan.rings);
+    for (int j = 0; j < scan.rings; ++j)
+    {
+      row[j] = scan.radius(i, j) / scan.trend[j] - 1.0;
+    }
+    const std::vector<double> along = smoothed(row, slow / scan.step);
+    for (int j = 0; j < scan.rings; ++j)
+    {
+      scan.feature(i, j) = row[j] - along[j];
+    }
+  }
+  return scan;
+}
+
+// Per ring, what no turn about the centreline changes: the mean of the feature (folds) and the
+// sizes of its first angular harmonics (which thirds a fold spans, the teniae).
+constexpr int kHarmonics = 8;
+Eigen::MatrixXd ringDescriptors(const Scan& scan)
+{
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(scan.rings, kHarmonics + 1);
+  for (int j = 0; j < scan.rings; ++j)
+  {
+    d(j, 0) = scan.feature.col(j).mean();
+    for (int k = 1; k <= kHarmonics; ++k)
+    {
+      std::complex<double> sum = 0.0;
+      for (int i = 0; i < scan.around; ++i)
+      {
+        sum += scan.feature(i, j) * std::polar(1.0, -kTwoPi * k * i / scan.around);
+      }
+      d(j, k) = std::abs(sum) / scan.around;
+    }
+  }
+  for (int c = 0; c <= kHarmonics; ++c)
+  {
+    std::vector<double> column(d.rows());
+    for (int j = 0; j < scan.rings; ++j)
+    {
+      column[j] = d(j, c);
+    }
+    column = smoothed(column, 1.0 / scan.step);
+    for (int j = 0; j < scan.rings; ++j)
+    {
+      d(j, c) = column[j];
+    }
+  }
+  return d;
+}
+
+struct Warp
+{
+  double cost = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<int, int>> path; // (source ring, target ring), increasing
+};
+
+// Dynamic time warping of n source rings against m target rings with the cost cost(i, j):
+// steps (1,1), (1,2), (2,1) (slopes 1/2 to 2; the two steepest cost `bend` times the median
+// cost more, so that the path bends only where the rings ask for it); the path may begin and end
+// within `skip` samples of either sequence's ends, each sample left out costing half the median
+// cost; only cells within `band` (a fraction of the lengths) of the diagonal are searched.
+Warp warp(int n, int m, const std::function<double(int, int)>& costOf, int skipA, int skipB,
+          double band, double bend)
+{
+  const auto inBand = [&](int i, int j)
+  { return std::abs(static_cast<double>(i) / n - static_cast<double>(j) / m) <= band; };
+  std::vector<float> cost(static_cast<size_t>(n) * m, std::numeric_limits<float>::infinity());
+  parallelFor(n, 0,
+              [&](int i)
+              {
+                for (int j = 0; j < m; ++j)
+                {
+                  if (inBand(i, j))
+                  {
+                    cost[static_cast<size_t>(i) * m + j] = static_cast<float>(costOf(i, j));
+                  }
+                }
+              });
+  std::vector<double> sample;
+  for (size_t k = 0; k < cost.size(); k += 97)
+  {
+    if (std::isfinite(cost[k]))
+    {
+      sample.push_back(cost[k]);
+    }
+  }
+  if (sample.empty())
+  {
+    return Warp();
+  }
+  std::nth_element(sample.begin(), sample.begin() + sample.size() / 2, sample.end());
+  const double penalty = 0.5 * sample[sample.size() / 2];
+  const double bendCost = bend * 2.0 * penalty;
+  const auto C = [&](int i, int j) -> double { return cost[static_cast<size_t>(i) * m + j]; };
+  std::vector<double> D(static_cast<size_t>(n) * m, std::numeric_limits<double>::infinity());
+  std::vector<unsigned char> from(static_cast<size_t>(n) * m, 0);
+  const auto at = [&](int i, int j) -> double& { return D[static_cast<size_t>(i) * m + j]; };
+  const auto value = [&](int i, int j)
+  {
+    return i < 0 || j < 0 ? std::numeric_limits<double>::infinity()
+                          : D[static_cast<size_t>(i) * m + j];
+  };
+  for (int i = 0; i < n; ++i)
+  {
+    for (int j = 0; j < m; ++j)
+    {
+      const double c = C(i, j);
+      if (!std::isfinite(c))
+      {
+        continue;
+      }
+      double best = std::numeric_limits<double>::infinity();
+      unsigned char step = 0;
+      if ((i == 0 && j <= skipB) || (j == 0 && i <= skipA))
+      {
+        best = penalty * (i + j); // a start
+        step = 3;
+      }
+      const double diagonal = value(i - 1, j - 1);
+      if (diagonal < best)
+      {
+        best = diagonal;
+        step = 0;
+      }
+      if (j >= 2 && i >= 1)
+      {
+        const double v = value(i - 1, j - 2) + C(i, j - 1) + bendCost;
+        if (v < best)
+        {
+          best = v;
+          step = 1;
+        }
+      }
+      if (i >= 2 && j >= 1)
+      {
+        const double v = value(i - 2, j - 1) + C(i - 1, j) + bendCost;
+        if (v < best)
+        {
+          best = v;
+          step = 2;
+        }
+      }
+      if (std::isfinite(best))
+      {
+        at(i, j) = best + c;
+        from[static_cast<size_t>(i) * m + j] = step;
+      }
+    }
+  }
+  Warp result;
+  int ei = -1, ej = -1;
+  for (int j = std::max(0, m - 1 - skipB); j < m; ++j)
+  {
+    const double v = value(n - 1, j) + penalty * (m - 1 - j);
+    if (v < result.cost)
+    {
+      result.cost = v;
+      ei = n - 1;
+      ej = j;
+    }
+  }
+  for (int i = std::max(0, n - 1 - skipA); i < n; ++i)
+  {
+    const double v = value(i, m - 1) + penalty * (n - 1 - i);
+    if (v < result.cost)
+    {
+      result.cost = v;
+      ei = i;
+      ej = m - 1;
+    }
+  }
+  if (ei < 0)
+  {
+    return result;
+  }
+  int i = ei, j = ej;
+  while (true)
+  {
+    result.path.emplace_back(i, j);
+    const unsigned char step = from[static_cast<size_t>(i) * m + j];
+    if (step == 3)
+    {
+      break;
+    }
+    if (step == 1)
+    {
+      result.path.emplace_back(i, j - 1);
+      i -= 1;
+      j -= 2;
+    }
+    else if (step == 2)
+    {
+      result.path.emplace_back(i - 1, j);
+      i -= 2;
+      j -= 1;
+    }
+    else
+    {
+      i -= 1;
+      j -= 1;
+    }
+    if (i < 0 || j < 0)
+    {
+      break;
+    }
+  }
+  std::reverse(result.path.begin(), result.path.end());
+  result.cost /= (n + m);
+  return result;
+}
+
+// Bilinear sample of an image (rows periodic in the angle; columns along, clamped) at
+// (angle, arc length) with its gradient (per radian, per mm).
+struct ImageSample
+{
+  double value = 0.0, dAngle = 0.0, dArc = 0.0;
+};
+ImageSample sampleImage(const Eigen::MatrixXd& image, double step, double angle, double arc)
+{
+  const int rows = static_cast<int>(image.rows()), cols = static_cast<int>(image.cols());
+  const double x = wrapAngle(angle) / kTwoPi * rows;
+  const double y = std::clamp(arc / step, 0.0, cols - 1.0);
+  const int i0 = std::min(rows - 1, static_cast<int>(x)),
+            j0 = std::min(cols - 2, static_cast<int>(y));
+  const int i1 = (i0 + 1) % rows, j1 = j0 + 1;
+  const double fx = x - i0, fy = y - j0;
+  const double a = image(i0, j0), b = image(i1, j0), c = image(i0, j1), d = image(i1, j1);
+  ImageSample s;
+  s.value = (1 - fx) * (1 - fy) * a + fx * (1 - fy) * b + (1 - fx) * fy * c + fx * fy * d;
+  s.dAngle = ((1 - fy) * (b - a) + fy * (d - c)) * rows / kTwoPi;
+  s.dArc = ((1 - fx) * (c - a) + fx * (d - b)) / step;
+  return s;
+}
+
+} // namespace
+
+struct ColonRegistration::Data
+{
+  Scan source, target;
+  double sign = 1.0; // the target's angle runs with the source's (+1) or against it (-1)
+  // The coarse map per source ring: target arc length w (mm) and turn phi (radians).
+  std::vector<double> warp, turn;
+  // Where the source's rings have a counterpart on the target.
+  int firstInside = 0, lastInside = 0;
+  // The refinement: a reparameterization of the source cylinder (angle, arc / meanRadius).
+  std::unique_ptr<spline::ReparameterizationGrid> grid;
+  spline::Displacement displacement;
+
+  // The coarse map at source arc length s (mm): target arc, turn and their derivatives.
+  void coarse(double s, double& w, double& phi, double& dw, double& dphi) const
+  {
+    const double step = source.step;
+    const int n = static_cast<int>(warp.size());
+    const double y = std::clamp(s / step, 0.0, n - 1.0);
+    const int j = std::min(n - 2, static_cast<int>(y));
+    const double f = y - j;
+    w = (1 - f) * warp[j] + f * warp[j + 1];
+    phi = (1 - f) * turn[j] + f * turn[j + 1];
+    dw = (warp[j + 1] - warp[j]) / step;
+    dphi = (turn[j + 1] - turn[j]) / step;
+    // Beyond the ends, continue the first or last slope.
+    if (s < 0.0)
+    {
+      w += dw * s;
+      phi += dphi * s;
+    }
+    else if (s > (n - 1) * step)
+    {
+      w += dw * (s - (n - 1) * step);
+      phi += dphi * (s - (n - 1) * step);
+    }
+  }
+  // Source (angle, arc) -> target (angle, arc), refined when the grid is set.
+  Eigen::Vector2d apply(double angle, double arc) const
+  {
+    double a = angle, s = arc;
+    if (grid)
+    {
+      const spline::MappedPoint p = grid->map(displacement, angle, arc / source.meanRadius);
+      a = p.value(0);
+      s = p.value(1) * source.meanRadius;
+    }
+    double w, phi, dw, dphi;
+    coarse(s, w, phi, dw, dphi);
+    return Eigen::Vector2d(sign * a + phi, w);
+  }
+};
+
+ColonRegistration::ColonRegistration() = default;
+ColonRegistration::~ColonRegistration() = default;
+ColonRegistration::ColonRegistration(ColonRegistration&&) noexcept = default;
+ColonRegistration& ColonRegistration::operator=(ColonRegistration&&) noexcept = default;
+
+double ColonRegistration::sourceLength() const
+{
+  return data_ ? data_->source.length : 0.0;
+}
+double ColonRegistration::targetLength() const
+{
+  return data_ ? data_->target.length : 0.0;
+}
+double ColonRegistration::sourceArcLength(double axial) const
+{
+  return data_ ? data_->source.arcOfAxial(axial) : 0.0;
+}
+double ColonRegistration::targetArcLengthOf(double axial) const
+{
+  return data_ ? data_->target.arcOfAxial(axial) : 0.0;
+}
+double ColonRegistration::targetAxial(double arcLength) const
+{
+  return data_ ? data_->target.axialOfArc(arcLength) : 0.0;
+}
+
+Eigen::Vector2d ColonRegistration::map(double angle, double axial, bool* inside) const
+{
+  const Data& d = *data_;
+  const double s = d.source.arcOfAxial(axial);
+  const Eigen::Vector2d t = d.apply(angle, s);
+  if (inside)
+  {
+    const double ring = s / d.source.step;
+    *inside = ring >= d.firstInside - 0.5 && ring <= d.lastInside + 0.5 && t(1) >= 0.0 &&
+              t(1) <= d.target.length;
+  }
+  return Eigen::Vector2d(wrapAngle(t(0)), d.target.axialOfArc(t(1)));
+}
+
+ColonRegistration registerColons(const TriangleMesh& sourceMesh, const CylindricalMap& sourceMap,
+                                 const TriangleMesh& targetMesh, const CylindricalMap& targetMap,
+                                 const ColonRegistrationOptions& options)
+{
+  if (options.around < 24 || !(options.axialStep > 0.0) || options.levels < 0 ||
+      !(options.smoothness >= 0.0))
+  {
+    throw InvalidInputError("the registration needs at least 24 samples around, a positive step "
+                            "along, 0 or more levels and a smoothness of 0 or more");
+  }
+  const auto report = [&](double fraction, const std::string& stage)
+  {
+    if (options.progress)
+    {
+      options.progress(fraction, stage);
+    }
+  };
+  ColonRegistration result;
+  result.data_ = std::make_unique<ColonRegistration::Data>();
+  ColonRegistration::Data& d = *result.data_;
+  auto start = Clock::now();
+  report(0.0, "reading the walls");
+  d.source = readScan(sourceMesh, sourceMap, options, "source");
+  report(0.1, "reading the walls");
+  d.target = readScan(targetMesh, targetMap, options, "target");
+  result.statistics_.features = seconds(start);
+
+  const double variance = std::max(1e-12, d.source.feature.squaredNorm() / d.source.feature.size());
+
+  // 1. Along the colon: dynamic time warping of the rings' descriptions, both directions.
+  start = Clock::now();
+  report(0.2, "aligning the folds along the colon");
+  const Eigen::MatrixXd a = ringDescriptors(d.source);
+  const Eigen::MatrixXd b = ringDescriptors(d.target);
+  Eigen::VectorXd mean(a.cols()), deviation(a.cols());
+  for (Eigen::Index c = 0; c < a.cols(); ++c)
+  {
+    const double m = (a.col(c).sum() + b.col(c).sum()) / (a.rows() + b.rows());
+    const double v =
+        ((a.col(c).array() - m).square().sum() + (b.col(c).array() - m).square().sum()) /
+        (a.rows() + b.rows());
+    mean(c) = m;
+    deviation(c) = std::sqrt(std::max(v, 1e-24));
+  }
+  Eigen::MatrixXd na = a, nb = b;
+  for (Eigen::Index c = 0; c < a.cols(); ++c)
+  {
+    na.col(c) = (a.col(c).array() - mean(c)) / deviation(c);
+    nb.col(c) = (b.col(c).array() - mean(c)) / deviation(c);
+  }
+  Eigen::VectorXd weight = Eigen::VectorXd::Ones(a.cols());
+  weight(0) = 3.0; // the folds' barcode first
+  const int n = d.source.rings, m = d.target.rings;
+  const int skipA = n / 10, skipB = m / 10;
+  const double band = 0.25, bend = 0.5;
+  const auto descriptorCost = [&](bool backwards)
+  {
+    return [&na, &nb, &weight, backwards, m](int i, int j)
+    {
+      const Eigen::Index t = backwards ? m - 1 - j : j;
+      return ((na.row(i) - nb.row(t)).array().square() * weight.transpose().array()).sum();
+    };
+  };
+  const Warp forward = warp(n, m, descriptorCost(false), skipA, skipB, band, bend);
+  const Warp backward = warp(n, m, descriptorCost(true), skipA, skipB, band, bend);
+  const bool reversed = backward.cost < forward.cost;
+  d.sign = reversed ? -1.0 : 1.0;
+  result.reversed_ = reversed;
+  // A path -> the target arc length per source ring (the mean where the path runs along the
+  // target), continued beyond its ends at the path's mean slope, smoothed, kept monotone.
+  const auto setWarp = [&](const Warp& chosen)
+  {
+    if (chosen.path.empty())
+    {
+      throw SolverError("the two colons could not be aligned along their length");
+    }
+    std::vector<double> sum(n, 0.0), count(n, 0.0);
+    for (const auto& [i, j] : chosen.path)
+    {
+      sum[i] += j;
+      count[i] += 1.0;
+    }
+    d.firstInside = chosen.path.front().first;
+    d.lastInside = chosen.path.back().first;
+    const double slope = d.lastInside > d.firstInside
+                             ? (chosen.path.back().second - chosen.path.front().second) /
+                                   static_cast<double>(d.lastInside - d.firstInside)
+                             : 1.0;
+    std::vector<double> ring(n, 0.0);
+    for (int i = d.firstInside; i <= d.lastInside; ++i)
+    {
+      ring[i] = count[i] > 0.0 ? sum[i] / count[i] : ring[std::max(d.firstInside, i - 1)];
+    }
+    for (int i = 0; i < d.firstInside; ++i)
+    {
+      ring[i] = ring[d.firstInside] - slope * (d.firstInside - i);
+    }
+    for (int i = d.lastInside + 1; i < n; ++i)
+    {
+      ring[i] = ring[d.lastInside] + slope * (i - d.lastInside);
+    }
+    ring = smoothed(ring, 4.0 / d.source.step);
+    for (int i = 1; i < n; ++i)
+    {
+      ring[i] = std::max(ring[i], ring[i - 1] + 0.25);
+    }
+    d.warp.resize(n);
+    for (int i = 0; i < n; ++i)
+    {
+      d.warp[i] = (reversed ? (m - 1) - ring[i] : ring[i]) * d.target.step;
+    }
+  };
+  setWarp(reversed ? backward : forward);
+  result.statistics_.axial = seconds(start);
+
+  // 2. Around it: a turn per window from the images' circular cross-correlation, chosen by a
+  // dynamic programme that lets it change slowly.
+  start = Clock::now();
+  report(0.35, "aligning the teniae around the colon");
+  const int around = d.source.around;
+  // `near` >= 0: the first window's turn within a sixth of a turn of sample `near`.
+  const auto setTurns = [&](double turnBlur, int near)
+  {
+    // The target's image at each source ring's counterpart.
+    Eigen::MatrixXd warped(around, n);
+    for (int i = 0; i < n; ++i)
+    {
+      const double y = std::clamp(d.warp[i] / d.target.step, 0.0, m - 1.0);
+      const int j = std::min(m - 2, static_cast<int>(y));
+      const double f = y - j;
+      warped.col(i) = (1 - f) * d.target.feature.col(j) + f * d.target.feature.col(j + 1);
+    }
+    // Compared blurred along (the folds' alignment is not yet exact; unblurred, a fold missed by
+    // its own width would count as missing and the thirds could not be told apart).
+    const Eigen::MatrixXd sourceBlurred = blurred(d.source.feature, turnBlur / d.source.step);
+    warped = blurred(warped, turnBlur / d.source.step);
+    const int window = std::max(8, static_cast<int>(std::round(40.0 / d.source.step)));
+    const int stride = window / 2;
+    std::vector<int> centres;
+    for (int c = d.firstInside + window / 2; c <= d.lastInside - window / 2; c += stride)
+    {
+      centres.push_back(c);
+    }
+    if (centres.empty())
+    {
+      centres.push_back((d.firstInside + d.lastInside) / 2);
+    }
+    const int windows = static_cast<int>(centres.size());
+    Eigen::MatrixXd score(windows, around);
+    parallelFor(windows, 0,
+                [&](int k)
+                {
+                  const int from = std::max(0, centres[k] - window / 2);
+                  const int to = std::min(n - 1, centres[k] + window / 2);
+                  double ss = 0.0, tt = 0.0;
+                  for (int j = from; j <= to; ++j)
+                  {
+                    ss += sourceBlurred.col(j).squaredNorm();
+                    tt += warped.col(j).squaredNorm();
+                  }
+                  const double norm = std::sqrt(std::max(ss * tt, 1e-300));
+                  for (int q = 0; q < around; ++q)
+                  {
+                    double st = 0.0;
+                    for (int j = from; j <= to; ++j)
+                    {
+                      for (int i = 0; i < around; ++i)
+                      {
+                        const int t =
+                            reversed ? ((q - i) % around + around) % around : (i + q) % around;
+                        st += sourceBlurred(i, j) * warped(t, j);
+                      }
+                    }
+                    score(k, q) = st / norm;
+                  }
+                });
+    // Dynamic programme over windows: at most 3 samples of turn between neighbours.
+    const int maxStep = 3;
+    const double stepCost = 0.01;
+    Eigen::MatrixXd best(windows, around);
+    Eigen::MatrixXi back(windows, around);
+    best.row(0) = score.row(0);
+    if (near >= 0)
+    {
+      for (int q = 0; q < around; ++q)
+      {
+        const int distance =
+            std::abs(((q - near) % around + around + around / 2) % around - around / 2);
+        if (distance > around / 6)
+        {
+          best(0, q) = -std::numeric_limits<double>::infinity();
+        }
+      }
+    }
+    for (int k = 1; k < windows; ++k)
+    {
+      for (int q = 0; q < around; ++q)
+      {
+        double top = -std::numeric_limits<double>::infinity();
+        int arg = q;
+        for (int delta = -maxStep; delta <= maxStep; ++delta)
+        {
+          const int p = ((q - delta) % around + around) % around;
+          const double v = best(k - 1, p) - stepCost * delta * delta;
+          if (v > top)
+          {
+            top = v;
+            arg = p;
+          }
+        }
+        best(k, q) = top + score(k, q);
+        back(k, q) = arg;
+      }
+    }
+    std::vector<int> shift(windows);
+    best.row(windows - 1).maxCoeff(&shift[windows - 1]);
+    for (int k = windows - 1; k > 0; --k)
+    {
+      shift[k - 1] = back(k, shift[k]);
+    }
+    // Unwrapped turns with a parabolic sub-sample peak.
+    std::vector<double> turns(windows);
+    for (int k = 0; k < windows; ++k)
+    {
+      const int q = shift[k];
+      const double l = score(k, (q + around - 1) % around), c = score(k, q),
+                   r = score(k, (q + 1) % around);
+      const double denominator = l - 2.0 * c + r;
+      const double offset =
+          denominator < 0.0 ? std::clamp(0.5 * (l - r) / denominator, -0.5, 0.5) : 0.0;
+      double turn = (q + offset) * kTwoPi / around;
+      if (k > 0)
+      {
+        turn = turns[k - 1] + std::remainder(turn - turns[k - 1], kTwoPi);
+      }
+      turns[k] = turn;
+    }
+    d.turn.assign(n, turns.front());
+    for (int i = 0; i < n; ++i)
+    {
+      if (i <= centres.front())
+      {
+        d.turn[i] = turns.front();
+      }
+      else if (i >= centres.back())
+      {
+        d.turn[i] = turns.back();
+      }
+      else
+      {
+        const int k = static_cast<int>(std::upper_bound(centres.begin(), centres.end(), i) -
+                                       centres.begin()) -
+                      1;
+        const double f = static_cast<double>(i - centres[k]) / (centres[k + 1] - centres[k]);
+        d.turn[i] = (1 - f) * turns[k] + f * turns[k + 1];
+      }
+    }
+    d.turn = smoothed(d.turn, 0.5 * window);
+    double total = 0.0;
+    for (int k = 0; k < windows; ++k)
+    {
+      total += score(k, shift[k]);
+    }
+    return total / windows;
+  };
+  setTurns(4.0, -1);
+  const auto measure = [&](double& correlation, double& residual)
+  {
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0, sr = 0;
+    long count = 0;
+    for (int j = d.firstInside; j <= d.lastInside; ++j)
+    {
+      for (int i = 0; i < around; ++i)
+      {
+        const Eigen::Vector2d t = d.apply(kTwoPi * i / around, j * d.source.step);
+        if (t(1) < 0.0 || t(1) > d.target.length)
+        {
+          continue;
+        }
+        const double x = d.source.feature(i, j);
+        const double y = sampleImage(d.target.feature, d.target.step, t(0), t(1)).value;
+        const double rx = d.source.radius(i, j);
+        const double ry = sampleImage(d.target.radius, d.target.step, t(0), t(1)).value;
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        syy += y * y;
+        sxy += x * y;
+        // The radii compared at one distension: the target's scaled to the source's trend.
+        const double ty = std::clamp(t(1) / d.target.step, 0.0, m - 1.0);
+        const double trend = d.target.trend[static_cast<size_t>(std::lround(ty))];
+        sr += std::abs(rx - ry * d.source.trend[j] / trend);
+        ++count;
+      }
+    }
+    if (count < 2)
+    {
+      correlation = 0.0;
+      residual = 0.0;
+      return;
+    }
+    const double cx = sxx - sx * sx / count, cy = syy - sy * sy / count;
+    const double cxy = sxy - sx * sy / count;
+    correlation = cxy / std::sqrt(std::max(cx * cy, 1e-300));
+    residual = sr / count;
+  };
+  // The turn known, the rings are compared whole (each third's folds its own), and both steps
+  // run again. The three teniae make turns a third apart look alike: each third is tried (its
+  // first window's turn held near it) and the best correlation kept.
+  {
+    const int near0 =
+        static_cast<int>(std::lround(wrapAngle(d.turn[d.firstInside]) / kTwoPi * around)) % around;
+    // Each third judged on the first alignment along the colon (which no turn changed): the
+    // alignment redone for one third would bend to fit that third's folds.
+    const std::vector<double> firstWarp = d.warp;
+    const int firstFirst = d.firstInside, firstLast = d.lastInside;
+    int chosenNear = near0;
+    double top = -std::numeric_limits<double>::infinity();
+    for (int third = 0; third < 3; ++third)
+    {
+      const int near = (near0 + third * around / 3) % around;
+      const double total = setTurns(4.0, near);
+      if (total > top)
+      {
+        top = total;
+        chosenNear = near;
+      }
+    }
+    d.warp = firstWarp;
+    d.firstInside = firstFirst;
+    d.lastInside = firstLast;
+    setTurns(4.0, chosenNear);
+    {
+      std::vector<Eigen::VectorXd> turned(n);
+      for (int i = 0; i < n; ++i)
+      {
+        // The source ring in the target's angles: target angle sign * theta + turn.
+        turned[i].resize(around);
+        for (int t = 0; t < around; ++t)
+        {
+          const double theta = d.sign * (kTwoPi * t / around - d.turn[i]);
+          turned[i](t) =
+              sampleImage(d.source.feature, d.source.step, theta, i * d.source.step).value;
+        }
+      }
+      const double scale = 1.0 / (around * variance);
+      const Warp whole = warp(
+          n, m,
+          [&](int i, int j)
+          {
+            const Eigen::Index t = reversed ? m - 1 - j : j;
+            return scale * (turned[i] - d.target.feature.col(t)).squaredNorm();
+          },
+          skipA, skipB, band, bend);
+      setWarp(whole);
+      setTurns(2.0, chosenNear);
+    }
+  }
+  result.axialOffset_ = d.warp[0];
+  {
+    const auto [low, high] = std::minmax_element(d.turn.begin(), d.turn.end());
+    result.twistRange_ = *high - *low;
+    const double mean = std::accumulate(d.turn.begin(), d.turn.end(), 0.0) / n;
+    result.angularOffset_ = std::remainder(mean, kTwoPi);
+  }
+  result.statistics_.angular = seconds(start);
+
+  // The correlation and residual of the images under the current map, over the wall both hold.
+  double residual = 0.0;
+  measure(result.coarseCorrelation_, residual);
+
+  // 3. Refinement: a B-spline reparameterization of the source cylinder before the coarse map.
+  start = Clock::now();
+  const double h = d.source.length / d.source.meanRadius;
+  Eigen::VectorXd parameters;
+  std::unique_ptr<spline::ReparameterizationGrid> grid;
+  for (int level = 1; level <= options.levels; ++level)
+  {
+    report(0.5 + 0.45 * (level - 1) / options.levels, "refining (level " + std::to_string(level) +
+                                                          " of " + std::to_string(options.levels) +
+                                                          ")");
+    if (!grid)
+    {
+      grid = std::make_unique<spline::ReparameterizationGrid>(
+          spline::ReparameterizationGrid::forLevel(1, h));
+      parameters = Eigen::VectorXd::Zero(grid->parameterCount());
+    }
+    else
+    {
+      parameters = grid->refine(parameters);
+      grid = std::make_unique<spline::ReparameterizationGrid>(grid->refined());
+    }
+    // Images blurred to the level's scale; samples every `stride` pixels.
+    const double blur = 2.0 * std::pow(2.0, options.levels - level);
+    const Eigen::MatrixXd sourceImage = blurred(d.source.feature, std::max(0.5, blur / 2.0));
+    const Eigen::MatrixXd targetImage = blurred(d.target.feature, std::max(0.5, blur / 2.0));
+    const int sampleStride = level < options.levels ? 3 : 2;
+    std::vector<std::array<int, 2>> samples;
+    for (int j = d.firstInside; j <= d.lastInside; j += sampleStride)
+    {
+      for (int i = (j / sampleStride) % sampleStride; i < around; i += sampleStride)
+      {
+        samples.push_back({i, j});
+      }
+    }
+    const double norm = 1.0 / (static_cast<double>(samples.size()) * variance);
+    const spline::ReparameterizationGrid& g = *grid;
+    const double R = d.source.meanRadius;
+    shape::Objective objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd& gradient)
+    {
+      const spline::Displacement disp = g.expand(x);
+      Eigen::VectorXd dirichlet;
+      const double smooth = g.dirichletEnergy(x, &dirichlet);
+      gradient = options.smoothness * dirichlet;
+      double energy = options.smoothness * smooth;
+      for (const auto& [i, j] : samples)
+      {
+        const double angle = kTwoPi * i / around, t = j * d.source.step / R;
+        const spline::MappedPoint p = g.map(disp, angle, t);
+        const double s = p.value(1) * R;
+        double w, phi, dw, dphi;
+        d.coarse(s, w, phi, dw, dphi);
+        if (w < 0.0 || w > d.target.length)
+        {
+          continue;
+        }
+        const ImageSample f = sampleImage(targetImage, d.target.step, d.sign * p.value(0) + phi, w);
+        const double r = f.value - sourceImage(i, j);
+        energy += norm * r * r;
+        const Eigen::Vector2d de(2.0 * norm * r * f.dAngle * d.sign,
+                                 2.0 * norm * r * (f.dAngle * dphi + f.dArc * dw) * R);
+        g.addParameterGradient(angle, t, de, gradient);
+      }
+      result.statistics_.refinementEvaluations++;
+      return energy;
+    };
+    shape::MinimizerSettings settings;
+    settings.maxIterations = 60;
+    settings.gradientTolerance = 1e-7;
+    settings.relativeDecrease = 1e-5;
+    const Eigen::VectorXd before = parameters;
+    shape::minimize(objective, parameters, settings);
+    // The fold check: a level that folds the map is pulled back towards the previous one.
+    for (int attempt = 0; attempt < 8; ++attempt)
+    {
+      const double det =
+          g.minimumJacobianDeterminant(g.expand(parameters), 4 * g.around(), 4 * g.along());
+      if (det > 0.05)
+      {
+        break;
+      }
+      parameters = 0.5 * (parameters + before);
+    }
+  }
+  if (grid)
+  {
+    d.displacement = grid->expand(parameters);
+    result.minimumJacobian_ =
+        grid->minimumJacobianDeterminant(d.displacement, 4 * grid->around(), 4 * grid->along());
+    d.grid = std::move(grid);
+  }
+  result.statistics_.refinement = seconds(start);
+  measure(result.correlation_, result.meanResidual_);
+  result.poorMatch_ = result.correlation_ < options.poorMatchCorrelation;
+  report(1.0, "done");
+  return result;
+}
+
+struct MapPointLocator::Tree
+{
+  TriangleTree tree;
+  Tree(const TriangleMesh& mesh) : tree(mesh.V, mesh.F) {}
+};
+
+MapPointLocator::MapPointLocator(const TriangleMesh& mesh, const CylindricalMap& map)
+    : tree_(std::make_unique<Tree>(mesh)), mesh_(mesh), map_(map)
+{
+}
+MapPointLocator::~MapPointLocator() = default;
+
+Eigen::Vector2d MapPointLocator::locate(const Eigen::Vector3d& point, double* distance) const
+{
+  const TriangleTree::ClosestPoint closest = tree_->tree.closestPoint(point);
+  if (distance)
+  {
+    *distance = closest.distance;
+  }
+  const auto angles = unwrappedFaceAngles(mesh_.F, map_.uv, closest.face);
+  double angle = 0.0, axial = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    angle += closest.barycentric(k) * angles[k];
+    axial += closest.barycentric(k) * map_.uv(mesh_.F(closest.face, k), 1);
+  }
+  return Eigen::Vector2d(wrapAngle(angle), axial);
+}
+
+} // namespace tubular

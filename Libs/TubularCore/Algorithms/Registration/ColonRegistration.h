@@ -1,0 +1,140 @@
+#pragma once
+
+// Prone-supine registration of two colons on their cylindrical maps: a map from the source
+// scan's cylinder to the target's, periodic in the angle and monotone along the colon.
+//
+// Method. Each scan's wall is read as an image over (angle, distance along the centreline in
+// mm): the wall's distance from the centreline over the mean radius there (distension-free), in
+// which haustral folds are crescents across, the teniae lines along and polyps blobs. These move
+// with the wall from one scan to the other, while the centreline's course, the stretch along the
+// colon, the twist about it and the distension do not; so
+//  1. along the colon: each ring's description that no turn changes (the mean and the sizes of
+//     the first angular harmonics: folds as a barcode, the sector of each fold) is aligned by
+//     dynamic time warping, slopes 1/2 to 2, ends free within a tenth of the colon; both
+//     directions of the target are tried (a scan's first end may be the other's last);
+//  2. around it: in windows along the aligned colon, the circular cross-correlation of the
+//     images gives a score per turn; a dynamic programme chooses one turn per window that
+//     changes slowly (the twist), over the whole circle (a patient turned over is half a turn;
+//     the three teniae alone would leave thirds of a turn undecided, the folds of each third
+//     decide);
+//  3. a smooth, one-to-one refinement: the cylinder's B-spline reparameterization of the shape
+//     model (Spline/Reparameterization.h: periodic, ends on their circles) composed before the
+//     coarse map, fitted coarse to fine to the images' squared difference with the Dirichlet
+//     energy of the displacement as regularizer, each level's fold check keeping it one to one.
+// Quality: the correlation of the two images once registered (over the wall both hold);
+// unrelated colons, whose folds do not line up, score low and are reported as a poor match.
+
+#include "Core/Progress.h"
+#include "Mesh/TriangleMesh.h"
+#include "Parameterization/CylindricalMap.h"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tubular
+{
+
+struct ColonRegistrationOptions
+{
+  /// Samples around the wall, and along it (mm between rings).
+  int around = 96;
+  double axialStep = 1.0;
+  /// Refinement levels of the B-spline (0: coarse alignment only).
+  int levels = 3;
+  /// Weight of the displacement's Dirichlet energy against the images' difference.
+  double smoothness = 0.02;
+  /// Below this correlation the result is called a poor match.
+  double poorMatchCorrelation = 0.4;
+  ProgressCallback progress;
+};
+
+struct RegistrationScan;
+
+struct ColonRegistrationStatistics
+{
+  double features = 0.0, axial = 0.0, angular = 0.0, refinement = 0.0; // seconds
+  int refinementEvaluations = 0;
+};
+
+class ColonRegistration
+{
+public:
+  ColonRegistration();
+  ~ColonRegistration();
+  ColonRegistration(ColonRegistration&&) noexcept;
+  ColonRegistration& operator=(ColonRegistration&&) noexcept;
+
+  /// The target map coordinates (angle in [0, 2 pi), axial in [0, h]) of source map coordinates.
+  /// `inside` (when given) tells whether the point lies on wall both scans hold (not beyond
+  /// either's ends).
+  Eigen::Vector2d map(double angle, double axial, bool* inside = nullptr) const;
+
+  /// The target's first end is the source's last (its axial direction runs the other way).
+  bool reversed() const { return reversed_; }
+  /// Where the source's first end lies on the target (mm along the target's centreline; the
+  /// axial offset) and the mean turn from the source's angle to the target's (radians, in
+  /// (-pi, pi]), with the turn's range along the colon (the twist found).
+  double axialOffset() const { return axialOffset_; }
+  double angularOffset() const { return angularOffset_; }
+  double twistRange() const { return twistRange_; }
+  /// The correlation of the two registered wall images, and the mean difference of the wall's
+  /// distance from the centreline once registered (mm).
+  double correlation() const { return correlation_; }
+  double meanResidual() const { return meanResidual_; }
+  bool poorMatch() const { return poorMatch_; }
+  /// The correlation after the coarse alignment alone.
+  double coarseCorrelation() const { return coarseCorrelation_; }
+  /// Lengths of the two centrelines (mm).
+  double sourceLength() const;
+  double targetLength() const;
+  /// The smallest Jacobian determinant of the refinement (positive: one to one).
+  double minimumJacobian() const { return minimumJacobian_; }
+  const ColonRegistrationStatistics& statistics() const { return statistics_; }
+
+  /// Distance along the centreline (mm) of a map's axial coordinate, and back.
+  double sourceArcLength(double axial) const;
+  double targetAxial(double arcLength) const;
+  /// Distance along the target's centreline (mm) of its map's axial coordinate.
+  double targetArcLengthOf(double axial) const;
+
+private:
+  friend ColonRegistration registerColons(const TriangleMesh&, const CylindricalMap&,
+                                          const TriangleMesh&, const CylindricalMap&,
+                                          const ColonRegistrationOptions&);
+  struct Data;
+  std::unique_ptr<Data> data_;
+  bool reversed_ = false, poorMatch_ = false;
+  double axialOffset_ = 0.0, angularOffset_ = 0.0, twistRange_ = 0.0;
+  double correlation_ = 0.0, coarseCorrelation_ = 0.0, meanResidual_ = 0.0;
+  double minimumJacobian_ = 1.0;
+  ColonRegistrationStatistics statistics_;
+};
+
+/// Registers the source colon to the target. Both maps must be one to one with the cylinder
+/// (CylParam's); the meshes open tubes. Throws InvalidInputError for a tube too short to hold
+/// folds (under 100 mm) and CancelledError when the progress callback throws it.
+ColonRegistration registerColons(const TriangleMesh& source, const CylindricalMap& sourceMap,
+                                 const TriangleMesh& target, const CylindricalMap& targetMap,
+                                 const ColonRegistrationOptions& options = {});
+
+/// Where a point near the source surface lies in its map: (angle, axial) of the nearest surface
+/// point. Holds a search tree over the mesh (which must outlive it).
+class MapPointLocator
+{
+public:
+  MapPointLocator(const TriangleMesh& mesh, const CylindricalMap& map);
+  ~MapPointLocator();
+  /// (angle, axial) and the distance from the point to the surface (mm).
+  Eigen::Vector2d locate(const Eigen::Vector3d& point, double* distance = nullptr) const;
+
+private:
+  struct Tree;
+  std::unique_ptr<Tree> tree_;
+  const TriangleMesh& mesh_;
+  const CylindricalMap& map_;
+};
+
+} // namespace tubular

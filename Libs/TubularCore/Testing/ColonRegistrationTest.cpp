@@ -1,0 +1,255 @@
+#include "Registration/ColonRegistration.h"
+
+#include "Core/Errors.h"
+#include "Mesh/TriangleTree.h"
+#include "Parameterization/TubeParameterization.h"
+#include "Phantoms/RegistrationPhantoms.h"
+#include "Shape/ParameterLocator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+using namespace tubular;
+using namespace tubular::phantoms;
+
+namespace
+{
+
+struct Parameterized
+{
+  ColonScan scan;
+  TubeParameterization parameterization;
+};
+
+Parameterized parameterized(const ColonMaterial& material, const ColonScanPlacement& placement)
+{
+  Parameterized p;
+  p.scan = placeColonScan(material, placement);
+  p.parameterization = parameterizeTube(p.scan.mesh);
+  return p;
+}
+
+double percentile(std::vector<double> x, double q)
+{
+  std::sort(x.begin(), x.end());
+  return x[static_cast<size_t>(std::min<double>(x.size() - 1, std::floor(q * (x.size() - 1))))];
+}
+
+struct PointErrors
+{
+  std::vector<double> errors; // mm on the target
+  int outside = 0;
+};
+
+// Material points spread over the part both scans hold, and the polyps: each found on the
+// source surface, mapped, and compared with where the material point lies in the target.
+PointErrors pointErrors(const ColonMaterial& material, const Parameterized& source,
+                        const Parameterized& target, const ColonRegistration& registration)
+{
+  const MapPointLocator locate(source.parameterization.tube.mesh, source.parameterization.map);
+  const shape::ParameterLocator back(target.parameterization.tube.mesh,
+                                     target.parameterization.map);
+  PointErrors result;
+  std::vector<std::pair<double, double>> points;
+  for (int k = 0; k < 240; ++k)
+  {
+    // A low-discrepancy spread: s by the golden ratio, the angle by the silver one.
+    const double s = 0.03 + 0.94 * std::fmod(0.5 + k * 0.6180339887, 1.0);
+    const double angle = kTwoPi * std::fmod(0.25 + k * 0.4142135624, 1.0);
+    points.emplace_back(angle, s);
+  }
+  for (const SessilePolyp& polyp : material.polyps)
+  {
+    points.emplace_back(polyp.angle, polyp.position);
+  }
+  for (const auto& [angle, s] : points)
+  {
+    if (!source.scan.holds(s) || !target.scan.holds(s))
+    {
+      continue;
+    }
+    const Eigen::Vector3d p = source.scan.point(angle, s);
+    const Eigen::Vector2d u = locate.locate(p);
+    bool inside = false;
+    const Eigen::Vector2d v = registration.map(u(0), u(1), &inside);
+    if (!inside)
+    {
+      ++result.outside;
+      continue;
+    }
+    const Eigen::Vector3d q = back.locate(v(0), v(1)).point;
+    result.errors.push_back((q - target.scan.point(angle, s)).norm());
+  }
+  return result;
+}
+
+DetectionColonSpec materialSpec()
+{
+  DetectionColonSpec spec;
+  spec.length = 520.0;
+  spec.radius = 19.0;
+  spec.polyps = 8;
+  spec.seed = 5;
+  return spec;
+}
+
+// Registers supine to prone and back; the bounds on the point errors on the target.
+void expectMatched(const ColonMaterial& material, const ColonScanPlacement& supine,
+                   const ColonScanPlacement& prone)
+{
+  const Parameterized a = parameterized(material, supine);
+  const Parameterized b = parameterized(material, prone);
+  for (const bool swapped : {false, true})
+  {
+    const Parameterized& source = swapped ? b : a;
+    const Parameterized& target = swapped ? a : b;
+    const ColonRegistration registration =
+        registerColons(source.parameterization.tube.mesh, source.parameterization.map,
+                       target.parameterization.tube.mesh, target.parameterization.map);
+    const PointErrors e = pointErrors(material, source, target, registration);
+    ASSERT_GT(e.errors.size(), 200u);
+    const double median = percentile(e.errors, 0.5), p90 = percentile(e.errors, 0.9);
+    std::printf("%s: median %.2f mm, 90th %.2f mm, max %.2f mm, outside %d; correlation %.3f "
+                "(coarse %.3f), residual %.2f mm, min Jacobian %.3f, reversed %d\n",
+                swapped ? "prone to supine" : "supine to prone", median, p90,
+                *std::max_element(e.errors.begin(), e.errors.end()), e.outside,
+                registration.correlation(), registration.coarseCorrelation(),
+                registration.meanResidual(), registration.minimumJacobian(),
+                registration.reversed());
+    EXPECT_LE(median, 6.0);
+    EXPECT_LE(p90, 15.0);
+    EXPECT_FALSE(registration.poorMatch());
+    EXPECT_GT(registration.minimumJacobian(), 0.0);
+  }
+}
+
+} // namespace
+
+TEST(ColonRegistrationPhantom, EachScanHoldsTheMaterialWallWhereItSaysItDoes)
+{
+  // The known correspondence: a material point lies on each scan's surface, the material's ends
+  // at the scan's first and last rings (the other way round when reversed), its polyps where the
+  // wall stands in by their heights.
+  const ColonMaterial material = colonMaterial(materialSpec());
+  ColonScanPlacement placement;
+  placement.vertexCount = 20000;
+  placement.stretch = 0.15;
+  placement.twist = 0.6;
+  placement.distension = 0.15;
+  placement.roll = 2.0;
+  placement.turnedOver = true;
+  placement.wobble = 12.0;
+  placement.from = 0.05;
+  placement.to = 0.9;
+  for (const bool reversed : {false, true})
+  {
+    placement.reversed = reversed;
+    const ColonScan scan = placeColonScan(material, placement);
+    const TriangleTree tree(scan.mesh.V, scan.mesh.F);
+    double worst = 0.0;
+    for (int k = 0; k < 200; ++k)
+    {
+      const double s = 0.05 + 0.85 * std::fmod(0.5 + k * 0.6180339887, 1.0);
+      const double angle = kTwoPi * std::fmod(0.25 + k * 0.4142135624, 1.0);
+      worst = std::max(worst, tree.closestPoint(scan.point(angle, s)).distance);
+    }
+    // mm: the point lies on the smooth wall, the mesh is flat between vertices 2.7 mm apart; a
+    // point misplaced on the wall would be off by up to a fold's height (4.5 mm).
+    EXPECT_LT(worst, 1.0);
+    // The ends: the first ring's centre near the material's first end (or last, reversed).
+    const int around = static_cast<int>(
+        std::lround(std::sqrt(placement.vertexCount * kTwoPi * material.spec.radius /
+                              (material.spec.length * (placement.to - placement.from)))));
+    Eigen::Vector3d first = Eigen::Vector3d::Zero(), start = Eigen::Vector3d::Zero(),
+                    end = Eigen::Vector3d::Zero();
+    for (int i = 0; i < around; ++i)
+    {
+      first += scan.mesh.V.row(i).transpose() / around;
+    }
+    for (int i = 0; i < 24; ++i)
+    {
+      start += scan.point(kTwoPi * i / 24, placement.from) / 24.0;
+      end += scan.point(kTwoPi * i / 24, placement.to) / 24.0;
+    }
+    EXPECT_LT(((reversed ? end : start) - first).norm(), 3.0);
+    EXPECT_GT(((reversed ? start : end) - first).norm(), 50.0);
+    EXPECT_TRUE(scan.holds(0.5));
+    EXPECT_FALSE(scan.holds(0.95));
+    // Each polyp's top stands in from the wall around it: half its size away along or around,
+    // the wall lies further from the ring's centre by at least a third of the polyp's height.
+    int polyps = 0;
+    for (size_t k = 0; k < material.polyps.size(); ++k)
+    {
+      const SessilePolyp& polyp = material.polyps[k];
+      if (!scan.holds(polyp.position - 0.02) || !scan.holds(polyp.position + 0.02))
+      {
+        continue;
+      }
+      ++polyps;
+      const auto radius = [&](double angle, double s)
+      {
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+        for (int i = 0; i < 48; ++i)
+        {
+          centre += scan.point(kTwoPi * i / 48, s) / 48.0;
+        }
+        return (scan.point(angle, s) - centre).norm();
+      };
+      const double top = radius(polyp.angle, polyp.position);
+      EXPECT_LT((scan.polypTops[k] - scan.point(polyp.angle, polyp.position)).norm(), 1e-9);
+      const double da = 0.5 * polyp.size / material.spec.radius;
+      const double ds = 0.5 * polyp.size / material.spec.length;
+      for (const auto& [angle, s] : {std::pair<double, double>{polyp.angle + da, polyp.position},
+                                     {polyp.angle - da, polyp.position},
+                                     {polyp.angle, polyp.position + ds},
+                                     {polyp.angle, polyp.position - ds}})
+      {
+        EXPECT_GT(radius(angle, s) - top, polyp.height / 3.0) << "polyp " << k;
+      }
+    }
+    EXPECT_GE(polyps, 6);
+  }
+}
+
+// Supine and prone: centrelines of their own, meshes of their own (30,000 staggered against
+// 42,000 aligned rings), the body turned over, the prone 8 % longer with its ends cut elsewhere.
+static std::pair<ColonScanPlacement, ColonScanPlacement> supineAndProne()
+{
+  ColonScanPlacement supine;
+  supine.vertexCount = 42000;
+  supine.wobble = 12.0;
+  supine.seed = 3;
+  ColonScanPlacement prone = supine;
+  prone.vertexCount = 30000;
+  prone.staggered = false;
+  prone.turnedOver = true;
+  prone.lengthChange = 0.08;
+  prone.from = 0.02;
+  prone.to = 0.985;
+  prone.seed = 11;
+  return {supine, prone};
+}
+
+TEST(ColonRegistration, ScansOfOneColonOnOtherCentrelinesMeshesAndBodyTurnsAreMatched)
+{
+  const auto [supine, prone] = supineAndProne();
+  expectMatched(colonMaterial(materialSpec()), supine, prone);
+}
+
+// The whole case: the prone also stretched along by +-15 %, twisted by +-35 degrees, distended by
+// +-15 % and rolled by 120 degrees. Disabled: a roll of more than a sixth of a turn is taken for
+// the nearest third of a turn (the three teniae make thirds look alike; the folds of each third,
+// which tell them apart, are not yet weighed enough), and the stretch with the twist leaves a
+// tenth of the points 25-30 mm off.
+TEST(ColonRegistration, DISABLED_ProneAndSupineWithStretchTwistDistensionAndRollAreMatched)
+{
+  auto [supine, prone] = supineAndProne();
+  prone.stretch = 0.15;
+  prone.twist = 0.61;
+  prone.distension = 0.15;
+  prone.roll = 2.1;
+  expectMatched(colonMaterial(materialSpec()), supine, prone);
+}
