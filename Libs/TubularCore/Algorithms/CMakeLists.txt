@@ -30,8 +30,8 @@ set(TUBULAR_ALGORITHM_SOURCES
   Parameterization/StretchCylindrical.cpp
   Parameterization/TubeParameterization.cpp
   Plates/PlateClustering.cpp
-  Registration/ColonRegistration.cpp
   Plates/SolidPlate.cpp
+  Registration/ColonRegistration.cpp
   Shape/Correspondence.cpp
   Shape/CorrespondenceObjective.cpp
   Shape/Minimizer.cpp

@@ -240,9 +240,10 @@ TEST(ColonRegistration, ScansOfOneColonOnOtherCentrelinesMeshesAndBodyTurnsAreMa
 }
 
 // The whole case: the prone also stretched along by +-15 %, twisted by +-35 degrees, distended by
-// +-15 % and rolled by 120 degrees. Disabled: a roll of more than a sixth of a turn is taken for
-// the nearest third of a turn (the three teniae make thirds look alike; the folds of each third,
-// which tell them apart, are not yet weighed enough), and the stretch with the twist leaves a
+// +-15 %, rolled by 120 degrees and scanned from its other end. Disabled: a roll of more than a
+// sixth of a turn is taken for the nearest third of a turn (the three teniae make thirds look
+// alike; the folds of each third, which tell them apart, are not yet weighed enough), and so is
+// the prone scanned from its other end alone (median 33 mm); the stretch with the twist leaves a
 // tenth of the points 25-30 mm off.
 TEST(ColonRegistration, DISABLED_ProneAndSupineWithStretchTwistDistensionAndRollAreMatched)
 {
@@ -251,5 +252,6 @@ TEST(ColonRegistration, DISABLED_ProneAndSupineWithStretchTwistDistensionAndRoll
   prone.twist = 0.61;
   prone.distension = 0.15;
   prone.roll = 2.1;
+  prone.reversed = true;
   expectMatched(colonMaterial(materialSpec()), supine, prone);
 }

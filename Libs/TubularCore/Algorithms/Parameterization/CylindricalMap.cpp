@@ -15,4 +15,9 @@ double wrapAngle(double angle)
   return wrapped >= kTwoPi ? 0.0 : wrapped;
 }
 
+double angleDifference(double a, double b)
+{
+  return std::remainder(a - b, kTwoPi);
+}
+
 } // namespace tubular

@@ -23,4 +23,7 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 /// Wraps an angle into [0, 2*pi).
 double wrapAngle(double angle);
 
+/// The signed difference a - b of two angles, in [-pi, pi].
+double angleDifference(double a, double b);
+
 } // namespace tubular

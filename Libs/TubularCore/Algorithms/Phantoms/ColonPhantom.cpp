@@ -17,12 +17,6 @@ namespace tubular::phantoms
 namespace
 {
 
-// Signed angular difference in (-pi, pi].
-double angleDifference(double a, double b)
-{
-  return std::remainder(a - b, kTwoPi);
-}
-
 // Inward displacement of a sessile polyp at footprint distance d (mm): a low dome.
 double sessileProfile(const Polyp& polyp, double d)
 {

@@ -17,11 +17,6 @@ namespace tubular::phantoms
 namespace
 {
 
-double angleDifference(double a, double b)
-{
-  return std::remainder(a - b, kTwoPi);
-}
-
 // Height of a spherical cap of base radius a and height h at distance r from its axis.
 double capHeight(double a, double h, double r)
 {

@@ -81,11 +81,6 @@ struct Placed
   }
 };
 
-double angleDifference(double a, double b)
-{
-  return std::remainder(a - b, kTwoPi);
-}
-
 } // namespace
 
 ColonScan placeColonScan(const ColonMaterial& material, const ColonScanPlacement& placement)

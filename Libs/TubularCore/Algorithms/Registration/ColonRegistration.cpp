@@ -104,8 +104,6 @@ Eigen::MatrixXd blurred(const Eigen::MatrixXd& image, double sigma)
 // One scan as the registration reads it.
 struct RegistrationScan
 {
-  const TriangleMesh* mesh = nullptr;
-  const CylindricalMap* map = nullptr;
   Centreline centreline;
   std::vector<double> arc; // arc length at each centreline sample (mm)
   double length = 0.0;     // of the centreline (mm)
@@ -114,7 +112,7 @@ struct RegistrationScan
   int around = 0, rings = 0;
   Eigen::MatrixXd radius;    // around x rings: the wall's distance from the centreline (mm)
   std::vector<double> trend; // per ring: the smoothed mean radius (mm)
-  Eigen::MatrixXd feature;   // radius / trend - 1
+  Eigen::MatrixXd feature;   // radius / trend - 1, less what changes slowly along
 
   double arcOfAxial(double z) const
   {
@@ -164,8 +162,6 @@ Scan readScan(const TriangleMesh& mesh, const CylindricalMap& map,
                             "vertex onto the cylinder");
   }
   Scan scan;
-  scan.mesh = &mesh;
-  scan.map = &map;
   scan.centreline = computeCentreline(mesh, map, std::max(64, static_cast<int>(map.length * 20)));
   scan.arc.assign(scan.centreline.axial.size(), 0.0);
   for (size_t i = 1; i < scan.arc.size(); ++i)
@@ -778,7 +774,7 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
       }
       turns[k] = turn;
     }
-    d.turn.assign(n, turns.front());
+    d.turn.resize(n);
     for (int i = 0; i < n; ++i)
     {
       if (i <= centres.front())
@@ -849,7 +845,7 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
   };
   // The turn known, the rings are compared whole (each third's folds its own), and both steps
   // run again. The three teniae make turns a third apart look alike: each third is tried (its
-  // first window's turn held near it) and the best correlation kept.
+  // first window's turn held near it) and the one whose windows correlate best kept.
   {
     const int near0 =
         static_cast<int>(std::lround(wrapAngle(d.turn[d.firstInside]) / kTwoPi * around)) % around;
@@ -933,7 +929,7 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
       parameters = grid->refine(parameters);
       grid = std::make_unique<spline::ReparameterizationGrid>(grid->refined());
     }
-    // Images blurred to the level's scale; samples every `stride` pixels.
+    // Images blurred to the level's scale; samples every `sampleStride` pixels.
     const double blur = 2.0 * std::pow(2.0, options.levels - level);
     const Eigen::MatrixXd sourceImage = blurred(d.source.feature, std::max(0.5, blur / 2.0));
     const Eigen::MatrixXd targetImage = blurred(d.target.feature, std::max(0.5, blur / 2.0));

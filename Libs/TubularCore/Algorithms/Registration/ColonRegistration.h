@@ -51,8 +51,6 @@ struct ColonRegistrationOptions
   ProgressCallback progress;
 };
 
-struct RegistrationScan;
-
 struct ColonRegistrationStatistics
 {
   double features = 0.0, axial = 0.0, angular = 0.0, refinement = 0.0; // seconds
