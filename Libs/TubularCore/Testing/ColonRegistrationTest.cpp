@@ -96,19 +96,23 @@ DetectionColonSpec materialSpec()
   return spec;
 }
 
-// Registers supine to prone and back; the bounds on the point errors on the target.
+// Registers supine to prone and back; the bounds on the point errors on the target, and
+// the round trip: a point mapped supine to prone and back to supine lands within 2 mm (median) of
+// where it started.
 void expectMatched(const ColonMaterial& material, const ColonScanPlacement& supine,
                    const ColonScanPlacement& prone)
 {
   const Parameterized a = parameterized(material, supine);
   const Parameterized b = parameterized(material, prone);
+  std::vector<ColonRegistration> registrations;
   for (const bool swapped : {false, true})
   {
     const Parameterized& source = swapped ? b : a;
     const Parameterized& target = swapped ? a : b;
-    const ColonRegistration registration =
+    registrations.push_back(
         registerColons(source.parameterization.tube.mesh, source.parameterization.map,
-                       target.parameterization.tube.mesh, target.parameterization.map);
+                       target.parameterization.tube.mesh, target.parameterization.map));
+    const ColonRegistration& registration = registrations.back();
     const PointErrors e = pointErrors(material, source, target, registration);
     ASSERT_GT(e.errors.size(), 200u);
     const double median = percentile(e.errors, 0.5), p90 = percentile(e.errors, 0.9);
@@ -121,9 +125,32 @@ void expectMatched(const ColonMaterial& material, const ColonScanPlacement& supi
                 registration.reversed());
     EXPECT_LE(median, 6.0);
     EXPECT_LE(p90, 15.0);
+    std::printf("  contrast against the other direction %.3f\n", registration.contrast());
     EXPECT_FALSE(registration.poorMatch());
     EXPECT_GT(registration.minimumJacobian(), 0.0);
   }
+  // The round trip over the supine's map, in 3D mm on the supine.
+  const shape::ParameterLocator supineSurface(a.parameterization.tube.mesh, a.parameterization.map);
+  const double h = a.parameterization.map.length;
+  std::vector<double> trip;
+  for (int k = 0; k < 300; ++k)
+  {
+    const double angle = kTwoPi * std::fmod(0.1 + k * 0.4142135624, 1.0);
+    const double axial = h * (0.05 + 0.9 * std::fmod(0.3 + k * 0.6180339887, 1.0));
+    bool there = false, back = false;
+    const Eigen::Vector2d v = registrations[0].map(angle, axial, &there);
+    const Eigen::Vector2d w = registrations[1].map(v(0), v(1), &back);
+    if (there && back)
+    {
+      trip.push_back(
+          (supineSurface.locate(w(0), w(1)).point - supineSurface.locate(angle, axial).point)
+              .norm());
+    }
+  }
+  ASSERT_GT(trip.size(), 250u);
+  std::printf("round trip supine - prone - supine: median %.2f mm, 90th %.2f mm\n",
+              percentile(trip, 0.5), percentile(trip, 0.9));
+  EXPECT_LE(percentile(trip, 0.5), 2.0);
 }
 
 } // namespace
@@ -240,12 +267,9 @@ TEST(ColonRegistration, ScansOfOneColonOnOtherCentrelinesMeshesAndBodyTurnsAreMa
 }
 
 // The whole case: the prone also stretched along by +-15 %, twisted by +-35 degrees, distended by
-// +-15 %, rolled by 120 degrees and scanned from its other end. Disabled: a roll of more than a
-// sixth of a turn is taken for the nearest third of a turn (the three teniae make thirds look
-// alike; the folds of each third, which tell them apart, are not yet weighed enough), and so is
-// the prone scanned from its other end alone (median 33 mm); the stretch with the twist leaves a
-// tenth of the points 25-30 mm off.
-TEST(ColonRegistration, DISABLED_ProneAndSupineWithStretchTwistDistensionAndRollAreMatched)
+// +-15 %, rolled by 120 degrees and scanned from its other end: the three teniae make turns a
+// third apart look alike, the folds of each third tell them apart.
+TEST(ColonRegistration, ProneAndSupineWithStretchTwistDistensionAndRollAreMatched)
 {
   auto [supine, prone] = supineAndProne();
   prone.stretch = 0.15;
@@ -254,4 +278,23 @@ TEST(ColonRegistration, DISABLED_ProneAndSupineWithStretchTwistDistensionAndRoll
   prone.roll = 2.1;
   prone.reversed = true;
   expectMatched(colonMaterial(materialSpec()), supine, prone);
+}
+
+// Two colons that share no structure (other folds, other polyps): the registration says it is a
+// poor match rather than giving a confident answer.
+TEST(ColonRegistration, UnrelatedColonsAreReportedAsAPoorMatch)
+{
+  const auto [supine, prone] = supineAndProne();
+  DetectionColonSpec other = materialSpec();
+  other.seed = 23;
+  const Parameterized a = parameterized(colonMaterial(materialSpec()), supine);
+  const Parameterized b = parameterized(colonMaterial(other), prone);
+  const ColonRegistration registration =
+      registerColons(a.parameterization.tube.mesh, a.parameterization.map,
+                     b.parameterization.tube.mesh, b.parameterization.map);
+  std::printf("unrelated: correlation %.3f (coarse %.3f), contrast %.3f, residual %.2f mm\n",
+              registration.correlation(), registration.coarseCorrelation(), registration.contrast(),
+              registration.meanResidual());
+  EXPECT_TRUE(registration.poorMatch());
+  EXPECT_GT(registration.minimumJacobian(), 0.0);
 }

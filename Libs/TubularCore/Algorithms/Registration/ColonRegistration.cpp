@@ -224,41 +224,6 @@ Scan readScan(const TriangleMesh& mesh, const CylindricalMap& map,
   return scan;
 }
 
-// Per ring, what no turn about the centreline changes: the mean of the feature (folds) and the
-// sizes of its first angular harmonics (which thirds a fold spans, the teniae).
-constexpr int kHarmonics = 8;
-Eigen::MatrixXd ringDescriptors(const Scan& scan)
-{
-  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(scan.rings, kHarmonics + 1);
-  for (int j = 0; j < scan.rings; ++j)
-  {
-    d(j, 0) = scan.feature.col(j).mean();
-    for (int k = 1; k <= kHarmonics; ++k)
-    {
-      std::complex<double> sum = 0.0;
-      for (int i = 0; i < scan.around; ++i)
-      {
-        sum += scan.feature(i, j) * std::polar(1.0, -kTwoPi * k * i / scan.around);
-      }
-      d(j, k) = std::abs(sum) / scan.around;
-    }
-  }
-  for (int c = 0; c <= kHarmonics; ++c)
-  {
-    std::vector<double> column(d.rows());
-    for (int j = 0; j < scan.rings; ++j)
-    {
-      column[j] = d(j, c);
-    }
-    column = smoothed(column, 1.0 / scan.step);
-    for (int j = 0; j < scan.rings; ++j)
-    {
-      d(j, c) = column[j];
-    }
-  }
-  return d;
-}
-
 struct Warp
 {
   double cost = std::numeric_limits<double>::infinity();
@@ -420,6 +385,203 @@ Warp warp(int n, int m, const std::function<double(int, int)>& costOf, int skipA
   return result;
 }
 
+// The coarse alignment, along and around at once: a dynamic time warping whose states are a
+// source ring, a target ring and a turn. Both scans' images are resampled coarsely (rings every
+// `ringStep` mm, `bins` angles); a state's cost is the squared difference of the source ring,
+// turned, and the target ring; the path takes the steps of `warp` (the two steep ones at a bend
+// cost) and may change the turn by one bin per step at `twistCost` times the median cost.
+// Deciding the turn with the whole ring at every step, not per window after the rings are
+// aligned, keeps the three teniae from leaving thirds of a turn undecided: under a wrong third
+// each third's folds would have to move to another third's, and one warp cannot do that for all
+// three at once. Ends are free as in `warp`; every turn may start (the roll, the body turned
+// over). `reversed`: the target is read from its last ring, its angle the other way.
+struct JointWarp
+{
+  double cost = std::numeric_limits<double>::infinity();
+  // (source ring, target ring, turn bin) per step, in coarse samples; the turn unwrapped.
+  std::vector<std::array<int, 3>> path;
+};
+
+JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target, bool reversed,
+                    double skip, double band, double bend, double twistCost)
+{
+  const int bins = static_cast<int>(source.rows());
+  const int n = static_cast<int>(source.cols()), m = static_cast<int>(target.cols());
+  const int skipA = static_cast<int>(skip * n), skipB = static_cast<int>(skip * m);
+  // Band: per source ring, the target rings within `band` of the diagonal.
+  std::vector<int> lo(n), hi(n), offset(n + 1, 0);
+  for (int i = 0; i < n; ++i)
+  {
+    const double centre = static_cast<double>(i) / n * m;
+    lo[i] = std::max(0, static_cast<int>(std::ceil(centre - band * m)));
+    hi[i] = std::min(m - 1, static_cast<int>(std::floor(centre + band * m)));
+    offset[i + 1] = offset[i] + std::max(0, hi[i] - lo[i] + 1);
+  }
+  const size_t states = static_cast<size_t>(offset[n]) * bins;
+  std::vector<float> cost(states);
+  parallelFor(n, 0,
+              [&](int i)
+              {
+                for (int j = lo[i]; j <= hi[i]; ++j)
+                {
+                  const Eigen::Index t = reversed ? m - 1 - j : j;
+                  float* c = &cost[(static_cast<size_t>(offset[i]) + (j - lo[i])) * bins];
+                  for (int q = 0; q < bins; ++q)
+                  {
+                    double sum = 0.0;
+                    for (int k = 0; k < bins; ++k)
+                    {
+                      const int a = reversed ? ((q - k) % bins + bins) % bins : (k + q) % bins;
+                      const double r = source(k, i) - target(a, t);
+                      sum += r * r;
+                    }
+                    c[q] = static_cast<float>(sum);
+                  }
+                }
+              });
+  const auto index = [&](int i, int j, int q) -> size_t
+  { return (static_cast<size_t>(offset[i]) + (j - lo[i])) * bins + q; };
+  const auto inside = [&](int i, int j) { return i >= 0 && j >= lo[i] && j <= hi[i]; };
+  std::vector<double> sample;
+  for (size_t k = 0; k < states; k += 101)
+  {
+    sample.push_back(cost[k]);
+  }
+  if (sample.empty())
+  {
+    return JointWarp();
+  }
+  std::nth_element(sample.begin(), sample.begin() + sample.size() / 2, sample.end());
+  const double median = std::max(1e-30, sample[sample.size() / 2]);
+  const double penalty = 0.5 * median, bendCost = bend * median, turnCost = twistCost * median;
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  std::vector<double> D(states, infinity);
+  // Per state: the step (0 diagonal, 1 two along the target, 2 two along the source, 3 a start)
+  // and the turn change + 1, as step * 3 + change.
+  std::vector<unsigned char> from(states, 0);
+  for (int i = 0; i < n; ++i)
+  {
+    for (int j = lo[i]; j <= hi[i]; ++j)
+    {
+      for (int q = 0; q < bins; ++q)
+      {
+        const size_t here = index(i, j, q);
+        double best = infinity;
+        unsigned char how = 0;
+        if ((i == 0 && j <= skipB) || (j == 0 && i <= skipA))
+        {
+          best = penalty * (i + j);
+          how = 3 * 3 + 1;
+        }
+        for (int change = -1; change <= 1; ++change)
+        {
+          const int p = ((q - change) % bins + bins) % bins;
+          const double extra = change != 0 ? turnCost : 0.0;
+          if (inside(i - 1, j - 1))
+          {
+            const double v = D[index(i - 1, j - 1, p)] + extra;
+            if (v < best)
+            {
+              best = v;
+              how = static_cast<unsigned char>(0 * 3 + change + 1);
+            }
+          }
+          if (j >= 2 && inside(i - 1, j - 2) && inside(i, j - 1))
+          {
+            const double v =
+                D[index(i - 1, j - 2, p)] + cost[index(i, j - 1, p)] + bendCost + extra;
+            if (v < best)
+            {
+              best = v;
+              how = static_cast<unsigned char>(1 * 3 + change + 1);
+            }
+          }
+          if (i >= 2 && inside(i - 2, j - 1) && inside(i - 1, j))
+          {
+            const double v =
+                D[index(i - 2, j - 1, p)] + cost[index(i - 1, j, p)] + bendCost + extra;
+            if (v < best)
+            {
+              best = v;
+              how = static_cast<unsigned char>(2 * 3 + change + 1);
+            }
+          }
+        }
+        if (std::isfinite(best))
+        {
+          D[here] = best + cost[here];
+          from[here] = how;
+        }
+      }
+    }
+  }
+  JointWarp result;
+  int ei = -1, ej = -1, eq = -1;
+  const auto consider = [&](int i, int j, double left)
+  {
+    if (!inside(i, j))
+    {
+      return;
+    }
+    for (int q = 0; q < bins; ++q)
+    {
+      const double v = D[index(i, j, q)] + left;
+      if (v < result.cost)
+      {
+        result.cost = v;
+        ei = i;
+        ej = j;
+        eq = q;
+      }
+    }
+  };
+  for (int j = std::max(0, m - 1 - skipB); j < m; ++j)
+  {
+    consider(n - 1, j, penalty * (m - 1 - j));
+  }
+  for (int i = std::max(0, n - 1 - skipA); i < n; ++i)
+  {
+    consider(i, m - 1, penalty * (n - 1 - i));
+  }
+  if (ei < 0)
+  {
+    return result;
+  }
+  int i = ei, j = ej, q = eq, turn = eq;
+  while (i >= 0 && j >= 0)
+  {
+    result.path.push_back({i, j, turn});
+    const unsigned char how = from[index(i, j, q)];
+    const int step = how / 3, change = how % 3 - 1;
+    if (step == 3)
+    {
+      break;
+    }
+    q = ((q - change) % bins + bins) % bins;
+    turn -= change;
+    if (step == 1)
+    {
+      result.path.push_back({i, j - 1, turn});
+      i -= 1;
+      j -= 2;
+    }
+    else if (step == 2)
+    {
+      result.path.push_back({i - 1, j, turn});
+      i -= 2;
+      j -= 1;
+    }
+    else
+    {
+      i -= 1;
+      j -= 1;
+    }
+  }
+  std::reverse(result.path.begin(), result.path.end());
+  result.cost /= (n + m) * median;
+  return result;
+}
+
 // Bilinear sample of an image (rows periodic in the angle; columns along, clamped) at
 // (angle, arc length) with its gradient (per radian, per mm).
 struct ImageSample
@@ -566,43 +728,43 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
 
   const double variance = std::max(1e-12, d.source.feature.squaredNorm() / d.source.feature.size());
 
-  // 1. Along the colon: dynamic time warping of the rings' descriptions, both directions.
+  // 1. Along and around at once, coarsely: the joint warp of rings and turn, both directions.
   start = Clock::now();
-  report(0.2, "aligning the folds along the colon");
-  const Eigen::MatrixXd a = ringDescriptors(d.source);
-  const Eigen::MatrixXd b = ringDescriptors(d.target);
-  Eigen::VectorXd mean(a.cols()), deviation(a.cols());
-  for (Eigen::Index c = 0; c < a.cols(); ++c)
-  {
-    const double m = (a.col(c).sum() + b.col(c).sum()) / (a.rows() + b.rows());
-    const double v =
-        ((a.col(c).array() - m).square().sum() + (b.col(c).array() - m).square().sum()) /
-        (a.rows() + b.rows());
-    mean(c) = m;
-    deviation(c) = std::sqrt(std::max(v, 1e-24));
-  }
-  Eigen::MatrixXd na = a, nb = b;
-  for (Eigen::Index c = 0; c < a.cols(); ++c)
-  {
-    na.col(c) = (a.col(c).array() - mean(c)) / deviation(c);
-    nb.col(c) = (b.col(c).array() - mean(c)) / deviation(c);
-  }
-  Eigen::VectorXd weight = Eigen::VectorXd::Ones(a.cols());
-  weight(0) = 3.0; // the folds' barcode first
+  report(0.2, "aligning the folds and teniae");
   const int n = d.source.rings, m = d.target.rings;
   const int skipA = n / 10, skipB = m / 10;
   const double band = 0.25, bend = 0.5;
-  const auto descriptorCost = [&](bool backwards)
+  const double ringStep = std::max(2.0, d.source.step);
+  const int bins = 48;
+  const auto coarseImage = [&](const Scan& scan)
   {
-    return [&na, &nb, &weight, backwards, m](int i, int j)
+    const Eigen::MatrixXd image = blurred(scan.feature, 3.0 / scan.step);
+    const int rings = static_cast<int>(std::floor(scan.length / ringStep)) + 1;
+    Eigen::MatrixXd coarse(bins, rings);
+    for (int j = 0; j < rings; ++j)
     {
-      const Eigen::Index t = backwards ? m - 1 - j : j;
-      return ((na.row(i) - nb.row(t)).array().square() * weight.transpose().array()).sum();
-    };
+      for (int k = 0; k < bins; ++k)
+      {
+        coarse(k, j) = sampleImage(image, scan.step, kTwoPi * k / bins, j * ringStep).value;
+      }
+    }
+    return coarse;
   };
-  const Warp forward = warp(n, m, descriptorCost(false), skipA, skipB, band, bend);
-  const Warp backward = warp(n, m, descriptorCost(true), skipA, skipB, band, bend);
+  const Eigen::MatrixXd coarseSource = coarseImage(d.source), coarseTarget = coarseImage(d.target);
+  const double twistCost = 2.0;
+  const JointWarp forward =
+      jointWarp(coarseSource, coarseTarget, false, 0.1, band, bend, twistCost);
+  const JointWarp backward =
+      jointWarp(coarseSource, coarseTarget, true, 0.1, band, bend, twistCost);
   const bool reversed = backward.cost < forward.cost;
+  result.contrast_ = std::max(forward.cost, backward.cost) /
+                         std::max(1e-12, std::min(forward.cost, backward.cost)) -
+                     1.0;
+  const JointWarp& joint = reversed ? backward : forward;
+  if (joint.path.empty())
+  {
+    throw SolverError("the two colons could not be aligned along their length");
+  }
   d.sign = reversed ? -1.0 : 1.0;
   result.reversed_ = reversed;
   // A path -> the target arc length per source ring (the mean where the path runs along the
@@ -626,9 +788,19 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
                                    static_cast<double>(d.lastInside - d.firstInside)
                              : 1.0;
     std::vector<double> ring(n, 0.0);
-    for (int i = d.firstInside; i <= d.lastInside; ++i)
+    int previous = d.firstInside;
+    ring[previous] = sum[previous] / count[previous];
+    for (int i = d.firstInside + 1; i <= d.lastInside; ++i)
     {
-      ring[i] = count[i] > 0.0 ? sum[i] / count[i] : ring[std::max(d.firstInside, i - 1)];
+      if (count[i] > 0.0)
+      {
+        ring[i] = sum[i] / count[i];
+        for (int k = previous + 1; k < i; ++k)
+        {
+          ring[k] = ring[previous] + (ring[i] - ring[previous]) * (k - previous) / (i - previous);
+        }
+        previous = i;
+      }
     }
     for (int i = 0; i < d.firstInside; ++i)
     {
@@ -649,7 +821,45 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
       d.warp[i] = (reversed ? (m - 1) - ring[i] : ring[i]) * d.target.step;
     }
   };
-  setWarp(reversed ? backward : forward);
+  {
+    // The joint path in the fine rings; its turn per source ring, unwrapped and smoothed.
+    const double f = ringStep / d.source.step, g = ringStep / d.target.step;
+    const int coarseM = static_cast<int>(coarseTarget.cols());
+    Warp fine;
+    std::vector<double> turnSum(n, 0.0), turnCount(n, 0.0);
+    for (const auto& [i, j, q] : joint.path)
+    {
+      const int si = std::min(n - 1, static_cast<int>(std::lround(i * f)));
+      const double target = (reversed ? coarseM - 1 - j : j) * g;
+      const int tj =
+          std::clamp(static_cast<int>(std::lround(reversed ? (m - 1) - target : target)), 0, m - 1);
+      fine.path.emplace_back(si, tj);
+      turnSum[si] += q * kTwoPi / bins;
+      turnCount[si] += 1.0;
+    }
+    setWarp(fine);
+    d.turn.assign(n, 0.0);
+    int previous = -1;
+    for (int i = 0; i < n; ++i)
+    {
+      if (turnCount[i] > 0.0)
+      {
+        d.turn[i] = turnSum[i] / turnCount[i];
+        if (previous < 0)
+        {
+          std::fill(d.turn.begin(), d.turn.begin() + i, d.turn[i]);
+        }
+        for (int k = previous + 1; previous >= 0 && k < i; ++k)
+        {
+          d.turn[k] =
+              d.turn[previous] + (d.turn[i] - d.turn[previous]) * (k - previous) / (i - previous);
+        }
+        previous = i;
+      }
+    }
+    std::fill(d.turn.begin() + previous + 1, d.turn.end(), d.turn[previous]);
+    d.turn = smoothed(d.turn, 10.0 / d.source.step);
+  }
   result.statistics_.axial = seconds(start);
 
   // 2. Around it: a turn per window from the images' circular cross-correlation, chosen by a
@@ -657,9 +867,11 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
   start = Clock::now();
   report(0.35, "aligning the teniae around the colon");
   const int around = d.source.around;
-  // `near` >= 0: the first window's turn within a sixth of a turn of sample `near`.
-  const auto setTurns = [&](double turnBlur, int near)
+  // Each window's turn within a sixteenth of a turn of the current one (the joint warp's): this
+  // step makes the turn exact, the joint warp has decided it.
+  const auto setTurns = [&](double turnBlur)
   {
+    const std::vector<double> guide = d.turn;
     // The target's image at each source ring's counterpart.
     Eigen::MatrixXd warped(around, n);
     for (int i = 0; i < n; ++i)
@@ -713,24 +925,26 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
                     score(k, q) = st / norm;
                   }
                 });
+    // The guide as a penalty (finite: a guide that turns faster than the programme may follow
+    // still leaves it a path).
+    Eigen::MatrixXd guided = score;
+    for (int k = 0; k < windows; ++k)
+    {
+      const double expected = guide[centres[k]] / kTwoPi * around;
+      for (int q = 0; q < around; ++q)
+      {
+        if (std::abs(std::remainder(q - expected, around)) > around / 16.0)
+        {
+          guided(k, q) -= 10.0;
+        }
+      }
+    }
     // Dynamic programme over windows: at most 3 samples of turn between neighbours.
     const int maxStep = 3;
     const double stepCost = 0.01;
     Eigen::MatrixXd best(windows, around);
     Eigen::MatrixXi back(windows, around);
-    best.row(0) = score.row(0);
-    if (near >= 0)
-    {
-      for (int q = 0; q < around; ++q)
-      {
-        const int distance =
-            std::abs(((q - near) % around + around + around / 2) % around - around / 2);
-        if (distance > around / 6)
-        {
-          best(0, q) = -std::numeric_limits<double>::infinity();
-        }
-      }
-    }
+    best.row(0) = guided.row(0);
     for (int k = 1; k < windows; ++k)
     {
       for (int q = 0; q < around; ++q)
@@ -747,7 +961,7 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
             arg = p;
           }
         }
-        best(k, q) = top + score(k, q);
+        best(k, q) = top + guided(k, q);
         back(k, q) = arg;
       }
     }
@@ -802,7 +1016,7 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
     }
     return total / windows;
   };
-  setTurns(4.0, -1);
+  setTurns(4.0);
   const auto measure = [&](double& correlation, double& residual)
   {
     double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0, sr = 0;
@@ -843,56 +1057,38 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
     correlation = cxy / std::sqrt(std::max(cx * cy, 1e-300));
     residual = sr / count;
   };
-  // The turn known, the rings are compared whole (each third's folds its own), and both steps
-  // run again. The three teniae make turns a third apart look alike: each third is tried (its
-  // first window's turn held near it) and the one whose windows correlate best kept.
+  // The turn known, the rings are compared whole at the full resolution and the turn made exact
+  // again.
   {
-    const int near0 =
-        static_cast<int>(std::lround(wrapAngle(d.turn[d.firstInside]) / kTwoPi * around)) % around;
-    // Each third judged on the first alignment along the colon (which no turn changed): the
-    // alignment redone for one third would bend to fit that third's folds.
-    const std::vector<double> firstWarp = d.warp;
-    const int firstFirst = d.firstInside, firstLast = d.lastInside;
-    int chosenNear = near0;
-    double top = -std::numeric_limits<double>::infinity();
-    for (int third = 0; third < 3; ++third)
+    std::vector<Eigen::VectorXd> turned(n);
+    for (int i = 0; i < n; ++i)
     {
-      const int near = (near0 + third * around / 3) % around;
-      const double total = setTurns(4.0, near);
-      if (total > top)
+      // The source ring in the target's angles: target angle sign * theta + turn.
+      turned[i].resize(around);
+      for (int t = 0; t < around; ++t)
       {
-        top = total;
-        chosenNear = near;
+        const double theta = d.sign * (kTwoPi * t / around - d.turn[i]);
+        turned[i](t) = sampleImage(d.source.feature, d.source.step, theta, i * d.source.step).value;
       }
     }
-    d.warp = firstWarp;
-    d.firstInside = firstFirst;
-    d.lastInside = firstLast;
-    setTurns(4.0, chosenNear);
-    {
-      std::vector<Eigen::VectorXd> turned(n);
-      for (int i = 0; i < n; ++i)
-      {
-        // The source ring in the target's angles: target angle sign * theta + turn.
-        turned[i].resize(around);
-        for (int t = 0; t < around; ++t)
+    const double scale = 1.0 / (around * variance);
+    const Warp whole = warp(
+        n, m,
+        [&](int i, int j)
         {
-          const double theta = d.sign * (kTwoPi * t / around - d.turn[i]);
-          turned[i](t) =
-              sampleImage(d.source.feature, d.source.step, theta, i * d.source.step).value;
-        }
-      }
-      const double scale = 1.0 / (around * variance);
-      const Warp whole = warp(
-          n, m,
-          [&](int i, int j)
-          {
-            const Eigen::Index t = reversed ? m - 1 - j : j;
-            return scale * (turned[i] - d.target.feature.col(t)).squaredNorm();
-          },
-          skipA, skipB, band, bend);
-      setWarp(whole);
-      setTurns(2.0, chosenNear);
+          const Eigen::Index t = reversed ? m - 1 - j : j;
+          return scale * (turned[i] - d.target.feature.col(t)).squaredNorm();
+        },
+        skipA, skipB, band, bend);
+    setWarp(whole);
+    setTurns(2.0);
+  }
+  for (int i = 0; i < n; ++i)
+  {
+    if (!std::isfinite(d.warp[i]) || !std::isfinite(d.turn[i]))
+    {
+      throw SolverError("the two colons could not be aligned (no finite alignment at " +
+                        std::to_string(i * d.source.step) + " mm along the source)");
     }
   }
   result.axialOffset_ = d.warp[0];
@@ -1000,7 +1196,8 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
   }
   result.statistics_.refinement = seconds(start);
   measure(result.correlation_, result.meanResidual_);
-  result.poorMatch_ = result.correlation_ < options.poorMatchCorrelation;
+  result.poorMatch_ = result.correlation_ < options.poorMatchCorrelation ||
+                      result.contrast_ < options.poorMatchContrast;
   report(1.0, "done");
   return result;
 }

@@ -8,21 +8,26 @@
 // which haustral folds are crescents across, the teniae lines along and polyps blobs. These move
 // with the wall from one scan to the other, while the centreline's course, the stretch along the
 // colon, the twist about it and the distension do not; so
-//  1. along the colon: each ring's description that no turn changes (the mean and the sizes of
-//     the first angular harmonics: folds as a barcode, the sector of each fold) is aligned by
-//     dynamic time warping, slopes 1/2 to 2, ends free within a tenth of the colon; both
-//     directions of the target are tried (a scan's first end may be the other's last);
-//  2. around it: in windows along the aligned colon, the circular cross-correlation of the
-//     images gives a score per turn; a dynamic programme chooses one turn per window that
-//     changes slowly (the twist), over the whole circle (a patient turned over is half a turn;
-//     the three teniae alone would leave thirds of a turn undecided, the folds of each third
-//     decide);
+//  1. along and around at once, coarsely (rings every 2 mm, 48 angles): a dynamic time warping
+//     whose states are a source ring, a target ring and a turn, the cost of a state the squared
+//     difference of the whole rings under that turn; slopes 1/2 to 2, the turn changing by at
+//     most one angle per step at a cost (the twist), any turn at the start (the roll; a patient
+//     turned over is half a turn), ends free within a tenth of the colon; both directions of the
+//     target are tried (a scan's first end may be the other's last). The three teniae make turns
+//     a third apart look alike; compared whole, each third's own folds decide, since one warp
+//     cannot move every third's folds onto another third's at once. (Aligning along first with
+//     a turn-free ring description, then the turn per window, took the wrong third under a
+//     stretch or a roll: a free warp fits any third's folds almost as well.)
+//  2. made exact at the full resolution: the whole rings under that turn warped again, and in
+//     windows along the colon the circular cross-correlation of the images gives a turn per
+//     window near the coarse one, chosen by a dynamic programme that lets it change slowly;
 //  3. a smooth, one-to-one refinement: the cylinder's B-spline reparameterization of the shape
 //     model (Spline/Reparameterization.h: periodic, ends on their circles) composed before the
 //     coarse map, fitted coarse to fine to the images' squared difference with the Dirichlet
 //     energy of the displacement as regularizer, each level's fold check keeping it one to one.
-// Quality: the correlation of the two images once registered (over the wall both hold);
-// unrelated colons, whose folds do not line up, score low and are reported as a poor match.
+// Quality: the correlation of the two images once registered (over the wall both hold), and the
+// coarse alignment's contrast against the target read from its other end; unrelated colons,
+// whose folds line up in neither direction, are reported as a poor match.
 
 #include "Core/Progress.h"
 #include "Mesh/TriangleMesh.h"
@@ -46,8 +51,9 @@ struct ColonRegistrationOptions
   int levels = 3;
   /// Weight of the displacement's Dirichlet energy against the images' difference.
   double smoothness = 0.02;
-  /// Below this correlation the result is called a poor match.
+  /// Below this correlation, or this contrast, the result is called a poor match.
   double poorMatchCorrelation = 0.4;
+  double poorMatchContrast = 0.1;
   ProgressCallback progress;
 };
 
@@ -83,6 +89,12 @@ public:
   double correlation() const { return correlation_; }
   double meanResidual() const { return meanResidual_; }
   bool poorMatch() const { return poorMatch_; }
+  /// How much better the coarse alignment fits than the best alignment of the target read from
+  /// its other end (its cost there over its cost here, less 1). The other direction has the same
+  /// freedom and shares no structure with the source, so it is what the alignment scores on
+  /// structure it only made up: colons that share their folds score 0.2 and more on the
+  /// phantoms, unrelated ones near 0.
+  double contrast() const { return contrast_; }
   /// The correlation after the coarse alignment alone.
   double coarseCorrelation() const { return coarseCorrelation_; }
   /// Lengths of the two centrelines (mm).
@@ -107,7 +119,7 @@ private:
   bool reversed_ = false, poorMatch_ = false;
   double axialOffset_ = 0.0, angularOffset_ = 0.0, twistRange_ = 0.0;
   double correlation_ = 0.0, coarseCorrelation_ = 0.0, meanResidual_ = 0.0;
-  double minimumJacobian_ = 1.0;
+  double minimumJacobian_ = 1.0, contrast_ = 0.0;
   ColonRegistrationStatistics statistics_;
 };
 
