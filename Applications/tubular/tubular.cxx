@@ -1,5 +1,6 @@
 // tubular: the suite's command for people at a shell. Each subcommand calls the same code as
 // the corresponding Slicer CLI module.
+#include "ColonRegistrationCommand.h"
 #include "CylParamCommand.h"
 #include "Demo.h"
 #include "PlateDesignCommand.h"
@@ -60,6 +61,11 @@ Usage:
                                              polyp candidates on a colon surface, in rank
                                              order with their sizes (the options of
                                              PolypCandidates; see 'tubular polyps --help')
+  tubular register <source> <target> <points.mrk.json> <target points.mrk.json> [options]
+                                             prone-supine registration: the points of one
+                                             scan of a colon found again on the other (the
+                                             options of ColonRegistration; see
+                                             'tubular register --help')
   tubular segment <image> <surface> [options]
                                              segment a CT volume or label map into a clean
                                              surface, opened at both ends for a tube (the
@@ -95,6 +101,10 @@ Usage:
   tubular phantom clavicles <folder> [count] [voxel mm]
                                              a population of clavicle-like label maps with
                                              subjects.csv (default 12 subjects, 1 mm voxels)
+  tubular phantom supine-prone <folder> [vertices]
+                                             two scans of one colon with a known
+                                             correspondence: supine.vtk, prone.vtk and
+                                             their polyps (default 42,000 vertices)
   tubular phantom tubes <folder> [count] [vertices] [seed]
                                              open tubes in random poses with a known
                                              correspondence (a bump near one end, a sliding
@@ -136,6 +146,13 @@ constexpr const char* kPhantomHelp = R"(usage:
       collapsed over two stretches of 40 mm (three air segments)
   tubular phantom clavicles <folder> [count] [voxel mm]
       clavicle-like label maps of two groups and both sides with subjects.csv (default 12, 1 mm)
+  tubular phantom supine-prone <folder> [vertices]
+      two scans of one material colon for prone-supine registration: the prone on another
+      centreline, stretched along by +-15 %, twisted by +-35 degrees, distended by +-15 %,
+      rolled by 120 degrees, the body turned over, from its other end, 8 % longer, on its own
+      mesh; supine.vtk, prone.vtk (`vertices` for the supine, default 42,000; three quarters
+      for the prone) and the polyps of each, same labels, as supine-polyps.mrk.json and
+      prone-polyps.mrk.json (the known answer)
   tubular phantom tubes <folder> [count] [vertices] [seed]
       open tubes in random poses with a known correspondence: a bump near one end at a fixed
       angle and a swelling further along, both placed independently of the tube's length, half
@@ -275,6 +292,36 @@ int featureTubes(const std::vector<std::string>& args)
   }
 }
 
+int supineProne(const std::vector<std::string>& args)
+{
+  if (args.size() < 2 || args.size() > 3)
+  {
+    std::cerr << "tubular phantom supine-prone: expects <folder> [vertices]\n";
+    return 2;
+  }
+  char* end = nullptr;
+  const long vertices = args.size() > 2 ? std::strtol(args[2].c_str(), &end, 10) : 42000;
+  if (args.size() > 2 && (*end != '\0' || vertices < 5000 || vertices > 4000000))
+  {
+    std::cerr << "tubular phantom supine-prone: the vertex count must be a whole number from "
+                 "5000 to 4000000\n";
+    return 2;
+  }
+  try
+  {
+    const int polyps = tubular::writeSupineProneScans(args[1], static_cast<int>(vertices));
+    std::cout << "wrote supine.vtk, prone.vtk and " << polyps
+              << " polyps of each (supine-polyps.mrk.json, prone-polyps.mrk.json) to " << args[1]
+              << "\n";
+    return 0;
+  }
+  catch (const tubular::Error& error)
+  {
+    std::cerr << "tubular phantom supine-prone: " << error.what() << "\n";
+    return 1;
+  }
+}
+
 int phantom(const std::vector<std::string>& args)
 {
   if (asksForHelp(args))
@@ -289,6 +336,10 @@ int phantom(const std::vector<std::string>& args)
   if (!args.empty() && args[0] == "tubes")
   {
     return featureTubes(args);
+  }
+  if (!args.empty() && args[0] == "supine-prone")
+  {
+    return supineProne(args);
   }
   namespace ph = tubular::phantoms;
   ph::CTColonSpec ctColon;
@@ -505,7 +556,8 @@ int main(int argc, char** argv)
     return 0;
   }
   std::vector<std::string> rest(argv + 2, argv + argc);
-  if (command == "param" || command == "unfold" || command == "segment" || command == "polyps")
+  if (command == "param" || command == "unfold" || command == "segment" || command == "polyps" ||
+      command == "register")
   {
     const std::string program = "tubular " + command;
     std::vector<const char*> forwarded = {program.c_str()};
@@ -513,10 +565,11 @@ int main(int argc, char** argv)
     {
       forwarded.push_back(argv[i]);
     }
-    const auto run = command == "param"    ? runCylParamCommand
-                     : command == "unfold" ? runVirtualDissectionCommand
-                     : command == "polyps" ? runPolypCandidatesCommand
-                                           : runSegmentCommand;
+    const auto run = command == "param"      ? runCylParamCommand
+                     : command == "unfold"   ? runVirtualDissectionCommand
+                     : command == "polyps"   ? runPolypCandidatesCommand
+                     : command == "register" ? runColonRegistrationCommand
+                                             : runSegmentCommand;
     return run(static_cast<int>(forwarded.size()), forwarded.data(),
                tubular::cli::OutputStyle::Shell, std::cout, std::cerr);
   }

@@ -4,8 +4,11 @@
 #include "IO/AtomicFile.h"
 #include "IO/ImageConversion.h"
 #include "IO/ImageIO.h"
+#include "IO/MarkupsIO.h"
 #include "IO/MeshConversion.h"
 #include "IO/MeshIO.h"
+#include "Phantoms/RegistrationPhantoms.h"
+#include "Scene/vtkTubularMarkupsNode.h"
 
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
@@ -87,6 +90,76 @@ std::vector<phantoms::FeatureTube> writeFeatureTubePopulation(const std::string&
   writeFileAtomically((fs::path(folder) / "subjects.csv").string(), {subjects.str()});
   writeFileAtomically((fs::path(folder) / "features.csv").string(), {features.str()});
   return tubes;
+}
+
+int writeSupineProneScans(const std::string& folder, int vertices)
+{
+  namespace fs = std::filesystem;
+  if (vertices < 5000 || vertices > 4000000)
+  {
+    throw InvalidInputError("the supine scan needs from 5,000 to 4,000,000 vertices, not " +
+                            std::to_string(vertices));
+  }
+  std::error_code error;
+  fs::create_directories(folder, error);
+  if (!fs::is_directory(folder, error))
+  {
+    throw InvalidInputError("cannot create the folder '" + folder + "'");
+  }
+  phantoms::DetectionColonSpec spec;
+  spec.length = 520.0;
+  spec.radius = 19.0;
+  spec.polyps = 8;
+  spec.seed = 5;
+  const phantoms::ColonMaterial material = phantoms::colonMaterial(spec);
+  phantoms::ColonScanPlacement supine;
+  supine.vertexCount = vertices;
+  supine.wobble = 12.0;
+  supine.seed = 3;
+  phantoms::ColonScanPlacement prone = supine;
+  prone.vertexCount = vertices * 3 / 4;
+  prone.staggered = false;
+  prone.turnedOver = true;
+  prone.lengthChange = 0.08;
+  prone.from = 0.02;
+  prone.to = 0.985;
+  prone.seed = 11;
+  prone.stretch = 0.15;
+  prone.twist = 0.61;
+  prone.distension = 0.15;
+  prone.roll = 2.1;
+  prone.reversed = true;
+  const phantoms::ColonScan a = phantoms::placeColonScan(material, supine);
+  const phantoms::ColonScan b = phantoms::placeColonScan(material, prone);
+  vtkNew<vtkTubularMarkupsNode> supinePolyps, pronePolyps;
+  int count = 0;
+  for (size_t k = 0; k < material.polyps.size(); ++k)
+  {
+    const double s = material.polyps[k].position;
+    if (!a.holds(s) || !b.holds(s))
+    {
+      continue;
+    }
+    ++count;
+    const std::string label = "polyp " + std::to_string(k + 1);
+    std::ostringstream description;
+    description << std::fixed << std::setprecision(1) << material.polyps[k].size << " mm";
+    for (auto& [node, scan] :
+         {std::pair<vtkTubularMarkupsNode*, const phantoms::ColonScan*>{supinePolyps.Get(), &a},
+          {pronePolyps.Get(), &b}})
+    {
+      const Eigen::Vector3d& p = scan->polypTops[k];
+      const int id = node->AddControlPoint(p.x(), p.y(), p.z(), label.c_str());
+      node->SetNthControlPointDescription(id, description.str().c_str());
+    }
+  }
+  writeSurface(toPolyData(a.mesh), (fs::path(folder) / "supine.vtk").string(),
+               CoordinateSystem::LPS);
+  writeSurface(toPolyData(b.mesh), (fs::path(folder) / "prone.vtk").string(),
+               CoordinateSystem::LPS);
+  writeMarkups(supinePolyps, (fs::path(folder) / "supine-polyps.mrk.json").string());
+  writeMarkups(pronePolyps, (fs::path(folder) / "prone-polyps.mrk.json").string());
+  return count;
 }
 
 } // namespace tubular

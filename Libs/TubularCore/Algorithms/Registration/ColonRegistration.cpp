@@ -672,6 +672,21 @@ double ColonRegistration::targetLength() const
 {
   return data_ ? data_->target.length : 0.0;
 }
+const Eigen::MatrixXd& ColonRegistration::sourceWall() const
+{
+  return data_->source.feature;
+}
+
+const Eigen::MatrixXd& ColonRegistration::targetWall() const
+{
+  return data_->target.feature;
+}
+
+double ColonRegistration::wallStep() const
+{
+  return data_->source.step;
+}
+
 double ColonRegistration::sourceArcLength(double axial) const
 {
   return data_ ? data_->source.arcOfAxial(axial) : 0.0;

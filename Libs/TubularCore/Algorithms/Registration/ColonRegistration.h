@@ -104,6 +104,13 @@ public:
   double minimumJacobian() const { return minimumJacobian_; }
   const ColonRegistrationStatistics& statistics() const { return statistics_; }
 
+  /// The wall images the registration compared (around x rings, a ring every wallStep() mm along
+  /// each centreline from its first end): the wall's distance from the centreline over the mean
+  /// there, less 1, less what changes slowly along (folds negative, polyps negative).
+  const Eigen::MatrixXd& sourceWall() const;
+  const Eigen::MatrixXd& targetWall() const;
+  double wallStep() const;
+
   /// Distance along the centreline (mm) of a map's axial coordinate, and back.
   double sourceArcLength(double axial) const;
   double targetAxial(double arcLength) const;
