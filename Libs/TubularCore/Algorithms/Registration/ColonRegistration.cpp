@@ -99,6 +99,65 @@ Eigen::MatrixXd blurred(const Eigen::MatrixXd& image, double sigma)
   return out;
 }
 
+// Shape-preserving cubic interpolation (Fritsch-Carlson): y at x between knots xs (increasing)
+// with its derivative, C1 and monotone where the data are. The registration's 1D maps (arc
+// length and axial coordinate, the warp, the turn) are sampled every millimetre; linear
+// interpolation would put a kink at every sample, and a kink folds a thin face of a mesh mapped
+// across it even where the map is one to one.
+double knotSlope(const std::vector<double>& xs, const std::vector<double>& ys, size_t i)
+{
+  const size_t n = xs.size();
+  if (n < 2)
+  {
+    return 0.0;
+  }
+  if (i == 0 || i + 1 == n)
+  {
+    const size_t a = i == 0 ? 0 : n - 2;
+    const double span = xs[a + 1] - xs[a];
+    return span > 0.0 ? (ys[a + 1] - ys[a]) / span : 0.0;
+  }
+  const double h0 = xs[i] - xs[i - 1], h1 = xs[i + 1] - xs[i];
+  if (!(h0 > 0.0) || !(h1 > 0.0))
+  {
+    return 0.0;
+  }
+  const double d0 = (ys[i] - ys[i - 1]) / h0, d1 = (ys[i + 1] - ys[i]) / h1;
+  if (d0 * d1 <= 0.0)
+  {
+    return 0.0;
+  }
+  const double w0 = 2.0 * h1 + h0, w1 = h1 + 2.0 * h0;
+  return (w0 + w1) / (w0 / d0 + w1 / d1);
+}
+
+// y and dy/dx at x in [xs[i], xs[i + 1]].
+double hermite(const std::vector<double>& xs, const std::vector<double>& ys, size_t i, double x,
+               double* derivative = nullptr)
+{
+  const double h = xs[i + 1] - xs[i];
+  if (!(h > 0.0))
+  {
+    if (derivative)
+    {
+      *derivative = 0.0;
+    }
+    return ys[i];
+  }
+  const double t = (x - xs[i]) / h;
+  const double m0 = knotSlope(xs, ys, i) * h, m1 = knotSlope(xs, ys, i + 1) * h;
+  const double t2 = t * t, t3 = t2 * t;
+  const double y0 = ys[i], y1 = ys[i + 1];
+  if (derivative)
+  {
+    *derivative = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * y1 +
+                   (3 * t2 - 2 * t) * m1) /
+                  h;
+  }
+  return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 +
+         (t3 - t2) * m1;
+}
+
 } // namespace
 
 // One scan as the registration reads it.
@@ -126,8 +185,7 @@ struct RegistrationScan
       return length;
     }
     const size_t i = std::upper_bound(a.begin(), a.end(), z) - a.begin();
-    const double w = (z - a[i - 1]) / (a[i] - a[i - 1]);
-    return arc[i - 1] + w * (arc[i] - arc[i - 1]);
+    return hermite(a, arc, i - 1, z);
   }
   double axialOfArc(double s) const
   {
@@ -141,9 +199,7 @@ struct RegistrationScan
       return a.back();
     }
     const size_t i = std::upper_bound(arc.begin(), arc.end(), s) - arc.begin();
-    const double span = arc[i] - arc[i - 1];
-    const double w = span > 0.0 ? (s - arc[i - 1]) / span : 0.0;
-    return a[i - 1] + w * (a[i] - a[i - 1]);
+    return hermite(arc, a, i - 1, s);
   }
 };
 
@@ -619,6 +675,8 @@ struct ColonRegistration::Data
   std::unique_ptr<spline::ReparameterizationGrid> grid;
   spline::Displacement displacement;
 
+  // The source arc length of each sample of warp and turn (mm).
+  std::vector<double> knots;
   // The coarse map at source arc length s (mm): target arc, turn and their derivatives.
   void coarse(double s, double& w, double& phi, double& dw, double& dphi) const
   {
@@ -626,11 +684,8 @@ struct ColonRegistration::Data
     const int n = static_cast<int>(warp.size());
     const double y = std::clamp(s / step, 0.0, n - 1.0);
     const int j = std::min(n - 2, static_cast<int>(y));
-    const double f = y - j;
-    w = (1 - f) * warp[j] + f * warp[j + 1];
-    phi = (1 - f) * turn[j] + f * turn[j + 1];
-    dw = (warp[j + 1] - warp[j]) / step;
-    dphi = (turn[j + 1] - turn[j]) / step;
+    w = hermite(knots, warp, j, y * step, &dw);
+    phi = hermite(knots, turn, j, y * step, &dphi);
     // Beyond the ends, continue the first or last slope.
     if (s < 0.0)
     {
@@ -747,6 +802,11 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
   start = Clock::now();
   report(0.2, "aligning the folds and teniae");
   const int n = d.source.rings, m = d.target.rings;
+  d.knots.resize(n);
+  for (int i = 0; i < n; ++i)
+  {
+    d.knots[i] = i * d.source.step;
+  }
   const int skipA = n / 10, skipB = m / 10;
   const double band = 0.25, bend = 0.5;
   const double ringStep = std::max(2.0, d.source.step);
