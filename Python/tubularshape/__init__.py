@@ -38,6 +38,7 @@ from .TubularCore import vtkTubularModelNode, vtkTubularMarkupsNode, vtkTubularP
 from .TubularCore import vtkTubularSegmentationLogic
 from .CylParamLogic import vtkCylParamLogic
 from .VirtualDissectionLogic import vtkVirtualDissectionLogic, vtkPolypCandidatesLogic
+from .VirtualDissectionLogic import vtkColonRegistrationLogic
 from .TubularSSMLogic import vtkTubularSSMLogic, vtkTubularSSMAnalysisLogic
 from .PlateDesignLogic import vtkPlateDesignLogic
 from .TubularCore import vtkTubularShapeModelNode, vtkTubularPlateSetNode
@@ -104,6 +105,15 @@ def _run(scene, new_nodes, ok, logic):
 def load_model(scene, path):
     """Reads a surface file (.vtk .vtp .stl .ply .obj; LPS unless tagged RAS) into a new model node."""
     node = scene.AddModelFromFile(_path(path, "load_model"))
+    if node is None:
+        raise TubularShapeError(scene.GetErrorMessage())
+    return node
+
+
+def load_markups(scene, path):
+    """Reads a markups file (.mrk.json, as Slicer writes it, or a legacy .fcsv) into a new
+    markups node (its points in RAS, whatever the file's coordinate system)."""
+    node = scene.AddMarkupsFromFile(_path(path, "load_markups"))
     if node is None:
         raise TubularShapeError(scene.GetErrorMessage())
     return node
@@ -218,6 +228,45 @@ def polyp_candidates(scene, model, minimum_size=6.0, sensitivity="medium", featu
     _run(scene, (parameters, candidates, featured),
          logic.Detect(model, parameters, candidates, featured), logic)
     return candidates, featured, logic
+
+
+def register_colons(scene, source, target, points=None, method="stretch", flat=False, image=None,
+                    **settings):
+    """Prone-supine registration (ColonRegistration): maps the source colon's wall onto the
+    target's. Returns (target points node or None, source flat model or None, target flat model
+    or None, logic). `points` (a markups node on the source) are found again on the target, same
+    order and labels, "uncertain: ..." in the description where the map cannot know. With
+    flat=True the flat models are made, the source's with the point arrays TargetFlatCoordinates,
+    TargetSurfacePosition and RegistrationInside. `image`: a PNG of both walls side by side with
+    the matched folds and points. The logic answers GetAxialOffset() (mm), GetAngularOffset()
+    (degrees), GetMeanResidual() (mm), GetPoorMatch(), GetNumberOfUncertainPoints(), GetReport().
+    Either model may be a plain surface (parameterized with `method`) or CylParam's output.
+    Extra settings by name: Levels=2, SourceSegment=1, TargetSegment=2."""
+    _node(source, vtkTubularModelNode, "register_colons (source)")
+    _node(target, vtkTubularModelNode, "register_colons (target)")
+    if points is not None:
+        _node(points, vtkTubularMarkupsNode, "register_colons (points)", with_data=False)
+    logic = vtkColonRegistrationLogic()
+    parameters = vtkTubularParameterNode()
+    logic.SetDefaultParameters(parameters)
+    parameters.SetParameter("Method", str(method))
+    _apply_settings(parameters, vtkColonRegistrationLogic, settings, "ColonRegistration")
+    found = vtkTubularMarkupsNode() if points is not None else None
+    if found is not None:
+        found.SetName((points.GetName() or "points") + " (on " + (target.GetName() or "target") + ")")
+    source_flat = vtkTubularModelNode() if flat else None
+    target_flat = vtkTubularModelNode() if flat else None
+    new_nodes = (parameters, found, source_flat, target_flat)
+    for node in new_nodes:
+        if node is not None:
+            scene.AddNode(node)
+    ok = logic.RegisterColons(source, target, parameters, points, found, source_flat, target_flat)
+    _run(scene, new_nodes, ok, logic)
+    if image is not None:
+        path = _path(image, "register_colons (image)")
+        if not logic.WriteImage(path):
+            raise TubularShapeError(logic.GetErrorMessage())
+    return found, source_flat, target_flat, logic
 
 
 def coordinates(model):

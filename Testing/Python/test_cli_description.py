@@ -1,4 +1,4 @@
-"""The CLI executables (CylParam, VirtualDissection, PolypCandidates, TubularSegment) describe themselves
+"""The CLI executables (CylParam, VirtualDissection, PolypCandidates, ColonRegistration, TubularSegment) describe themselves
 correctly to 3D Slicer.
 
 Checked with Python's own XML parser, independent of the one the module uses: the --xml output
@@ -20,10 +20,14 @@ CYLPARAM = os.environ["TUBULAR_CYLPARAM"]
 VIRTUALDISSECTION = os.environ["TUBULAR_VIRTUALDISSECTION"]
 SEGMENT = os.environ["TUBULAR_SEGMENT"]
 POLYPCANDIDATES = os.environ["TUBULAR_POLYPCANDIDATES"]
+COLONREGISTRATION = os.environ["TUBULAR_COLONREGISTRATION"]
 TUBULAR = os.environ["TUBULAR_COMMAND"]
 MODULES = {"CylParam": (CYLPARAM, ["inputModel", "outputModel"], "cylinderLength"),
            "VirtualDissection": (VIRTUALDISSECTION, ["inputModel", "flatModel"], "surfacePointRAS"),
            "PolypCandidates": (POLYPCANDIDATES, ["inputModel", "candidates"], "candidateCount"),
+           "ColonRegistration": (COLONREGISTRATION,
+                                 ["sourceModel", "targetModel", "sourcePoints", "targetPoints"],
+                                 "meanResidual"),
            "TubularSegment": (SEGMENT, ["inputVolume", "outputModel"], "triangles")}
 
 VALUE_TAGS = {
@@ -61,7 +65,9 @@ class CommandHelp(unittest.TestCase):
                     ("ssm", "fit"): "usage: tubular ssm fit <model folder> <subject> <output folder>",
                     ("param",): "--method", ("unfold",): "--method", ("segment",): "--labels",
                     ("ssm", "build"): "--subjectTable", ("ssm", "analyze"): "--subjectTable",
-                    ("plates",): "--regionBox", ("polyps",): "--sensitivity"}
+                    ("plates",): "--regionBox", ("polyps",): "--sensitivity",
+                    ("register",): "--registrationImage",
+                    ("phantom", "supine-prone"): "tubular phantom supine-prone"}
         with tempfile.TemporaryDirectory() as folder:
             for words, text in expected.items():
                 for flag in ("--help", "-h"):
@@ -140,6 +146,26 @@ class CliDescription(unittest.TestCase):
                 (int(e.findtext("index")), e.findtext("name"))
                 for e in parameters(root) if e.findtext("index") is not None)
             self.assertEqual([name for _, name in indexed], positional, title)
+
+
+class ColonRegistrationInterface(unittest.TestCase):
+    """ColonRegistration's inputs are the source model, the target model and the source points,
+    in this order, and its one output point file is the target points."""
+
+    def test_inputs_and_the_output_points(self):
+        result = run("--xml", executable=COLONREGISTRATION)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        elements = list(parameters(ET.fromstring(result.stdout)))
+        files = ("geometry", "image", "file", "directory", "pointfile", "table", "transform")
+        inputs = [(e.tag, e.findtext("name")) for e in elements
+                  if e.tag in files and e.findtext("channel") == "input"]
+        self.assertEqual(inputs, [("geometry", "sourceModel"), ("geometry", "targetModel"),
+                                  ("pointfile", "sourcePoints")])
+        points = [e.findtext("name") for e in elements
+                  if e.tag == "pointfile" and e.findtext("channel") == "output"]
+        self.assertEqual(points, ["targetPoints"])
+        source = [e for e in elements if e.findtext("name") == "sourcePoints"][0]
+        self.assertEqual(source.get("fileExtensions"), ".mrk.json")
 
 
 class ProgressProtocol(unittest.TestCase):

@@ -257,6 +257,50 @@ class PythonRefusals(unittest.TestCase):
         index = features.GetPolyData().GetPointData().GetArray("ShapeIndex")
         self.assertEqual(index.GetNumberOfTuples(), self.model.GetPolyData().GetNumberOfPoints())
 
+    def test_register_colons_finds_the_prone_polyps_on_the_supine(self):
+        # The supine-prone phantom (its known answer: the same polyps, same labels, in each scan);
+        # the supine parameterized first (a model CylParam made keeps its map), the prone plain.
+        with tempfile.TemporaryDirectory() as folder:
+            made = subprocess.run([TUBULAR, "phantom", "supine-prone", folder, "24000"],
+                                  capture_output=True, text=True)
+            self.assertEqual(made.returncode, 0, made.stderr)
+            scene = ts.vtkTubularScene()
+            supine = ts.parameterize(scene, ts.load_model(scene, os.path.join(folder, "supine.vtk")))
+            prone = ts.load_model(scene, os.path.join(folder, "prone.vtk"))
+            polyps = ts.load_markups(scene, os.path.join(folder, "prone-polyps.mrk.json"))
+            truth = ts.load_markups(scene, os.path.join(folder, "supine-polyps.mrk.json"))
+            before = scene.GetNumberOfNodes()
+            with self.assertRaises(ts.TubularShapeError) as caught:
+                ts.register_colons(scene, prone, supine, polyps, Level=2)
+            self.assertIn("ColonRegistration has no setting 'Level'", str(caught.exception))
+            with self.assertRaises(ts.TubularShapeError) as caught:
+                ts.register_colons(scene, prone, supine, polyps, Levels=9)
+            self.assertIn("Levels must be a whole number from 0 to 5", str(caught.exception))
+            with self.assertRaises(ts.TubularShapeError) as caught:
+                ts.load_markups(scene, os.path.join(folder, "prone.vtk"))
+            self.assertIn("prone.vtk", str(caught.exception))
+            self.assertEqual(scene.GetNumberOfNodes(), before)
+            image = os.path.join(folder, "pair.png")
+            found, prone_flat, supine_flat, logic = ts.register_colons(
+                scene, prone, supine, polyps, flat=True, image=image)
+            self.assertEqual(found.GetNumberOfControlPoints(), truth.GetNumberOfControlPoints())
+            errors = []
+            for k in range(found.GetNumberOfControlPoints()):
+                self.assertEqual(found.GetNthControlPointLabel(k), truth.GetNthControlPointLabel(k))
+                p, q = [0.0] * 3, [0.0] * 3
+                found.GetNthControlPointPosition(k, p)
+                truth.GetNthControlPointPosition(k, q)
+                errors.append(numpy.linalg.norm(numpy.subtract(p, q)))
+            self.assertLessEqual(numpy.median(errors), 6.0, errors)
+            self.assertFalse(logic.GetPoorMatch())
+            self.assertEqual(logic.GetNumberOfUncertainPoints(), 0)
+            correspondence = prone_flat.GetPolyData().GetPointData().GetArray("TargetFlatCoordinates")
+            self.assertEqual(correspondence.GetNumberOfTuples(),
+                             prone_flat.GetPolyData().GetNumberOfPoints())
+            self.assertIsNotNone(supine_flat.GetPolyData())
+            self.assertTrue(os.path.getsize(image) > 1000)
+            self.assertIn("points mapped", logic.GetReport())
+
     def test_a_failed_unfold_leaves_the_scene_as_it_was(self):
         before = self.scene.GetNumberOfNodes()
         with self.assertRaises(ts.TubularShapeError) as caught:

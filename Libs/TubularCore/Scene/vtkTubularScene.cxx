@@ -2,9 +2,11 @@
 
 #include "Core/Errors.h"
 #include "IO/ImageIO.h"
+#include "IO/MarkupsIO.h"
 #include "IO/MeshIO.h"
 #include "Scene/SceneStorage.h"
 #include "Scene/vtkTubularLabelMapNode.h"
+#include "Scene/vtkTubularMarkupsNode.h"
 #include "Scene/vtkTubularModelNode.h"
 
 #include <vtkImageData.h>
@@ -212,6 +214,20 @@ vtkTubularModelNode* vtkTubularScene::AddModelFromFile(const char* path)
       guarded(this->ErrorMessage, path ? path : "",
               [&] { node->SetAndObservePolyData(tubular::readSurface(path ? path : "")); });
   if (!read)
+  {
+    return nullptr;
+  }
+  node->SetName(fileNodeName(path).c_str());
+  this->AddNode(node);
+  return node;
+}
+
+vtkTubularMarkupsNode* vtkTubularScene::AddMarkupsFromFile(const char* path)
+{
+  vtkSmartPointer<vtkTubularMarkupsNode> node;
+  const bool read = guarded(this->ErrorMessage, path ? path : "",
+                            [&] { node = tubular::readMarkups(path ? path : ""); });
+  if (!read || !node)
   {
     return nullptr;
   }

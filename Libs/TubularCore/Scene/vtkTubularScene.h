@@ -14,6 +14,7 @@
 /// Owns the nodes. Gives each added node a unique ID ("<Class><n>", as Slicer does) and tells
 /// observers when a node is added or removed (the node is the call data). Removing a node
 /// clears the references other nodes hold to it.
+class vtkTubularMarkupsNode;
 class vtkTubularModelNode;
 class vtkTubularVolumeNode;
 
@@ -53,6 +54,9 @@ public:
   /// Reads a surface file (.vtk .vtp .stl .ply .obj) into a new model node added to the scene;
   /// nullptr, with GetErrorMessage(), on failure.
   vtkTubularModelNode* AddModelFromFile(const char* path);
+  /// Reads a markups file (.mrk.json, or a legacy .fcsv) into a new markups node (RAS) added to
+  /// the scene; nullptr, with GetErrorMessage(), on failure.
+  vtkTubularMarkupsNode* AddMarkupsFromFile(const char* path);
   /// Reads an image (.nrrd .nii .nii.gz .mha .mhd .dcm, or a folder holding a DICOM series)
   /// into a new volume node, or a label map node when `labelMap` is true, added to the scene;
   /// nullptr, with GetErrorMessage(), on failure.

@@ -58,7 +58,7 @@ std::string execute(tubular::cli::CommandRun& run)
   {
     run.scene()->AddNode(node);
   }
-  if (!logic->Register(source, target, run.parameters(), points, mapped,
+  if (!logic->RegisterColons(source, target, run.parameters(), points, mapped,
                        cli.has("sourceFlatModel") ? sourceFlat.Get() : nullptr,
                        cli.has("targetFlatModel") ? targetFlat.Get() : nullptr))
   {

@@ -149,12 +149,10 @@ vtkSmartPointer<vtkPolyData> flatModelOf(const PreparedScan& scan, tubular::Flat
 
 } // namespace
 
-bool vtkColonRegistrationLogic::Register(vtkTubularModelNode* source, vtkTubularModelNode* target,
-                                         vtkTubularParameterNode* parameters,
-                                         vtkTubularMarkupsNode* sourcePoints,
-                                         vtkTubularMarkupsNode* targetPoints,
-                                         vtkTubularModelNode* sourceFlat,
-                                         vtkTubularModelNode* targetFlat)
+bool vtkColonRegistrationLogic::RegisterColons(
+    vtkTubularModelNode* source, vtkTubularModelNode* target, vtkTubularParameterNode* parameters,
+    vtkTubularMarkupsNode* sourcePoints, vtkTubularMarkupsNode* targetPoints,
+    vtkTubularModelNode* sourceFlat, vtkTubularModelNode* targetFlat)
 {
   const tubular::ClearOnExit clearCancel(this->CancelRequested);
   this->ErrorMessage.clear();
@@ -394,7 +392,7 @@ bool vtkColonRegistrationLogic::WriteImage(const char* path)
 {
   if (!this->Last)
   {
-    return this->Fail("no registration to draw: run Register first");
+    return this->Fail("no registration to draw: run RegisterColons first");
   }
   if (!path || !*path)
   {

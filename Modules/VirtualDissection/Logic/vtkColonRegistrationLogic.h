@@ -13,7 +13,7 @@ class vtkTubularParameterNode;
 /// Prone-supine registration of two scans of one colon: the logic of the ColonRegistration CLI
 /// and panel. No GUI code.
 ///
-/// Register() maps the source colon's cylinder onto the target's (Registration/
+/// RegisterColons() maps the source colon's cylinder onto the target's (Registration/
 /// ColonRegistration.h: folds, teniae and polyps as images of the flat domain, aligned along
 /// and around at once, then refined by the cylindrical B-spline with its fold check). Either
 /// model may be a plain surface (parameterized here with the chosen method, repaired first
@@ -45,10 +45,11 @@ public:
 
   /// Returns true on success; on failure the outputs are untouched and GetErrorMessage() says
   /// why. `sourcePoints` may be null (no points to map); the output nodes may be null.
-  bool Register(vtkTubularModelNode* source, vtkTubularModelNode* target,
-                vtkTubularParameterNode* parameters, vtkTubularMarkupsNode* sourcePoints,
-                vtkTubularMarkupsNode* targetPoints, vtkTubularModelNode* sourceFlat = nullptr,
-                vtkTubularModelNode* targetFlat = nullptr);
+  bool RegisterColons(vtkTubularModelNode* source, vtkTubularModelNode* target,
+                      vtkTubularParameterNode* parameters, vtkTubularMarkupsNode* sourcePoints,
+                      vtkTubularMarkupsNode* targetPoints,
+                      vtkTubularModelNode* sourceFlat = nullptr,
+                      vtkTubularModelNode* targetFlat = nullptr);
 
   /// The last registration's picture (PNG): the source's wall image on the left, the target's
   /// on the right (the angle across, the length down, 1 pixel per mm or less for a long colon),
@@ -57,7 +58,7 @@ public:
   /// cannot be written.
   bool WriteImage(const char* path);
 
-  /// Asks a Register in progress to stop at its next progress report.
+  /// Asks a RegisterColons in progress to stop at its next progress report.
   void Cancel() { this->CancelRequested = true; }
 
   /// Where the source's first end lies along the target (mm along its centreline), the mean turn

@@ -90,7 +90,8 @@ TEST(ColonRegistrationLogic, FindsThePolypsAgainOneToOneAndSaysWhatItCannotKnow)
   logic->SetDefaultParameters(parameters);
   vtkNew<vtkTubularMarkupsNode> found;
   vtkNew<vtkTubularModelNode> supineFlat, proneFlat;
-  ASSERT_TRUE(logic->Register(supine, prone, parameters, polyps, found, supineFlat, proneFlat))
+  ASSERT_TRUE(
+      logic->RegisterColons(supine, prone, parameters, polyps, found, supineFlat, proneFlat))
       << logic->GetErrorMessage();
   std::printf("%s", logic->GetReport());
   ASSERT_EQ(found->GetNumberOfControlPoints(), known + 1);
