@@ -6,7 +6,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 status=0
 mkdir -p "$root/benchmark-output"
 cd "$root/benchmark-output"
-for benchmark in CommandBenchmark ConformalBenchmark StretchBenchmark DissectionBenchmark SegmentationBenchmark RepairBenchmark PolypBenchmark SSMBenchmark PlatesBenchmark GroupTestsBenchmark WorkbenchBenchmark; do
+for benchmark in CommandBenchmark ConformalBenchmark StretchBenchmark DissectionBenchmark SegmentationBenchmark RepairBenchmark PolypBenchmark RegistrationBenchmark SSMBenchmark PlatesBenchmark GroupTestsBenchmark WorkbenchBenchmark; do
   echo "== $benchmark"
   # The dissection benchmark renders: give it a virtual display.
   xvfb-run -a -s "-screen 0 1920x1080x24 -noreset" "$root/build/bin/$benchmark" || status=1

@@ -48,3 +48,9 @@ target_include_directories(PolypBenchmark PRIVATE ${PROJECT_SOURCE_DIR}/Testing/
 target_compile_definitions(PolypBenchmark PRIVATE TUBULAR_COMMAND="$<TARGET_FILE:tubular>")
 add_dependencies(PolypBenchmark tubular)
 
+
+add_executable(RegistrationBenchmark RegistrationBenchmark.cpp)
+target_link_libraries(RegistrationBenchmark PRIVATE TubularCore)
+target_include_directories(RegistrationBenchmark PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Support)
+target_compile_definitions(RegistrationBenchmark PRIVATE TUBULAR_COMMAND="$<TARGET_FILE:tubular>")
+add_dependencies(RegistrationBenchmark tubular)

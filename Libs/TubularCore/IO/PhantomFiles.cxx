@@ -92,7 +92,7 @@ std::vector<phantoms::FeatureTube> writeFeatureTubePopulation(const std::string&
   return tubes;
 }
 
-int writeSupineProneScans(const std::string& folder, int vertices)
+int writeSupineProneScans(const std::string& folder, int vertices, int proneVertices)
 {
   namespace fs = std::filesystem;
   if (vertices < 5000 || vertices > 4000000)
@@ -117,7 +117,7 @@ int writeSupineProneScans(const std::string& folder, int vertices)
   supine.wobble = 12.0;
   supine.seed = 3;
   phantoms::ColonScanPlacement prone = supine;
-  prone.vertexCount = vertices * 3 / 4;
+  prone.vertexCount = proneVertices > 0 ? proneVertices : vertices * 3 / 4;
   prone.staggered = false;
   prone.turnedOver = true;
   prone.lengthChange = 0.08;

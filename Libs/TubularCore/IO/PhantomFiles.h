@@ -30,10 +30,11 @@ writeFeatureTubePopulation(const std::string& folder, const phantoms::FeatureTub
 /// with the whole case's differences: the prone on another centreline, stretched along by
 /// +-15 %, twisted by +-35 degrees, distended by +-15 %, rolled by 120 degrees, the body turned
 /// over, scanned from its other end, 8 % longer with its ends cut elsewhere, on its own mesh
-/// (`vertices` for the supine, three quarters for the prone). Writes supine.vtk, prone.vtk (LPS)
-/// and the polyps both scans hold as supine-polyps.mrk.json and prone-polyps.mrk.json (the same
-/// labels: the known answer) into `folder` (created when missing). Returns the number of polyps.
-int writeSupineProneScans(const std::string& folder, int vertices);
+/// (`vertices` for the supine, `proneVertices` for the prone: 0 for three quarters of the
+/// supine's). Writes supine.vtk, prone.vtk (LPS) and the polyps both scans hold as
+/// supine-polyps.mrk.json and prone-polyps.mrk.json (the same labels: the known answer) into
+/// `folder` (created when missing). Returns the number of polyps.
+int writeSupineProneScans(const std::string& folder, int vertices, int proneVertices = 0);
 
 /// The id writeFeatureTubePopulation() gives tube `index` (0-based) of `count`.
 std::string featureTubeId(int index, int count);
