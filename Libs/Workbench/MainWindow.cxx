@@ -1446,17 +1446,8 @@ vtkTubularNode* MainWindow::loadData(const std::string& path, const std::string&
   }
   else if (what == "markups")
   {
-    try
-    {
-      vtkSmartPointer<vtkTubularMarkupsNode> markups = tubular::readMarkups(path);
-      scene_->AddNode(markups);
-      node = markups;
-    }
-    catch (const std::exception& e)
-    {
-      error = e.what();
-      return nullptr;
-    }
+    // Named after its file, as models and volumes are.
+    node = scene_->AddMarkupsFromFile(path.c_str());
   }
   else
   {

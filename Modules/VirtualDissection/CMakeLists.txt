@@ -37,6 +37,7 @@ tubular_add_cli_module(NAME ColonRegistration XML CLI/ColonRegistration.xml
 # The module's panel in the Workbench (a Qt plugin).
 tubular_add_workbench_module(NAME VirtualDissection SOURCES Widget/qTubularVirtualDissectionModule.cxx LIBRARIES VirtualDissectionLogic)
 tubular_add_workbench_module(NAME PolypCandidates SOURCES Widget/qTubularPolypCandidatesModule.cxx LIBRARIES VirtualDissectionLogic)
+tubular_add_workbench_module(NAME ColonRegistration SOURCES Widget/qTubularColonRegistrationModule.cxx LIBRARIES VirtualDissectionLogic)
 
 if(TUBULAR_BUILD_TESTING)
   add_subdirectory(Testing)

@@ -36,3 +36,9 @@ add_test(NAME Workbench.outside
   COMMAND ${Python3_EXECUTABLE} ${TUBULAR_WB_DIR}/test_outside.py)
 set_tests_properties(Workbench.outside PROPERTIES LABELS "workbench;python"
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+
+add_test(NAME Workbench.colon_registration
+  COMMAND TubularWorkbench --testing --python-script ${TUBULAR_WB_DIR}/colon_registration.py
+    ${TUBULAR_WB_OUT}/colon_registration $<TARGET_FILE:tubular> --exit-after-script)
+set_tests_properties(Workbench.colon_registration PROPERTIES LABELS "workbench;gui" TIMEOUT 600
+  FAIL_REGULAR_EXPRESSION "FAIL ")
