@@ -21,6 +21,7 @@
 #include "Scene/vtkTubularScene.h"
 #include "Scene/vtkTubularShapeModelNode.h"
 #include "Scene/vtkTubularVolumeNode.h"
+#include "vtkColonRegistrationLogic.h"
 #include "vtkCylParamLogic.h"
 #include "vtkPlateDesignLogic.h"
 #include "vtkTubularSSMAnalysisLogic.h"
@@ -41,6 +42,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -335,6 +337,62 @@ vtkSmartPointer<vtkPolyData> segmentCT(vtkTubularScene* scene, const std::string
 
 // The researcher's path: a folder of clavicle-like label maps (left and right bones of two
 // groups), a shape model with optimized correspondence, and mean +- 3 SD of its first modes.
+// Prone-supine registration: two scans of one phantom colon (the prone on another centreline,
+// stretched, twisted, rolled, turned over, from its other end); the supine's polyps found on the
+// prone and compared with where the prone's own lie.
+void registration(const std::string& folder, std::ostream& out, std::vector<std::string>& figures)
+{
+  const std::string scans = folder + "/supine-prone";
+  tubular::writeSupineProneScans(scans, 42000);
+  vtkNew<vtkTubularScene> scene;
+  vtkTubularModelNode* supine = scene->AddModelFromFile((scans + "/supine.vtk").c_str());
+  vtkTubularModelNode* prone = scene->AddModelFromFile((scans + "/prone.vtk").c_str());
+  vtkTubularMarkupsNode* polyps =
+      scene->AddMarkupsFromFile((scans + "/supine-polyps.mrk.json").c_str());
+  vtkTubularMarkupsNode* truth =
+      scene->AddMarkupsFromFile((scans + "/prone-polyps.mrk.json").c_str());
+  if (!supine || !prone || !polyps || !truth)
+  {
+    throw tubular::SolverError(std::string("the supine-prone phantom: ") +
+                               scene->GetErrorMessage());
+  }
+  vtkNew<vtkColonRegistrationLogic> logic;
+  vtkNew<vtkTubularParameterNode> parameters;
+  logic->SetDefaultParameters(parameters);
+  vtkNew<vtkTubularMarkupsNode> found;
+  const auto start = std::chrono::steady_clock::now();
+  if (!logic->RegisterColons(supine, prone, parameters, polyps, found))
+  {
+    throw tubular::SolverError(logic->GetErrorMessage());
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  tubular::writeMarkups(found, scans + "/supine-polyps-on-prone.mrk.json");
+  if (logic->WriteImage((folder + "/registration.png").c_str()))
+  {
+    figures.push_back("registration.png");
+  }
+  std::vector<double> errors;
+  for (int k = 0; k < found->GetNumberOfControlPoints(); ++k)
+  {
+    double p[3], q[3];
+    found->GetNthControlPointPosition(k, p);
+    truth->GetNthControlPointPosition(k, q);
+    errors.push_back(std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                               (p[2] - q[2]) * (p[2] - q[2])));
+  }
+  std::sort(errors.begin(), errors.end());
+  out << "  " << logic->GetReport();
+  if (!errors.empty())
+  {
+    out << "  the supine's " << errors.size() << " polyps found on the prone: median error "
+        << fixed(errors[errors.size() / 2], 2) << " mm, worst " << fixed(errors.back(), 2)
+        << " mm (both parameterizations and the registration in " << fixed(seconds, 1) << " s)"
+        << std::endl;
+  }
+  out << "  the scans, their polyps and the polyps found: " << scans << "/" << std::endl;
+}
+
 std::string shapeModel(const std::string& folder, std::ostream& out,
                        std::vector<std::string>& figures)
 {
@@ -542,6 +600,9 @@ int runDemo(const std::string& folder, std::ostream& out, std::ostream& err)
     rows.push_back(runCase(scene, cases[1], "haker", folder, out, figures));
     out << "\nVirtual dissection of the colon:" << std::endl;
     dissect(scene, rows[2], rows[3], colon.polyps, folder, out, figures);
+    out << "\nProne-supine registration of two scans of one colon (ColonRegistration):"
+        << std::endl;
+    registration(folder, out, figures);
     out << "\nSegmentation of a CT colonography phantom:" << std::endl;
     const DemoCase ct = {"ct-colon", "colon segmented from CT",
                          segmentCT(scene, folder, out, figures)};
