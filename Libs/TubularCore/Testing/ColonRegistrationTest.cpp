@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 using namespace tubular;
 using namespace tubular::phantoms;
@@ -297,4 +298,140 @@ TEST(ColonRegistration, UnrelatedColonsAreReportedAsAPoorMatch)
               registration.meanResidual());
   EXPECT_TRUE(registration.poorMatch());
   EXPECT_GT(registration.minimumJacobian(), 0.0);
+}
+
+// The prone collapsed over two stretches of 40 mm: three segments, each parameterized on its own
+// (its own seam, its own first end). Supine to prone, the points the prone holds are matched
+// within the bounds and those in a collapsed stretch are said to be in a gap and placed at its
+// nearer end (those more than 6 mm inside a stretch); prone to supine, every point of the three
+// segments is matched.
+TEST(ColonRegistration, AColonCollapsedInPlacesIsMatchedAcrossItsGaps)
+{
+  auto [supine, prone] = supineAndProne();
+  prone.stretch = 0.15;
+  prone.twist = 0.61;
+  prone.roll = 2.1;
+  prone.reversed = true;
+  const double L = materialSpec().length;
+  prone.collapsed = {{0.30, 0.30 + 40.0 / L}, {0.62, 0.62 + 40.0 / L}};
+  const ColonMaterial material = colonMaterial(materialSpec());
+  const Parameterized a = parameterized(material, supine);
+  const ColonScan b = placeColonScan(material, prone);
+  ASSERT_EQ(b.segments.size(), 3u);
+  std::vector<TubeParameterization> pieces;
+  for (const TriangleMesh& segment : b.segments)
+  {
+    pieces.push_back(parameterizeTube(segment));
+  }
+  std::vector<ColonSurfacePiece> pronePieces,
+      supinePieces{{&a.parameterization.tube.mesh, &a.parameterization.map}};
+  for (const TubeParameterization& p : pieces)
+  {
+    pronePieces.push_back({&p.tube.mesh, &p.map});
+  }
+  const auto inCollapsed = [&](double s)
+  {
+    for (const auto& [from, to] : prone.collapsed)
+    {
+      if (s >= from && s <= to)
+      {
+        return true;
+      }
+    }
+    return false;
+  };
+  // Supine to prone.
+  {
+    const ColonRegistration registration = registerColons(supinePieces, pronePieces);
+    const MapPointLocator locate(a.parameterization.tube.mesh, a.parameterization.map);
+    std::vector<std::unique_ptr<shape::ParameterLocator>> onProne;
+    for (const TubeParameterization& p : pieces)
+    {
+      onProne.push_back(std::make_unique<shape::ParameterLocator>(p.tube.mesh, p.map));
+    }
+    std::vector<double> errors, gapErrors;
+    int gapPoints = 0, saidInGap = 0;
+    for (int k = 0; k < 400; ++k)
+    {
+      const double s = 0.04 + 0.92 * std::fmod(0.5 + k * 0.6180339887, 1.0);
+      const double angle = kTwoPi * std::fmod(0.25 + k * 0.4142135624, 1.0);
+      if (!b.holds(s) && !inCollapsed(s))
+      {
+        continue; // beyond the prone's ends
+      }
+      const Eigen::Vector2d u = locate.locate(a.scan.point(angle, s));
+      const ColonMappedPoint m = registration.mapPoint(0, u(0), u(1));
+      const Eigen::Vector3d q =
+          onProne[static_cast<size_t>(m.piece)]->locate(m.coordinates(0), m.coordinates(1)).point;
+      if (inCollapsed(s))
+      {
+        // Within a few millimetres of a gap's end the alignment may land on the wall there.
+        const double margin = 6.0 / L;
+        if (inCollapsed(s - margin) && inCollapsed(s + margin))
+        {
+          ++gapPoints;
+          saidInGap += m.inGap ? 1 : 0;
+        }
+        // Where the wall is seen again: the nearer end of the collapsed stretch.
+        double nearest = 1e300;
+        for (const auto& [from, to] : prone.collapsed)
+        {
+          for (const double end : {from - 0.002, to + 0.002})
+          {
+            nearest = std::min(nearest, (q - b.point(angle, end)).norm());
+          }
+        }
+        gapErrors.push_back(nearest);
+        continue;
+      }
+      errors.push_back((q - b.point(angle, s)).norm());
+    }
+    ASSERT_GT(errors.size(), 250u);
+    ASSERT_GT(gapPoints, 25);
+    const double median = percentile(errors, 0.5), p90 = percentile(errors, 0.9);
+    std::printf("supine to collapsed prone: median %.2f mm, 90th %.2f mm; in the gaps %d of %d "
+                "said so, %.1f mm (median) from the gap's nearer end\n",
+                median, p90, saidInGap, gapPoints, percentile(gapErrors, 0.5));
+    EXPECT_LE(median, 6.0);
+    EXPECT_LE(p90, 15.0);
+    EXPECT_GE(saidInGap, gapPoints * 9 / 10);
+    EXPECT_LE(percentile(gapErrors, 0.5), 15.0);
+    EXPECT_FALSE(registration.poorMatch());
+  }
+  // Prone (three segments) to supine.
+  {
+    const ColonRegistration registration = registerColons(pronePieces, supinePieces);
+    const shape::ParameterLocator onSupine(a.parameterization.tube.mesh, a.parameterization.map);
+    std::vector<double> errors;
+    int inGap = 0;
+    for (size_t piece = 0; piece < pieces.size(); ++piece)
+    {
+      const MapPointLocator locate(pieces[piece].tube.mesh, pieces[piece].map);
+      for (int k = 0; k < 400; ++k)
+      {
+        const double s = 0.04 + 0.92 * std::fmod(0.5 + k * 0.6180339887, 1.0);
+        const double angle = kTwoPi * std::fmod(0.25 + k * 0.4142135624, 1.0);
+        if (!b.holds(s) || !a.scan.holds(s))
+        {
+          continue;
+        }
+        double distance = 0.0;
+        const Eigen::Vector2d u = locate.locate(b.point(angle, s), &distance);
+        if (distance > 0.5)
+        {
+          continue; // on another segment
+        }
+        const ColonMappedPoint m = registration.mapPoint(static_cast<int>(piece), u(0), u(1));
+        inGap += m.inGap ? 1 : 0;
+        const Eigen::Vector3d q = onSupine.locate(m.coordinates(0), m.coordinates(1)).point;
+        errors.push_back((q - a.scan.point(angle, s)).norm());
+      }
+    }
+    ASSERT_GT(errors.size(), 250u);
+    std::printf("collapsed prone to supine: median %.2f mm, 90th %.2f mm over %zu points\n",
+                percentile(errors, 0.5), percentile(errors, 0.9), errors.size());
+    EXPECT_LE(percentile(errors, 0.5), 6.0);
+    EXPECT_LE(percentile(errors, 0.9), 15.0);
+    EXPECT_EQ(inGap, 0);
+  }
 }

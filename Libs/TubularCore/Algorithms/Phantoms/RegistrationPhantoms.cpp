@@ -151,7 +151,87 @@ ColonScan placeColonScan(const ColonMaterial& material, const ColonScanPlacement
                                      placed->ringOf(sigma)));
   };
   scan.holds = [placed](double s)
-  { return s >= placed->placement.from && s <= placed->placement.to; };
+  {
+    if (!(s >= placed->placement.from && s <= placed->placement.to))
+    {
+      return false;
+    }
+    for (const auto& [a, b] : placed->placement.collapsed)
+    {
+      if (s >= a && s <= b)
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  if (!placement.collapsed.empty())
+  {
+    // A face is collapsed where a corner's ring lies in a collapsed stretch; the rest falls into
+    // runs of rings, each a segment.
+    const int around = p.sweep.around, rings = p.sweep.along;
+    std::vector<bool> open(rings, true);
+    for (int j = 0; j < rings; ++j)
+    {
+      const double sigma = p.materialOf(static_cast<double>(j) / (rings - 1));
+      for (const auto& [a, b] : placement.collapsed)
+      {
+        open[j] = open[j] && !(sigma >= a && sigma <= b);
+      }
+    }
+    std::vector<int> ringSegment(rings, 0);
+    int segment = 0;
+    for (int j = 0; j + 1 < rings; ++j)
+    {
+      if (open[j] && open[j + 1])
+      {
+        segment += (j == 0 || ringSegment[j - 1] == 0) ? 1 : 0;
+        ringSegment[j] = segment;
+      }
+    }
+    scan.faceSegment.assign(scan.mesh.faceCount(), 0);
+    std::vector<std::vector<int>> faces(segment);
+    for (int f = 0; f < scan.mesh.faceCount(); ++f)
+    {
+      int low = rings;
+      for (int k = 0; k < 3; ++k)
+      {
+        low = std::min(low, scan.mesh.F(f, k) / around);
+      }
+      const int s = ringSegment[low];
+      scan.faceSegment[f] = s;
+      if (s > 0)
+      {
+        faces[s - 1].push_back(f);
+      }
+    }
+    for (int s = 0; s < segment; ++s)
+    {
+      std::vector<int> index(scan.mesh.vertexCount(), -1);
+      TriangleMesh piece;
+      std::vector<int> vertices;
+      piece.F.resize(static_cast<Eigen::Index>(faces[s].size()), 3);
+      for (size_t k = 0; k < faces[s].size(); ++k)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          const int v = scan.mesh.F(faces[s][k], c);
+          if (index[v] < 0)
+          {
+            index[v] = static_cast<int>(vertices.size());
+            vertices.push_back(v);
+          }
+          piece.F(static_cast<Eigen::Index>(k), c) = index[v];
+        }
+      }
+      piece.V.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+      for (size_t k = 0; k < vertices.size(); ++k)
+      {
+        piece.V.row(static_cast<Eigen::Index>(k)) = scan.mesh.V.row(vertices[k]);
+      }
+      scan.segments.push_back(std::move(piece));
+    }
+  }
   for (const SessilePolyp& polyp : material.polyps)
   {
     scan.polypTops.push_back(scan.point(polyp.angle, polyp.position));

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -42,6 +43,9 @@ struct ColonScanPlacement
   double from = 0.0, to = 1.0;
   /// The scan's first end (its first ring) is the material's last.
   bool reversed = false;
+  /// Stretches of the material colon collapsed in this scan (material positions [a, b] in
+  /// [from, to]): the air, and so the surface, falls into segments.
+  std::vector<std::array<double, 2>> collapsed;
   std::uint64_t seed = 1;
 };
 
@@ -55,6 +59,10 @@ struct ColonScan
   std::function<bool(double s)> holds;
   /// The material polyps' tops in this scan (RAS mm).
   std::vector<Eigen::Vector3d> polypTops;
+  /// With collapsed stretches: the segments, open tubes in the scan's order (ring order), and
+  /// per face of `mesh` its segment (1, 2, ...; 0 where collapsed). Without: empty.
+  std::vector<TriangleMesh> segments;
+  std::vector<int> faceSegment;
 };
 
 ColonScan placeColonScan(const ColonMaterial& material, const ColonScanPlacement& placement);

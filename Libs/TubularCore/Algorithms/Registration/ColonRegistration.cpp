@@ -9,10 +9,13 @@
 #include "Spline/Reparameterization.h"
 #include "Unfolding/Centreline.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <numeric>
@@ -160,18 +163,17 @@ double hermite(const std::vector<double>& xs, const std::vector<double>& ys, siz
 
 } // namespace
 
-// One scan as the registration reads it.
-struct RegistrationScan
+// One segment of a scan: an open tube with its map, oriented along the colon (its first end the
+// one facing the segment before), its angle turned to continue the one before across the gap.
+struct ScanPiece
 {
+  CylindricalMap map;      // the caller's map, turned half a turn in the plane when `flipped`
+  bool flipped = false;    // (angle, axial) of the caller's map = (2 pi - angle, h - axial)
+  double angleShift = 0.0; // image angle = the (oriented) map's angle + angleShift
   Centreline centreline;
   std::vector<double> arc; // arc length at each centreline sample (mm)
   double length = 0.0;     // of the centreline (mm)
-  double meanRadius = 0.0;
-  double step = 1.0; // mm between rings of the image
-  int around = 0, rings = 0;
-  Eigen::MatrixXd radius;    // around x rings: the wall's distance from the centreline (mm)
-  std::vector<double> trend; // per ring: the smoothed mean radius (mm)
-  Eigen::MatrixXd feature;   // radius / trend - 1, less what changes slowly along
+  double start = 0.0;      // where it begins along the scan (mm, the gaps before included)
 
   double arcOfAxial(double z) const
   {
@@ -201,6 +203,68 @@ struct RegistrationScan
     const size_t i = std::upper_bound(arc.begin(), arc.end(), s) - arc.begin();
     return hermite(arc, a, i - 1, s);
   }
+  // The oriented map's coordinates of the caller's, and back (the same formula).
+  Eigen::Vector2d oriented(double angle, double axial) const
+  {
+    return flipped ? Eigen::Vector2d(wrapAngle(kTwoPi - angle), map.length - axial)
+                   : Eigen::Vector2d(angle, axial);
+  }
+};
+
+// Where a distance along a scan (mm, gaps included) lies: in a segment (its arc length there),
+// or in a gap between two, then at the nearer end of the gap.
+struct ScanPlace
+{
+  int piece = 0;
+  double arc = 0.0;
+  bool inGap = false;
+};
+
+// One scan as the registration reads it: its segments in order along the colon, the gaps between
+// them (a collapsed stretch, the straight distance between the segments' ends), and its wall as
+// images over (angle, mm along the scan) that hold nothing in the gaps.
+struct RegistrationScan
+{
+  std::vector<ScanPiece> pieces;
+  double length = 0.0; // along the scan (mm), gaps included
+  double meanRadius = 0.0;
+  double step = 1.0; // mm between rings of the image
+  int around = 0, rings = 0;
+  std::vector<char> valid;   // per ring: in a segment (1) or in a gap (0)
+  Eigen::MatrixXd radius;    // around x rings: the wall's distance from the centreline (mm)
+  std::vector<double> trend; // per ring: the smoothed mean radius (mm)
+  Eigen::MatrixXd feature;   // radius / trend - 1, less what changes slowly along; 0 in gaps
+
+  ScanPlace place(double s) const
+  {
+    for (size_t k = 0; k < pieces.size(); ++k)
+    {
+      const ScanPiece& p = pieces[k];
+      if (s <= p.start + p.length || k + 1 == pieces.size())
+      {
+        if (s >= p.start || k == 0)
+        {
+          return {static_cast<int>(k), std::clamp(s - p.start, 0.0, p.length), false};
+        }
+        // In the gap before segment k: the nearer end.
+        const ScanPiece& before = pieces[k - 1];
+        const double end = before.start + before.length;
+        return s - end < p.start - s ? ScanPlace{static_cast<int>(k) - 1, before.length, true}
+                                     : ScanPlace{static_cast<int>(k), 0.0, true};
+      }
+    }
+    return {};
+  }
+  double arcOf(int piece, double axial) const
+  {
+    return pieces[static_cast<size_t>(piece)].start +
+           pieces[static_cast<size_t>(piece)].arcOfAxial(axial);
+  }
+  bool ringValid(double s) const
+  {
+    const long j = std::lround(s / step);
+    return j >= 0 && j < rings && valid[static_cast<size_t>(j)];
+  }
 };
 
 using Scan = RegistrationScan;
@@ -208,54 +272,221 @@ using Scan = RegistrationScan;
 namespace
 {
 
-Scan readScan(const TriangleMesh& mesh, const CylindricalMap& map,
-              const ColonRegistrationOptions& options, const std::string& which)
+// Gaussian smoothing of the values where `mask` is set, the others left out (weights renormalized).
+std::vector<double> maskedSmoothed(const std::vector<double>& x, const std::vector<char>& mask,
+                                   double sigma)
 {
-  if (mesh.faceCount() == 0 || map.uv.rows() != mesh.vertexCount() || !(map.length > 0.0))
+  std::vector<double> weighted(x.size()), weights(x.size());
+  for (size_t i = 0; i < x.size(); ++i)
   {
-    throw InvalidInputError("the " + which +
-                            " colon needs a mesh with faces and a map of each "
-                            "vertex onto the cylinder");
+    weighted[i] = mask[i] ? x[i] : 0.0;
+    weights[i] = mask[i] ? 1.0 : 0.0;
+  }
+  weighted = smoothed(weighted, sigma);
+  weights = smoothed(weights, sigma);
+  for (size_t i = 0; i < x.size(); ++i)
+  {
+    weighted[i] = weights[i] > 1e-9 ? weighted[i] / weights[i] : 0.0;
+  }
+  return weighted;
+}
+
+// The segments oriented along the colon and their angles continued across the gaps.
+void orientPieces(Scan& scan, const std::vector<ColonSurfacePiece>& input)
+{
+  std::vector<std::unique_ptr<shape::ParameterLocator>> locators;
+  for (size_t k = 0; k < scan.pieces.size(); ++k)
+  {
+    ScanPiece& p = scan.pieces[k];
+    const Eigen::Vector3d first = p.centreline.points.row(0).transpose();
+    const Eigen::Vector3d last =
+        p.centreline.points.row(p.centreline.points.rows() - 1).transpose();
+    bool flip = false;
+    if (k > 0)
+    {
+      const ScanPiece& before = scan.pieces[k - 1];
+      const Eigen::Vector3d end =
+          before.centreline.points.row(before.centreline.points.rows() - 1).transpose();
+      flip = (end - last).norm() < (end - first).norm();
+    }
+    else if (scan.pieces.size() > 1)
+    {
+      const ScanPiece& next = scan.pieces[1];
+      const auto nearest = [&](const Eigen::Vector3d& x)
+      {
+        return std::min(
+            (x - next.centreline.points.row(0).transpose()).norm(),
+            (x - next.centreline.points.row(next.centreline.points.rows() - 1).transpose()).norm());
+      };
+      flip = nearest(first) < nearest(last);
+    }
+    if (flip)
+    {
+      p.flipped = true;
+      for (Eigen::Index v = 0; v < p.map.uv.rows(); ++v)
+      {
+        p.map.uv(v, 0) = wrapAngle(kTwoPi - p.map.uv(v, 0));
+        p.map.uv(v, 1) = p.map.length - p.map.uv(v, 1);
+      }
+      Centreline turned;
+      turned.points = p.centreline.points.colwise().reverse();
+      for (auto it = p.centreline.axial.rbegin(); it != p.centreline.axial.rend(); ++it)
+      {
+        turned.axial.push_back(p.map.length - *it);
+      }
+      p.centreline = std::move(turned);
+      std::vector<double> arc(p.arc.size());
+      for (size_t i = 0; i < arc.size(); ++i)
+      {
+        arc[i] = p.length - p.arc[p.arc.size() - 1 - i];
+      }
+      p.arc = std::move(arc);
+    }
+    locators.push_back(std::make_unique<shape::ParameterLocator>(*input[k].mesh, p.map));
+  }
+  // The angle's zero carried across each gap: the direction of angle 0 at the end of a segment,
+  // turned with the centreline's tangent to the next segment's start, is the angle the next
+  // segment's image takes as its own there.
+  const auto frame = [&](size_t k, bool atEnd, Eigen::Vector3d& tangent)
+  {
+    const ScanPiece& p = scan.pieces[k];
+    const Eigen::Index n = p.centreline.points.rows();
+    const Eigen::Index i = atEnd ? n - 1 : 0, j = atEnd ? n - 1 - std::min<Eigen::Index>(5, n - 1)
+                                                        : std::min<Eigen::Index>(5, n - 1);
+    tangent = (atEnd ? p.centreline.points.row(i) - p.centreline.points.row(j)
+                     : p.centreline.points.row(j) - p.centreline.points.row(i))
+                  .transpose()
+                  .normalized();
+    const double z = atEnd ? p.centreline.axial.back() : p.centreline.axial.front();
+    Eigen::Vector3d d = locators[k]->locate(0.0, z).point - p.centreline.at(z);
+    d -= d.dot(tangent) * tangent;
+    return Eigen::Vector3d(d.normalized());
+  };
+  for (size_t k = 1; k < scan.pieces.size(); ++k)
+  {
+    Eigen::Vector3d t0, t1;
+    const Eigen::Vector3d a = frame(k - 1, true, t0);
+    const Eigen::Vector3d b = frame(k, false, t1);
+    // The smallest rotation taking t0 to t1, applied to a.
+    const Eigen::Vector3d axis = t0.cross(t1);
+    const double sine = axis.norm(), cosine = t0.dot(t1);
+    Eigen::Vector3d moved = a;
+    if (sine > 1e-9)
+    {
+      const Eigen::Vector3d u = axis / sine;
+      moved = a * cosine + u.cross(a) * sine + u * u.dot(a) * (1.0 - cosine);
+    }
+    moved -= moved.dot(t1) * t1;
+    // The oriented map's angle runs counter-clockwise about the tangent.
+    const double phi = std::atan2(b.cross(moved).dot(t1), b.dot(moved));
+    scan.pieces[k].angleShift = scan.pieces[k - 1].angleShift - phi;
+  }
+}
+
+Scan readScan(const std::vector<ColonSurfacePiece>& input, const ColonRegistrationOptions& options,
+              const std::string& which)
+{
+  if (input.empty())
+  {
+    throw InvalidInputError("the " + which + " colon has no segments");
   }
   Scan scan;
-  scan.centreline = computeCentreline(mesh, map, std::max(64, static_cast<int>(map.length * 20)));
-  scan.arc.assign(scan.centreline.axial.size(), 0.0);
-  for (size_t i = 1; i < scan.arc.size(); ++i)
+  double held = 0.0;
+  for (size_t k = 0; k < input.size(); ++k)
   {
-    scan.arc[i] = scan.arc[i - 1] + (scan.centreline.points.row(static_cast<Eigen::Index>(i)) -
-                                     scan.centreline.points.row(static_cast<Eigen::Index>(i - 1)))
-                                        .norm();
+    const ColonSurfacePiece& piece = input[k];
+    if (!piece.mesh || !piece.map || piece.mesh->faceCount() == 0 ||
+        piece.map->uv.rows() != piece.mesh->vertexCount() || !(piece.map->length > 0.0))
+    {
+      throw InvalidInputError("the " + which + " colon" +
+                              (input.size() > 1 ? "'s segment " + std::to_string(k + 1) : "") +
+                              " needs a mesh with faces and a map of each vertex onto the "
+                              "cylinder");
+    }
+    ScanPiece p;
+    p.map = *piece.map;
+    p.centreline =
+        computeCentreline(*piece.mesh, p.map, std::max(64, static_cast<int>(p.map.length * 20)));
+    p.arc.assign(p.centreline.axial.size(), 0.0);
+    for (size_t i = 1; i < p.arc.size(); ++i)
+    {
+      p.arc[i] = p.arc[i - 1] + (p.centreline.points.row(static_cast<Eigen::Index>(i)) -
+                                 p.centreline.points.row(static_cast<Eigen::Index>(i - 1)))
+                                    .norm();
+    }
+    p.length = p.arc.back();
+    held += p.length;
+    scan.pieces.push_back(std::move(p));
   }
-  scan.length = scan.arc.back();
-  if (!(scan.length >= 100.0))
+  if (!(held >= 100.0))
   {
-    throw InvalidInputError("the " + which + " colon is " + std::to_string(scan.length) +
+    throw InvalidInputError("the " + which + " colon is " + std::to_string(held) +
                             " mm long along its centreline: registration needs at least 100 mm "
                             "(folds to align)");
   }
+  orientPieces(scan, input);
   scan.step = options.axialStep;
   scan.around = options.around;
+  // The gaps: at least three coarse rings (6 mm), so that an alignment can pass through one.
+  double position = 0.0;
+  for (size_t k = 0; k < scan.pieces.size(); ++k)
+  {
+    ScanPiece& p = scan.pieces[k];
+    if (k > 0)
+    {
+      const ScanPiece& before = scan.pieces[k - 1];
+      const double gap = (before.centreline.points.row(before.centreline.points.rows() - 1) -
+                          p.centreline.points.row(0))
+                             .norm();
+      position += std::max(gap, std::max(6.0, 3.0 * scan.step));
+    }
+    p.start = position;
+    position += p.length;
+  }
+  scan.length = position;
   scan.rings = static_cast<int>(std::floor(scan.length / scan.step)) + 1;
   scan.radius.resize(scan.around, scan.rings);
-  const shape::ParameterLocator locator(mesh, map);
+  scan.valid.assign(scan.rings, 0);
+  std::vector<std::unique_ptr<shape::ParameterLocator>> locators;
+  for (size_t k = 0; k < scan.pieces.size(); ++k)
+  {
+    locators.push_back(
+        std::make_unique<shape::ParameterLocator>(*input[k].mesh, scan.pieces[k].map));
+  }
   parallelFor(scan.rings, 0,
               [&](int j)
               {
-                const double z = scan.axialOfArc(j * scan.step);
-                const Eigen::Vector3d c = scan.centreline.at(z);
+                const ScanPlace at = scan.place(j * scan.step);
+                if (at.inGap)
+                {
+                  scan.radius.col(j).setZero();
+                  return;
+                }
+                scan.valid[j] = 1;
+                const ScanPiece& p = scan.pieces[static_cast<size_t>(at.piece)];
+                const double z = p.axialOfArc(at.arc);
+                const Eigen::Vector3d c = p.centreline.at(z);
                 for (int i = 0; i < scan.around; ++i)
                 {
-                  const shape::ParameterHit hit = locator.locate(kTwoPi * i / scan.around, z);
+                  const shape::ParameterHit hit = locators[static_cast<size_t>(at.piece)]->locate(
+                      wrapAngle(kTwoPi * i / scan.around - p.angleShift), z);
                   scan.radius(i, j) = (hit.point - c).norm();
                 }
               });
   std::vector<double> mean(scan.rings);
+  double sum = 0.0;
+  int count = 0;
   for (int j = 0; j < scan.rings; ++j)
   {
     mean[j] = scan.radius.col(j).mean();
+    if (scan.valid[j])
+    {
+      sum += mean[j];
+      ++count;
+    }
   }
-  scan.trend = smoothed(mean, 30.0 / scan.step);
-  scan.meanRadius = std::accumulate(mean.begin(), mean.end(), 0.0) / scan.rings;
+  scan.trend = maskedSmoothed(mean, scan.valid, 30.0 / scan.step);
+  scan.meanRadius = sum / std::max(1, count);
   // The feature: the radius over the trend, less what changes slowly along the colon. The
   // slow part is the scan's pose, not the wall: where the colon bends, a ring of the map is cut
   // obliquely (an ellipse) and lies off the centreline towards the bend's outside; and the
@@ -269,12 +500,12 @@ Scan readScan(const TriangleMesh& mesh, const CylindricalMap& map,
     std::vector<double> row(scan.rings);
     for (int j = 0; j < scan.rings; ++j)
     {
-      row[j] = scan.radius(i, j) / scan.trend[j] - 1.0;
+      row[j] = scan.valid[j] ? scan.radius(i, j) / scan.trend[j] - 1.0 : 0.0;
     }
-    const std::vector<double> along = smoothed(row, slow / scan.step);
+    const std::vector<double> along = maskedSmoothed(row, scan.valid, slow / scan.step);
     for (int j = 0; j < scan.rings; ++j)
     {
-      scan.feature(i, j) = row[j] - along[j];
+      scan.feature(i, j) = scan.valid[j] ? row[j] - along[j] : 0.0;
     }
   }
   return scan;
@@ -458,8 +689,9 @@ struct JointWarp
   std::vector<std::array<int, 3>> path;
 };
 
-JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target, bool reversed,
-                    double skip, double band, double bend, double twistCost)
+JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target,
+                    const std::vector<char>& sourceValid, const std::vector<char>& targetValid,
+                    bool reversed, double skip, double band, double bend, double twistCost)
 {
   const int bins = static_cast<int>(source.rows());
   const int n = static_cast<int>(source.cols()), m = static_cast<int>(target.cols());
@@ -498,10 +730,25 @@ JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target
   const auto index = [&](int i, int j, int q) -> size_t
   { return (static_cast<size_t>(offset[i]) + (j - lo[i])) * bins + q; };
   const auto inside = [&](int i, int j) { return i >= 0 && j >= lo[i] && j <= hi[i]; };
-  std::vector<double> sample;
-  for (size_t k = 0; k < states; k += 101)
+  // A state where either ring lies in a gap (a collapsed stretch) costs the median: it neither
+  // helps nor hurts, so the alignment passes through the gap at whatever slope the wall on either
+  // side asks for.
+  const auto holds = [&](int i, int j)
   {
-    sample.push_back(cost[k]);
+    return sourceValid[static_cast<size_t>(i)] &&
+           targetValid[static_cast<size_t>(reversed ? m - 1 - j : j)];
+  };
+  std::vector<double> sample;
+  for (int i = 0; i < n; i += 3)
+  {
+    for (int j = lo[i]; j <= hi[i]; j += 7)
+    {
+      if (holds(i, j))
+      {
+        sample.push_back(
+            cost[(static_cast<size_t>(offset[i]) + (j - lo[i])) * bins + (i + j) % bins]);
+      }
+    }
   }
   if (sample.empty())
   {
@@ -509,37 +756,65 @@ JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target
   }
   std::nth_element(sample.begin(), sample.begin() + sample.size() / 2, sample.end());
   const double median = std::max(1e-30, sample[sample.size() / 2]);
-  const double penalty = 0.5 * median, bendCost = bend * median, turnCost = twistCost * median;
-  constexpr double infinity = std::numeric_limits<double>::infinity();
-  std::vector<double> D(states, infinity);
-  // Per state: the step (0 diagonal, 1 two along the target, 2 two along the source, 3 a start)
-  // and the turn change + 1, as step * 3 + change.
-  std::vector<unsigned char> from(states, 0);
   for (int i = 0; i < n; ++i)
   {
     for (int j = lo[i]; j <= hi[i]; ++j)
     {
+      if (!holds(i, j))
+      {
+        std::fill_n(cost.begin() + static_cast<std::ptrdiff_t>(
+                                       (static_cast<size_t>(offset[i]) + (j - lo[i])) * bins),
+                    bins, static_cast<float>(median));
+      }
+    }
+  }
+  const double penalty = 0.5 * median, bendCost = bend * median, turnCost = twistCost * median;
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  std::vector<double> D(states, infinity);
+  // Per state: the step (0 diagonal, 1 two along the target, 2 two along the source, 3 a start)
+  // and the turn it came from, as step * 256 + turn. Within a gap (either ring in a collapsed
+  // stretch) the turn may change freely: the segments on either side were parameterized apart,
+  // and the wall that would tell how they turn against each other is not there.
+  std::vector<std::uint16_t> from(states, 0);
+  std::vector<int> changes;
+  for (int i = 0; i < n; ++i)
+  {
+    for (int j = lo[i]; j <= hi[i]; ++j)
+    {
+      const bool free = !holds(i, j);
+      changes.clear();
+      if (free)
+      {
+        for (int c = -(bins / 2); c < bins - bins / 2; ++c)
+        {
+          changes.push_back(c);
+        }
+      }
+      else
+      {
+        changes = {-1, 0, 1};
+      }
       for (int q = 0; q < bins; ++q)
       {
         const size_t here = index(i, j, q);
         double best = infinity;
-        unsigned char how = 0;
+        std::uint16_t how = 0;
         if ((i == 0 && j <= skipB) || (j == 0 && i <= skipA))
         {
           best = penalty * (i + j);
-          how = 3 * 3 + 1;
+          how = static_cast<std::uint16_t>(3 * 256 + q);
         }
-        for (int change = -1; change <= 1; ++change)
+        for (const int change : changes)
         {
           const int p = ((q - change) % bins + bins) % bins;
-          const double extra = change != 0 ? turnCost : 0.0;
+          const double extra = change != 0 && !free ? turnCost : 0.0;
           if (inside(i - 1, j - 1))
           {
             const double v = D[index(i - 1, j - 1, p)] + extra;
             if (v < best)
             {
               best = v;
-              how = static_cast<unsigned char>(0 * 3 + change + 1);
+              how = static_cast<std::uint16_t>(0 * 256 + p);
             }
           }
           if (j >= 2 && inside(i - 1, j - 2) && inside(i, j - 1))
@@ -549,7 +824,7 @@ JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target
             if (v < best)
             {
               best = v;
-              how = static_cast<unsigned char>(1 * 3 + change + 1);
+              how = static_cast<std::uint16_t>(1 * 256 + p);
             }
           }
           if (i >= 2 && inside(i - 2, j - 1) && inside(i - 1, j))
@@ -559,7 +834,7 @@ JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target
             if (v < best)
             {
               best = v;
-              how = static_cast<unsigned char>(2 * 3 + change + 1);
+              how = static_cast<std::uint16_t>(2 * 256 + p);
             }
           }
         }
@@ -607,14 +882,14 @@ JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target
   while (i >= 0 && j >= 0)
   {
     result.path.push_back({i, j, turn});
-    const unsigned char how = from[index(i, j, q)];
-    const int step = how / 3, change = how % 3 - 1;
+    const std::uint16_t how = from[index(i, j, q)];
+    const int step = how / 256, p = how % 256;
     if (step == 3)
     {
       break;
     }
-    q = ((q - change) % bins + bins) % bins;
-    turn -= change;
+    turn -= static_cast<int>(std::lround(std::remainder(q - p, bins)));
+    q = p;
     if (step == 1)
     {
       result.path.push_back({i, j - 1, turn});
@@ -742,35 +1017,70 @@ double ColonRegistration::wallStep() const
   return data_->source.step;
 }
 
-double ColonRegistration::sourceArcLength(double axial) const
+double ColonRegistration::sourceArcLength(double axial, int piece) const
 {
-  return data_ ? data_->source.arcOfAxial(axial) : 0.0;
+  if (!data_ || piece < 0 || piece >= static_cast<int>(data_->source.pieces.size()))
+  {
+    return 0.0;
+  }
+  const ScanPiece& p = data_->source.pieces[static_cast<size_t>(piece)];
+  return data_->source.arcOf(piece, p.oriented(0.0, axial)(1));
 }
-double ColonRegistration::targetArcLengthOf(double axial) const
+
+double ColonRegistration::targetArcLengthOf(double axial, int piece) const
 {
-  return data_ ? data_->target.arcOfAxial(axial) : 0.0;
+  if (!data_ || piece < 0 || piece >= static_cast<int>(data_->target.pieces.size()))
+  {
+    return 0.0;
+  }
+  const ScanPiece& p = data_->target.pieces[static_cast<size_t>(piece)];
+  return data_->target.arcOf(piece, p.oriented(0.0, axial)(1));
 }
-double ColonRegistration::targetAxial(double arcLength) const
+
+ColonMappedPoint ColonRegistration::mapPoint(int piece, double angle, double axial) const
 {
-  return data_ ? data_->target.axialOfArc(arcLength) : 0.0;
+  const Data& d = *data_;
+  ColonMappedPoint result;
+  if (piece < 0 || piece >= static_cast<int>(d.source.pieces.size()))
+  {
+    return result;
+  }
+  const ScanPiece& from = d.source.pieces[static_cast<size_t>(piece)];
+  const Eigen::Vector2d u = from.oriented(angle, axial);
+  const double s = d.source.arcOf(piece, u(1));
+  const Eigen::Vector2d t = d.apply(u(0) + from.angleShift, s);
+  const ScanPlace at = d.target.place(t(1));
+  const ScanPiece& to = d.target.pieces[static_cast<size_t>(at.piece)];
+  const double ring = s / d.source.step;
+  result.piece = at.piece;
+  result.inGap = at.inGap;
+  result.inside = !at.inGap && ring >= d.firstInside - 0.5 && ring <= d.lastInside + 0.5 &&
+                  t(1) >= 0.0 && t(1) <= d.target.length;
+  const double oriented = wrapAngle(t(0) - to.angleShift);
+  result.coordinates = to.oriented(oriented, to.axialOfArc(at.arc));
+  return result;
 }
 
 Eigen::Vector2d ColonRegistration::map(double angle, double axial, bool* inside) const
 {
-  const Data& d = *data_;
-  const double s = d.source.arcOfAxial(axial);
-  const Eigen::Vector2d t = d.apply(angle, s);
+  const ColonMappedPoint p = mapPoint(0, angle, axial);
   if (inside)
   {
-    const double ring = s / d.source.step;
-    *inside = ring >= d.firstInside - 0.5 && ring <= d.lastInside + 0.5 && t(1) >= 0.0 &&
-              t(1) <= d.target.length;
+    *inside = p.inside;
   }
-  return Eigen::Vector2d(wrapAngle(t(0)), d.target.axialOfArc(t(1)));
+  return p.coordinates;
 }
 
 ColonRegistration registerColons(const TriangleMesh& sourceMesh, const CylindricalMap& sourceMap,
                                  const TriangleMesh& targetMesh, const CylindricalMap& targetMap,
+                                 const ColonRegistrationOptions& options)
+{
+  return registerColons(std::vector<ColonSurfacePiece>{{&sourceMesh, &sourceMap}},
+                        std::vector<ColonSurfacePiece>{{&targetMesh, &targetMap}}, options);
+}
+
+ColonRegistration registerColons(const std::vector<ColonSurfacePiece>& source,
+                                 const std::vector<ColonSurfacePiece>& target,
                                  const ColonRegistrationOptions& options)
 {
   if (options.around < 24 || !(options.axialStep > 0.0) || options.levels < 0 ||
@@ -791,9 +1101,9 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
   ColonRegistration::Data& d = *result.data_;
   auto start = Clock::now();
   report(0.0, "reading the walls");
-  d.source = readScan(sourceMesh, sourceMap, options, "source");
+  d.source = readScan(source, options, "source");
   report(0.1, "reading the walls");
-  d.target = readScan(targetMesh, targetMap, options, "target");
+  d.target = readScan(target, options, "target");
   result.statistics_.features = seconds(start);
 
   const double variance = std::max(1e-12, d.source.feature.squaredNorm() / d.source.feature.size());
@@ -826,11 +1136,22 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
     return coarse;
   };
   const Eigen::MatrixXd coarseSource = coarseImage(d.source), coarseTarget = coarseImage(d.target);
+  const auto coarseValid = [&](const Scan& scan, Eigen::Index rings)
+  {
+    std::vector<char> valid(static_cast<size_t>(rings));
+    for (Eigen::Index j = 0; j < rings; ++j)
+    {
+      valid[static_cast<size_t>(j)] = scan.ringValid(j * ringStep) ? 1 : 0;
+    }
+    return valid;
+  };
+  const std::vector<char> sourceValid = coarseValid(d.source, coarseSource.cols());
+  const std::vector<char> targetValid = coarseValid(d.target, coarseTarget.cols());
   const double twistCost = 2.0;
-  const JointWarp forward =
-      jointWarp(coarseSource, coarseTarget, false, 0.1, band, bend, twistCost);
-  const JointWarp backward =
-      jointWarp(coarseSource, coarseTarget, true, 0.1, band, bend, twistCost);
+  const JointWarp forward = jointWarp(coarseSource, coarseTarget, sourceValid, targetValid, false,
+                                      0.1, band, bend, twistCost);
+  const JointWarp backward = jointWarp(coarseSource, coarseTarget, sourceValid, targetValid, true,
+                                       0.1, band, bend, twistCost);
   const bool reversed = backward.cost < forward.cost;
   result.contrast_ = std::max(forward.cost, backward.cost) /
                          std::max(1e-12, std::min(forward.cost, backward.cost)) -
@@ -896,6 +1217,39 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
       d.warp[i] = (reversed ? (m - 1) - ring[i] : ring[i]) * d.target.step;
     }
   };
+  // Per source ring, the segments it joins (the source's, the target's there; 0 in a gap): the
+  // turn may jump where this changes (segments parameterized apart), and is smooth within a run.
+  const auto links = [&]()
+  {
+    std::vector<int> id(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i)
+    {
+      const int a =
+          d.source.valid[static_cast<size_t>(i)] ? d.source.place(i * d.source.step).piece + 1 : 0;
+      const int b = d.target.ringValid(d.warp[i]) ? d.target.place(d.warp[i]).piece + 1 : 0;
+      id[static_cast<size_t>(i)] = a * 1024 + b;
+    }
+    return id;
+  };
+  const auto runSmoothed =
+      [](const std::vector<double>& x, const std::vector<int>& id, double sigma)
+  {
+    std::vector<double> out = x;
+    for (size_t a = 0; a < x.size();)
+    {
+      size_t b = a;
+      while (b + 1 < x.size() && id[b + 1] == id[a])
+      {
+        ++b;
+      }
+      const std::vector<double> run(x.begin() + static_cast<std::ptrdiff_t>(a),
+                                    x.begin() + static_cast<std::ptrdiff_t>(b + 1));
+      const std::vector<double> smooth = smoothed(run, sigma);
+      std::copy(smooth.begin(), smooth.end(), out.begin() + static_cast<std::ptrdiff_t>(a));
+      a = b + 1;
+    }
+    return out;
+  };
   {
     // The joint path in the fine rings; its turn per source ring, unwrapped and smoothed.
     const double f = ringStep / d.source.step, g = ringStep / d.target.step;
@@ -933,7 +1287,7 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
       }
     }
     std::fill(d.turn.begin() + previous + 1, d.turn.end(), d.turn[previous]);
-    d.turn = smoothed(d.turn, 10.0 / d.source.step);
+    d.turn = runSmoothed(d.turn, links(), 10.0 / d.source.step);
   }
   result.statistics_.axial = seconds(start);
 
@@ -1000,79 +1354,84 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
                     score(k, q) = st / norm;
                   }
                 });
-    // The guide as a penalty (finite: a guide that turns faster than the programme may follow
-    // still leaves it a path).
-    Eigen::MatrixXd guided = score;
+    // Each window's turn as a correction of the guide's, within a sixteenth of a turn; a dynamic
+    // programme over windows lets the correction change by at most 3 samples between
+    // neighbours, and freely where the windows join other segments (the guide jumps there).
+    const int reach = std::max(1, around / 16), width = 2 * reach + 1;
+    const std::vector<int> id = links();
+    std::vector<long> base(windows);
+    Eigen::MatrixXd relative(windows, width);
     for (int k = 0; k < windows; ++k)
     {
-      const double expected = guide[centres[k]] / kTwoPi * around;
-      for (int q = 0; q < around; ++q)
+      base[k] = std::lround(guide[centres[k]] / kTwoPi * around);
+      for (int r = 0; r < width; ++r)
       {
-        if (std::abs(std::remainder(q - expected, around)) > around / 16.0)
-        {
-          guided(k, q) -= 10.0;
-        }
+        const long q = ((base[k] + r - reach) % around + around) % around;
+        relative(k, r) = score(k, static_cast<Eigen::Index>(q));
       }
     }
-    // Dynamic programme over windows: at most 3 samples of turn between neighbours.
     const int maxStep = 3;
     const double stepCost = 0.01;
-    Eigen::MatrixXd best(windows, around);
-    Eigen::MatrixXi back(windows, around);
-    best.row(0) = guided.row(0);
+    Eigen::MatrixXd best(windows, width);
+    Eigen::MatrixXi back(windows, width);
+    best.row(0) = relative.row(0);
     for (int k = 1; k < windows; ++k)
     {
-      for (int q = 0; q < around; ++q)
+      const bool jump =
+          id[static_cast<size_t>(centres[k])] != id[static_cast<size_t>(centres[k - 1])];
+      for (int r = 0; r < width; ++r)
       {
         double top = -std::numeric_limits<double>::infinity();
-        int arg = q;
-        for (int delta = -maxStep; delta <= maxStep; ++delta)
+        int arg = r;
+        for (int p = 0; p < width; ++p)
         {
-          const int p = ((q - delta) % around + around) % around;
-          const double v = best(k - 1, p) - stepCost * delta * delta;
+          const int delta = r - p;
+          if (!jump && std::abs(delta) > maxStep)
+          {
+            continue;
+          }
+          const double v = best(k - 1, p) - (jump ? 0.0 : stepCost * delta * delta);
           if (v > top)
           {
             top = v;
             arg = p;
           }
         }
-        best(k, q) = top + guided(k, q);
-        back(k, q) = arg;
+        best(k, r) = top + relative(k, r);
+        back(k, r) = arg;
       }
     }
-    std::vector<int> shift(windows);
-    best.row(windows - 1).maxCoeff(&shift[windows - 1]);
+    std::vector<int> chosen(windows);
+    best.row(windows - 1).maxCoeff(&chosen[windows - 1]);
     for (int k = windows - 1; k > 0; --k)
     {
-      shift[k - 1] = back(k, shift[k]);
+      chosen[k - 1] = back(k, chosen[k]);
     }
-    // Unwrapped turns with a parabolic sub-sample peak.
-    std::vector<double> turns(windows);
+    // The corrections, with a parabolic sub-sample peak.
+    std::vector<double> corrections(windows);
+    std::vector<int> shift(windows);
     for (int k = 0; k < windows; ++k)
     {
-      const int q = shift[k];
+      const int q = static_cast<int>(((base[k] + chosen[k] - reach) % around + around) % around);
+      shift[k] = q;
       const double l = score(k, (q + around - 1) % around), c = score(k, q),
                    r = score(k, (q + 1) % around);
       const double denominator = l - 2.0 * c + r;
       const double offset =
           denominator < 0.0 ? std::clamp(0.5 * (l - r) / denominator, -0.5, 0.5) : 0.0;
-      double turn = (q + offset) * kTwoPi / around;
-      if (k > 0)
-      {
-        turn = turns[k - 1] + std::remainder(turn - turns[k - 1], kTwoPi);
-      }
-      turns[k] = turn;
+      const double turn = (q + offset) * kTwoPi / around;
+      corrections[k] = std::remainder(turn - guide[centres[k]], kTwoPi);
     }
-    d.turn.resize(n);
+    std::vector<double> correction(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i)
     {
       if (i <= centres.front())
       {
-        d.turn[i] = turns.front();
+        correction[i] = corrections.front();
       }
       else if (i >= centres.back())
       {
-        d.turn[i] = turns.back();
+        correction[i] = corrections.back();
       }
       else
       {
@@ -1080,10 +1439,15 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
                                        centres.begin()) -
                       1;
         const double f = static_cast<double>(i - centres[k]) / (centres[k + 1] - centres[k]);
-        d.turn[i] = (1 - f) * turns[k] + f * turns[k + 1];
+        correction[i] = (1 - f) * corrections[k] + f * corrections[k + 1];
       }
     }
-    d.turn = smoothed(d.turn, 0.5 * window);
+    correction = runSmoothed(correction, id, 0.5 * window);
+    d.turn.resize(n);
+    for (int i = 0; i < n; ++i)
+    {
+      d.turn[i] = guide[i] + correction[i];
+    }
     double total = 0.0;
     for (int k = 0; k < windows; ++k)
     {
@@ -1100,8 +1464,12 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
     {
       for (int i = 0; i < around; ++i)
       {
+        if (!d.source.valid[static_cast<size_t>(j)])
+        {
+          break;
+        }
         const Eigen::Vector2d t = d.apply(kTwoPi * i / around, j * d.source.step);
-        if (t(1) < 0.0 || t(1) > d.target.length)
+        if (t(1) < 0.0 || t(1) > d.target.length || !d.target.ringValid(t(1)))
         {
           continue;
         }
@@ -1152,6 +1520,10 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
         [&](int i, int j)
         {
           const Eigen::Index t = reversed ? m - 1 - j : j;
+          if (!d.source.valid[static_cast<size_t>(i)] || !d.target.valid[static_cast<size_t>(t)])
+          {
+            return 1.0; // a gap: about the median of the scaled costs
+          }
           return scale * (turned[i] - d.target.feature.col(t)).squaredNorm();
         },
         skipA, skipB, band, bend);
@@ -1208,7 +1580,8 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
     std::vector<std::array<int, 2>> samples;
     for (int j = d.firstInside; j <= d.lastInside; j += sampleStride)
     {
-      for (int i = (j / sampleStride) % sampleStride; i < around; i += sampleStride)
+      for (int i = (j / sampleStride) % sampleStride;
+           d.source.valid[static_cast<size_t>(j)] && i < around; i += sampleStride)
       {
         samples.push_back({i, j});
       }
@@ -1230,7 +1603,7 @@ ColonRegistration registerColons(const TriangleMesh& sourceMesh, const Cylindric
         const double s = p.value(1) * R;
         double w, phi, dw, dphi;
         d.coarse(s, w, phi, dw, dphi);
-        if (w < 0.0 || w > d.target.length)
+        if (w < 0.0 || w > d.target.length || !d.target.ringValid(w))
         {
           continue;
         }

@@ -57,6 +57,27 @@ struct ColonRegistrationOptions
   ProgressCallback progress;
 };
 
+/// One segment of a colon (an open tube and its map onto the cylinder). A colon collapsed in
+/// places is several, in order along the colon (either end first each: the registration turns
+/// them to face each other); the gaps between them hold no wall.
+struct ColonSurfacePiece
+{
+  const TriangleMesh* mesh = nullptr;
+  const CylindricalMap* map = nullptr;
+};
+
+/// Where a source point lands on the target: the target segment and its map coordinates.
+struct ColonMappedPoint
+{
+  int piece = 0;
+  Eigen::Vector2d coordinates = Eigen::Vector2d::Zero(); // (angle, axial) of that segment's map
+  /// On wall both scans hold (not beyond either's ends).
+  bool inside = false;
+  /// In a stretch collapsed in the target (between two of its segments): mapped to the nearer
+  /// end of the gap, where the wall is seen again.
+  bool inGap = false;
+};
+
 struct ColonRegistrationStatistics
 {
   double features = 0.0, axial = 0.0, angular = 0.0, refinement = 0.0; // seconds
@@ -75,6 +96,8 @@ public:
   /// `inside` (when given) tells whether the point lies on wall both scans hold (not beyond
   /// either's ends).
   Eigen::Vector2d map(double angle, double axial, bool* inside = nullptr) const;
+  /// The same from segment `piece` of the source; `inside` is false in a target gap.
+  ColonMappedPoint mapPoint(int piece, double angle, double axial) const;
 
   /// The target's first end is the source's last (its axial direction runs the other way).
   bool reversed() const { return reversed_; }
@@ -111,15 +134,14 @@ public:
   const Eigen::MatrixXd& targetWall() const;
   double wallStep() const;
 
-  /// Distance along the centreline (mm) of a map's axial coordinate, and back.
-  double sourceArcLength(double axial) const;
-  double targetAxial(double arcLength) const;
-  /// Distance along the target's centreline (mm) of its map's axial coordinate.
-  double targetArcLengthOf(double axial) const;
+  /// Distance along the scan (mm from its first end, gaps included: the wall images' length) of
+  /// a segment's map coordinate.
+  double sourceArcLength(double axial, int piece = 0) const;
+  double targetArcLengthOf(double axial, int piece = 0) const;
 
 private:
-  friend ColonRegistration registerColons(const TriangleMesh&, const CylindricalMap&,
-                                          const TriangleMesh&, const CylindricalMap&,
+  friend ColonRegistration registerColons(const std::vector<ColonSurfacePiece>&,
+                                          const std::vector<ColonSurfacePiece>&,
                                           const ColonRegistrationOptions&);
   struct Data;
   std::unique_ptr<Data> data_;
@@ -135,6 +157,11 @@ private:
 /// folds (under 100 mm) and CancelledError when the progress callback throws it.
 ColonRegistration registerColons(const TriangleMesh& source, const CylindricalMap& sourceMap,
                                  const TriangleMesh& target, const CylindricalMap& targetMap,
+                                 const ColonRegistrationOptions& options = {});
+/// The same for colons in segments (each scan's in order along the colon; the meshes and maps
+/// must outlive the call only).
+ColonRegistration registerColons(const std::vector<ColonSurfacePiece>& source,
+                                 const std::vector<ColonSurfacePiece>& target,
                                  const ColonRegistrationOptions& options = {});
 
 /// Where a point near the source surface lies in its map: (angle, axial) of the nearest surface
