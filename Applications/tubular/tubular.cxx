@@ -101,7 +101,7 @@ Usage:
   tubular phantom clavicles <folder> [count] [voxel mm]
                                              a population of clavicle-like label maps with
                                              subjects.csv (default 12 subjects, 1 mm voxels)
-  tubular phantom supine-prone <folder> [vertices]
+  tubular phantom supine-prone <folder> [vertices] [--collapsed]
                                              two scans of one colon with a known
                                              correspondence: supine.vtk, prone.vtk and
                                              their polyps (default 42,000 vertices)
@@ -146,13 +146,14 @@ constexpr const char* kPhantomHelp = R"(usage:
       collapsed over two stretches of 40 mm (three air segments)
   tubular phantom clavicles <folder> [count] [voxel mm]
       clavicle-like label maps of two groups and both sides with subjects.csv (default 12, 1 mm)
-  tubular phantom supine-prone <folder> [vertices]
+  tubular phantom supine-prone <folder> [vertices] [--collapsed]
       two scans of one material colon for prone-supine registration: the prone on another
       centreline, stretched along by +-15 %, twisted by +-35 degrees, distended by +-15 %,
       rolled by 120 degrees, the body turned over, from its other end, 8 % longer, on its own
       mesh; supine.vtk, prone.vtk (`vertices` for the supine, default 42,000; three quarters
       for the prone) and the polyps of each, same labels, as supine-polyps.mrk.json and
-      prone-polyps.mrk.json (the known answer)
+      prone-polyps.mrk.json (the known answer); --collapsed: the prone collapsed over two
+      stretches of 40 mm around two of the polyps, in three segments (cell array Segment)
   tubular phantom tubes <folder> [count] [vertices] [seed]
       open tubes in random poses with a known correspondence: a bump near one end at a fixed
       angle and a swelling further along, both placed independently of the tube's length, half
@@ -292,11 +293,24 @@ int featureTubes(const std::vector<std::string>& args)
   }
 }
 
-int supineProne(const std::vector<std::string>& args)
+int supineProne(const std::vector<std::string>& input)
 {
+  std::vector<std::string> args;
+  bool collapsed = false;
+  for (const std::string& a : input)
+  {
+    if (a == "--collapsed")
+    {
+      collapsed = true;
+    }
+    else
+    {
+      args.push_back(a);
+    }
+  }
   if (args.size() < 2 || args.size() > 3)
   {
-    std::cerr << "tubular phantom supine-prone: expects <folder> [vertices]\n";
+    std::cerr << "tubular phantom supine-prone: expects <folder> [vertices] [--collapsed]\n";
     return 2;
   }
   char* end = nullptr;
@@ -309,10 +323,11 @@ int supineProne(const std::vector<std::string>& args)
   }
   try
   {
-    const int polyps = tubular::writeSupineProneScans(args[1], static_cast<int>(vertices));
-    std::cout << "wrote supine.vtk, prone.vtk and " << polyps
-              << " polyps of each (supine-polyps.mrk.json, prone-polyps.mrk.json) to " << args[1]
-              << "\n";
+    const int polyps =
+        tubular::writeSupineProneScans(args[1], static_cast<int>(vertices), 0, collapsed);
+    std::cout << "wrote supine.vtk, prone.vtk" << (collapsed ? " (in three segments)" : "")
+              << " and " << polyps << " polyps (supine-polyps.mrk.json, prone-polyps.mrk.json) to "
+              << args[1] << "\n";
     return 0;
   }
   catch (const tubular::Error& error)

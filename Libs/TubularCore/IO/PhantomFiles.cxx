@@ -10,11 +10,15 @@
 #include "Phantoms/RegistrationPhantoms.h"
 #include "Scene/vtkTubularMarkupsNode.h"
 
+#include <vtkCellData.h>
+#include <vtkCleanPolyData.h>
 #include <vtkImageData.h>
+#include <vtkIntArray.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -92,7 +96,8 @@ std::vector<phantoms::FeatureTube> writeFeatureTubePopulation(const std::string&
   return tubes;
 }
 
-int writeSupineProneScans(const std::string& folder, int vertices, int proneVertices)
+int writeSupineProneScans(const std::string& folder, int vertices, int proneVertices,
+                          bool collapsed)
 {
   namespace fs = std::filesystem;
   if (vertices < 5000 || vertices > 4000000)
@@ -129,6 +134,16 @@ int writeSupineProneScans(const std::string& folder, int vertices, int proneVert
   prone.distension = 0.15;
   prone.roll = 2.1;
   prone.reversed = true;
+  if (collapsed)
+  {
+    // Each stretch around a polyp, which the prone then does not hold.
+    const double half = 20.0 / spec.length;
+    for (const size_t k : {size_t(2), size_t(5)})
+    {
+      const double at = std::clamp(material.polyps[k].position, prone.from + 0.1, prone.to - 0.1);
+      prone.collapsed.push_back({at - half, at + half});
+    }
+  }
   const phantoms::ColonScan a = phantoms::placeColonScan(material, supine);
   const phantoms::ColonScan b = phantoms::placeColonScan(material, prone);
   vtkNew<vtkTubularMarkupsNode> supinePolyps, pronePolyps;
@@ -136,7 +151,7 @@ int writeSupineProneScans(const std::string& folder, int vertices, int proneVert
   for (size_t k = 0; k < material.polyps.size(); ++k)
   {
     const double s = material.polyps[k].position;
-    if (!a.holds(s) || !b.holds(s))
+    if (!a.holds(s) || s < prone.from || s > prone.to)
     {
       continue;
     }
@@ -148,6 +163,10 @@ int writeSupineProneScans(const std::string& folder, int vertices, int proneVert
          {std::pair<vtkTubularMarkupsNode*, const phantoms::ColonScan*>{supinePolyps.Get(), &a},
           {pronePolyps.Get(), &b}})
     {
+      if (!scan->holds(s))
+      {
+        continue;
+      }
       const Eigen::Vector3d& p = scan->polypTops[k];
       const int id = node->AddControlPoint(p.x(), p.y(), p.z(), label.c_str());
       node->SetNthControlPointDescription(id, description.str().c_str());
@@ -155,8 +174,44 @@ int writeSupineProneScans(const std::string& folder, int vertices, int proneVert
   }
   writeSurface(toPolyData(a.mesh), (fs::path(folder) / "supine.vtk").string(),
                CoordinateSystem::LPS);
-  writeSurface(toPolyData(b.mesh), (fs::path(folder) / "prone.vtk").string(),
-               CoordinateSystem::LPS);
+  vtkSmartPointer<vtkPolyData> proneSurface = toPolyData(b.mesh);
+  if (collapsed)
+  {
+    // The collapsed faces dropped, the others numbered by segment along the colon.
+    TriangleMesh kept;
+    kept.V = b.mesh.V;
+    std::vector<int> segment;
+    for (int f = 0; f < b.mesh.faceCount(); ++f)
+    {
+      if (b.faceSegment[f] > 0)
+      {
+        segment.push_back(b.faceSegment[f]);
+      }
+    }
+    kept.F.resize(static_cast<Eigen::Index>(segment.size()), 3);
+    Eigen::Index row = 0;
+    for (int f = 0; f < b.mesh.faceCount(); ++f)
+    {
+      if (b.faceSegment[f] > 0)
+      {
+        kept.F.row(row++) = b.mesh.F.row(f);
+      }
+    }
+    proneSurface = toPolyData(kept);
+    vtkNew<vtkIntArray> segments;
+    segments->SetName("Segment");
+    for (int value : segment)
+    {
+      segments->InsertNextValue(value);
+    }
+    proneSurface->GetCellData()->AddArray(segments);
+    vtkNew<vtkCleanPolyData> clean;
+    clean->SetInputData(proneSurface);
+    clean->PointMergingOff();
+    clean->Update();
+    proneSurface = clean->GetOutput();
+  }
+  writeSurface(proneSurface, (fs::path(folder) / "prone.vtk").string(), CoordinateSystem::LPS);
   writeMarkups(supinePolyps, (fs::path(folder) / "supine-polyps.mrk.json").string());
   writeMarkups(pronePolyps, (fs::path(folder) / "prone-polyps.mrk.json").string());
   return count;

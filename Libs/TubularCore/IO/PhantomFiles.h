@@ -33,8 +33,12 @@ writeFeatureTubePopulation(const std::string& folder, const phantoms::FeatureTub
 /// (`vertices` for the supine, `proneVertices` for the prone: 0 for three quarters of the
 /// supine's). Writes supine.vtk, prone.vtk (LPS) and the polyps both scans hold as
 /// supine-polyps.mrk.json and prone-polyps.mrk.json (the same labels: the known answer) into
-/// `folder` (created when missing). Returns the number of polyps.
-int writeSupineProneScans(const std::string& folder, int vertices, int proneVertices = 0);
+/// `folder` (created when missing). Returns the number of polyps. `collapsed`: the prone
+/// collapsed over two stretches of 40 mm, each around one of the polyps, its surface in three
+/// segments (cell array Segment, as TubularSegment writes a colon collapsed in places); the
+/// prone's polyp file then leaves those two polyps out (it does not hold them).
+int writeSupineProneScans(const std::string& folder, int vertices, int proneVertices = 0,
+                          bool collapsed = false);
 
 /// The id writeFeatureTubePopulation() gives tube `index` (0-based) of `count`.
 std::string featureTubeId(int index, int count);

@@ -34,6 +34,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -47,14 +48,29 @@ constexpr double kTwoPi = 6.283185307179586;
 // and called uncertain (mm).
 constexpr double kOffSurface = 5.0;
 
-// One scan ready for the registration: its surface and map, parameterized here when the model
-// was a plain surface.
-struct PreparedScan
+// One segment of a scan ready for the registration: its surface and map, parameterized here
+// when the model was a plain surface.
+struct PreparedPiece
 {
   vtkSmartPointer<vtkPolyData> parameterized;
   tubular::TriangleMesh mesh;
   tubular::CylindricalMap map;
-  bool parameterizedHere = false;
+};
+
+// A scan: one segment, or all of a colon collapsed in places (in the order of its Segment
+// numbers, along the colon).
+struct PreparedScan
+{
+  std::vector<PreparedPiece> pieces;
+  std::vector<tubular::ColonSurfacePiece> surfaces() const
+  {
+    std::vector<tubular::ColonSurfacePiece> out;
+    for (const PreparedPiece& p : pieces)
+    {
+      out.push_back({&p.mesh, &p.map});
+    }
+    return out;
+  }
 };
 
 } // namespace
@@ -63,7 +79,8 @@ struct vtkColonRegistrationLogic::Run
 {
   PreparedScan source, target;
   tubular::ColonRegistration registration;
-  // Per mapped point: source and target map coordinates, and whether it is certain.
+  // Per mapped point: source and target segments and map coordinates, and whether it is certain.
+  std::vector<int> fromPiece, toPiece;
   std::vector<Eigen::Vector2d> from, to;
   std::vector<bool> certain;
 };
@@ -137,7 +154,7 @@ vtkSmartPointer<vtkDoubleArray> pointArray(const char* name, int components, vtk
 }
 
 // The flat model of a scan, as VirtualDissection writes it (one rectangle, parameter units).
-vtkSmartPointer<vtkPolyData> flatModelOf(const PreparedScan& scan, tubular::FlatMesh& flat)
+vtkSmartPointer<vtkPolyData> flatModelOf(const PreparedPiece& scan, tubular::FlatMesh& flat)
 {
   flat = tubular::unfoldToRectangle(scan.mesh, scan.map);
   const tubular::Centreline centreline = tubular::computeCentreline(scan.mesh, scan.map);
@@ -191,67 +208,122 @@ bool vtkColonRegistrationLogic::RegisterColons(
     }
 
     auto run = std::make_unique<Run>();
-    // Each scan: the segment asked for, parameterized unless it already is.
+    // Each scan: the segment asked for, or every segment of a colon collapsed in places, each
+    // parameterized unless it already is.
     const auto prepare = [&](vtkTubularModelNode* node, const char* segmentKey, double start,
                              const std::string& role, PreparedScan& scan)
     {
       which = role + " '" + nameOf(node) + "': ";
-      vtkSmartPointer<vtkPolyData> surface =
-          tubular::chosenSegment(node->GetPolyData(), get(segmentKey));
-      vtkNew<vtkTriangleFilter> triangles;
-      triangles->SetInputData(surface);
-      triangles->PassLinesOff();
-      triangles->PassVertsOff();
-      triangles->Update();
-      scan.parameterized = triangles->GetOutput();
-      std::string problem;
-      if (tubular::readParameterizedModel(scan.parameterized, scan.mesh, scan.map, problem))
+      vtkPolyData* whole = node->GetPolyData();
+      const char* chosen = get(segmentKey);
+      const bool all =
+          tubular::segmentCount(whole) > 1 && (!chosen || !*chosen || std::string(chosen) == "0");
+      std::vector<vtkSmartPointer<vtkPolyData>> surfaces;
+      if (all)
       {
-        return;
+        for (int k = 1; k <= tubular::segmentCount(whole); ++k)
+        {
+          surfaces.push_back(tubular::segmentOf(whole, k));
+        }
       }
-      tubular::TubeParameterizationOptions options = parameterization;
-      options.progress = [&](double fraction, const std::string& what)
-      { this->SetProgress(start + 0.3 * fraction, "parameterizing the " + role + ": " + what); };
-      tubular::SurfaceRepairReport repair;
-      const tubular::TubeParameterization result =
-          tubular::parameterizeRepairedTube(tubular::toTriangleMesh(scan.parameterized), options,
-                                            tubular::tubeRepairOptions(nullptr, nullptr), repair);
-      scan.parameterized = tubular::parameterizedPolyData(result, scan.parameterized);
-      tubular::recordRepair(scan.parameterized, repair);
-      scan.mesh = result.tube.mesh;
-      scan.map = result.map;
-      scan.parameterizedHere = true;
+      else
+      {
+        surfaces.push_back(tubular::chosenSegment(whole, chosen));
+      }
+      for (size_t k = 0; k < surfaces.size(); ++k)
+      {
+        const std::string part = surfaces.size() > 1
+                                     ? " (segment " + std::to_string(k + 1) + " of " +
+                                           std::to_string(surfaces.size()) + ")"
+                                     : "";
+        which = role + " '" + nameOf(node) + "'" + part + ": ";
+        PreparedPiece piece;
+        vtkNew<vtkTriangleFilter> triangles;
+        triangles->SetInputData(surfaces[k]);
+        triangles->PassLinesOff();
+        triangles->PassVertsOff();
+        triangles->Update();
+        piece.parameterized = triangles->GetOutput();
+        std::string problem;
+        if (!tubular::readParameterizedModel(piece.parameterized, piece.mesh, piece.map, problem))
+        {
+          tubular::TubeParameterizationOptions options = parameterization;
+          const double from = start + 0.3 * k / surfaces.size(), span = 0.3 / surfaces.size();
+          options.progress = [&](double fraction, const std::string& what) {
+            this->SetProgress(from + span * fraction,
+                              "parameterizing the " + role + part + ": " + what);
+          };
+          tubular::SurfaceRepairReport repair;
+          const tubular::TubeParameterization result = tubular::parameterizeRepairedTube(
+              tubular::toTriangleMesh(piece.parameterized), options,
+              tubular::tubeRepairOptions(nullptr, nullptr), repair);
+          piece.parameterized = tubular::parameterizedPolyData(result, piece.parameterized);
+          tubular::recordRepair(piece.parameterized, repair);
+          piece.mesh = result.tube.mesh;
+          piece.map = result.map;
+        }
+        scan.pieces.push_back(std::move(piece));
+      }
     };
     this->SetProgress(0.0, "reading the source");
     prepare(source, SourceSegmentParameter, 0.0, "source", run->source);
     this->SetProgress(0.3, "reading the target");
     prepare(target, TargetSegmentParameter, 0.3, "target", run->target);
     which.clear();
+    if ((sourceFlat || targetFlat) &&
+        (run->source.pieces.size() > 1 || run->target.pieces.size() > 1))
+    {
+      throw tubular::InvalidInputError(
+          "the flat models are written for scans of one segment; with a colon collapsed in "
+          "places choose a segment (SourceSegment, TargetSegment) or leave the flat models out");
+    }
 
     options.progress = [this](double fraction, const std::string& stage)
     { this->SetProgress(0.6 + 0.3 * fraction, "registering: " + stage); };
-    run->registration = tubular::registerColons(run->source.mesh, run->source.map, run->target.mesh,
-                                                run->target.map, options);
+    run->registration =
+        tubular::registerColons(run->source.surfaces(), run->target.surfaces(), options);
     const tubular::ColonRegistration& registration = run->registration;
 
     // The points, found again on the target.
     this->SetProgress(0.9, "mapping the points");
-    const tubular::shape::ParameterLocator onTarget(run->target.mesh, run->target.map);
+    std::vector<std::unique_ptr<tubular::shape::ParameterLocator>> onTarget;
+    for (const PreparedPiece& piece : run->target.pieces)
+    {
+      onTarget.push_back(std::make_unique<tubular::shape::ParameterLocator>(piece.mesh, piece.map));
+    }
     vtkNew<vtkTubularMarkupsNode> mapped;
-    int uncertain = 0;
+    int uncertain = 0, inGaps = 0;
     if (sourcePoints)
     {
-      const tubular::MapPointLocator onSource(run->source.mesh, run->source.map);
+      std::vector<std::unique_ptr<tubular::MapPointLocator>> onSource;
+      for (const PreparedPiece& piece : run->source.pieces)
+      {
+        onSource.push_back(std::make_unique<tubular::MapPointLocator>(piece.mesh, piece.map));
+      }
       mapped->SetMarkupType("Fiducial");
       for (int k = 0; k < sourcePoints->GetNumberOfControlPoints(); ++k)
       {
         double p[3];
         sourcePoints->GetNthControlPointPosition(k, p);
-        double distance = 0.0;
-        const Eigen::Vector2d u = onSource.locate(Eigen::Vector3d(p[0], p[1], p[2]), &distance);
-        bool inside = false;
-        const Eigen::Vector2d v = registration.map(u(0), u(1), &inside);
-        const Eigen::Vector3d q = onTarget.locate(v(0), v(1)).point;
+        // On the source segment nearest the point.
+        double distance = std::numeric_limits<double>::infinity();
+        Eigen::Vector2d u = Eigen::Vector2d::Zero();
+        int piece = 0;
+        for (size_t s = 0; s < onSource.size(); ++s)
+        {
+          double d = 0.0;
+          const Eigen::Vector2d at = onSource[s]->locate(Eigen::Vector3d(p[0], p[1], p[2]), &d);
+          if (d < distance)
+          {
+            distance = d;
+            u = at;
+            piece = static_cast<int>(s);
+          }
+        }
+        const tubular::ColonMappedPoint v = registration.mapPoint(piece, u(0), u(1));
+        const Eigen::Vector3d q = onTarget[static_cast<size_t>(v.piece)]
+                                      ->locate(v.coordinates(0), v.coordinates(1))
+                                      .point;
         const int id =
             mapped->AddControlPoint(q.x(), q.y(), q.z(), sourcePoints->GetNthControlPointLabel(k));
         std::string description = sourcePoints->GetNthControlPointDescription(k)
@@ -259,7 +331,13 @@ bool vtkColonRegistrationLogic::RegisterColons(
                                       : "";
         std::ostringstream note;
         note << std::fixed << std::setprecision(1);
-        if (!inside)
+        if (v.inGap)
+        {
+          note << "uncertain: in a stretch collapsed in the target scan (placed at the nearer "
+                  "end of the gap, where the wall is seen again)";
+          ++inGaps;
+        }
+        else if (!v.inside)
         {
           note << "uncertain: beyond an end of one of the scans (mapped by the nearest wall both "
                   "hold)";
@@ -276,8 +354,10 @@ bool vtkColonRegistrationLogic::RegisterColons(
           description += (description.empty() ? "" : "; ") + note.str();
         }
         mapped->SetNthControlPointDescription(id, description.c_str());
+        run->fromPiece.push_back(piece);
+        run->toPiece.push_back(v.piece);
         run->from.push_back(u);
-        run->to.push_back(v);
+        run->to.push_back(v.coordinates);
         run->certain.push_back(certain);
       }
     }
@@ -288,7 +368,7 @@ bool vtkColonRegistrationLogic::RegisterColons(
     {
       this->SetProgress(0.93, "the source's flat model");
       tubular::FlatMesh flat;
-      sourceFlatModel = flatModelOf(run->source, flat);
+      sourceFlatModel = flatModelOf(run->source.pieces.front(), flat);
       const vtkIdType count = flat.plane.vertexCount();
       auto coordinates = pointArray("TargetFlatCoordinates", 2, count);
       auto position = pointArray("TargetSurfacePosition", 3, count);
@@ -297,7 +377,7 @@ bool vtkColonRegistrationLogic::RegisterColons(
       {
         bool both = false;
         const Eigen::Vector2d t = registration.map(flat.plane.V(v, 0), flat.plane.V(v, 1), &both);
-        const Eigen::Vector3d x = onTarget.locate(t(0), t(1)).point;
+        const Eigen::Vector3d x = onTarget.front()->locate(t(0), t(1)).point;
         coordinates->SetTuple2(v, t(0), t(1));
         position->SetTuple3(v, x.x(), x.y(), x.z());
         inside->SetValue(v, both ? 1.0 : 0.0);
@@ -310,7 +390,7 @@ bool vtkColonRegistrationLogic::RegisterColons(
     {
       this->SetProgress(0.96, "the target's flat model");
       tubular::FlatMesh flat;
-      targetFlatModel = flatModelOf(run->target, flat);
+      targetFlatModel = flatModelOf(run->target.pieces.front(), flat);
     }
 
     // Every step done: the outputs.
@@ -348,9 +428,15 @@ bool vtkColonRegistrationLogic::RegisterColons(
     this->UncertainPoints = uncertain;
 
     std::ostringstream report;
+    const auto segments = [](const PreparedScan& scan)
+    {
+      return scan.pieces.size() > 1 ? ", " + std::to_string(scan.pieces.size()) + " segments"
+                                    : std::string();
+    };
     report << std::fixed << std::setprecision(1) << "Registered '" << nameOf(source) << "' ("
-           << registration.sourceLength() << " mm along its centreline) to '" << nameOf(target)
-           << "' (" << registration.targetLength() << " mm)"
+           << registration.sourceLength() << " mm along its centreline" << segments(run->source)
+           << ") to '" << nameOf(target) << "' (" << registration.targetLength() << " mm"
+           << segments(run->target) << ")"
            << (registration.reversed() ? ", its first end the target's last" : "") << "\n"
            << "  axial offset " << this->AxialOffset << " mm, angular offset "
            << this->AngularOffset << " degrees, twist over the colon " << this->TwistRange
@@ -367,7 +453,12 @@ bool vtkColonRegistrationLogic::RegisterColons(
     if (sourcePoints)
     {
       report << "  " << this->Points << " point" << (this->Points == 1 ? "" : "s") << " mapped, "
-             << uncertain << " uncertain\n";
+             << uncertain << " uncertain";
+      if (inGaps > 0)
+      {
+        report << " (" << inGaps << " in stretches collapsed in the target)";
+      }
+      report << "\n";
     }
     const tubular::ColonRegistrationStatistics& times = registration.statistics();
     report << std::setprecision(2) << "  times: wall images " << times.features
@@ -449,12 +540,8 @@ bool vtkColonRegistrationLogic::WriteImage(const char* path)
       }
     }
   }
-  const auto sourceRow = [&](double axial)
-  { return margin + registration.sourceArcLength(axial) * pxPerMm; };
-  const auto targetRow = [&](double axial)
-  { return margin + registration.targetArcLengthOf(axial) * pxPerMm; };
-  const auto line =
-      [&](double x0, double y0, double x1, double y1, const std::array<unsigned char, 3>& colour)
+  const auto line = [&](double x0, double y0, double x1, double y1,
+                        const std::array<unsigned char, 3>& colour)
   {
     const int steps = static_cast<int>(std::max(std::abs(x1 - x0), std::abs(y1 - y0))) + 1;
     for (int k = 0; k <= steps; ++k)
@@ -466,7 +553,6 @@ bool vtkColonRegistrationLogic::WriteImage(const char* path)
   };
   // The matched folds: rings of the source whose mean lies deepest within 8 mm (a fold's
   // crescent pulls the ring's mean in), joined to where the map takes them.
-  const tubular::CylindricalMap& sourceMap = this->Last->source.map;
   const int rings = static_cast<int>(a.cols());
   std::vector<double> mean(rings);
   for (int j = 0; j < rings; ++j)
@@ -489,24 +575,15 @@ bool vtkColonRegistrationLogic::WriteImage(const char* path)
     {
       continue;
     }
-    // The ring's axial coordinate: the source map's axial at this arc length (by bisection on
-    // the monotone arc length).
-    double low = 0.0, high = sourceMap.length;
-    for (int it = 0; it < 40; ++it)
-    {
-      const double mid = 0.5 * (low + high);
-      (registration.sourceArcLength(mid) < j * step ? low : high) = mid;
-    }
-    bool inside = false;
-    const Eigen::Vector2d t = registration.map(M_PI, 0.5 * (low + high), &inside);
-    if (!inside)
+    const Eigen::Vector2d t = registration.mapImage(M_PI, j * step);
+    if (!registration.sourceHolds(j * step) || !registration.targetHolds(t(1)))
     {
       continue;
     }
     const std::array<unsigned char, 3> colour = folds++ % 2
                                                     ? std::array<unsigned char, 3>{40, 120, 220}
                                                     : std::array<unsigned char, 3>{230, 150, 30};
-    line(margin + panel, sourceRow(0.5 * (low + high)), margin + panel + gap, targetRow(t(1)),
+    line(margin + panel, margin + j * step * pxPerMm, margin + panel + gap, margin + t(1) * pxPerMm,
          colour);
   }
   // The points: a ring in each panel, one colour per point, grey when uncertain.
@@ -519,11 +596,13 @@ bool vtkColonRegistrationLogic::WriteImage(const char* path)
                                                     : std::array<unsigned char, 3>{128, 128, 128};
     for (int side = 0; side < 2; ++side)
     {
-      const Eigen::Vector2d u = side ? this->Last->to[k] : this->Last->from[k];
-      double angle = std::fmod(u(0), kTwoPi);
-      angle += angle < 0.0 ? kTwoPi : 0.0;
-      const double cx = margin + side * (panel + gap) + angle / kTwoPi * panel;
-      const double cy = side ? targetRow(u(1)) : sourceRow(u(1));
+      const Eigen::Vector2d u =
+          side ? registration.targetImagePosition(this->Last->toPiece[k], this->Last->to[k](0),
+                                                  this->Last->to[k](1))
+               : registration.sourceImagePosition(this->Last->fromPiece[k], this->Last->from[k](0),
+                                                  this->Last->from[k](1));
+      const double cx = margin + side * (panel + gap) + u(0) / kTwoPi * panel;
+      const double cy = margin + u(1) * pxPerMm;
       for (int r = 5; r <= 7; ++r)
       {
         for (int s = 0; s < 64; ++s)

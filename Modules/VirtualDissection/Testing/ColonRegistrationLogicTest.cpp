@@ -259,3 +259,68 @@ TEST(ColonRegistrationCli, WritesTheTargetPointsAndReturnsTheOffsetsAndRefusesBr
   EXPECT_NE(badLevels.exitCode, 0) << badLevels.err;
   EXPECT_FALSE(test::fileExists(none));
 }
+
+// The prone collapsed over two stretches (three segments, cell array Segment): the supine's
+// polyps are found where the prone holds them, those in a collapsed stretch are said to be
+// uncertain; flat models are refused for a scan in segments, before any work.
+TEST(ColonRegistrationLogic, AProneCollapsedInPlacesIsRegisteredSegmentBySegment)
+{
+  const std::string folder =
+      ::testing::TempDir() + "registration-" + std::to_string(::getpid()) + "-collapsed";
+  writeSupineProneScans(folder, 30000, 0, true);
+  vtkSmartPointer<vtkTubularModelNode> supine = model(folder + "/supine.vtk");
+  vtkSmartPointer<vtkTubularModelNode> prone = model(folder + "/prone.vtk");
+  vtkSmartPointer<vtkTubularMarkupsNode> polyps = readMarkups(folder + "/supine-polyps.mrk.json");
+  vtkSmartPointer<vtkTubularMarkupsNode> truth = readMarkups(folder + "/prone-polyps.mrk.json");
+  vtkNew<vtkColonRegistrationLogic> logic;
+  vtkNew<vtkTubularParameterNode> parameters;
+  logic->SetDefaultParameters(parameters);
+  vtkNew<vtkTubularMarkupsNode> found;
+  vtkNew<vtkTubularModelNode> flat;
+  EXPECT_FALSE(logic->RegisterColons(supine, prone, parameters, polyps, found, flat));
+  EXPECT_NE(std::string(logic->GetErrorMessage()).find("one segment"), std::string::npos)
+      << logic->GetErrorMessage();
+  EXPECT_EQ(found->GetNumberOfControlPoints(), 0);
+  EXPECT_EQ(flat->GetPolyData(), nullptr);
+  ASSERT_TRUE(logic->RegisterColons(supine, prone, parameters, polyps, found))
+      << logic->GetErrorMessage();
+  std::printf("%s", logic->GetReport());
+  EXPECT_NE(std::string(logic->GetReport()).find("3 segments"), std::string::npos);
+  ASSERT_EQ(found->GetNumberOfControlPoints(), polyps->GetNumberOfControlPoints());
+  int collapsed = 0, said = 0;
+  std::vector<double> errors;
+  for (int k = 0; k < found->GetNumberOfControlPoints(); ++k)
+  {
+    const std::string label = found->GetNthControlPointLabel(k);
+    const bool uncertain =
+        std::string(found->GetNthControlPointDescription(k)).find("collapsed") != std::string::npos;
+    int t = -1;
+    for (int j = 0; j < truth->GetNumberOfControlPoints(); ++j)
+    {
+      t = label == truth->GetNthControlPointLabel(j) ? j : t;
+    }
+    if (t < 0)
+    {
+      ++collapsed; // the prone does not hold it
+      said += uncertain ? 1 : 0;
+      continue;
+    }
+    // A polyp the prone holds next to a collapsed stretch may be called uncertain (the gap's
+    // end is known to a few millimetres); one that is not must be where the prone's is.
+    if (!uncertain)
+    {
+      errors.push_back(distance(found, k, truth, t));
+    }
+  }
+  std::sort(errors.begin(), errors.end());
+  ASSERT_GE(errors.size(), 4u);
+  std::printf("collapsed prone: %zu polyps held, median %.2f mm, worst %.2f mm; %d in collapsed "
+              "stretches, %d said so\n",
+              errors.size(), errors[errors.size() / 2], errors.back(), collapsed, said);
+  EXPECT_LE(errors[errors.size() / 2], 6.0);
+  EXPECT_LE(errors.back(), 15.0);
+  EXPECT_EQ(collapsed, 2);
+  EXPECT_EQ(said, collapsed);
+  EXPECT_LE(logic->GetNumberOfUncertainPoints(), collapsed + 1);
+  std::filesystem::remove_all(folder);
+}

@@ -685,6 +685,9 @@ Warp warp(int n, int m, const std::function<double(int, int)>& costOf, int skipA
 struct JointWarp
 {
   double cost = std::numeric_limits<double>::infinity();
+  // The cost without the path's states in gaps (each costs the median): per state, over the
+  // median, as `cost` is for a path with no gaps.
+  double matchCost = std::numeric_limits<double>::infinity();
   // (source ring, target ring, turn bin) per step, in coarse samples; the turn unwrapped.
   std::vector<std::array<int, 3>> path;
 };
@@ -910,6 +913,12 @@ JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target
   }
   std::reverse(result.path.begin(), result.path.end());
   result.cost /= (n + m) * median;
+  int gaps = 0;
+  for (const auto& [pi, pj, pq] : result.path)
+  {
+    gaps += holds(pi, pj) ? 0 : 1;
+  }
+  result.matchCost = (result.cost * (n + m) - gaps) / std::max(1, n + m - gaps);
   return result;
 }
 
@@ -1037,6 +1046,52 @@ double ColonRegistration::targetArcLengthOf(double axial, int piece) const
   return data_->target.arcOf(piece, p.oriented(0.0, axial)(1));
 }
 
+namespace
+{
+
+Eigen::Vector2d imagePosition(const Scan& scan, int piece, double angle, double axial)
+{
+  if (piece < 0 || piece >= static_cast<int>(scan.pieces.size()))
+  {
+    return Eigen::Vector2d::Zero();
+  }
+  const ScanPiece& p = scan.pieces[static_cast<size_t>(piece)];
+  const Eigen::Vector2d u = p.oriented(angle, axial);
+  return Eigen::Vector2d(wrapAngle(u(0) + p.angleShift), scan.arcOf(piece, u(1)));
+}
+
+} // namespace
+
+Eigen::Vector2d ColonRegistration::sourceImagePosition(int piece, double angle, double axial) const
+{
+  return data_ ? imagePosition(data_->source, piece, angle, axial) : Eigen::Vector2d::Zero();
+}
+
+Eigen::Vector2d ColonRegistration::targetImagePosition(int piece, double angle, double axial) const
+{
+  return data_ ? imagePosition(data_->target, piece, angle, axial) : Eigen::Vector2d::Zero();
+}
+
+Eigen::Vector2d ColonRegistration::mapImage(double angle, double arc) const
+{
+  if (!data_)
+  {
+    return Eigen::Vector2d::Zero();
+  }
+  const Eigen::Vector2d t = data_->apply(angle, arc);
+  return Eigen::Vector2d(wrapAngle(t(0)), t(1));
+}
+
+bool ColonRegistration::sourceHolds(double arc) const
+{
+  return data_ && data_->source.ringValid(arc);
+}
+
+bool ColonRegistration::targetHolds(double arc) const
+{
+  return data_ && data_->target.ringValid(arc);
+}
+
 ColonMappedPoint ColonRegistration::mapPoint(int piece, double angle, double axial) const
 {
   const Data& d = *data_;
@@ -1153,9 +1208,10 @@ ColonRegistration registerColons(const std::vector<ColonSurfacePiece>& source,
   const JointWarp backward = jointWarp(coarseSource, coarseTarget, sourceValid, targetValid, true,
                                        0.1, band, bend, twistCost);
   const bool reversed = backward.cost < forward.cost;
-  result.contrast_ = std::max(forward.cost, backward.cost) /
-                         std::max(1e-12, std::min(forward.cost, backward.cost)) -
-                     1.0;
+  // The contrast on the wall both scans hold (the gaps' neutral cost would dilute it).
+  const JointWarp& chosenWarp = reversed ? backward : forward;
+  const JointWarp& otherWarp = reversed ? forward : backward;
+  result.contrast_ = otherWarp.matchCost / std::max(1e-12, chosenWarp.matchCost) - 1.0;
   const JointWarp& joint = reversed ? backward : forward;
   if (joint.path.empty())
   {

@@ -134,6 +134,16 @@ public:
   const Eigen::MatrixXd& targetWall() const;
   double wallStep() const;
 
+  /// Where a segment's map coordinates lie in the scan's wall image: (image angle, mm along the
+  /// scan from its first end, gaps included).
+  Eigen::Vector2d sourceImagePosition(int piece, double angle, double axial) const;
+  Eigen::Vector2d targetImagePosition(int piece, double angle, double axial) const;
+  /// The map between the wall images: source (image angle, mm) to the target's.
+  Eigen::Vector2d mapImage(double angle, double arc) const;
+  /// Whether the wall image holds wall (not a gap) at that many mm along the scan.
+  bool sourceHolds(double arc) const;
+  bool targetHolds(double arc) const;
+
   /// Distance along the scan (mm from its first end, gaps included: the wall images' length) of
   /// a segment's map coordinate.
   double sourceArcLength(double axial, int piece = 0) const;
