@@ -269,7 +269,7 @@ bool vtkColonRegistrationLogic::RegisterColons(
     prepare(source, SourceSegmentParameter, 0.0, "source", run->source);
     this->SetProgress(0.3, "reading the target");
     prepare(target, TargetSegmentParameter, 0.3, "target", run->target);
-    which.clear();
+    which = "registering '" + nameOf(source) + "' to '" + nameOf(target) + "': ";
     if ((sourceFlat || targetFlat) &&
         (run->source.pieces.size() > 1 || run->target.pieces.size() > 1))
     {
@@ -284,6 +284,7 @@ bool vtkColonRegistrationLogic::RegisterColons(
         tubular::registerColons(run->source.surfaces(), run->target.surfaces(), options);
     const tubular::ColonRegistration& registration = run->registration;
 
+    which.clear();
     // The points, found again on the target.
     this->SetProgress(0.9, "mapping the points");
     std::vector<std::unique_ptr<tubular::shape::ParameterLocator>> onTarget;
