@@ -12,12 +12,14 @@
 #include <QEventLoop>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTabWidget>
+#include <QTableWidget>
 #include <QTextBrowser>
 #include <QThread>
 #include <QTimer>
@@ -32,6 +34,21 @@ namespace tubular::workbench
 {
 
 // ---------------------------------------------------------------------------------------------
+
+QTableWidget* makeResultList(const QString& objectName, const QStringList& headers,
+                             int minimumHeight, QWidget* parent)
+{
+  auto* table = new QTableWidget(0, static_cast<int>(headers.size()), parent);
+  table->setObjectName(objectName);
+  table->setHorizontalHeaderLabels(headers);
+  table->horizontalHeader()->setStretchLastSection(true);
+  table->verticalHeader()->hide();
+  table->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table->setSelectionMode(QAbstractItemView::SingleSelection);
+  table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table->setMinimumHeight(minimumHeight);
+  return table;
+}
 
 CollapsibleSection::CollapsibleSection(const QString& title, bool collapsed, QWidget* parent)
     : QWidget(parent)

@@ -19,6 +19,7 @@
 #include <vector>
 
 class QLabel;
+class QTableWidget;
 class QProgressBar;
 class QPushButton;
 class QThread;
@@ -46,6 +47,11 @@ private:
   QWidget* content_ = nullptr;
   QVBoxLayout* layout_ = nullptr;
 };
+
+/// A read-only list of a module's results (candidates, registered points): whole rows chosen
+/// one at a time, the last column stretched, no row numbers.
+QTableWidget* makeResultList(const QString& objectName, const QStringList& headers,
+                             int minimumHeight, QWidget* parent);
 
 /// A node selector (qMRMLNodeComboBox): the scene's nodes of some types; an output selector
 /// starts with "Create new <type>".

@@ -117,23 +117,8 @@ int writeSupineProneScans(const std::string& folder, int vertices, int proneVert
   spec.polyps = 8;
   spec.seed = 5;
   const phantoms::ColonMaterial material = phantoms::colonMaterial(spec);
-  phantoms::ColonScanPlacement supine;
-  supine.vertexCount = vertices;
-  supine.wobble = 12.0;
-  supine.seed = 3;
-  phantoms::ColonScanPlacement prone = supine;
-  prone.vertexCount = proneVertices > 0 ? proneVertices : vertices * 3 / 4;
-  prone.staggered = false;
-  prone.turnedOver = true;
-  prone.lengthChange = 0.08;
-  prone.from = 0.02;
-  prone.to = 0.985;
-  prone.seed = 11;
-  prone.stretch = 0.15;
-  prone.twist = 0.61;
-  prone.distension = 0.15;
-  prone.roll = 2.1;
-  prone.reversed = true;
+  auto [supine, prone] = phantoms::supineAndPronePlacements(
+      vertices, proneVertices > 0 ? proneVertices : vertices * 3 / 4, true);
   if (collapsed)
   {
     // Each stretch around a polyp, which the prone then does not hold.

@@ -242,23 +242,12 @@ TEST(ColonRegistrationPhantom, EachScanHoldsTheMaterialWallWhereItSaysItDoes)
   }
 }
 
-// Supine and prone: centrelines of their own, meshes of their own (30,000 staggered against
-// 42,000 aligned rings), the body turned over, the prone 8 % longer with its ends cut elsewhere.
+// Supine and prone: centrelines of their own, meshes of their own (42,000 vertices on staggered
+// rings against 30,000 on aligned ones), the body turned over, the prone 8 % longer with its
+// ends cut elsewhere.
 static std::pair<ColonScanPlacement, ColonScanPlacement> supineAndProne()
 {
-  ColonScanPlacement supine;
-  supine.vertexCount = 42000;
-  supine.wobble = 12.0;
-  supine.seed = 3;
-  ColonScanPlacement prone = supine;
-  prone.vertexCount = 30000;
-  prone.staggered = false;
-  prone.turnedOver = true;
-  prone.lengthChange = 0.08;
-  prone.from = 0.02;
-  prone.to = 0.985;
-  prone.seed = 11;
-  return {supine, prone};
+  return supineAndPronePlacements(42000, 30000, false);
 }
 
 TEST(ColonRegistration, ScansOfOneColonOnOtherCentrelinesMeshesAndBodyTurnsAreMatched)
@@ -272,12 +261,7 @@ TEST(ColonRegistration, ScansOfOneColonOnOtherCentrelinesMeshesAndBodyTurnsAreMa
 // third apart look alike, the folds of each third tell them apart.
 TEST(ColonRegistration, ProneAndSupineWithStretchTwistDistensionAndRollAreMatched)
 {
-  auto [supine, prone] = supineAndProne();
-  prone.stretch = 0.15;
-  prone.twist = 0.61;
-  prone.distension = 0.15;
-  prone.roll = 2.1;
-  prone.reversed = true;
+  const auto [supine, prone] = supineAndPronePlacements(42000, 30000, true);
   expectMatched(colonMaterial(materialSpec()), supine, prone);
 }
 

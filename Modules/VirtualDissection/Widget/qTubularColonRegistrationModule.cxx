@@ -199,15 +199,8 @@ public:
   QWidget* createExtraPanel(QWidget* parent) override
   {
     auto* section = new CollapsibleSection(tr("Points on the target"), false, parent);
-    table_ = new QTableWidget(0, 2, section);
-    table_->setObjectName("RegisteredPointsList");
-    table_->setHorizontalHeaderLabels({tr("Point"), tr("On the target")});
-    table_->horizontalHeader()->setStretchLastSection(true);
-    table_->verticalHeader()->hide();
-    table_->setSelectionBehavior(QAbstractItemView::SelectRows);
-    table_->setSelectionMode(QAbstractItemView::SingleSelection);
-    table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    table_->setMinimumHeight(120);
+    table_ =
+        makeResultList("RegisteredPointsList", {tr("Point"), tr("On the target")}, 120, section);
     section->contentLayout()->addWidget(table_);
     auto* add = new QPushButton(tr("Add as findings"), section);
     add->setObjectName("AddRegisteredFindings");

@@ -142,15 +142,9 @@ public:
   QWidget* createExtraPanel(QWidget* parent) override
   {
     auto* section = new CollapsibleSection(tr("Candidates"), false, parent);
-    table_ = new QTableWidget(0, 4, section);
-    table_->setObjectName("PolypCandidatesList");
-    table_->setHorizontalHeaderLabels({tr("#"), tr("Size (mm)"), tr("Height (mm)"), tr("Score")});
-    table_->horizontalHeader()->setStretchLastSection(true);
-    table_->verticalHeader()->hide();
-    table_->setSelectionBehavior(QAbstractItemView::SelectRows);
-    table_->setSelectionMode(QAbstractItemView::SingleSelection);
-    table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    table_->setMinimumHeight(160);
+    table_ =
+        makeResultList("PolypCandidatesList",
+                       {tr("#"), tr("Size (mm)"), tr("Height (mm)"), tr("Score")}, 160, section);
     section->contentLayout()->addWidget(table_);
     auto* buttons = new QHBoxLayout();
     auto* accept = new QPushButton(tr("Accept as finding"), section);

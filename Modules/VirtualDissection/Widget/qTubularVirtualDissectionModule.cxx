@@ -79,7 +79,7 @@ private:
     logic->GetCameraFocalPoint(result.focalPoint);
     logic->GetCameraViewUp(result.viewUp);
     result.viewAngle = 60.0;
-        result.fallback = logic->GetCameraFallback();
+    result.fallback = logic->GetCameraFallback();
     result.localScale = logic->GetLocalScale() / scale;
   }
 };

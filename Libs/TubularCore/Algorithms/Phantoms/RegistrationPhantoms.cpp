@@ -239,4 +239,30 @@ ColonScan placeColonScan(const ColonMaterial& material, const ColonScanPlacement
   return scan;
 }
 
+std::pair<ColonScanPlacement, ColonScanPlacement>
+supineAndPronePlacements(int supineVertices, int proneVertices, bool wholeCase)
+{
+  ColonScanPlacement supine;
+  supine.vertexCount = supineVertices;
+  supine.wobble = 12.0;
+  supine.seed = 3;
+  ColonScanPlacement prone = supine;
+  prone.vertexCount = proneVertices;
+  prone.staggered = false;
+  prone.turnedOver = true;
+  prone.lengthChange = 0.08;
+  prone.from = 0.02;
+  prone.to = 0.985;
+  prone.seed = 11;
+  if (wholeCase)
+  {
+    prone.stretch = 0.15;
+    prone.twist = 0.61;
+    prone.distension = 0.15;
+    prone.roll = 2.1;
+    prone.reversed = true;
+  }
+  return {supine, prone};
+}
+
 } // namespace tubular::phantoms

@@ -14,6 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <utility>
 #include <vector>
 
 namespace tubular::phantoms
@@ -66,5 +67,14 @@ struct ColonScan
 };
 
 ColonScan placeColonScan(const ColonMaterial& material, const ColonScanPlacement& placement);
+
+/// The supine and prone placements the tests, the benchmark and the phantom files share: each
+/// on its own centreline (control points moved by up to 12 mm), the prone on aligned rings
+/// against the supine's staggered ones, the body turned over, 8 % longer, its ends cut at 2 % and
+/// 98.5 %. `wholeCase` adds the rest of what differs between two scans: stretched along by
+/// +-15 %, twisted by +-35 degrees, distended by +-15 %, rolled by 120 degrees, scanned from its
+/// other end.
+std::pair<ColonScanPlacement, ColonScanPlacement>
+supineAndPronePlacements(int supineVertices, int proneVertices, bool wholeCase);
 
 } // namespace tubular::phantoms
