@@ -8,7 +8,8 @@ add_library(TubularWorkbenchLib SHARED
   MainWindow.cxx
   Panels.cxx
   PythonConsole.cxx
-  Views.cxx)
+  Views.cxx
+  ViewLayout.cxx)
 target_include_directories(TubularWorkbenchLib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/Bridge)
 target_link_libraries(TubularWorkbenchLib

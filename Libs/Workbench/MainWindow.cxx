@@ -3,6 +3,7 @@
 #include "CliModules.h"
 #include "Panels.h"
 #include "PythonConsole.h"
+#include "ViewLayout.h"
 #include "Views.h"
 #include "vtkTubularWorkbenchBridge.h"
 
@@ -36,7 +37,6 @@
 #include <QElapsedTimer>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QGridLayout>
 #include <QHeaderView>
 #include <QInputDialog>
 #include <QLabel>
@@ -148,9 +148,6 @@ MainWindow::MainWindow(const Options& options)
   setAcceptDrops(true);
   bridge_->SetHost(this);
   runner_ = new JobRunner(this);
-  layouts_ = QStringList{QStringLiteral("3D only"),      QStringLiteral("3D + flat"),
-                         QStringLiteral("Flat only"),    QStringLiteral("Four-Up"),
-                         QStringLiteral("Conventional"), QStringLiteral("3D + flat + slices")};
   buildViews();
   buildDocks();
   buildMenus();
@@ -206,11 +203,8 @@ void MainWindow::buildViews()
   display_->setScene(scene_);
   display_->setSurfaceToFlat([this](const double ras[3], double flat[2])
                              { return flatFromSurface(ras, flat); });
-  viewArea_ = new QWidget(this);
-  viewArea_->setObjectName("ViewArea");
-  new QGridLayout(viewArea_);
-  viewArea_->layout()->setContentsMargins(0, 0, 0, 0);
-  setCentralWidget(viewArea_);
+  viewLayout_ = new ViewLayout(threeD_, flat_, slices_, this);
+  setCentralWidget(viewLayout_);
   connect(flat_, &RenderView::clicked, this, &MainWindow::onFlatClicked);
   for (RenderView* v : {static_cast<RenderView*>(threeD_), static_cast<RenderView*>(flat_),
                         static_cast<RenderView*>(slices_[0]), static_cast<RenderView*>(slices_[1]),
@@ -572,7 +566,7 @@ void MainWindow::buildMenus()
   tools->setObjectName("ToolBar");
   auto* layoutBox = new QComboBox(tools);
   layoutBox->setObjectName("LayoutSelector");
-  for (const QString& name : layouts_)
+  for (const QString& name : ViewLayout::names())
   {
     QAction* action = layoutMenu->addAction(name);
     action->setCheckable(true);
@@ -1022,81 +1016,7 @@ RenderView* MainWindow::shownView(const std::string& name, bool onScreen, std::s
 
 void MainWindow::applyLayout(const QString& name)
 {
-  beforeMaximized_.clear();
-  auto* grid = static_cast<QGridLayout*>(viewArea_->layout());
-  QList<RenderView*> all = {threeD_, flat_, slices_[0], slices_[1], slices_[2]};
-  for (RenderView* v : all)
-  {
-    grid->removeWidget(v);
-    v->hide();
-  }
-  for (int r = 0; r < 3; ++r)
-  {
-    grid->setRowStretch(r, 0);
-  }
-  for (int c = 0; c < 3; ++c)
-  {
-    grid->setColumnStretch(c, 0);
-  }
-  const auto put = [&](RenderView* v, int row, int column, int rowSpan = 1, int columnSpan = 1)
-  {
-    grid->addWidget(v, row, column, rowSpan, columnSpan);
-    v->show();
-  };
-  if (name == "3D + flat")
-  {
-    put(threeD_, 0, 0);
-    put(flat_, 0, 1);
-    grid->setColumnStretch(0, 1);
-    grid->setColumnStretch(1, 1);
-  }
-  else if (name == "Flat only")
-  {
-    put(flat_, 0, 0);
-  }
-  else if (name == "Four-Up")
-  {
-    put(slices_[0], 0, 0);
-    put(threeD_, 0, 1);
-    put(slices_[2], 1, 0);
-    put(slices_[1], 1, 1);
-    grid->setColumnStretch(0, 1);
-    grid->setColumnStretch(1, 1);
-    grid->setRowStretch(0, 1);
-    grid->setRowStretch(1, 1);
-  }
-  else if (name == "Conventional")
-  {
-    put(threeD_, 0, 0, 1, 3);
-    put(slices_[0], 1, 0);
-    put(slices_[2], 1, 1);
-    put(slices_[1], 1, 2);
-    grid->setRowStretch(0, 3);
-    grid->setRowStretch(1, 2);
-    for (int c = 0; c < 3; ++c)
-    {
-      grid->setColumnStretch(c, 1);
-    }
-  }
-  else if (name == "3D + flat + slices")
-  {
-    put(threeD_, 0, 0, 1, 2);
-    put(flat_, 0, 2, 1, 1);
-    put(slices_[0], 1, 0);
-    put(slices_[2], 1, 1);
-    put(slices_[1], 1, 2);
-    grid->setRowStretch(0, 3);
-    grid->setRowStretch(1, 2);
-    for (int c = 0; c < 3; ++c)
-    {
-      grid->setColumnStretch(c, 1);
-    }
-  }
-  else
-  {
-    put(threeD_, 0, 0);
-  }
-  layout_ = layouts_.contains(name) ? name : QStringLiteral("3D only");
+  layout_ = viewLayout_->apply(name);
   for (QAction* action : findChildren<QAction*>())
   {
     if (action->isCheckable() && action->data().toString() == layout_)
@@ -1108,8 +1028,6 @@ void MainWindow::applyLayout(const QString& name)
   {
     box->setCurrentText(layout_);
   }
-  // The views' new sizes now, without processing events (a run may be ending).
-  grid->activate();
   if (display_->flatModel() && flat_->isVisible())
   {
     flat_->frame(display_->flatModel()->GetPolyData());
@@ -1977,7 +1895,7 @@ bool MainWindow::runModule(const std::string& name, vtkTubularParameterNode* par
 std::vector<std::string> MainWindow::layoutNames()
 {
   std::vector<std::string> names;
-  for (const QString& name : layouts_)
+  for (const QString& name : ViewLayout::names())
   {
     names.push_back(name.toStdString());
   }
@@ -1991,9 +1909,10 @@ std::string MainWindow::currentLayout()
 
 bool MainWindow::setLayout(const std::string& name, std::string& error)
 {
-  if (!layouts_.contains(QString::fromStdString(name)))
+  if (!ViewLayout::names().contains(QString::fromStdString(name)))
   {
-    error = "no layout named '" + name + "'; the layouts are: " + layouts_.join(", ").toStdString();
+    error = "no layout named '" + name +
+            "'; the layouts are: " + ViewLayout::names().join(", ").toStdString();
     return false;
   }
   applyLayout(QString::fromStdString(name));
@@ -2180,47 +2099,10 @@ void MainWindow::addFindingAt(const double ras[3], const std::string& name, cons
 
 void MainWindow::toggleMaximized(RenderView* view)
 {
-  auto* grid = static_cast<QGridLayout*>(viewArea_->layout());
-  if (!beforeMaximized_.empty())
+  if (viewLayout_->toggleMaximized(view))
   {
-    // Back to the layout as it was, each view where it stood (cameras untouched).
-    grid->removeWidget(view);
-    for (const GridPlace& place : beforeMaximized_)
-    {
-      grid->addWidget(place.view, place.row, place.column, place.rowSpan, place.columnSpan);
-      place.view->show();
-    }
-    beforeMaximized_.clear();
+    renderAll();
   }
-  else
-  {
-    int shown = 0;
-    for (int i = 0; i < grid->count(); ++i)
-    {
-      shown += grid->itemAt(i)->widget() && grid->itemAt(i)->widget()->isVisible();
-    }
-    if (shown < 2)
-    {
-      return; // alone already
-    }
-    for (int i = grid->count() - 1; i >= 0; --i)
-    {
-      auto* v = qobject_cast<RenderView*>(grid->itemAt(i)->widget());
-      if (!v || !v->isVisible())
-      {
-        continue;
-      }
-      GridPlace place{v, 0, 0, 1, 1};
-      grid->getItemPosition(i, &place.row, &place.column, &place.rowSpan, &place.columnSpan);
-      beforeMaximized_.push_back(place);
-      grid->removeWidget(v);
-      v->hide();
-    }
-    grid->addWidget(view, 0, 0, grid->rowCount(), grid->columnCount());
-    view->show();
-  }
-  grid->activate();
-  renderAll();
 }
 
 std::string MainWindow::dataPanelTooltip(const std::string& name)

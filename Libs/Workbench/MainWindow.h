@@ -42,6 +42,7 @@ class JobRunner;
 class ModulePanel;
 class PythonConsole;
 class RenderView;
+class ViewLayout;
 class SliceView;
 class ThreeDView;
 
@@ -213,16 +214,9 @@ private:
   FlatView* flat_ = nullptr;
   std::array<SliceView*, 3> slices_{};
   DisplayManager* display_ = nullptr;
-  QWidget* viewArea_ = nullptr;
+  ViewLayout* viewLayout_ = nullptr;
   QString layout_;
   /// The views' places in the grid before one was maximized (empty when none is).
-  struct GridPlace
-  {
-    RenderView* view;
-    int row, column, rowSpan, columnSpan;
-  };
-  std::vector<GridPlace> beforeMaximized_;
-  QStringList layouts_;
   JobRunner* runner_ = nullptr;
   std::vector<LoadedModule> modules_;
   QComboBox* moduleSelector_ = nullptr;
