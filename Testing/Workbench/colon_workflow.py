@@ -75,6 +75,22 @@ check(distance < 2.0, "the 3D camera's focal point is %.2f mm from the polyp" % 
 position = np.array(camera.GetPosition())
 check(np.linalg.norm(position - focal) > 2.0, "the camera stands off the wall (%.1f mm)"
       % np.linalg.norm(position - focal))
+# A virtual colonoscopy view: wide, inside the lumen (off the wall everywhere), 10-80 mm from the
+# spot, the spot in the middle of the view.
+check(camera.GetViewAngle() >= 60.0, "the view is wide (%.0f degrees high)" % camera.GetViewAngle())
+check(10.0 <= np.linalg.norm(position - focal) <= 80.0,
+      "the camera is %.1f mm from the spot" % np.linalg.norm(position - focal))
+import vtk  # noqa: E402
+locator = vtk.vtkCellLocator()
+locator.SetDataSet(poly)
+locator.BuildLocator()
+nearest, cell, sub, d2 = [0.0] * 3, vtk.reference(0), vtk.reference(0), vtk.reference(0.0)
+locator.FindClosestPoint(list(position), nearest, cell, sub, d2)
+check(d2.get() ** 0.5 > 2.0, "the camera is inside the lumen, %.1f mm from the wall" % d2.get() ** 0.5)
+view_w, view_h = wb.threeDView().size()
+px, py = wb.threeDView().displayPositionOf(lps(polyp))
+check(abs(px - view_w / 2) < 0.1 * view_w and abs(py - view_h / 2) < 0.1 * view_h,
+      "the polyp is in the middle of the 3D view (%d, %d of %d x %d)" % (px, py, view_w, view_h))
 check(np.linalg.norm(np.array(wb.marker()) - np.array(lps(polyp))) < 2.0,
       "the marker is at the polyp")
 check(np.linalg.norm(np.array(wb.crosshair()) - np.array(lps(polyp))) < 2.0,

@@ -1025,6 +1025,10 @@ bool vtkVirtualDissectionLogic::GetCameraFallback() const
 {
   return this->Query->camera.fallback;
 }
+double vtkVirtualDissectionLogic::GetCameraViewAngle() const
+{
+  return this->Query->camera.viewAngle;
+}
 void vtkVirtualDissectionLogic::GetParameter(double parameter[2]) const
 {
   parameter[0] = this->Query->hit.parameter.x();

@@ -93,6 +93,8 @@ public:
   void GetCameraFocalPoint(double point[3]) const;
   void GetCameraViewUp(double direction[3]) const;
   bool GetCameraFallback() const;
+  /// The camera's vertical view angle (degrees): a wide, endoluminal view.
+  double GetCameraViewAngle() const;
   void GetPixel(int pixel[2]) const;
   /// The flat plane point of the last query's surface point: (angle, axial) for a single
   /// rectangle, its laid-out position for strips (in the units QueryParameter takes).
@@ -102,7 +104,7 @@ public:
   int GetStrip() const;
   int GetSegment() const;
   void GetStripParameter(double parameter[2]) const;
-    /// How much wall one unit of the flat plane (QueryParameter's units) stands for at the last
+  /// How much wall one unit of the flat plane (QueryParameter's units) stands for at the last
   /// query's spot: mm per unit, from the areas of the faces around it. The flat view is not to
   /// one scale: a dome's flat image is smaller than plain wall's (the map shrinks it).
   double GetLocalScale() const;

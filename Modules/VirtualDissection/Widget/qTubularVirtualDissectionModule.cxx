@@ -78,7 +78,7 @@ private:
     logic->GetCameraPosition(result.position);
     logic->GetCameraFocalPoint(result.focalPoint);
     logic->GetCameraViewUp(result.viewUp);
-    result.viewAngle = 60.0;
+    result.viewAngle = logic->GetCameraViewAngle();
     result.fallback = logic->GetCameraFallback();
     result.localScale = logic->GetLocalScale() / scale;
   }

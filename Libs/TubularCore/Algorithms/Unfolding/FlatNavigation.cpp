@@ -221,13 +221,66 @@ CameraPose FlatNavigator::cameraFor(const SurfaceHit& hit) const
 {
   CameraPose pose;
   pose.focalPoint = hit.point;
+  pose.viewAngle = kEndoluminalViewAngle;
   const Centreline& centreline = centrelineOf(hit.strip);
   const Eigen::Vector3d centre = centreline.at(hit.local.y());
-  pose.position = centre;
-  if (!sees(centre, hit.point))
+  const double radius = std::max((hit.point - centre).norm(), 1e-6);
+  // A virtual colonoscopy view: the camera on the centreline some way back from the spot
+  // (towards the first end, the way a reader flies), so that the spot is seen obliquely with
+  // the folds around it; nearer, or ahead, where a fold hides it; at the spot's own centreline
+  // point when nothing else sees it.
+  const auto& axial = centreline.axial;
+  const Eigen::Index samples = centreline.points.rows();
+  const size_t at = std::min<size_t>(
+      static_cast<size_t>(std::lower_bound(axial.begin(), axial.end(), hit.local.y()) -
+                          axial.begin()),
+      static_cast<size_t>(samples - 1));
+  // The centreline point `distance` mm from the spot's, backwards (-1) or ahead (+1).
+  const auto along = [&](double distance, int direction)
+  {
+    Eigen::Vector3d previous = centre;
+    double walked = 0.0;
+    for (long i = static_cast<long>(at) + (direction < 0 ? 0 : 1); i >= 0 && i < samples;
+         i += direction)
+    {
+      const Eigen::Vector3d next = centreline.points.row(i).transpose();
+      const double step = (next - previous).norm();
+      if (walked + step >= distance)
+      {
+        return Eigen::Vector3d(previous + (next - previous) * ((distance - walked) / step));
+      }
+      walked += step;
+      previous = next;
+    }
+    return previous;
+  };
+  const double back = std::clamp(1.5 * radius, kEndoluminalBack[0], kEndoluminalBack[1]);
+  bool found = false;
+  for (const int direction : {-1, 1})
+  {
+    for (const double fraction : {1.0, 0.6, 0.35})
+    {
+      const Eigen::Vector3d eye = along(fraction * back, direction);
+      const double distance = (hit.point - eye).norm();
+      if (distance >= 10.0 && sees(eye, hit.point))
+      {
+        pose.position = eye;
+        found = true;
+        break;
+      }
+    }
+    if (found)
+    {
+      break;
+    }
+  }
+  if (!found)
+  {
+    pose.position = centre;
+  }
+  if (!found && !sees(centre, hit.point))
   {
     pose.fallback = true;
-    const double radius = std::max((hit.point - centre).norm(), 1e-6);
     double distance = radius;
     for (int attempt = 0; attempt < 12; ++attempt, distance *= 0.5)
     {
@@ -243,7 +296,13 @@ CameraPose FlatNavigator::cameraFor(const SurfaceHit& hit) const
   {
     view.normalize();
   }
+  // View up: the centreline's direction where the camera looks across the lumen; where it looks
+  // along it, the way from the centreline out to the spot (the spot's wall above).
   Eigen::Vector3d up = centreline.tangent(hit.local.y());
+  if (std::abs(up.dot(view)) > 0.7)
+  {
+    up = hit.point - centre;
+  }
   up -= up.dot(view) * view;
   if (up.norm() < 1e-6)
   {

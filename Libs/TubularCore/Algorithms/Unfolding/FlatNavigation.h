@@ -60,6 +60,12 @@ struct SurfaceHit
   Eigen::Vector3d outwardNormal = Eigen::Vector3d::Zero();
 };
 
+/// The endoluminal view's vertical view angle (degrees; about 100 degrees across a 16:10 view),
+/// and how far back along the centreline the camera stands from the spot (mm, 1.5 local radii
+/// within these bounds).
+constexpr double kEndoluminalViewAngle = 80.0;
+constexpr double kEndoluminalBack[2] = {12.0, 45.0};
+
 /// A camera looking at a surface point.
 struct CameraPose
 {
@@ -93,9 +99,11 @@ public:
   Eigen::Vector3d centrelinePoint(const SurfaceHit& hit) const;
   /// The plane point of the surface point nearest `point`.
   Eigen::Vector2d parameterOfPoint(const Eigen::Vector3d& point) const;
-  /// A camera at the centreline point c(t) of the hit looking at it, view up along the
-  /// centreline (towards the second end). Where the centreline point does not see the target,
-  /// the camera moves onto the target's inward normal at the local radius (closer if needed).
+  /// A virtual colonoscopy camera looking at the hit: on the centreline 1.5 local radii (12 to
+  /// 45 mm) back from the hit's centreline point towards the first end, nearer or ahead where a
+  /// fold hides the hit (at least 10 mm from it), else at the hit's own centreline point; a
+  /// wide view (kEndoluminalViewAngle). Where no centreline point sees the target, the camera
+  /// moves onto the target's inward normal at the local radius (closer if needed; `fallback`).
   CameraPose cameraFor(const SurfaceHit& hit) const;
   /// Whether the segment from `eye` to `target` reaches the target without crossing the surface.
   bool sees(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) const;
