@@ -50,6 +50,7 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkPolyDataMapper2D.h>
+#include <vtkPolyDataNormals.h>
 #include <vtkProperty.h>
 #include <vtkProperty2D.h>
 #include <vtkQuadricClustering.h>
@@ -227,6 +228,25 @@ public:
 vtkStandardNewMacro(FlatInteractorStyle);
 
 /// A proxy of about `target` triangles by quadric clustering (two passes to hit the size).
+// A surface with point normals, so that the 3D view shades it smoothly (a virtual colonoscopy
+// shows the wall, not its facets); the points are the surface's (no splitting), so that picks
+// and markers keep their ids. A surface that carries its normals is shown as it is.
+vtkSmartPointer<vtkPolyData> smoothShaded(vtkPolyData* surface)
+{
+  if (surface->GetPointData()->GetNormals() || surface->GetNumberOfPolys() == 0)
+  {
+    return surface;
+  }
+  vtkNew<vtkPolyDataNormals> normals;
+  normals->SetInputData(surface);
+  normals->SplittingOff();
+  normals->ConsistencyOff();
+  normals->ComputePointNormalsOn();
+  normals->ComputeCellNormalsOff();
+  normals->Update();
+  return normals->GetOutput();
+}
+
 vtkSmartPointer<vtkPolyData> proxyOf(vtkPolyData* full, long long target)
 {
   double b[6];
@@ -1510,7 +1530,7 @@ void DisplayManager::update()
       if (model && model->GetPolyData() && !isFlat)
       {
         vtkNew<vtkPolyDataMapper> mapper;
-        mapper->SetInputData(model->GetPolyData());
+        mapper->SetInputData(smoothShaded(model->GetPolyData()));
         mapper->ScalarVisibilityOff();
         vtkNew<vtkActor> actor;
         actor->SetMapper(mapper);
@@ -1520,7 +1540,8 @@ void DisplayManager::update()
         if (model->GetPolyData()->GetNumberOfPolys() > ThreeDView::kProxyThreshold)
         {
           vtkNew<vtkPolyDataMapper> proxy;
-          proxy->SetInputData(proxyOf(model->GetPolyData(), ThreeDView::kProxyTarget));
+          proxy->SetInputData(
+              smoothShaded(proxyOf(model->GetPolyData(), ThreeDView::kProxyTarget)));
           proxy->ScalarVisibilityOff();
           d->threeD->lod_->proxies[actor.Get()] = {mapper.Get(), proxy.Get()};
           if (d->threeD->interacting())
