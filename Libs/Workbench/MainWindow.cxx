@@ -586,6 +586,14 @@ void MainWindow::buildMenus()
   auto* centreKey = new QShortcut(QKeySequence(Qt::Key_C), threeD_->vtkWidget());
   centreKey->setContext(Qt::WidgetShortcut);
   connect(centreKey, &QShortcut::activated, this, [this] { centreView(); });
+  QAction* forward = viewMenu->addAction(tr("Fly Forward (Up in the 3D view, Shift: faster)"));
+  forward->setObjectName("FlyForward");
+  connect(forward, &QAction::triggered, this, [this] { fly(5.0); });
+  QAction* backward = viewMenu->addAction(tr("Fly Back (Down in the 3D view, Shift: faster)"));
+  backward->setObjectName("FlyBack");
+  connect(backward, &QAction::triggered, this, [this] { fly(-5.0); });
+  // Fly-through in the 3D view: Up and Down step 5 mm along the colon, with Shift 20 mm.
+  connect(threeD_, &RenderView::flyRequested, this, [this](double mm) { fly(mm); });
   viewMenu->addSeparator();
   for (QDockWidget* dock : findChildren<QDockWidget*>())
   {
@@ -1182,6 +1190,41 @@ void MainWindow::surfacePointChosen(const double ras[3], bool fromFlat,
   display_->setMarkerScale(result ? result->localScale : 0.0);
   display_->setMarker(ras, result ? result->flat : nullptr);
   slicesTo(ras);
+  if (result)
+  {
+    haveFlyPoint_ = true;
+    flyPoint_[0] = result->flat[0];
+    flyPoint_[1] = result->flat[1];
+    if (result->localScale > 0.0)
+    {
+      flyScale_ = result->localScale;
+    }
+  }
+}
+
+bool MainWindow::fly(double millimetres)
+{
+  if (!navigator_ || !haveFlyPoint_)
+  {
+    statusBar()->showMessage(tr("Fly-through: click a spot in the flat view first"), 6000);
+    return false;
+  }
+  // Along the colon is up the flat view (its axial coordinate); a step of `millimetres` of wall
+  // at the local scale, the angle kept.
+  NavigationResult result;
+  std::string error;
+  const double y = flyPoint_[1] + millimetres / std::max(1e-9, flyScale_);
+  if (!navigator_->fromFlat(flyPoint_[0], y, result, error))
+  {
+    statusBar()->showMessage(tr("Fly-through: the %1 end of the colon")
+                                 .arg(millimetres > 0.0 ? tr("second") : tr("first")),
+                             6000);
+    return false;
+  }
+  lookAt(result);
+  surfacePointChosen(result.surface, true, &result);
+  renderAll();
+  return true;
 }
 
 void MainWindow::onFlatClicked(int x, int y)

@@ -110,6 +110,10 @@ public:
   void openFile(const std::string& path) override;
   /// Frames everything shown in the 3D view (the View menu's "Centre 3D view", key C in it).
   void centreView();
+  /// Flies the endoluminal view `millimetres` along the colon (negative: back towards the first
+  /// end) from the last spot navigated to, at its angle; the marker and slices follow. False,
+  /// with the reason in the status bar, without a linked dissection or a spot, or at an end.
+  bool fly(double millimetres);
   vtkCamera* camera(const std::string& view) override;
   bool grabWindow(const std::string& path, std::string& error) override;
   void processEvents() override;
@@ -244,6 +248,11 @@ private:
   bool framed3D_ = false;
   int exitStatus_ = 0;
   double lastNavigation_ = 0.0;
+  // The flat point of the last navigation (the fly-through starts there) and the wall's scale
+  // there (mm per flat unit along the colon).
+  bool haveFlyPoint_ = false;
+  double flyPoint_[2] = {0.0, 0.0};
+  double flyScale_ = 1.0;
   int rulerCount_ = 0;
   struct Observers;
   std::unique_ptr<Observers> observers_;

@@ -413,6 +413,17 @@ bool RenderView::eventFilter(QObject* watched, QEvent* event)
       emit findingStepRequested(static_cast<QKeyEvent*>(event)->key() == Qt::Key_N ? 1 : -1);
       return true;
     }
+    else if (event->type() == QEvent::KeyPress && qobject_cast<ThreeDView*>(this) &&
+             (static_cast<QKeyEvent*>(event)->key() == Qt::Key_Up ||
+              static_cast<QKeyEvent*>(event)->key() == Qt::Key_Down) &&
+             (static_cast<QKeyEvent*>(event)->modifiers() & ~Qt::ShiftModifier &
+              ~Qt::KeypadModifier) == Qt::NoModifier)
+    {
+      auto* key = static_cast<QKeyEvent*>(event);
+      const double step = (key->modifiers() & Qt::ShiftModifier) ? 20.0 : 5.0;
+      emit flyRequested(key->key() == Qt::Key_Up ? step : -step);
+      return true;
+    }
     else if (event->type() == QEvent::MouseButtonDblClick &&
              static_cast<QMouseEvent*>(event)->button() == Qt::LeftButton)
     {

@@ -83,6 +83,8 @@ signals:
   void doubleClicked();
   /// N or P typed in the view: go to the next (+1) or previous (-1) finding.
   void findingStepRequested(int step);
+  /// Up or Down typed in the 3D view: fly along the colon (mm; Shift: four times as far).
+  void flyRequested(double millimetres);
 
 protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
@@ -206,7 +208,7 @@ public:
   bool setOverlay(const std::string& arrayName, std::string& error);
   std::string overlay() const;
   /// The navigation marker in both views (RAS, and its flat point when known).
-    void setMarker(const double ras[3], const double* flat);
+  void setMarker(const double ras[3], const double* flat);
   /// The flat view's scale at the marker (mm of wall per flat model unit; 0: unknown): the
   /// scale bar says how much smaller or larger than on average the wall there is shown.
   void setMarkerScale(double millimetresPerUnit);

@@ -6,7 +6,7 @@ set(TUBULAR_WB_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(TUBULAR_WB_OUT ${CMAKE_CURRENT_BINARY_DIR})
 
 foreach(test colon_workflow console logic_error scene_roundtrip layouts cli_panel run_module
-    screenshots reading_safety scene_reading strips)
+    screenshots reading_safety scene_reading strips fly_through)
   add_test(NAME Workbench.${test}
     COMMAND TubularWorkbench --testing --python-script ${TUBULAR_WB_DIR}/${test}.py
       ${TUBULAR_WB_OUT}/${test} --exit-after-script)
