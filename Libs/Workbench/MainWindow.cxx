@@ -22,6 +22,8 @@
 #include "Scene/vtkTubularScene.h"
 #include "Scene/vtkTubularVolumeNode.h"
 
+#include <Eigen/Geometry>
+
 #include <QAbstractButton>
 #include <QAction>
 #include <QActionGroup>
@@ -1221,10 +1223,49 @@ bool MainWindow::fly(double millimetres)
                              6000);
     return false;
   }
+  // A fly-through looks the way it flies (ahead going forward, back going back), as readers
+  // do: the whole circumference ahead is seen, not only the wall at the spot's angle.
+  Eigen::Vector3d position(result.position), spot(result.focalPoint);
+  Eigen::Vector3d direction = position - Eigen::Vector3d(threeD_->camera()->GetPosition());
+  if (direction.norm() < 0.5)
+  {
+    direction = (spot - position) * (millimetres < 0.0 ? -1.0 : 1.0);
+  }
+  direction.normalize();
+  const Eigen::Vector3d focal = position + 20.0 * direction;
+  Eigen::Vector3d up = spot - position;
+  up -= up.dot(direction) * direction;
+  if (up.norm() < 1e-6)
+  {
+    up = direction.unitOrthogonal();
+  }
+  up.normalize();
+  for (int k = 0; k < 3; ++k)
+  {
+    result.focalPoint[k] = focal[k];
+    result.viewUp[k] = up[k];
+  }
   lookAt(result);
+  countSeen(result);
   surfacePointChosen(result.surface, true, &result);
   renderAll();
   return true;
+}
+
+void MainWindow::countSeen(const NavigationResult& result)
+{
+  if (!navigator_)
+  {
+    return;
+  }
+  const int width = std::max(1, threeD_->vtkWidget()->width());
+  const int height = std::max(1, threeD_->vtkWidget()->height());
+  const double share = navigator_->markSeen(result, static_cast<double>(width) / height);
+  if (share >= 0.0)
+  {
+    coverage_ = share;
+    statusBar()->showMessage(tr("Wall seen so far: %1 %").arg(100.0 * share, 0, 'f', 1), 4000);
+  }
 }
 
 void MainWindow::onFlatClicked(int x, int y)
@@ -1250,6 +1291,7 @@ void MainWindow::onFlatClicked(int x, int y)
   {
     lookAt(result);
     lastNavigation_ = clock.nsecsElapsed() * 1e-9;
+    countSeen(result);
     if (result.fallback)
     {
       statusBar()->showMessage(tr("The centreline does not see this spot: the camera looks along "

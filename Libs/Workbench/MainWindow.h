@@ -134,6 +134,7 @@ public:
   void crosshair(double lps[3]) override;
   bool setOverlay(const std::string& arrayName, std::string& error) override;
   bool marker(double lps[3]) override;
+  double coverage() override { return coverage_; }
   vtkTubularNode* addFinding(const double lps[3], const std::string& name, const std::string& note,
                              std::string& error) override;
   bool exportFindings(const std::string& path, std::string& error) override;
@@ -251,6 +252,9 @@ private:
   // The flat point of the last navigation (the fly-through starts there) and the wall's scale
   // there (mm per flat unit along the colon).
   bool haveFlyPoint_ = false;
+  // The share of the wall the endoluminal view has seen (-1: not counted yet).
+  double coverage_ = -1.0;
+  void countSeen(const NavigationResult& result);
   double flyPoint_[2] = {0.0, 0.0};
   double flyScale_ = 1.0;
   int rulerCount_ = 0;

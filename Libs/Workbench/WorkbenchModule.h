@@ -101,7 +101,7 @@ struct NavigationResult
   double position[3] = {0, 0, 0};
   double focalPoint[3] = {0, 0, 0};
   double viewUp[3] = {0, 0, 1};
-    double viewAngle = 60.0;
+  double viewAngle = 60.0;
   bool fallback = false;
   /// mm of wall per flat model unit at the spot (0: unknown): the flat view's local scale.
   double localScale = 0.0;
@@ -115,6 +115,15 @@ public:
   virtual bool fromFlat(double x, double y, NavigationResult& result, std::string& error) = 0;
   /// From a point on (or near) the 3D surface, RAS.
   virtual bool fromSurface(const double ras[3], NavigationResult& result, std::string& error) = 0;
+  /// Coverage: counts the wall a camera (the result's position, focal point, view up and angle;
+  /// a view `aspect` times as wide as high) sees as seen; returns the share seen so far (0 to
+  /// 1), or a negative number when the navigator does not count.
+  virtual double markSeen(const NavigationResult& camera, double aspect)
+  {
+    (void)camera;
+    (void)aspect;
+    return -1.0;
+  }
 };
 
 /// What the application offers to modules.

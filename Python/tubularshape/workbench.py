@@ -254,6 +254,13 @@ def crosshair():
     return tuple(point)
 
 
+def coverage():
+    """The share of the colon wall (0 to 1) the endoluminal view has seen so far: flat-view
+    clicks and the fly-through count what their camera sees (within 60 mm, in view, facing it,
+    not hidden by a fold); -1 before any."""
+    return _host().GetCoverage()
+
+
 def marker():
     """The navigation marker (the last spot clicked in the flat or 3D view), LPS."""
     point = [0.0, 0.0, 0.0]

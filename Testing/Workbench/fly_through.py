@@ -2,7 +2,7 @@
 unfolded by VirtualDissection, a click near its first end in the flat view, then Up (5 mm a
 press, Shift+Up 20 mm) to the second end and Down back: at every step the camera stays inside
 the lumen, more than 2 mm from the wall, looking at the wall ahead, and the flat view's marker
-moves along the colon with it.
+moves along the colon with it; the share of the wall seen grows, more the second way.
 
 Run as: TubularWorkbench --testing --python-script fly_through.py <output folder>
 """
@@ -48,6 +48,8 @@ for y in range(height - 5, height // 2, -2):
     row = y
     break
 check(row is not None, "a click near the first end navigates")
+after_click = wb.coverage()
+check(0.0 < after_click < 0.2, "the click's view counts as seen: %.1f %% of the wall" % (100 * after_click))
 
 locator = vtk.vtkCellLocator()
 locator.SetDataSet(colon.GetPolyData())
@@ -89,6 +91,7 @@ check(end_pixel[1] < start_pixel[1] - 0.5 * height * 0.5,
       "the marker went from the bottom (%d) towards the top (%d) of the flat view"
       % (start_pixel[1], end_pixel[1]))
 wb.grabWindow(os.path.join(out, "fly-through-end.png"))
+one_way = wb.coverage()
 
 back = 0
 for press in range(steps + 5):
@@ -102,4 +105,12 @@ for press in range(steps + 5):
     closest = min(closest, wall_distance(position))
 check(back >= steps - 2, "and back (%d steps)" % back)
 check(closest > 2.0, "inside the lumen both ways (%.1f mm)" % closest)
+# Coverage: one way leaves the wall behind the folds unseen; both ways see nearly all of it.
+both_ways = wb.coverage()
+print("coverage: after the click %.1f %%, one way %.1f %%, both ways %.1f %%"
+      % (100 * after_click, 100 * one_way, 100 * both_ways))
+# (The coverage counts what the 3D view shows: in this layout it is narrow, a band of the wall.)
+check(after_click < one_way < both_ways, "the coverage grows as the flight goes on")
+check(both_ways > 1.2 * one_way, "flying back sees what flying forward left behind the folds "
+      "(%.1f %% against %.1f %%)" % (100 * both_ways, 100 * one_way))
 finish()

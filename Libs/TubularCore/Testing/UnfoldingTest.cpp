@@ -390,3 +390,66 @@ TEST(FlatStrips, NavigationFindsEachStripsOwnCentrelineAndNothingBetweenStrips)
   EXPECT_LT(thinTop, joined.length);
   EXPECT_FALSE(navigator.hitAtParameter({1.0, 0.5 * (thinTop + joined.length)}).has_value());
 }
+
+// Coverage on a plain cylinder (radius 10, 200 mm) seen from its axis looking along it, a view
+// 80 degrees high and 1.25 times as wide, 60 mm deep: the wall from 10 / tan(40) = 11.9 mm
+// ahead of a camera to 60 mm ahead is in view (the corners of the view reach nearer), so
+// cameras every 10 mm from 0 to 190 mm see the wall from 11.9 mm on: about 94 % of it; looking
+// back from the far end as well, all of it. A ring at the near limit by hand: nothing nearer.
+TEST(FlatNavigation, CoverageOfACylinderSeenAlongItsAxisIsTheWallAheadInView)
+{
+  const Unfolded u =
+      unfold(phantoms::openCylinder(10.0, 200.0, 96, 201), ParameterizationMethod::Conformal);
+  const Centreline line = computeCentreline(u.map.tube.mesh, u.map.map);
+  const Eigen::MatrixX3d normals = flatSurfaceNormals(u.flat, vertexNormals(u.map.tube.mesh));
+  const FlatNavigator navigator(u.flat, line, normals);
+  // The cylinder's axis and which way it runs.
+  const Eigen::Vector3d a = line.points.row(0).transpose();
+  const Eigen::Vector3d b = line.points.row(line.points.rows() - 1).transpose();
+  const Eigen::Vector3d axis = (b - a).normalized();
+  std::vector<char> seen;
+  CameraPose one;
+  one.position = a + 100.0 * axis;
+  one.focalPoint = one.position + axis;
+  one.viewUp = axis.unitOrthogonal();
+  one.viewAngle = 80.0;
+  navigator.markSeen(one, 1.25, 60.0, seen);
+  double nearest = 1e9, farthest = 0.0;
+  for (int v = 0; v < u.flat.plane.vertexCount(); ++v)
+  {
+    if (seen[v])
+    {
+      const double z = (u.flat.surface.row(v).transpose() - one.position).dot(axis);
+      nearest = std::min(nearest, z);
+      farthest = std::max(farthest, z);
+    }
+  }
+  // The view's corners reach nearer than its top and bottom: no nearer than the wall where the
+  // diagonal half-angle meets it, 10 / hypot(tan 40, 1.25 tan 40) = 7.4 mm.
+  EXPECT_GT(nearest, 7.0);
+  EXPECT_LT(nearest, 12.5);
+  EXPECT_NEAR(farthest, std::sqrt(60.0 * 60.0 - 100.0), 1.5);
+  std::vector<char> forward;
+  for (int k = 0; k < 20; ++k)
+  {
+    CameraPose pose = one;
+    pose.position = a + 10.0 * k * axis;
+    pose.focalPoint = pose.position + axis;
+    navigator.markSeen(pose, 1.25, 60.0, forward);
+  }
+  const double ahead = navigator.seenShare(forward);
+  std::vector<char> both = forward;
+  for (int k = 0; k < 20; ++k)
+  {
+    CameraPose pose = one;
+    pose.position = b - 10.0 * k * axis;
+    pose.focalPoint = pose.position - axis;
+    navigator.markSeen(pose, 1.25, 60.0, both);
+  }
+  const double all = navigator.seenShare(both);
+  std::printf("cylinder coverage: one camera %.1f..%.1f mm ahead, forward %.3f, both %.3f\n",
+              nearest, farthest, ahead, all);
+  EXPECT_GT(ahead, 0.9);
+  EXPECT_LT(ahead, 0.99);
+  EXPECT_GT(all, 0.995);
+}

@@ -97,6 +97,9 @@ public:
   virtual bool setOverlay(const std::string& arrayName, std::string& error) = 0;
   /// The navigation marker (the last clicked spot), LPS; false when there is none.
   virtual bool marker(double lps[3]) = 0;
+  /// The share of the colon wall the endoluminal view has seen so far (0 to 1; -1: no linked
+  /// dissection has been navigated).
+  virtual double coverage() = 0;
   virtual vtkTubularNode* addFinding(const double lps[3], const std::string& name,
                                      const std::string& note, std::string& error) = 0;
   virtual bool exportFindings(const std::string& path, std::string& error) = 0;

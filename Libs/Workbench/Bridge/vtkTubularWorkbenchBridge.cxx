@@ -334,6 +334,11 @@ bool vtkTubularWorkbenchBridge::SetOverlay(const char* arrayName)
   return !this->NoHost() && this->Host->setOverlay(textOf(arrayName), this->ErrorMessage);
 }
 
+double vtkTubularWorkbenchBridge::GetCoverage()
+{
+  return this->NoHost() ? -1.0 : this->Host->coverage();
+}
+
 bool vtkTubularWorkbenchBridge::GetMarker(double lps[3])
 {
   lps[0] = lps[1] = lps[2] = 0.0;

@@ -103,6 +103,7 @@ public:
   void GetCrosshair(double lps[3]);
   bool SetOverlay(const char* arrayName);
   bool GetMarker(double lps[3]);
+  double GetCoverage();
   vtkTubularNode* AddFinding(const double lps[3], const char* name, const char* note);
   bool ExportFindings(const char* path);
   /// The ruler between two points (LPS): adds a Line markups node, returns its length in mm

@@ -35,6 +35,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <vector>
 
@@ -478,6 +479,14 @@ bool vtkColonRegistrationLogic::RegisterColons(
   {
     return this->Fail(which + error.what());
   }
+  catch (const std::bad_alloc&)
+  {
+    return this->Fail(which + "not enough memory for colons this long; nothing was changed");
+  }
+  catch (const std::exception& error)
+  {
+    return this->Fail(which + error.what());
+  }
 }
 
 bool vtkColonRegistrationLogic::WriteImage(const char* path)
@@ -541,8 +550,8 @@ bool vtkColonRegistrationLogic::WriteImage(const char* path)
       }
     }
   }
-  const auto line = [&](double x0, double y0, double x1, double y1,
-                        const std::array<unsigned char, 3>& colour)
+  const auto line =
+      [&](double x0, double y0, double x1, double y1, const std::array<unsigned char, 3>& colour)
   {
     const int steps = static_cast<int>(std::max(std::abs(x1 - x0), std::abs(y1 - y0))) + 1;
     for (int k = 0; k <= steps; ++k)

@@ -50,6 +50,9 @@ struct vtkVirtualDissectionLogic::Navigation
   std::unique_ptr<tubular::FlatNavigator> navigator;
   /// Faces around each flat vertex, for the local scale.
   std::vector<std::vector<int>> vertexFaces;
+  /// Per flat vertex: seen by an endoluminal camera so far (coverage).
+  std::vector<char> seen;
+  double coverage = 0.0;
 };
 
 struct vtkVirtualDissectionLogic::QueryResult
@@ -1028,6 +1031,38 @@ bool vtkVirtualDissectionLogic::GetCameraFallback() const
 double vtkVirtualDissectionLogic::GetCameraViewAngle() const
 {
   return this->Query->camera.viewAngle;
+}
+
+double vtkVirtualDissectionLogic::MarkSeen(const double position[3], const double focalPoint[3],
+                                           const double viewUp[3], double viewAngle, double aspect)
+{
+  if (!this->Cache || !this->Cache->navigator)
+  {
+    return -1.0;
+  }
+  Navigation& navigation = *this->Cache;
+  tubular::CameraPose camera;
+  camera.position = Eigen::Vector3d(position[0], position[1], position[2]);
+  camera.focalPoint = Eigen::Vector3d(focalPoint[0], focalPoint[1], focalPoint[2]);
+  camera.viewUp = Eigen::Vector3d(viewUp[0], viewUp[1], viewUp[2]);
+  camera.viewAngle = std::clamp(viewAngle, 1.0, 170.0);
+  navigation.navigator->markSeen(camera, std::max(0.1, aspect), 60.0, navigation.seen);
+  navigation.coverage = navigation.navigator->seenShare(navigation.seen);
+  return navigation.coverage;
+}
+
+double vtkVirtualDissectionLogic::GetCoverage() const
+{
+  return this->Cache ? this->Cache->coverage : 0.0;
+}
+
+void vtkVirtualDissectionLogic::ResetCoverage()
+{
+  if (this->Cache)
+  {
+    std::fill(this->Cache->seen.begin(), this->Cache->seen.end(), 0);
+    this->Cache->coverage = 0.0;
+  }
 }
 void vtkVirtualDissectionLogic::GetParameter(double parameter[2]) const
 {

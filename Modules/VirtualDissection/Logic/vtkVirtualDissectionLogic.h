@@ -95,6 +95,15 @@ public:
   bool GetCameraFallback() const;
   /// The camera's vertical view angle (degrees): a wide, endoluminal view.
   double GetCameraViewAngle() const;
+
+  /// Coverage: marks the wall a camera sees (within 60 mm, in a view `viewAngle` degrees high
+  /// and `aspect` times as wide, facing it, not hidden by a fold) as seen, and returns the share
+  /// of the wall's area seen so far for the flat model last navigated (0 to 1); -1 before any.
+  double MarkSeen(const double position[3], const double focalPoint[3], const double viewUp[3],
+                  double viewAngle, double aspect);
+  /// The share seen so far, and a new count from nothing.
+  double GetCoverage() const;
+  void ResetCoverage();
   void GetPixel(int pixel[2]) const;
   /// The flat plane point of the last query's surface point: (angle, axial) for a single
   /// rectangle, its laid-out position for strips (in the units QueryParameter takes).

@@ -43,6 +43,13 @@ public:
     fill(result);
     return true;
   }
+  double markSeen(const NavigationResult& camera, double aspect) override
+  {
+    std::string error;
+    return present(error) ? logic->MarkSeen(camera.position, camera.focalPoint, camera.viewUp,
+                                            camera.viewAngle, aspect)
+                          : -1.0;
+  }
   bool fromSurface(const double ras[3], NavigationResult& result, std::string& error) override
   {
     if (!present(error))

@@ -260,10 +260,13 @@ struct RegistrationScan
     return pieces[static_cast<size_t>(piece)].start +
            pieces[static_cast<size_t>(piece)].arcOfAxial(axial);
   }
+  // Wall at `s` mm along the scan: both rings an interpolation there reads hold wall.
   bool ringValid(double s) const
   {
-    const long j = std::lround(s / step);
-    return j >= 0 && j < rings && valid[static_cast<size_t>(j)];
+    const double y = s / step;
+    const long low = static_cast<long>(std::floor(y)), high = static_cast<long>(std::ceil(y));
+    return low >= 0 && high < rings && valid[static_cast<size_t>(low)] &&
+           valid[static_cast<size_t>(high)];
   }
 };
 
@@ -445,6 +448,12 @@ Scan readScan(const std::vector<ColonSurfacePiece>& input, const ColonRegistrati
   }
   scan.length = position;
   scan.rings = static_cast<int>(std::floor(scan.length / scan.step)) + 1;
+  if (scan.rings < 16)
+  {
+    throw InvalidInputError("the " + which + " colon gives " + std::to_string(scan.rings) +
+                            " rings at " + std::to_string(scan.step) +
+                            " mm apart: choose a smaller step along");
+  }
   scan.radius.resize(scan.around, scan.rings);
   scan.valid.assign(scan.rings, 0);
   std::vector<std::unique_ptr<shape::ParameterLocator>> locators;
@@ -523,7 +532,7 @@ struct Warp
 // within `skip` samples of either sequence's ends, each sample left out costing half the median
 // cost; only cells within `band` (a fraction of the lengths) of the diagonal are searched.
 Warp warp(int n, int m, const std::function<double(int, int)>& costOf, int skipA, int skipB,
-          double band, double bend)
+          double band, double bend, const std::function<bool(int, int)>& inGap = {})
 {
   const auto inBand = [&](int i, int j)
   { return std::abs(static_cast<double>(i) / n - static_cast<double>(j) / m) <= band; };
@@ -584,6 +593,20 @@ Warp warp(int n, int m, const std::function<double(int, int)>& costOf, int skipA
       {
         best = diagonal;
         step = 0;
+      }
+      // In a gap, steps along one scan alone (see jointWarp).
+      if (inGap && inGap(i, j))
+      {
+        if (value(i - 1, j) < best)
+        {
+          best = value(i - 1, j);
+          step = 4;
+        }
+        if (value(i, j - 1) < best)
+        {
+          best = value(i, j - 1);
+          step = 5;
+        }
       }
       if (j >= 2 && i >= 1)
       {
@@ -655,6 +678,14 @@ Warp warp(int n, int m, const std::function<double(int, int)>& costOf, int skipA
     {
       result.path.emplace_back(i - 1, j);
       i -= 2;
+      j -= 1;
+    }
+    else if (step == 4)
+    {
+      i -= 1;
+    }
+    else if (step == 5)
+    {
       j -= 1;
     }
     else
@@ -807,6 +838,33 @@ JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target
           best = penalty * (i + j);
           how = static_cast<std::uint16_t>(3 * 256 + q);
         }
+        if (free)
+        {
+          // In a gap the collapsed stretch may be any length against the wall the other scan
+          // holds there (the gap is laid out as the straight distance between the segments'
+          // ends, shorter than the colon was): steps along one scan alone, at no bend cost.
+          for (int p = 0; p < bins; ++p)
+          {
+            if (inside(i - 1, j))
+            {
+              const double v = D[index(i - 1, j, p)];
+              if (v < best)
+              {
+                best = v;
+                how = static_cast<std::uint16_t>(4 * 256 + p);
+              }
+            }
+            if (j >= 1 && inside(i, j - 1))
+            {
+              const double v = D[index(i, j - 1, p)];
+              if (v < best)
+              {
+                best = v;
+                how = static_cast<std::uint16_t>(5 * 256 + p);
+              }
+            }
+          }
+        }
         for (const int change : changes)
         {
           const int p = ((q - change) % bins + bins) % bins;
@@ -903,6 +961,14 @@ JointWarp jointWarp(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target
     {
       result.path.push_back({i - 1, j, turn});
       i -= 2;
+      j -= 1;
+    }
+    else if (step == 4)
+    {
+      i -= 1;
+    }
+    else if (step == 5)
+    {
       j -= 1;
     }
     else
@@ -1013,17 +1079,19 @@ double ColonRegistration::targetLength() const
 }
 const Eigen::MatrixXd& ColonRegistration::sourceWall() const
 {
-  return data_->source.feature;
+  static const Eigen::MatrixXd none;
+  return data_ ? data_->source.feature : none;
 }
 
 const Eigen::MatrixXd& ColonRegistration::targetWall() const
 {
-  return data_->target.feature;
+  static const Eigen::MatrixXd none;
+  return data_ ? data_->target.feature : none;
 }
 
 double ColonRegistration::wallStep() const
 {
-  return data_->source.step;
+  return data_ ? data_->source.step : 1.0;
 }
 
 double ColonRegistration::sourceArcLength(double axial, int piece) const
@@ -1094,12 +1162,12 @@ bool ColonRegistration::targetHolds(double arc) const
 
 ColonMappedPoint ColonRegistration::mapPoint(int piece, double angle, double axial) const
 {
-  const Data& d = *data_;
   ColonMappedPoint result;
-  if (piece < 0 || piece >= static_cast<int>(d.source.pieces.size()))
+  if (!data_ || piece < 0 || piece >= static_cast<int>(data_->source.pieces.size()))
   {
     return result;
   }
+  const Data& d = *data_;
   const ScanPiece& from = d.source.pieces[static_cast<size_t>(piece)];
   const Eigen::Vector2d u = from.oriented(angle, axial);
   const double s = d.source.arcOf(piece, u(1));
@@ -1582,7 +1650,12 @@ ColonRegistration registerColons(const std::vector<ColonSurfacePiece>& source,
           }
           return scale * (turned[i] - d.target.feature.col(t)).squaredNorm();
         },
-        skipA, skipB, band, bend);
+        skipA, skipB, band, bend,
+        [&](int i, int j)
+        {
+          const Eigen::Index t = reversed ? m - 1 - j : j;
+          return !d.source.valid[static_cast<size_t>(i)] || !d.target.valid[static_cast<size_t>(t)];
+        });
     setWarp(whole);
     setTurns(2.0);
   }

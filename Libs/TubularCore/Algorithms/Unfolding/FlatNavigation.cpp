@@ -1,6 +1,7 @@
 #include "Unfolding/FlatNavigation.h"
 
 #include "Core/Errors.h"
+#include "Core/Parallel.h"
 
 #include <Eigen/Geometry>
 
@@ -217,6 +218,75 @@ bool FlatNavigator::sees(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
   return !surfaceTree_.segmentHits(eye, end);
 }
 
+void FlatNavigator::markSeen(const CameraPose& pose, double aspect, double maxDistance,
+                             std::vector<char>& seen) const
+{
+  const int n = flat_.plane.vertexCount();
+  seen.resize(static_cast<size_t>(n), 0);
+  Eigen::Vector3d forward = pose.focalPoint - pose.position;
+  if (!(forward.norm() > 0.0))
+  {
+    return;
+  }
+  forward.normalize();
+  Eigen::Vector3d up = pose.viewUp - pose.viewUp.dot(forward) * forward;
+  if (!(up.norm() > 1e-9))
+  {
+    up = forward.unitOrthogonal();
+  }
+  up.normalize();
+  const Eigen::Vector3d right = forward.cross(up);
+  const double tanV = std::tan(0.5 * pose.viewAngle * std::acos(-1.0) / 180.0);
+  const double tanH = aspect * tanV;
+  parallelFor(n, 0,
+              [&](int v)
+              {
+                if (seen[static_cast<size_t>(v)])
+                {
+                  return;
+                }
+                const Eigen::Vector3d p = flat_.surface.row(v).transpose();
+                const Eigen::Vector3d d = p - pose.position;
+                const double z = d.dot(forward);
+                if (z <= 0.0 || d.norm() > maxDistance || std::abs(d.dot(right)) > tanH * z ||
+                    std::abs(d.dot(up)) > tanV * z)
+                {
+                  return;
+                }
+                // The wall seen from the lumen: its outward normal points away from the camera.
+                if (normals_.row(v).dot(d) <= 0.0)
+                {
+                  return;
+                }
+                if (sees(pose.position, p))
+                {
+                  seen[static_cast<size_t>(v)] = 1;
+                }
+              });
+}
+
+double FlatNavigator::seenShare(const std::vector<char>& seen) const
+{
+  double all = 0.0, marked = 0.0;
+  const TriangleMesh& plane = flat_.plane;
+  for (int f = 0; f < plane.faceCount(); ++f)
+  {
+    const Eigen::Vector3d a = flat_.surface.row(plane.F(f, 0)).transpose();
+    const Eigen::Vector3d b = flat_.surface.row(plane.F(f, 1)).transpose();
+    const Eigen::Vector3d c = flat_.surface.row(plane.F(f, 2)).transpose();
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    all += area;
+    int count = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      const size_t v = static_cast<size_t>(plane.F(f, k));
+      count += v < seen.size() && seen[v] ? 1 : 0;
+    }
+    marked += area * count / 3.0;
+  }
+  return all > 0.0 ? marked / all : 0.0;
+}
+
 CameraPose FlatNavigator::cameraFor(const SurfaceHit& hit) const
 {
   CameraPose pose;
@@ -240,8 +310,9 @@ CameraPose FlatNavigator::cameraFor(const SurfaceHit& hit) const
   {
     Eigen::Vector3d previous = centre;
     double walked = 0.0;
-    for (long i = static_cast<long>(at) + (direction < 0 ? 0 : 1); i >= 0 && i < samples;
-         i += direction)
+    // Backwards from the last sample before the spot, ahead from the first after it.
+    const long first = direction < 0 ? static_cast<long>(at) - 1 : static_cast<long>(at);
+    for (long i = first; i >= 0 && i < samples; i += direction)
     {
       const Eigen::Vector3d next = centreline.points.row(i).transpose();
       const double step = (next - previous).norm();

@@ -105,6 +105,13 @@ public:
   /// wide view (kEndoluminalViewAngle). Where no centreline point sees the target, the camera
   /// moves onto the target's inward normal at the local radius (closer if needed; `fallback`).
   CameraPose cameraFor(const SurfaceHit& hit) const;
+  /// Marks (sets to 1) the flat vertices a camera at `pose` sees: within `maxDistance` mm, inside
+  /// its view (pose.viewAngle high, `aspect` times as wide), the wall facing it (seen from the
+  /// lumen), and not hidden by the wall in between (a fold). `seen` has one entry per flat vertex.
+  void markSeen(const CameraPose& pose, double aspect, double maxDistance,
+                std::vector<char>& seen) const;
+  /// The share of the wall's area (in 3D) of the flat vertices marked in `seen`.
+  double seenShare(const std::vector<char>& seen) const;
   /// Whether the segment from `eye` to `target` reaches the target without crossing the surface.
   bool sees(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) const;
 
