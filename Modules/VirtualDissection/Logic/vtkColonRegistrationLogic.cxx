@@ -541,6 +541,11 @@ bool vtkColonRegistrationLogic::WriteImage(const char* path)
     {
       const int ring =
           std::min<int>(static_cast<int>(wall.cols()) - 1, static_cast<int>(y / (pxPerMm * step)));
+      // A gap (a stretch collapsed in that scan) holds no wall: left blank, not drawn as wall.
+      if (!(side ? registration.targetHolds(ring * step) : registration.sourceHolds(ring * step)))
+      {
+        continue;
+      }
       for (int x = 0; x < panel; ++x)
       {
         const int around = std::min<int>(static_cast<int>(wall.rows()) - 1, x / 2);
