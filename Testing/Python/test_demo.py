@@ -51,12 +51,14 @@ class Demo(unittest.TestCase):
                 self.assertGreater(drawn, 0.05 * len(pixels), stem)
             for name in ("colon-dissection.png", "colon-polyp-view.png",
                          "colon-centreline.mrk.json", "colon-stretch-flat.vtp", "ct-colon.nrrd",
-                         "ct-colon-surface.vtp", "ct-colon-slices.png", "ct-colon-surface.png"):
+                         "ct-colon-surface.vtp", "ct-colon-slices.png", "ct-colon-surface.png",
+                         "registration.png", "supine-prone/supine-polyps-on-prone.mrk.json"):
                 self.assertTrue(os.path.exists(os.path.join(folder, name)), name)
             with open(os.path.join(folder, "index.html")) as handle:
                 page = handle.read()
             self.assertIn("colon-conformal.png", page)
             self.assertIn("ct-colon-slices.png", page)
+            self.assertIn("registration.png", page)
             # The slice figure shows the CT (grey tissue) and the wall outline (red).
             reader = vtk.vtkPNGReader()
             reader.SetFileName(os.path.join(folder, "ct-colon-slices.png"))
